@@ -2,8 +2,9 @@
 
 use crate::fixtures::{fixed_pairs, near_pairs};
 use crate::reference::{paper_closed_loop, RefGrid};
+use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ClosedLoop, LtiSystem};
-use qrrt_kernel::{Lattice, Point};
+use qrrt_kernel::Point;
 use rayon::prelude::*;
 
 /// A curve passing within this many cells of a grid corner is a near-tie.
@@ -14,12 +15,12 @@ pub fn paper() -> Option<(ClosedLoop, [[f64; 2]; 2])> {
     ClosedLoop::new(&LtiSystem::PAPER).ok().map(|c| (c, paper_closed_loop()))
 }
 
-/// The reference's view of a kernel lattice (a plain copy of the bits).
-pub fn ref_grid<const W: usize>(lattice: &Lattice<W>) -> RefGrid {
+/// The reference's view of a kernel grid (a plain copy of the cells).
+pub fn ref_grid<G: Grid + ?Sized>(lattice: &G) -> RefGrid {
     RefGrid {
         width: lattice.width() as usize,
         height: lattice.height() as usize,
-        blocked: (0..lattice.cells()).map(|i| lattice.blocked_index(i)).collect(),
+        blocked: (0..lattice.cells()).map(|i| !lattice.is_free_index(i)).collect(),
     }
 }
 
@@ -47,6 +48,9 @@ pub struct Agreement {
     pub near_ties: usize,
     /// Disagreements that are not near-ties (each one is a bug).
     pub real: Vec<Disagreement>,
+    /// Pairs the kernel answered with an error instead of a decision (each one is a bug
+    /// for the exact method; the conservative one may be undecided).
+    pub kernel_errors: usize,
 }
 
 impl Agreement {
@@ -56,6 +60,7 @@ impl Agreement {
         self.reachable += o.reachable;
         self.near_ties += o.near_ties;
         self.real.extend(o.real);
+        self.kernel_errors += o.kernel_errors;
     }
 }
 
@@ -63,8 +68,9 @@ impl Agreement {
 /// [`paper`] for the paper's system) on `count` pairs drawn from `seed`: half with uniform
 /// targets ([`fixed_pairs`]), half with targets within 8 cells of the parent ([`near_pairs`]).
 /// A conservative kernel may reject what the reference accepts; that is not counted.
-pub fn compare_oracle<const W: usize>(
-    lattice: &Lattice<W>,
+/// A kernel error counts in [`Agreement::kernel_errors`], never as an answer.
+pub fn compare_oracle<G: Grid + Sync + ?Sized>(
+    lattice: &G,
     closed: ClosedLoop,
     m64: [[f64; 2]; 2],
     seed: u64,
@@ -77,9 +83,12 @@ pub fn compare_oracle<const W: usize>(
     pairs
         .par_iter()
         .map(|&(p, t)| {
-            let k = closed.reachable(lattice, p, t).unwrap_or(false);
             let r = grid.reach(m64, (p.x as f64, p.y as f64), (t.x as f64, t.y as f64));
             let mut a = Agreement { pairs: 1, reachable: usize::from(r.reachable), ..Default::default() };
+            let Ok(k) = closed.reachable(lattice, p, t) else {
+                a.kernel_errors = 1;
+                return a;
+            };
             // A conservative kernel may reject what the reference accepts.
             let allowed = conservative && !k && r.reachable;
             if k != r.reachable && !allowed {

@@ -3,10 +3,11 @@
 //! per point, both planners on the same lattice and start.
 
 use crate::maps::HostLattice;
-use crate::planning::{self, Algo, PlanRequest};
+use crate::planning::{self, PlanRequest, QrrtRule};
 use plotters::prelude::*;
-use qrrt_kernel::generate::Generator;
-use qrrt_kernel::qrrt::IterationRule;
+use qrrt_kernel::grid::generate::Generator;
+use qrrt_kernel::planner::Status;
+use qrrt_kernel::theory::{L1_A, L1_B, L1_C};
 use qrrt_kernel::{Point, Rng};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -22,7 +23,7 @@ pub struct ExperimentConfig {
     /// Database sizes to run q-RRT with (section V-C compares 8 and 9).
     pub qubits: Vec<u32>,
     /// q-RRT iteration rule.
-    pub rule: IterationRule,
+    pub rule: QrrtRule,
     /// Concentrations.
     pub concentrations: Vec<f32>,
     /// Cases per concentration.
@@ -39,7 +40,7 @@ impl Default for ExperimentConfig {
             size: 72,
             nodes: 11,
             qubits: vec![9],
-            rule: IterationRule::Reference,
+            rule: QrrtRule::Reference,
             concentrations: vec![0.45, 0.5, 0.55, 0.6, 0.65, 0.7],
             cases: 50,
             seed: 2023,
@@ -68,7 +69,12 @@ pub struct CaseResult {
     /// Planning wall time.
     pub seconds: f64,
     /// Status.
-    pub status: &'static str,
+    #[serde(serialize_with = "status_name")]
+    pub status: Status,
+}
+
+fn status_name<S: serde::Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
+    ser.serialize_str(s.as_str())
 }
 
 /// The seed of case `case` at concentration index `ri` (SplitMix-style mixing).
@@ -113,9 +119,8 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
             let seed = case_seed(cfg.seed, ri, case);
             let (lattice, start) = make_case(cfg.size, r, seed)?;
             let mut out = Vec::new();
-            let base = PlanRequest { nodes: cfg.nodes, rule: cfg.rule, ..PlanRequest::default() };
             for &q in &cfg.qubits {
-                let req = PlanRequest { algo: Algo::Qrrt, qubits: q, ..base.clone() };
+                let req = PlanRequest::qrrt(cfg.nodes, q, cfg.rule);
                 let (rep, s) = run_planner(&lattice, start, r, &req, seed.wrapping_add(1 + u64::from(q)))?;
                 out.push(CaseResult {
                     r,
@@ -130,7 +135,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                 });
             }
             if cfg.rrt {
-                let req = PlanRequest { algo: Algo::Rrt, ..base.clone() };
+                let req = PlanRequest::rrt(cfg.nodes);
                 let (rep, s) = run_planner(&lattice, start, r, &req, seed.wrapping_add(100))?;
                 out.push(CaseResult {
                     r,
@@ -208,7 +213,7 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
             r,
             series: name.to_string(),
             runs: sel.len(),
-            complete: sel.iter().filter(|c| c.status == "complete").count(),
+            complete: sel.iter().filter(|c| c.status == Status::Complete).count(),
             mean_oracle_calls: calls.iter().sum::<f64>() / calls.len().max(1) as f64,
             median_oracle_calls: median(calls),
             mean_ms: ms.iter().sum::<f64>() / ms.len().max(1) as f64,
@@ -224,6 +229,26 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
         row(f32::NAN, name, results.iter().filter(|c| &series(c) == name).collect());
     }
     rows
+}
+
+/// The summary as CSV: one row per (concentration, series), `all` for the sweep.
+pub fn csv(rows: &[SummaryRow]) -> String {
+    let mut csv =
+        String::from("r,series,runs,complete,mean_oracle_calls,median_oracle_calls,mean_ms,median_ms\n");
+    for r in rows {
+        csv.push_str(&format!(
+            "{},{},{},{},{:.3},{:.3},{:.4},{:.4}\n",
+            if r.r.is_nan() { "all".to_string() } else { r.r.to_string() },
+            r.series,
+            r.runs,
+            r.complete,
+            r.mean_oracle_calls,
+            r.median_oracle_calls,
+            r.mean_ms,
+            r.median_ms
+        ));
+    }
+    csv
 }
 
 /// The summary as an aligned text table.
@@ -326,15 +351,14 @@ pub fn pstar_shares(
     seed: u64,
 ) -> Result<Vec<f64>, String> {
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
-    use qrrt_kernel::plan::{candidate, Sampling};
-    use qrrt_kernel::tree::{Metric, Tree};
+    use qrrt_kernel::planner::{candidate, Metric, Sampling, Tree};
     (0..cases)
         .into_par_iter()
         .map(|case| {
             let s = case_seed(seed, 0, case);
             let (lattice, start) = make_case(size, r, s)?;
             // Grow the tree with q-RRT (reference rule), then rebuild it for sampling.
-            let req = PlanRequest { nodes, qubits: 9, ..PlanRequest::default() };
+            let req = PlanRequest::qrrt(nodes, 9, QrrtRule::Reference);
             let (report, _) = run_planner(&lattice, start, r, &req, s.wrapping_add(1))?;
             let mut tree: Tree<64> = Tree::new(start).map_err(|e| e.to_string())?;
             for (n, &p) in report.nodes.iter().zip(&report.parents).skip(1) {
@@ -372,7 +396,7 @@ pub fn l1_connectivity(
     pairs: usize,
     seed: u64,
 ) -> Result<Vec<(f32, f32, f64, f64)>, String> {
-    use qrrt_kernel::components::{label_components, max_components};
+    use qrrt_kernel::grid::components::{label_components, max_components};
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
     let jobs: Vec<(usize, usize)> =
         (0..concentrations.len()).flat_map(|ri| (0..distances.len()).map(move |di| (ri, di))).collect();
@@ -391,7 +415,8 @@ pub fn l1_connectivity(
                 let mut rng = Rng::seed_from_u64(s ^ (di as u64) << 40);
                 let (w, h) = (lattice.width() as f32, lattice.height() as f32);
                 for _ in 0..pairs {
-                    let (px, py) = comps.random_point(id, &mut rng).map_err(|e| e.to_string())?;
+                    let Point { x: px, y: py } =
+                        comps.random_point(id, &mut rng).map_err(|e| e.to_string())?;
                     // Uniform on the L1 sphere: a uniform point of the diamond's perimeter.
                     let u = rng.unit_f32() * 4.0;
                     let (side, f) = (u as u32, u.fract());
@@ -498,7 +523,10 @@ pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<
         let pts: Vec<&(f32, f32, f64, f64)> = rows.iter().filter(|x| x.0 == r).collect();
         let model: Vec<(f64, f64)> = (0..=((dmax * 4.0) as usize))
             .map(|k| k as f64 / 4.0)
-            .map(|d| (d, (0.479 * ((-1.72 * r as f64 + 0.674) * d).exp()).clamp(1e-3, 1.0)))
+            .map(|d| {
+                let (a, b, c) = (f64::from(L1_A), f64::from(L1_B), f64::from(L1_C));
+                (d, (a * ((b * f64::from(r) + c) * d).exp()).clamp(1e-3, 1.0))
+            })
             .collect();
         chart
             .draw_series(DashedLineSeries::new(model, 6, 4, c.stroke_width(1)))

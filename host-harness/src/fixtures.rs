@@ -5,9 +5,11 @@
 //! as its `f32` bit pattern.
 
 use crate::maps;
-use qrrt_kernel::components::label_components;
+use qrrt_kernel::grid::components::label_components;
+use qrrt_kernel::grid::sample::{clamp_half_open, point_in_cell, uniform_point};
+use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
-use qrrt_kernel::{Lattice, Point, Rng};
+use qrrt_kernel::{Point, Rng};
 use std::fmt::Write;
 
 /// Seed of the fixed oracle pairs in every golden file.
@@ -17,9 +19,10 @@ pub const PAIRS: usize = 64;
 
 /// Deterministic (parent, target) pairs on `lattice`: parent uniform in the free cells (any
 /// cell if none is free), target uniform in `[0, W) x [0, H)`.
-pub fn fixed_pairs<const W: usize>(lattice: &Lattice<W>, seed: u64, count: usize) -> Vec<(Point, Point)> {
+pub fn fixed_pairs<G: Grid + ?Sized>(lattice: &G, seed: u64, count: usize) -> Vec<(Point, Point)> {
     let mut rng = Rng::seed_from_u64(seed);
-    let free: Vec<usize> = (0..lattice.cells()).filter(|&i| !lattice.blocked_index(i)).collect();
+    let free: Vec<usize> = (0..lattice.cells()).filter(|&i| lattice.is_free_index(i)).collect();
+    let w = lattice.width() as usize;
     (0..count)
         .map(|_| {
             let cell = if free.is_empty() {
@@ -27,10 +30,8 @@ pub fn fixed_pairs<const W: usize>(lattice: &Lattice<W>, seed: u64, count: usize
             } else {
                 free[rng.below(free.len() as u64).unwrap_or(0) as usize]
             };
-            let c = lattice.cell_at(cell).unwrap_or((0, 0));
-            let (px, py) = qrrt_kernel::sample::point_in_cell(c, &mut rng);
-            let (tx, ty) = qrrt_kernel::sample::uniform_point(lattice.width(), lattice.height(), &mut rng);
-            (Point::new(px, py), Point::new(tx, ty))
+            let c = ((cell % w) as u32, (cell / w) as u32);
+            (point_in_cell(c, &mut rng), uniform_point(lattice.width(), lattice.height(), &mut rng))
         })
         .collect()
 }
@@ -38,8 +39,8 @@ pub fn fixed_pairs<const W: usize>(lattice: &Lattice<W>, seed: u64, count: usize
 /// Deterministic pairs whose target lies near the parent: parent as in [`fixed_pairs`],
 /// target uniform in the square `parent +- radius` intersected with the lattice. These
 /// exercise long runs of free cells, where the walk order matters.
-pub fn near_pairs<const W: usize>(
-    lattice: &Lattice<W>,
+pub fn near_pairs<G: Grid + ?Sized>(
+    lattice: &G,
     seed: u64,
     count: usize,
     radius: f32,
@@ -50,7 +51,7 @@ pub fn near_pairs<const W: usize>(
         let lo = (c - radius).max(0.0);
         let top = (c + radius).min(hi);
         let v = lo + rng.unit_f32() * (top - lo);
-        qrrt_kernel::sample::clamp_half_open(v, 0.0, hi)
+        clamp_half_open(v, 0.0, hi)
     };
     fixed_pairs(lattice, seed, count)
         .into_iter()
@@ -63,14 +64,14 @@ pub fn near_pairs<const W: usize>(
 }
 
 /// The golden text for one fixture lattice.
-pub fn golden_text<const W: usize>(name: &str, lattice: &Lattice<W>) -> String {
+pub fn golden_text<G: Grid + ?Sized>(name: &str, lattice: &G) -> String {
     let mut s = String::new();
     let st = maps::stats(lattice);
     let _ = writeln!(s, "# golden outputs of fixture `{name}`");
     let _ = writeln!(s, "# regenerate: BLESS=1 cargo test -p qrrt-tests --test golden");
     let _ = writeln!(s, "width {}\nheight {}\nblocked {}", st.width, st.height, st.blocked);
     let mut labels = vec![0u32; lattice.cells()];
-    let mut sizes = vec![0u32; qrrt_kernel::components::max_components(lattice.cells())];
+    let mut sizes = vec![0u32; qrrt_kernel::grid::components::max_components(lattice.cells())];
     match label_components(lattice, &mut labels, &mut sizes) {
         Ok(c) => {
             let _ = writeln!(s, "components {}", c.count());
@@ -115,8 +116,7 @@ pub fn golden_text<const W: usize>(name: &str, lattice: &Lattice<W>) -> String {
 /// Golden text of the quantum simulator: amplitudes (bits) after `k` iterates at a few
 /// `(n, m, k)`, marked entries `i * 37 mod N`, plus seeded counting and BBHT outcomes.
 pub fn qaa_golden_text() -> String {
-    use qrrt_kernel::marked::{words_for, MarkedSet};
-    use qrrt_kernel::qaa::{Amp, StateVector};
+    use qrrt_kernel::quantum::{bbht, counting, words_for, Amp, MarkedSet, StateVector};
     let mut s = String::new();
     let _ = writeln!(s, "# golden outputs of the f32 QAA simulator (marked entries i*37 mod N, i < m)");
     let _ = writeln!(s, "# regenerate: BLESS=1 cargo test -p qrrt-tests --test golden");
@@ -145,7 +145,7 @@ pub fn qaa_golden_text() -> String {
             (0..8).map(|_| sv.measure(&mut rng).map(|i| i.to_string()).unwrap_or_default()).collect();
         let _ = writeln!(s, "  shots {}", shots.join(" "));
         let mut rng = Rng::seed_from_u64(7);
-        match qrrt_kernel::bbht::search(&mut sv, &set, 10_000, &mut rng) {
+        match bbht::search(&mut sv, &set, 10_000, &mut rng) {
             Ok(o) => {
                 let _ = writeln!(
                     s,
@@ -157,7 +157,7 @@ pub fn qaa_golden_text() -> String {
                 let _ = writeln!(s, "  bbht error {e}");
             }
         }
-        match qrrt_kernel::counting::count(big as u64, m as u64, 6, &mut rng) {
+        match counting::count(big as u64, m as u64, 6, &mut rng) {
             Ok(c) => {
                 let _ = writeln!(
                     s,
@@ -175,49 +175,27 @@ pub fn qaa_golden_text() -> String {
 
 /// Plans pinned by the golden test: `(label, fixture lattice, request)`.
 pub fn golden_plans() -> Vec<(&'static str, &'static str, crate::planning::PlanRequest)> {
-    use crate::planning::{Algo, L1Request, PlanRequest};
-    use qrrt_kernel::qrrt::IterationRule;
-    let base = PlanRequest { nodes: 8, qubits: 6, ..PlanRequest::default() };
+    use crate::planning::{L1Request, PlanRequest, Planner, QfpsRequest, QrrtRule, TreeRequest};
+    use qrrt_kernel::Point;
+    let qrrt = |seed: u64, rule: QrrtRule, l1: L1Request| PlanRequest {
+        seed,
+        ..PlanRequest::qrrt(8, 6, rule).with_tree(|t| t.l1 = l1)
+    };
+    let qfps = |seed: u64, start: Point, goal: Point, deviation: f32| {
+        let q = QfpsRequest { qubits: 6, deviation, ..QfpsRequest::to(goal) };
+        PlanRequest { seed, start: Some(start), ..PlanRequest::new(Planner::Qfps(q)) }
+    };
     let mut out = Vec::new();
     for lattice in ["gen-32-r30-s1", "gen-72-r55-s7"] {
-        out.push(("qrrt-reference", lattice, PlanRequest { seed: 11, ..base.clone() }));
-        out.push((
-            "qrrt-exact",
-            lattice,
-            PlanRequest { seed: 12, rule: IterationRule::Exact, ..base.clone() },
-        ));
-        out.push(("qrrt-bbht", lattice, PlanRequest { seed: 13, rule: IterationRule::Bbht, ..base.clone() }));
-        out.push((
-            "qrrt-l1-sphere",
-            lattice,
-            PlanRequest { seed: 14, rule: IterationRule::L1, l1: L1Request::Distance(4.0), ..base.clone() },
-        ));
-        out.push(("rrt", lattice, PlanRequest { seed: 15, algo: Algo::Rrt, ..base.clone() }));
+        out.push(("qrrt-reference", lattice, qrrt(11, QrrtRule::Reference, L1Request::None)));
+        out.push(("qrrt-exact", lattice, qrrt(12, QrrtRule::Exact, L1Request::None)));
+        out.push(("qrrt-bbht", lattice, qrrt(13, QrrtRule::Bbht, L1Request::None)));
+        out.push(("qrrt-l1-sphere", lattice, qrrt(14, QrrtRule::L1, L1Request::Distance(4.0))));
+        let rrt = PlanRequest::new(Planner::Rrt(TreeRequest { nodes: 8, ..TreeRequest::default() }));
+        out.push(("rrt", lattice, PlanRequest { seed: 15, ..rrt }));
     }
-    out.push((
-        "qfps",
-        "gen-32-r30-s1",
-        PlanRequest {
-            seed: 16,
-            algo: Algo::Qfps,
-            start: Some(qrrt_kernel::Point::new(2.5, 2.5)),
-            goal: Some((qrrt_kernel::Point::new(12.5, 9.5), 1.0)),
-            deviation: 3.0,
-            ..base.clone()
-        },
-    ));
-    out.push((
-        "qfps",
-        "maze",
-        PlanRequest {
-            seed: 17,
-            algo: Algo::Qfps,
-            start: Some(qrrt_kernel::Point::new(1.5, 1.5)),
-            goal: Some((qrrt_kernel::Point::new(5.5, 1.5), 1.0)),
-            deviation: 0.4,
-            ..base.clone()
-        },
-    ));
+    out.push(("qfps", "gen-32-r30-s1", qfps(16, Point::new(2.5, 2.5), Point::new(12.5, 9.5), 3.0)));
+    out.push(("qfps", "maze", qfps(17, Point::new(1.5, 1.5), Point::new(5.5, 1.5), 0.4)));
     out
 }
 
@@ -228,7 +206,7 @@ pub fn plan_golden_text(label: &str, lattice_name: &str, report: &crate::plannin
         s,
         "== {label} on {lattice_name} (seed {}): status {} calls {} evaluations {} databases {} failed_checks {} samples {}",
         report.seed,
-        report.status,
+        report.status.as_str(),
         report.oracle_calls,
         report.oracle_evaluations,
         report.databases,

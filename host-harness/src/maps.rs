@@ -1,13 +1,31 @@
-//! Map files on the host: read into the kernel's largest lattice type, write, summarise.
+//! Map files on the host: read into lent host storage sized to the map, write, summarise.
 
-use qrrt_kernel::components::{label_components, max_components};
-use qrrt_kernel::lattice::Lattice256;
-use qrrt_kernel::map::{parse_map, write_map};
+use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::grid::map::{parse_header, parse_map, write_map};
+use qrrt_kernel::grid::{words_for, BitGrid, Grid};
 use serde::Serialize;
 use std::path::Path;
 
-/// The host's lattice type: holds every map in `shared/maps` (up to 256 x 257 cells).
-pub type HostLattice = Lattice256;
+/// The host's lattice: the kernel's [`BitGrid`] over a `Vec` sized to the map (the kernel
+/// stays fixed-capacity; the host lends it as much storage as a map needs).
+pub type HostLattice = BitGrid<Vec<u32>>;
+
+/// Longest side the host accepts (every Moving AI benchmark map fits).
+pub const HOST_MAX_SIDE: u32 = 4096;
+/// Most cells the host accepts: 4096 x 4096 (2 MiB of bits; component labels then take
+/// 64 MiB).
+pub const HOST_MAX_CELLS: usize = (HOST_MAX_SIDE as usize) * (HOST_MAX_SIDE as usize);
+
+/// A `width x height` host lattice with every cell free.
+pub fn lattice(width: u32, height: u32) -> Result<HostLattice, String> {
+    let cells = width as usize * height as usize;
+    if width > HOST_MAX_SIDE || height > HOST_MAX_SIDE {
+        return Err(format!(
+            "a {width} x {height} map is larger than the host's capacity of {HOST_MAX_SIDE} x {HOST_MAX_SIDE} cells"
+        ));
+    }
+    BitGrid::with_storage(vec![0u32; words_for(cells)], width, height).map_err(|e| e.to_string())
+}
 
 /// Read a `.map` file; the error is one line naming the file and the problem.
 pub fn load(path: &Path) -> Result<HostLattice, String> {
@@ -15,23 +33,25 @@ pub fn load(path: &Path) -> Result<HostLattice, String> {
     parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Parse map bytes into a fresh host lattice.
+/// Parse map bytes into a host lattice of exactly the map's size (up to [`HOST_MAX_CELLS`]).
 pub fn parse(bytes: &[u8]) -> Result<HostLattice, String> {
-    let mut lattice = HostLattice::new(1, 1).map_err(|e| e.to_string())?;
+    let header = parse_header(bytes).map_err(|e| e.to_string())?;
+    let mut lattice =
+        lattice(header.width, header.height).map_err(|e| format!("line {}: {e}", header.map_line()))?;
     parse_map(bytes, &mut lattice).map_err(|e| e.to_string())?;
     Ok(lattice)
 }
 
-/// The lattice as `.map` text.
-pub fn to_text<const W: usize>(lattice: &qrrt_kernel::Lattice<W>) -> String {
+/// Any grid as `.map` text.
+pub fn to_text<G: Grid + ?Sized>(grid: &G) -> String {
     let mut s = String::new();
     // Writing into a String cannot fail.
-    let _ = write_map(lattice, &mut s);
+    let _ = write_map(grid, &mut s);
     s
 }
 
 /// Labels and sizes of a lattice's components (host-allocated buffers).
-pub fn components<const W: usize>(lattice: &qrrt_kernel::Lattice<W>) -> (Vec<u32>, Vec<u32>) {
+pub fn components<G: Grid + ?Sized>(lattice: &G) -> (Vec<u32>, Vec<u32>) {
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
     let count = match label_components(lattice, &mut labels, &mut sizes) {
@@ -59,12 +79,12 @@ pub struct MapStats {
 }
 
 /// Summarise a lattice.
-pub fn stats<const W: usize>(lattice: &qrrt_kernel::Lattice<W>) -> MapStats {
+pub fn stats<G: Grid + ?Sized>(lattice: &G) -> MapStats {
     let (_, sizes) = components(lattice);
     MapStats {
         width: lattice.width(),
         height: lattice.height(),
-        blocked: lattice.blocked_count(),
+        blocked: (0..lattice.cells()).filter(|&i| !lattice.is_free_index(i)).count(),
         components: sizes.len(),
         largest_component: sizes.iter().copied().max().unwrap_or(0),
     }

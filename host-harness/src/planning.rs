@@ -1,26 +1,29 @@
-//! Host driver for the planners: one `qrrt plan` run from options to a SPEC 5 report.
+//! Host driver for the planners: one `qrrt plan` run from a request to a SPEC 5 report.
 
 use crate::maps::{self, HostLattice};
-use qrrt_kernel::components::{label_components, max_components};
-use qrrt_kernel::marked::words_for;
-use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, Reachability};
-use qrrt_kernel::plan::{Budget, Goal, PlanStats, Sampling, Status};
-use qrrt_kernel::qaa::Amp;
-use qrrt_kernel::qfps::{self, PathCount, QfpsConfig};
-use qrrt_kernel::qrrt::{self as kq, Entry, IterationRule, QrrtConfig};
-use qrrt_kernel::rrt::{self, RrtConfig};
+use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::grid::Grid;
+use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
+use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
+use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
+use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Tree};
+use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
-use qrrt_kernel::tree::{Metric, Tree};
 use qrrt_kernel::{Point, Rng};
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 /// Tree capacity of the host build (`--nodes` may not exceed it).
 pub const TREE_CAPACITY: usize = 4096;
 /// Largest database of the host build.
 pub const MAX_PLAN_QUBITS: u32 = 20;
+/// Most bytes of q-FPS waypoints one run may hold (`2^n * K * 8` bytes).
+pub const MAX_WAYPOINT_BYTES: usize = 1 << 30;
 
 /// The planner to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
 pub enum Algo {
     /// q-RRT (Algorithm 2).
     Qrrt,
@@ -41,16 +44,54 @@ impl Algo {
     }
 }
 
-/// Name of an iteration rule as the CLI spells it.
-pub fn rule_name(rule: IterationRule) -> &'static str {
-    match rule {
-        IterationRule::Paper => "paper",
-        IterationRule::Reference => "reference",
-        IterationRule::P2 => "p2",
-        IterationRule::Exact => "exact",
-        IterationRule::Counting(_) => "counting",
-        IterationRule::Bbht => "bbht",
-        IterationRule::L1 => "l1",
+/// A q-RRT iteration rule or search strategy, as the user names it (SPEC 3). The rules that
+/// model the environment get `r` and `L` from the request, and only they do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QrrtRule {
+    /// Eq. pstar as printed.
+    Paper,
+    /// The authors' code.
+    Reference,
+    /// Theorem 2.
+    P2,
+    /// The true `m` (simulator only).
+    Exact,
+    /// Quantum counting with `bits` precision bits.
+    Counting {
+        /// Precision bits `t`.
+        bits: u32,
+    },
+    /// BBHT search.
+    Bbht,
+    /// Section V-D's Eq. L1 (needs an L1 distance).
+    L1,
+}
+
+impl QrrtRule {
+    /// The name the CLI and the reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            QrrtRule::Paper => "paper",
+            QrrtRule::Reference => "reference",
+            QrrtRule::P2 => "p2",
+            QrrtRule::Exact => "exact",
+            QrrtRule::Counting { .. } => "counting",
+            QrrtRule::Bbht => "bbht",
+            QrrtRule::L1 => "l1",
+        }
+    }
+
+    /// The kernel strategy, given the environment the `p*` and L1 rules assume.
+    pub fn strategy(self, env: Environment) -> Strategy {
+        match self {
+            QrrtRule::Paper => Strategy::Fixed(IterationRule::Paper(env)),
+            QrrtRule::Reference => Strategy::Fixed(IterationRule::Reference(env)),
+            QrrtRule::P2 => Strategy::Fixed(IterationRule::P2(env)),
+            QrrtRule::Exact => Strategy::Fixed(IterationRule::Exact),
+            QrrtRule::Counting { bits } => Strategy::Fixed(IterationRule::Counting { bits }),
+            QrrtRule::Bbht => Strategy::Bbht,
+            QrrtRule::L1 => Strategy::Fixed(IterationRule::L1 { concentration: env.concentration }),
+        }
     }
 }
 
@@ -65,41 +106,113 @@ pub enum L1Request {
     OracleBudget(f32),
 }
 
-/// Everything one plan needs besides the lattice and the RNG.
-#[derive(Debug, Clone)]
-pub struct PlanRequest {
-    /// Planner.
-    pub algo: Algo,
+/// What RRT and q-RRT share: the tree they grow.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TreeRequest {
     /// Target tree size `M`.
     pub nodes: usize,
-    /// Database qubits `n`.
-    pub qubits: u32,
-    /// q-RRT iteration rule.
-    pub rule: IterationRule,
     /// Nearest-parent metric.
     pub metric: Metric,
-    /// Start (default: centre of a random cell of the largest component).
-    pub start: Option<Point>,
     /// Goal and radius.
     pub goal: Option<(Point, f32)>,
-    /// L1-distance variant.
+    /// L1-distance sampling (section V-D).
     pub l1: L1Request,
     /// Sample in the L1 ball instead of on the sphere.
     pub l1_ball: bool,
+}
+
+impl Default for TreeRequest {
+    /// The paper's 11-node tree, Euclidean parent, uniform sampling, no goal.
+    fn default() -> Self {
+        TreeRequest { nodes: 11, metric: Metric::L2, goal: None, l1: L1Request::None, l1_ball: false }
+    }
+}
+
+/// q-RRT's own settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QrrtRequest {
+    /// The tree.
+    pub tree: TreeRequest,
+    /// Database qubits `n`.
+    pub qubits: u32,
+    /// Iteration rule or strategy.
+    pub rule: QrrtRule,
     /// Final check on.
     pub final_check: bool,
-    /// Concentration for the p* rules (default: the lattice's blocked share).
+}
+
+impl Default for QrrtRequest {
+    /// The paper's configuration: `n = 9`, the `reference` rule, the final check.
+    fn default() -> Self {
+        QrrtRequest { tree: TreeRequest::default(), qubits: 9, rule: QrrtRule::Reference, final_check: true }
+    }
+}
+
+/// q-FPS's own settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QfpsRequest {
+    /// Goal and radius (q-FPS plans to it).
+    pub goal: (Point, f32),
+    /// Database qubits `n`.
+    pub qubits: u32,
+    /// Waypoints `K` per path.
+    pub waypoints: usize,
+    /// Waypoint deviation (cells).
+    pub deviation: f32,
+    /// How feasible paths are counted.
+    pub count: PathCount,
+    /// Final check on.
+    pub final_check: bool,
+}
+
+impl QfpsRequest {
+    /// The defaults (`n = 9`, 3 waypoints, deviation 8, counting with 7 bits) toward `goal`.
+    pub fn to(goal: Point) -> Self {
+        let k = QfpsConfig::default();
+        QfpsRequest {
+            goal: (goal, 1.0),
+            qubits: 9,
+            waypoints: k.waypoints,
+            deviation: k.deviation,
+            count: k.count,
+            final_check: k.final_check,
+        }
+    }
+}
+
+/// The planner and its own settings.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Planner {
+    /// q-RRT.
+    Qrrt(QrrtRequest),
+    /// Classical RRT.
+    Rrt(TreeRequest),
+    /// q-FPS.
+    Qfps(QfpsRequest),
+}
+
+impl Planner {
+    /// Which algorithm this is.
+    pub fn algo(&self) -> Algo {
+        match self {
+            Planner::Qrrt(_) => Algo::Qrrt,
+            Planner::Rrt(_) => Algo::Rrt,
+            Planner::Qfps(_) => Algo::Qfps,
+        }
+    }
+}
+
+/// Everything one plan needs besides the lattice and the RNG.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanRequest {
+    /// The planner.
+    pub planner: Planner,
+    /// Start (default: centre of a random cell of the largest component).
+    pub start: Option<Point>,
+    /// Concentration `r` for the rules that model the map (default: the blocked share).
     pub concentration: Option<f32>,
     /// Budgets.
     pub budget: Budget,
-    /// q-FPS waypoints `K`.
-    pub waypoints: usize,
-    /// q-FPS deviation (cells).
-    pub deviation: f32,
-    /// q-FPS: count feasible paths exactly instead of by quantum counting.
-    pub exact_count: bool,
-    /// Precision bits of quantum counting (q-FPS, and the `counting` rule).
-    pub counting_bits: u32,
     /// Seed (reported).
     pub seed: u64,
     /// The plant and controller of the oracle (default: the paper's).
@@ -110,30 +223,63 @@ pub struct PlanRequest {
     pub false_negative: f32,
 }
 
-impl Default for PlanRequest {
-    fn default() -> Self {
+impl PlanRequest {
+    /// A request for `planner` with every other setting at its default.
+    pub fn new(planner: Planner) -> Self {
         PlanRequest {
-            algo: Algo::Qrrt,
-            nodes: 11,
-            qubits: 9,
-            rule: IterationRule::Reference,
-            metric: Metric::L2,
+            planner,
             start: None,
-            goal: None,
-            l1: L1Request::None,
-            l1_ball: false,
-            final_check: true,
             concentration: None,
             budget: Budget::default(),
-            waypoints: 3,
-            deviation: 8.0,
-            exact_count: false,
-            counting_bits: 7,
             seed: 1,
             system: LtiSystem::PAPER,
             false_positive: 0.0,
             false_negative: 0.0,
         }
+    }
+
+    /// q-RRT at the paper's configuration with `nodes` nodes and `qubits` qubits.
+    pub fn qrrt(nodes: usize, qubits: u32, rule: QrrtRule) -> Self {
+        let tree = TreeRequest { nodes, ..TreeRequest::default() };
+        PlanRequest::new(Planner::Qrrt(QrrtRequest { tree, qubits, rule, final_check: true }))
+    }
+
+    /// Classical RRT with `nodes` nodes.
+    pub fn rrt(nodes: usize) -> Self {
+        PlanRequest::new(Planner::Rrt(TreeRequest { nodes, ..TreeRequest::default() }))
+    }
+
+    /// The tree settings of an RRT or q-RRT request.
+    pub fn tree_mut(&mut self) -> Option<&mut TreeRequest> {
+        match &mut self.planner {
+            Planner::Qrrt(q) => Some(&mut q.tree),
+            Planner::Rrt(t) => Some(t),
+            Planner::Qfps(_) => None,
+        }
+    }
+
+    /// The q-RRT settings of a q-RRT request.
+    pub fn qrrt_mut(&mut self) -> Option<&mut QrrtRequest> {
+        match &mut self.planner {
+            Planner::Qrrt(q) => Some(q),
+            _ => None,
+        }
+    }
+
+    /// This request with its tree settings changed by `f` (no effect for q-FPS).
+    pub fn with_tree(mut self, f: impl FnOnce(&mut TreeRequest)) -> Self {
+        if let Some(t) = self.tree_mut() {
+            f(t);
+        }
+        self
+    }
+
+    /// This request with its q-RRT settings changed by `f` (no effect for other planners).
+    pub fn with_qrrt(mut self, f: impl FnOnce(&mut QrrtRequest)) -> Self {
+        if let Some(q) = self.qrrt_mut() {
+            f(q);
+        }
+        self
     }
 }
 
@@ -146,11 +292,15 @@ pub struct MapSize {
     pub height: u32,
 }
 
+fn status_name<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
+    ser.serialize_str(s.as_str())
+}
+
 /// SPEC 5's object plus extras.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct PlanReport {
     /// `qrrt`, `rrt` or `qfps`.
-    pub algorithm: &'static str,
+    pub algorithm: Algo,
     /// Map size.
     pub map: MapSize,
     /// Seed of the run.
@@ -168,7 +318,8 @@ pub struct PlanReport {
     /// Final checks that failed.
     pub failed_final_checks: u64,
     /// `complete`, `tree_full` or `budget_exhausted`.
-    pub status: &'static str,
+    #[serde(serialize_with = "status_name")]
+    pub status: Status,
     /// Path root -> goal node, when a goal was reached.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path: Option<Vec<[f32; 2]>>,
@@ -186,7 +337,7 @@ pub struct PlanReport {
     pub unmarked_admissions: u64,
     /// Sum of marked entries over databases.
     pub marked_total: u64,
-    /// Concentration and length given to the p* rules.
+    /// Concentration given to the rules that model the map (the blocked share unless given).
     pub concentration: f32,
     /// Characteristic length `sqrt(W H)`.
     pub length: f32,
@@ -199,14 +350,14 @@ pub struct PlanReport {
 }
 
 impl PlanReport {
-    /// The kernel status this report came from.
+    /// Whether the plan completed.
     pub fn is_complete(&self) -> bool {
-        self.status == Status::Complete.as_str()
+        self.status == Status::Complete
     }
 }
 
 /// The default start: the centre of a uniformly random cell of the largest component.
-pub fn default_start(lattice: &HostLattice, rng: &mut Rng) -> Result<Point, String> {
+pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Point, String> {
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
     let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
@@ -219,41 +370,48 @@ fn pt(p: Point) -> [f32; 2] {
     [p.x, p.y]
 }
 
-fn explain(e: qrrt_kernel::Error, what: &str) -> String {
+/// A kernel plan error as a message that names the option the user gave (a plain mapping
+/// from the typed error; nothing is inferred).
+pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<Point>) -> String {
+    let (w, h) = (lattice.width(), lattice.height());
+    let at = |p: Point| format!("{},{}", p.x, p.y);
+    let g = goal.map(at).unwrap_or_default();
     match e {
-        qrrt_kernel::Error::BlockedCell => format!("{what}: the start (or goal) lies in a blocked cell"),
-        qrrt_kernel::Error::OutOfBounds => format!("{what}: the start or goal lies outside the map"),
-        qrrt_kernel::Error::CapacityExceeded => {
-            format!("{what}: over capacity (nodes <= {TREE_CAPACITY}, qubits <= {MAX_PLAN_QUBITS})")
+        PlanError::StartOutside => format!("--start {} lies outside the map [0, {w}) x [0, {h})", at(start)),
+        PlanError::StartBlocked => format!("--start {} lies in a blocked cell", at(start)),
+        PlanError::GoalOutside => format!("--goal {g} lies outside the map [0, {w}) x [0, {h})"),
+        PlanError::GoalBlocked => format!("--goal {g} lies in a blocked cell"),
+        PlanError::GoalRadiusInvalid => "--goal-radius must be positive and finite".into(),
+        PlanError::GoalMissing => "--algo qfps needs --goal x,y".into(),
+        PlanError::NodesOutOfRange { nodes, capacity } => {
+            format!("--nodes must be in [1, {capacity}], got {nodes}")
         }
-        other => format!("{what}: {other}"),
+        PlanError::SamplingDistanceInvalid => "--l1-distance must be positive and finite".into(),
+        PlanError::RuleNeedsL1Sampling => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
+        PlanError::DeviationInvalid => "--deviation must be non-negative and finite".into(),
+        PlanError::Theory(t) => format!("--concentration / map size outside the rule's equation: {t}"),
+        other => other.to_string(),
     }
 }
 
 /// Run one plan on `lattice` with the run's generator.
 pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<PlanReport, String> {
-    if req.nodes == 0 || req.nodes > TREE_CAPACITY {
-        return Err(format!("--nodes must be in [1, {TREE_CAPACITY}], got {}", req.nodes));
+    for (name, v) in [("--false-positive", req.false_positive), ("--false-negative", req.false_negative)] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(format!("{name} must be in [0, 1], got {v}"));
+        }
     }
-    if req.qubits > MAX_PLAN_QUBITS {
-        return Err(format!("--qubits must be at most {MAX_PLAN_QUBITS}, got {}", req.qubits));
+    let qubits = match &req.planner {
+        Planner::Qrrt(q) => Some(q.qubits),
+        Planner::Qfps(q) => Some(q.qubits),
+        Planner::Rrt(_) => None,
+    };
+    if let Some(q) = qubits.filter(|&q| q > MAX_PLAN_QUBITS) {
+        return Err(format!("--qubits must be at most {MAX_PLAN_QUBITS}, got {q}"));
     }
     let (w, h) = (lattice.width(), lattice.height());
-    if let Some((g, radius)) = req.goal {
-        if !(g.x >= 0.0 && g.y >= 0.0 && g.x < w as f32 && g.y < h as f32) {
-            return Err(format!("--goal {},{} is outside the map [0, {w}) x [0, {h})", g.x, g.y));
-        }
-        if radius.is_nan() || radius <= 0.0 {
-            return Err(format!("--goal-radius must be positive, got {radius}"));
-        }
-    }
     let start = match req.start {
-        Some(s) => {
-            if !(s.x >= 0.0 && s.y >= 0.0 && s.x < w as f32 && s.y < h as f32) {
-                return Err(format!("--start {},{} is outside the map [0, {w}) x [0, {h})", s.x, s.y));
-            }
-            s
-        }
+        Some(s) => s,
         None => default_start(lattice, rng)?,
     };
     let concentration = req.concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
@@ -261,21 +419,8 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         return Err(format!("--concentration must be in [0, 1], got {concentration}"));
     }
     let length = ((w as f64) * (h as f64)).sqrt() as f32;
-    let l1_distance = match req.l1 {
-        L1Request::None => None,
-        L1Request::Distance(d) => Some(d),
-        L1Request::OracleBudget(nx) => Some(theory::l1_distance(concentration, nx).map_err(|_| {
-            format!("--oracle-budget {nx} gives no positive L1 distance at r = {concentration}")
-        })?),
-    };
-    let sampling = match (l1_distance, req.l1_ball) {
-        (None, _) => Sampling::Uniform,
-        (Some(distance), false) => Sampling::L1Sphere { distance },
-        (Some(distance), true) => Sampling::L1Ball { distance },
-    };
-    let goal = req.goal.map(|(point, radius)| Goal { point, radius });
     let mut report = PlanReport {
-        algorithm: req.algo.name(),
+        algorithm: req.planner.algo(),
         map: MapSize { width: w, height: h },
         seed: req.seed,
         nodes: Vec::new(),
@@ -284,65 +429,75 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         oracle_evaluations: 0,
         databases: 0,
         failed_final_checks: 0,
-        status: Status::BudgetExhausted.as_str(),
+        status: Status::BudgetExhausted,
         path: None,
         rule: None,
-        qubits: None,
+        qubits,
         samples: 0,
         grover_iterations: 0,
         unmarked_admissions: 0,
         marked_total: 0,
         concentration,
         length,
-        l1_distance,
-        goal: goal.map(|g| pt(g.point)),
+        l1_distance: None,
+        goal: None,
     };
-    let n = 1usize << req.qubits;
-    let stats: PlanStats = match req.algo {
-        Algo::Qfps => {
-            let goal = goal.ok_or("--algo qfps needs --goal x,y")?;
-            let cfg = QfpsConfig {
-                qubits: req.qubits,
-                waypoints: req.waypoints,
-                deviation: req.deviation,
-                count: if req.exact_count {
-                    PathCount::Exact
-                } else {
-                    PathCount::Counting(req.counting_bits)
-                },
-                final_check: req.final_check,
-                budget: req.budget,
-            };
-            let mut amps = vec![Amp::new(0.0, 0.0); n];
-            let mut waypoints = vec![Point::default(); n * req.waypoints];
-            let mut mask = vec![0u32; words_for(n)];
-            let mut out = vec![Point::default(); req.waypoints + 2];
-            let ws = qfps::Workspace { amps: &mut amps, waypoints: &mut waypoints, mask: &mut mask };
-            let (stats, len) = qfps::plan(lattice, start, &goal, &cfg, ws, &mut out, rng)
-                .map_err(|e| explain(e, "q-FPS"))?;
-            if len > 0 {
-                report.nodes = out[..len].iter().map(|&p| pt(p)).collect();
-                report.parents = (0..len as u16).map(|i| i.saturating_sub(1)).collect();
-                report.path = Some(report.nodes.clone());
-            } else {
-                report.nodes = vec![pt(start)];
-                report.parents = vec![0];
+    let imperfect = req.false_positive > 0.0 || req.false_negative > 0.0;
+    let rates = |e: qrrt_kernel::oracle::OracleError| e.to_string();
+    let stats = match &req.planner {
+        Planner::Qfps(q) => {
+            if req.system != LtiSystem::PAPER {
+                return Err(
+                    "q-FPS checks straight path legs, not LTI curves: --a/--b/--k apply to rrt and qrrt only"
+                        .into(),
+                );
             }
-            report.qubits = Some(req.qubits);
-            stats
-        }
-        Algo::Rrt | Algo::Qrrt => {
-            let mut perfect = LtiOracle::new(lattice, &req.system)
-                .map_err(|e| explain(e, "oracle: the closed loop A - B K"))?;
-            let mut noisy;
-            let oracle: &mut dyn Reachability = if req.false_positive > 0.0 || req.false_negative > 0.0 {
-                noisy = ImperfectOracle::new(perfect, req.false_positive, req.false_negative)
-                    .map_err(|_| "--false-positive and --false-negative must lie in [0, 1]".to_string())?;
-                &mut noisy
+            let goal = Goal { point: q.goal.0, radius: q.goal.1 };
+            report.goal = Some(pt(goal.point));
+            let mut exact = SegmentPaths::new(lattice);
+            if imperfect {
+                let mut noisy =
+                    ImperfectOracle::new(exact, req.false_positive, req.false_negative).map_err(rates)?;
+                find_path(&mut noisy, q, start, goal, req.budget, &mut report, rng)
             } else {
-                &mut perfect
+                find_path(&mut exact, q, start, goal, req.budget, &mut report, rng)
+            }
+            .map_err(|e| explain(e, lattice, start, Some(goal.point)))?
+        }
+        Planner::Qrrt(QrrtRequest { tree, .. }) | Planner::Rrt(tree) => {
+            let l1_distance = match tree.l1 {
+                L1Request::None => None,
+                L1Request::Distance(d) => Some(d),
+                L1Request::OracleBudget(nx) => {
+                    Some(theory::l1_distance(concentration, nx).map_err(|_| {
+                        format!("--oracle-budget {nx} gives no positive L1 distance at r = {concentration}")
+                    })?)
+                }
             };
-            grow_tree(lattice, oracle, req, start, sampling, goal, concentration, length, &mut report, rng)?
+            report.l1_distance = l1_distance;
+            let sampling = match (l1_distance, tree.l1_ball) {
+                (None, _) => Sampling::Uniform,
+                (Some(distance), false) => Sampling::L1Sphere { distance },
+                (Some(distance), true) => Sampling::L1Ball { distance },
+            };
+            let goal = tree.goal.map(|(point, radius)| Goal { point, radius });
+            report.goal = goal.map(|g| pt(g.point));
+            let env = Environment { concentration, length };
+            let perfect = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
+            let grow = |oracle: &mut dyn Reachability<Grid = HostLattice>,
+                        report: &mut PlanReport,
+                        rng: &mut Rng| {
+                grow_tree(oracle, &req.planner, tree, start, sampling, goal, env, req.budget, report, rng)
+            };
+            if imperfect {
+                let mut noisy =
+                    ImperfectOracle::new(perfect, req.false_positive, req.false_negative).map_err(rates)?;
+                grow(&mut noisy, &mut report, rng)
+            } else {
+                let mut perfect = perfect;
+                grow(&mut perfect, &mut report, rng)
+            }
+            .map_err(|e| explain(e, lattice, start, goal.map(|g| g.point)))?
         }
     };
     report.oracle_calls = stats.oracle_calls;
@@ -353,59 +508,93 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     report.grover_iterations = stats.grover_iterations;
     report.unmarked_admissions = stats.unmarked_admissions;
     report.marked_total = stats.marked_total;
-    report.status = stats.status.as_str();
+    report.status = stats.status;
     Ok(report)
+}
+
+/// Run q-FPS with `paths` and fill the report's path.
+fn find_path<P: PathOracle<Grid = HostLattice> + ?Sized>(
+    paths: &mut P,
+    q: &QfpsRequest,
+    start: Point,
+    goal: Goal,
+    budget: Budget,
+    report: &mut PlanReport,
+    rng: &mut Rng,
+) -> Result<PlanStats, PlanError> {
+    let n = 1usize << q.qubits;
+    let need = n.saturating_mul(q.waypoints).saturating_mul(std::mem::size_of::<Point>());
+    if need > MAX_WAYPOINT_BYTES {
+        return Err(PlanError::WorkspaceTooSmall { need, have: MAX_WAYPOINT_BYTES });
+    }
+    let cfg = QfpsConfig {
+        waypoints: q.waypoints,
+        deviation: q.deviation,
+        count: q.count,
+        final_check: q.final_check,
+        budget,
+    };
+    let mut amps = vec![Amp::new(0.0, 0.0); n];
+    let mut waypoints = vec![Point::default(); n * q.waypoints];
+    let mut mask = vec![0u32; words_for(n)];
+    let mut out = vec![Point::default(); q.waypoints + 2];
+    let ws = QfpsWorkspace::new(&mut amps, &mut waypoints, &mut mask)?;
+    let (stats, len) = qfps::plan(paths, start, &goal, &cfg, ws, &mut out, rng)?;
+    if len > 0 {
+        report.nodes = out[..len].iter().map(|&p| pt(p)).collect();
+        report.parents = (0..len as u16).map(|i| i.saturating_sub(1)).collect();
+        report.path = Some(report.nodes.clone());
+    } else {
+        report.nodes = vec![pt(start)];
+        report.parents = vec![0];
+    }
+    Ok(stats)
 }
 
 /// Grow a q-RRT or RRT tree with `oracle` and fill the report's tree, path and rule.
 #[allow(clippy::too_many_arguments)]
-fn grow_tree<O: Reachability + ?Sized>(
-    lattice: &HostLattice,
-    oracle: &mut O,
-    req: &PlanRequest,
+fn grow_tree(
+    oracle: &mut dyn Reachability<Grid = HostLattice>,
+    planner: &Planner,
+    tree_req: &TreeRequest,
     start: Point,
     sampling: Sampling,
     goal: Option<Goal>,
-    concentration: f32,
-    length: f32,
+    env: Environment,
+    budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
-) -> Result<PlanStats, String> {
-    let n = 1usize << req.qubits;
-    let mut tree: Box<Tree<TREE_CAPACITY>> = Box::new(Tree::new(start).map_err(|e| explain(e, "tree"))?);
-    let stats = if req.algo == Algo::Rrt {
-        let cfg = RrtConfig { nodes: req.nodes, metric: req.metric, sampling, goal, budget: req.budget };
-        rrt::plan(lattice, oracle, &cfg, &mut tree, rng).map_err(|e| explain(e, "RRT"))?
-    } else {
-        let rule = match req.rule {
-            IterationRule::Counting(_) => IterationRule::Counting(req.counting_bits),
-            r => r,
-        };
-        let cfg = QrrtConfig {
-            nodes: req.nodes,
-            qubits: req.qubits,
-            rule,
-            concentration,
-            length,
-            metric: req.metric,
-            sampling,
-            final_check: req.final_check,
-            goal,
-            budget: req.budget,
-        };
-        let mut amps = vec![Amp::new(0.0, 0.0); n];
-        let mut entries = vec![Entry::default(); n];
-        let mut mask = vec![0u32; words_for(n)];
-        let ws = kq::Workspace { amps: &mut amps, entries: &mut entries, mask: &mut mask };
-        report.rule = Some(rule_name(rule));
-        report.qubits = Some(req.qubits);
-        kq::plan(lattice, oracle, &cfg, ws, &mut tree, rng).map_err(|e| explain(e, "q-RRT"))?
+) -> Result<PlanStats, PlanError> {
+    let mut tree: Box<Tree<TREE_CAPACITY>> = Box::new(Tree::new(start)?);
+    let stats = match planner {
+        Planner::Qrrt(q) => {
+            let cfg = QrrtConfig {
+                nodes: tree_req.nodes,
+                strategy: q.rule.strategy(env),
+                metric: tree_req.metric,
+                sampling,
+                final_check: q.final_check,
+                goal,
+                budget,
+            };
+            let n = 1usize << q.qubits;
+            let mut amps = vec![Amp::new(0.0, 0.0); n];
+            let mut entries = vec![Entry::default(); n];
+            let mut mask = vec![0u32; words_for(n)];
+            let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask)?;
+            report.rule = Some(q.rule.name());
+            kq::plan(oracle, &cfg, ws, &mut tree, rng)?
+        }
+        _ => {
+            let cfg = RrtConfig { nodes: tree_req.nodes, metric: tree_req.metric, sampling, goal, budget };
+            rrt::plan(oracle, &cfg, &mut tree, rng)?
+        }
     };
     report.nodes = tree.nodes().iter().map(|&p| pt(p)).collect();
     report.parents = tree.parents().to_vec();
     if let Some(g) = stats.goal_node {
         let mut path = vec![Point::default(); tree.len()];
-        let len = tree.path(g, &mut path).map_err(|e| e.to_string())?;
+        let len = tree.path(g, &mut path)?;
         report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
     }
     Ok(stats)
@@ -415,19 +604,19 @@ fn grow_tree<O: Reachability + ?Sized>(
 pub fn random_lattice(
     size: u32,
     r: f32,
-    generator: qrrt_kernel::generate::Generator,
+    generator: qrrt_kernel::grid::generate::Generator,
     rng: &mut Rng,
 ) -> Result<HostLattice, String> {
     if !(0.0..=1.0).contains(&r) {
         return Err(format!("--concentration must be in [0, 1], got {r}"));
     }
-    let mut lattice = HostLattice::new(1, 1).map_err(|e| e.to_string())?;
-    qrrt_kernel::generate::random_lattice(&mut lattice, size, size, r, generator, rng)
+    let mut lattice = maps::lattice(size.max(1), size.max(1))?;
+    qrrt_kernel::grid::generate::random_lattice(&mut lattice, size, size, r, generator, rng)
         .map_err(|e| format!("cannot make a {size} x {size} lattice: {e}"))?;
     Ok(lattice)
 }
 
-/// Shortcut used by tests and benchmarks: load or use the lattice, plan, report.
+/// Shortcut used by tests and benchmarks: load the lattice, plan, report.
 pub fn plan_on_map(path: &std::path::Path, req: &PlanRequest) -> Result<PlanReport, String> {
     let lattice = maps::load(path)?;
     let mut rng = Rng::seed_from_u64(req.seed);

@@ -3,8 +3,7 @@
 
 use crate::experiment::median;
 use crate::reference::quantum as refq;
-use qrrt_kernel::marked::{words_for, MarkedSet};
-use qrrt_kernel::qaa::{Amp, StateVector, MAX_QUBITS};
+use qrrt_kernel::quantum::{words_for, Amp, MarkedSet, StateVector, MAX_QUBITS};
 use qrrt_kernel::theory::{self, PStarCoefficients};
 use qrrt_kernel::Rng;
 use serde::Serialize;
@@ -130,7 +129,7 @@ pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, St
         return Err(format!("--marked must be in [1, 2^{qubits} = {n}], got {marked}"));
     }
     let (nf, mf) = (n as f32, marked as f32);
-    let e = |r: Result<f32, qrrt_kernel::Error>| r.map(num).map_err(|e| e.to_string());
+    let e = |r: Result<f32, theory::TheoryError>| r.map(num).map_err(|e| e.to_string());
     let i_max = theory::i_max(nf, mf).map_err(|e| e.to_string())?;
     Ok(serde_json::json!({
         "qubits": qubits,
@@ -161,11 +160,11 @@ pub fn theory_lattice(
     if size.is_nan() || size <= 0.0 {
         return Err(format!("--size must be positive, got {size}"));
     }
-    let e = |r: Result<f32, qrrt_kernel::Error>| r.map(num).map_err(|e| e.to_string());
+    let e = |r: Result<f32, theory::TheoryError>| r.map(num).map_err(|e| e.to_string());
     let p_star_f = theory::p_star(r, size, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
     let p_star_ref_f = theory::p_star(r, size, PStarCoefficients::REFERENCE).map_err(|e| e.to_string())?;
     let (p_star, p_star_ref) = (num(p_star_f), num(p_star_ref_f));
-    let iters = |p: f32| (core::f32::consts::PI / 4.0 * (1.0 / p).sqrt()).floor() as u32;
+    let iters = theory::iterations_for_share;
     let mut out = serde_json::json!({
         "concentration": num(r),
         "size": num(size),

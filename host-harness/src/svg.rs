@@ -2,16 +2,24 @@
 
 use crate::maps::HostLattice;
 use crate::planning::PlanReport;
-use crate::reference::{expm_apply, paper_closed_loop};
+use crate::reference::expm_apply;
 use std::fmt::Write;
 
-fn curve(from: [f32; 2], to: [f32; 2], straight: bool) -> Vec<(f64, f64)> {
+/// How tree edges are drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Edges {
+    /// The LTI curves of the closed loop `A - B K` (in `f64`).
+    Lti([[f64; 2]; 2]),
+    /// Straight legs (q-FPS).
+    Straight,
+}
+
+fn curve(from: [f32; 2], to: [f32; 2], edges: Edges) -> Vec<(f64, f64)> {
     let (p, t) = ((from[0] as f64, from[1] as f64), (to[0] as f64, to[1] as f64));
-    if straight {
+    let Edges::Lti(m) = edges else {
         return vec![p, t];
-    }
+    };
     // The LTI curve x(s) = t + exp(M s)(p - t), drawn until it is within 0.01 cells of t.
-    let m = paper_closed_loop();
     let e0 = (p.0 - t.0, p.1 - t.1);
     let mut pts = vec![p];
     let mut s = 0.0;
@@ -27,9 +35,10 @@ fn curve(from: [f32; 2], to: [f32; 2], straight: bool) -> Vec<(f64, f64)> {
     pts
 }
 
-/// Render the lattice and the plan: blocked cells black, tree edges (the actual LTI curves,
-/// or straight legs for q-FPS) grey, nodes dark blue, the path orange, root green, goal red.
-pub fn render(lattice: &HostLattice, report: &PlanReport) -> String {
+/// Render the lattice and the plan: blocked cells black, tree edges (the actual LTI curves of
+/// `edges`, or straight legs for q-FPS) grey, nodes dark blue, the path orange, root green,
+/// goal red.
+pub fn render(lattice: &HostLattice, report: &PlanReport, edges: Edges) -> String {
     let (w, h) = (lattice.width(), lattice.height());
     let scale = (900.0 / w.max(h) as f64).clamp(3.0, 40.0);
     let mut s = String::new();
@@ -46,9 +55,9 @@ pub fn render(lattice: &HostLattice, report: &PlanReport) -> String {
     for y in 0..h {
         let mut x = 0;
         while x < w {
-            if lattice.is_blocked(x, y).unwrap_or(false) {
+            if lattice.is_blocked(i64::from(x), i64::from(y)) {
                 let start = x;
-                while x < w && lattice.is_blocked(x, y).unwrap_or(false) {
+                while x < w && lattice.is_blocked(i64::from(x), i64::from(y)) {
                     x += 1;
                 }
                 let _ = write!(s, r#"<rect x="{start}" y="{y}" width="{}" height="1"/>"#, x - start);
@@ -58,21 +67,21 @@ pub fn render(lattice: &HostLattice, report: &PlanReport) -> String {
         }
     }
     s.push_str("</g>");
-    let straight = report.algorithm == "qfps";
+    let edges = if report.algorithm == crate::planning::Algo::Qfps { Edges::Straight } else { edges };
     let line =
         |pts: &[(f64, f64)]| pts.iter().map(|(x, y)| format!("{x:.3},{y:.3}")).collect::<Vec<_>>().join(" ");
     let stroke = 2.5 / scale;
     let _ = write!(s, r##"<g fill="none" stroke="#1e88e5" stroke-width="{stroke:.4}">"##);
     for (i, &p) in report.parents.iter().enumerate().skip(1) {
         if let (Some(&a), Some(&b)) = (report.nodes.get(p as usize), report.nodes.get(i)) {
-            let _ = write!(s, r#"<polyline points="{}"/>"#, line(&curve(a, b, straight)));
+            let _ = write!(s, r#"<polyline points="{}"/>"#, line(&curve(a, b, edges)));
         }
     }
     s.push_str("</g>");
     if let Some(path) = &report.path {
         let mut pts = Vec::new();
         for pair in path.windows(2) {
-            pts.extend(curve(pair[0], pair[1], straight));
+            pts.extend(curve(pair[0], pair[1], edges));
         }
         let _ = write!(
             s,

@@ -6,47 +6,132 @@
 //! oracle-call accounting, determinism); the module docs cite the SPEC section or the paper's
 //! equation they implement.
 //!
-//! Every fallible function returns [`Result`] with [`Error`] (or [`map::MapError`] for map
-//! files). Nothing in the kernel panics, allocates, or loops without a budget. All float
-//! math goes through [`math`] (libm by default); all randomness through [`rng::Rng`].
+//! ## Layers
+//!
+//! ```text
+//!   planner   rrt, qrrt (Algorithm 2), qfps (Algorithm 1), tree, rules, the shared round
+//!      |  uses  oracle (through Reachability / PathOracle), quantum, theory
+//!   oracle    LTI system, exact walk, conservative method, counted and imperfect oracles
+//!      |  uses  grid (through the Grid trait)
+//!   quantum   state vector, marked set, two-amplitude model, counting, BBHT
+//!   theory    the paper's closed forms
+//!   grid      lattice, .map parser, random lattices, components, sampling, cell walks
+//!   ---------------------------------------------------------------------------------
+//!   point, rng, math: shared by every layer
+//! ```
+//!
+//! Each layer has its own small `Copy` error enum ([`grid::GridError`], [`grid::map::MapError`],
+//! [`oracle::SystemError`], [`oracle::OracleError`], [`quantum::QaaError`],
+//! [`theory::TheoryError`], [`planner::PlanError`], [`rng::RngError`]), with `From` conversions
+//! upward. Nothing in the kernel panics, allocates, or loops without a budget. All float math
+//! goes through [`math`] (libm by default); all randomness through [`rng::Rng`].
+//!
+//! ## Embedding: one buffer type, one config, one call
 //!
 //! ```
-//! use qrrt_kernel::{lattice::Lattice32, map::parse_map, oracle::{LtiOracle, LtiSystem}, Point};
+//! use qrrt_kernel::prelude::*;
 //!
-//! static MAP: &[u8] = include_bytes!("../../fixtures/lattices/corridor.map");
+//! static MAP: &[u8] = include_bytes!("../../fixtures/lattices/gen-32-r30-s1.map");
+//!
 //! let mut lattice = Lattice32::new(1, 1)?; // 136 bytes, up to 32 x 32 cells
-//! parse_map(MAP, &mut lattice).map_err(|_| qrrt_kernel::Error::InvalidArgument)?;
+//! parse_map(MAP, &mut lattice)?;
 //! let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
-//! assert!(oracle.query(Point::new(1.5, 2.5), Point::new(18.5, 2.5))?); // along the corridor
-//! assert!(!oracle.query(Point::new(1.5, 2.5), Point::new(5.5, 0.5))?); // into the wall
+//! assert!(oracle.query(Point::new(18.5, 25.5), Point::new(18.5, 24.5))?);
+//!
+//! // q-RRT with the paper's rule, a 2^8 database and a 32-node tree, all on the stack.
+//! let mut buffers = QrrtBuffers::<256, { words_for(256) }>::new();
+//! let env = Environment { concentration: 0.3, length: 32.0 };
+//! let cfg = QrrtConfig { nodes: 32, ..QrrtConfig::paper(env) };
+//! let mut tree = Tree::<32>::new(Point::new(18.5, 25.5))?;
+//! let stats = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(1))?;
+//! assert_eq!((stats.status, tree.len()), (Status::Complete, 32));
 //! # Ok::<(), qrrt_kernel::Error>(())
 //! ```
 #![no_std]
 #![deny(missing_docs)]
 
-pub mod bbht;
-pub mod components;
-pub mod counting;
-mod error;
-pub mod generate;
-pub mod lattice;
-pub mod map;
-pub mod marked;
+pub mod grid;
 pub mod math;
 pub mod oracle;
-pub mod plan;
+pub mod planner;
 pub mod point;
-pub mod qaa;
-pub mod qfps;
-pub mod qrrt;
+pub mod quantum;
 pub mod rng;
-pub mod rrt;
-pub mod sample;
 pub mod theory;
-pub mod tree;
-pub mod walk;
 
-pub use error::Error;
-pub use lattice::Lattice;
+pub use grid::{Grid, Lattice};
 pub use point::Point;
 pub use rng::Rng;
+
+use core::fmt;
+
+/// Any kernel error, for callers that want one `?` type across layers (the doctest above,
+/// host tools). Every kernel function returns its own layer's error; this only wraps them.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Error {
+    /// [`grid::GridError`].
+    Grid(grid::GridError),
+    /// [`grid::map::MapError`].
+    Map(grid::map::MapError),
+    /// [`oracle::SystemError`].
+    System(oracle::SystemError),
+    /// [`oracle::OracleError`].
+    Oracle(oracle::OracleError),
+    /// [`quantum::QaaError`].
+    Qaa(quantum::QaaError),
+    /// [`theory::TheoryError`].
+    Theory(theory::TheoryError),
+    /// [`planner::PlanError`].
+    Plan(planner::PlanError),
+    /// [`planner::TreeError`].
+    Tree(planner::TreeError),
+    /// [`rng::RngError`].
+    Rng(rng::RngError),
+}
+
+macro_rules! wrap {
+    ($($t:ty => $v:ident),*) => {$(
+        impl From<$t> for Error {
+            fn from(e: $t) -> Self {
+                Error::$v(e)
+            }
+        }
+    )*};
+}
+wrap!(grid::GridError => Grid, grid::map::MapError => Map, oracle::SystemError => System,
+      oracle::OracleError => Oracle, quantum::QaaError => Qaa, theory::TheoryError => Theory,
+      planner::PlanError => Plan, planner::TreeError => Tree, rng::RngError => Rng);
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Grid(e) => fmt::Display::fmt(e, f),
+            Error::Map(e) => fmt::Display::fmt(e, f),
+            Error::System(e) => fmt::Display::fmt(e, f),
+            Error::Oracle(e) => fmt::Display::fmt(e, f),
+            Error::Qaa(e) => fmt::Display::fmt(e, f),
+            Error::Theory(e) => fmt::Display::fmt(e, f),
+            Error::Plan(e) => fmt::Display::fmt(e, f),
+            Error::Tree(e) => fmt::Display::fmt(e, f),
+            Error::Rng(e) => fmt::Display::fmt(e, f),
+        }
+    }
+}
+
+impl core::error::Error for Error {}
+
+/// The types and functions one planning run needs: `use qrrt_kernel::prelude::*;`.
+pub mod prelude {
+    pub use crate::grid::map::parse_map;
+    pub use crate::grid::{BitGrid, Grid, Lattice, Lattice256, Lattice32, Lattice72};
+    pub use crate::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
+    pub use crate::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
+    pub use crate::planner::qrrt::{self, QrrtBuffers, QrrtConfig, QrrtWorkspace};
+    pub use crate::planner::rrt::{self, RrtConfig};
+    pub use crate::planner::rules::{Environment, IterationRule, Strategy};
+    pub use crate::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Tree};
+    pub use crate::quantum::words_for;
+    pub use crate::{Error, Point, Rng};
+}

@@ -6,14 +6,37 @@
 //! arithmetic and exact float scaling, so they are bit-identical on hard- and soft-float
 //! targets.
 
-use crate::Error;
+use core::fmt;
 use rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// How many rejections [`Rng::below`] tolerates before reporting
-/// [`Error::BudgetExhausted`]. One rejection has probability below `2^-32` per draw, so the
+/// [`RngError::RetriesExhausted`]. One rejection has probability below `2^-32` per draw, so the
 /// budget is never reached in practice; it exists so that no loop is unbounded.
 pub const BELOW_RETRY_BUDGET: u32 = 64;
+
+/// What can go wrong drawing a random number.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum RngError {
+    /// [`Rng::below`] was asked for a number in the empty range `[0, 0)`.
+    EmptyRange,
+    /// [`Rng::below`] rejected [`BELOW_RETRY_BUDGET`] draws in a row (probability below
+    /// `2^-2048`; it exists so that no loop is unbounded).
+    RetriesExhausted,
+}
+
+impl fmt::Display for RngError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            RngError::EmptyRange => "a random index was drawn from an empty range",
+            RngError::RetriesExhausted => "the random generator's rejection budget ran out",
+        })
+    }
+}
+
+impl core::error::Error for RngError {}
 
 /// The run's seeded generator.
 #[derive(Clone, Debug)]
@@ -52,10 +75,10 @@ impl Rng {
     }
 
     /// A uniform integer in `[0, n)`, exactly unbiased (Lemire's multiply-and-reject on 64
-    /// bits). `n = 0` is [`Error::InvalidArgument`].
-    pub fn below(&mut self, n: u64) -> Result<u64, Error> {
+    /// bits). `n = 0` is [`RngError::EmptyRange`].
+    pub fn below(&mut self, n: u64) -> Result<u64, RngError> {
         if n == 0 {
-            return Err(Error::InvalidArgument);
+            return Err(RngError::EmptyRange);
         }
         // Threshold 2^64 mod n: products whose low half falls below it are rejected.
         let threshold = n.wrapping_neg() % n;
@@ -65,7 +88,7 @@ impl Rng {
                 return Ok((m >> 64) as u64);
             }
         }
-        Err(Error::BudgetExhausted)
+        Err(RngError::RetriesExhausted)
     }
 
     /// A Bernoulli draw that is true with probability `p` (quantised to `2^-24`).
@@ -103,7 +126,7 @@ mod tests {
             }
         }
         assert!(seen.iter().all(|&c| c > 800 && c < 1200), "{seen:?}");
-        assert_eq!(r.below(0), Err(Error::InvalidArgument));
+        assert_eq!(r.below(0), Err(RngError::EmptyRange));
     }
 
     #[test]

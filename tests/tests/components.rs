@@ -4,12 +4,13 @@
 use qrrt_harness::agreement::ref_grid;
 use qrrt_harness::maps;
 use qrrt_harness::reference::RefGrid;
-use qrrt_kernel::components::NO_COMPONENT;
-use qrrt_kernel::generate::{random_lattice, Generator};
-use qrrt_kernel::{Lattice, Rng};
+use qrrt_kernel::grid::components::NO_COMPONENT;
+use qrrt_kernel::grid::generate::{random_lattice, Generator};
+use qrrt_kernel::grid::Grid;
+use qrrt_kernel::Rng;
 use qrrt_tests::{manifest, skip_without_shared_maps};
 
-fn assert_same_components<const W: usize>(what: &str, lattice: &Lattice<W>) {
+fn assert_same_components<G: Grid + ?Sized>(what: &str, lattice: &G) {
     let (labels, sizes) = maps::components(lattice);
     let (rlabels, rsizes) = ref_grid(lattice).components();
     assert_eq!(sizes, rsizes, "{what}: component sizes differ");
@@ -22,7 +23,7 @@ fn assert_same_components<const W: usize>(what: &str, lattice: &Lattice<W>) {
 #[test]
 fn labels_match_reference_on_random_lattices() {
     let mut rng = Rng::seed_from_u64(77);
-    let mut lattice = maps::HostLattice::new(1, 1).unwrap();
+    let mut lattice = maps::lattice(256, 257).unwrap();
     let mut n = 0;
     for &l in &[1u32, 2, 7, 8, 16, 33, 64, 128, 200] {
         for &r in &[0.0f32, 0.1, 0.3, 0.45, 0.55, 0.6, 0.8, 1.0] {
@@ -86,7 +87,8 @@ fn parser_errors_name_the_line() {
         ("height 2\nwidth 2\nmap\n", 1, "type"),
         ("type octile\nheight 2\nwidth 2\nmap\n..\n", 6, "fewer than"),
         ("type octile\nheight 1\nwidth 2\nmap\n..\n@@\n", 6, "extra row"),
-        ("type octile\nheight 300\nwidth 300\nmap\n", 4, "capacity"),
+        ("type octile\nheight 5000\nwidth 300\nmap\n", 4, "capacity"),
+        ("type octile\nheight 2\nwidth 2\nheight 2\nmap\n..\n..\n", 4, "twice"),
     ];
     for (text, line, needle) in cases {
         let err = maps::parse(text.as_bytes()).unwrap_err();

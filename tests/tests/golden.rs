@@ -2,7 +2,7 @@
 //! lattice, compared exactly. `BLESS=1 cargo test -p qrrt-tests --test golden` rewrites them.
 
 use qrrt_harness::{fixtures, maps};
-use qrrt_kernel::generate::{random_lattice, Generator};
+use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::Rng;
 use qrrt_tests::{check_golden, fixtures_dir, manifest};
 
@@ -27,7 +27,7 @@ fn generated_fixtures_regenerate_identically() {
             Some("bernoulli") => Generator::Bernoulli,
             _ => Generator::Exact,
         };
-        let mut lattice = maps::HostLattice::new(1, 1).unwrap();
+        let mut lattice = maps::lattice(256, 257).unwrap();
         random_lattice(&mut lattice, size, size, r, generator, &mut Rng::seed_from_u64(seed)).unwrap();
         let on_disk = std::fs::read_to_string(f.map_path()).unwrap();
         assert_eq!(maps::to_text(&lattice), on_disk, "fixture {} no longer regenerates", f.name);
@@ -80,7 +80,7 @@ fn firmware_digest_golden() {
 
 #[test]
 fn lattice_type_sizes() {
-    use qrrt_kernel::lattice::{Lattice256, Lattice32, Lattice72};
+    use qrrt_kernel::grid::{Lattice256, Lattice32, Lattice72};
     let (small, paper, host) = (
         std::mem::size_of::<Lattice32>(),
         std::mem::size_of::<Lattice72>(),

@@ -5,7 +5,7 @@
 
 use qrrt_harness::agreement::{compare_oracle, paper, Agreement};
 use qrrt_harness::maps;
-use qrrt_kernel::generate::{random_lattice, Generator};
+use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::oracle::{ClosedLoop, Method};
 use qrrt_kernel::Rng;
 use qrrt_tests::skip_without_shared_maps;
@@ -18,7 +18,7 @@ fn random_lattices(seed: u64) -> Vec<maps::HostLattice> {
     let mut out = Vec::new();
     for &l in &SIZES {
         for &r in &RS {
-            let mut lattice = maps::HostLattice::new(1, 1).unwrap();
+            let mut lattice = maps::lattice(256, 257).unwrap();
             random_lattice(&mut lattice, l, l, r, Generator::Exact, &mut rng).unwrap();
             out.push(lattice);
         }
@@ -28,11 +28,12 @@ fn random_lattices(seed: u64) -> Vec<maps::HostLattice> {
 
 fn report(what: &str, a: &Agreement) {
     eprintln!(
-        "{what}: {} pairs, {} reachable (reference), {} near-tie disagreements, {} real disagreements",
+        "{what}: {} pairs, {} reachable (reference), {} near-tie disagreements, {} real disagreements, {} kernel errors",
         a.pairs,
         a.reachable,
         a.near_ties,
-        a.real.len()
+        a.real.len(),
+        a.kernel_errors
     );
 }
 
@@ -59,6 +60,7 @@ fn exact_oracle_agrees_with_reference() {
     report("total", &total);
     assert!(total.reachable > 10_000, "too few reachable pairs to mean anything");
     assert!(total.real.is_empty(), "real disagreements: {:?}", &total.real[..total.real.len().min(5)]);
+    assert_eq!(total.kernel_errors, 0, "the exact oracle returned errors instead of answers");
 }
 
 #[test]
@@ -89,6 +91,7 @@ fn conservative_oracle_never_accepts_unreachable() {
         "conservative accepts {accepted_cons} of the {accepted_exact} near pairs the exact walk accepts"
     );
     assert!(total.real.is_empty() && total_rot.real.is_empty());
+    assert_eq!(total.kernel_errors + total_rot.kernel_errors, 0, "the conservative oracle was undecided");
     assert!(accepted_cons <= accepted_exact);
     // Conservative, but not uselessly so.
     assert!(accepted_cons * 10 >= accepted_exact * 7, "{accepted_cons} vs {accepted_exact}");

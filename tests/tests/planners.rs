@@ -1,18 +1,18 @@
 //! Planner properties: every edge passes the f64 reference oracle, every node is in the
 //! root's component, parents precede children; Theorem 1's P(E) without the final check;
-//! typed input errors before any work; golden trees.
+//! Proposition 1 with an imperfect oracle; typed input errors before any work; golden trees.
 
 use qrrt_harness::agreement::ref_grid;
 use qrrt_harness::fixtures;
 use qrrt_harness::maps::{self, HostLattice};
-use qrrt_harness::planning::{self, Algo, L1Request, PlanReport, PlanRequest};
+use qrrt_harness::planning::{
+    self, Algo, L1Request, PlanReport, PlanRequest, Planner, QfpsRequest, QrrtRule,
+};
 use qrrt_harness::reference::{paper_closed_loop, RefGrid};
-use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
-use qrrt_kernel::plan::{Budget, Goal, Sampling};
-use qrrt_kernel::qrrt::IterationRule;
-use qrrt_kernel::rrt::{self, RrtConfig};
-use qrrt_kernel::tree::{Metric, Tree};
-use qrrt_kernel::{Error, Point, Rng};
+use qrrt_kernel::oracle::{LtiOracle, LtiSystem, OracleError, Reachability};
+use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, Sampling, Status, Tree};
+use qrrt_kernel::{Point, Rng};
 use qrrt_tests::{check_golden, fixtures_dir};
 
 fn fixture(name: &str) -> HostLattice {
@@ -33,8 +33,11 @@ fn check_tree(what: &str, grid: &RefGrid, report: &PlanReport) -> usize {
         assert_eq!(labels[cell(n)], Some(root_comp), "{what}: node {i} outside the root's component");
         let from = report.nodes[p as usize];
         let (a, b) = ((from[0] as f64, from[1] as f64), (n[0] as f64, n[1] as f64));
-        let ok =
-            if report.algorithm == "qfps" { grid.segment_free(a, b) } else { grid.reach(m, a, b).reachable };
+        let ok = if report.algorithm == Algo::Qfps {
+            grid.segment_free(a, b)
+        } else {
+            grid.reach(m, a, b).reachable
+        };
         assert!(ok, "{what}: edge {p} -> {i} ({from:?} -> {n:?}) fails the reference");
         edges += 1;
     }
@@ -42,30 +45,30 @@ fn check_tree(what: &str, grid: &RefGrid, report: &PlanReport) -> usize {
 }
 
 fn requests() -> Vec<(String, PlanRequest)> {
-    let base = PlanRequest { nodes: 12, qubits: 7, ..PlanRequest::default() };
+    let q = |rule| PlanRequest::qrrt(12, 7, rule);
     let mut v = Vec::new();
     let rules = [
-        ("paper", IterationRule::Paper),
-        ("reference", IterationRule::Reference),
-        ("p2", IterationRule::P2),
-        ("exact", IterationRule::Exact),
-        ("counting", IterationRule::Counting(6)),
-        ("bbht", IterationRule::Bbht),
+        ("paper", QrrtRule::Paper),
+        ("reference", QrrtRule::Reference),
+        ("p2", QrrtRule::P2),
+        ("exact", QrrtRule::Exact),
+        ("counting", QrrtRule::Counting { bits: 6 }),
+        ("bbht", QrrtRule::Bbht),
     ];
     for (name, rule) in rules {
-        v.push((format!("qrrt-{name}"), PlanRequest { rule, ..base.clone() }));
+        v.push((format!("qrrt-{name}"), q(rule)));
     }
-    v.push(("qrrt-l1-metric".into(), PlanRequest { metric: Metric::L1, ..base.clone() }));
-    v.push((
-        "qrrt-l1-sphere".into(),
-        PlanRequest { rule: IterationRule::L1, l1: L1Request::Distance(3.0), ..base.clone() },
-    ));
+    v.push(("qrrt-l1-metric".into(), q(QrrtRule::Reference).with_tree(|t| t.metric = Metric::L1)));
+    v.push(("qrrt-l1-sphere".into(), q(QrrtRule::L1).with_tree(|t| t.l1 = L1Request::Distance(3.0))));
     v.push((
         "qrrt-l1-ball".into(),
-        PlanRequest { rule: IterationRule::L1, l1: L1Request::Distance(2.5), l1_ball: true, ..base.clone() },
+        q(QrrtRule::L1).with_tree(|t| {
+            t.l1 = L1Request::Distance(2.5);
+            t.l1_ball = true;
+        }),
     ));
-    v.push(("rrt".into(), PlanRequest { algo: Algo::Rrt, ..base.clone() }));
-    v.push(("rrt-l1".into(), PlanRequest { algo: Algo::Rrt, metric: Metric::L1, ..base.clone() }));
+    v.push(("rrt".into(), PlanRequest::rrt(12)));
+    v.push(("rrt-l1".into(), PlanRequest::rrt(12).with_tree(|t| t.metric = Metric::L1)));
     v
 }
 
@@ -83,8 +86,7 @@ fn every_edge_passes_the_reference() {
             planning::random_lattice(l, r, Default::default(), &mut rng).unwrap(),
         ));
     }
-    let mut edges = 0;
-    let mut plans = 0;
+    let (mut edges, mut plans, mut qfps_complete) = (0, 0, 0);
     for (name, lattice) in &lattices {
         let grid = ref_grid(lattice);
         for (label, req) in requests() {
@@ -103,41 +105,46 @@ fn every_edge_passes_the_reference() {
         let mut r = Rng::seed_from_u64(9);
         let start = planning::default_start(lattice, &mut r).unwrap();
         let goal = planning::default_start(lattice, &mut r).unwrap();
+        let q = QfpsRequest { qubits: 8, deviation: 4.0, ..QfpsRequest::to(goal) };
         let req = PlanRequest {
-            algo: Algo::Qfps,
-            qubits: 8,
             start: Some(start),
-            goal: Some((goal, 1.0)),
-            deviation: 4.0,
             budget: Budget { databases: 200, ..Budget::default() },
-            ..PlanRequest::default()
+            ..PlanRequest::new(Planner::Qfps(q))
         };
         let report = planning::run(lattice, &req, &mut Rng::seed_from_u64(1)).unwrap();
         if report.is_complete() {
             assert_eq!(report.nodes.first(), Some(&[start.x, start.y]));
             assert_eq!(report.nodes.last(), Some(&[goal.x, goal.y]));
             edges += check_tree(&format!("qfps on {name}"), &grid, &report);
+            qfps_complete += 1;
         }
         plans += 1;
     }
-    eprintln!("{plans} plans, {edges} edges, every one reachable under the f64 reference");
+    eprintln!(
+        "{plans} plans, {edges} edges, every one reachable under the f64 reference; q-FPS found a path on {qfps_complete} of {} lattices",
+        lattices.len()
+    );
     assert!(edges > 2000);
+    // The q-FPS part checks something only if q-FPS finds paths.
+    assert!(qfps_complete >= QFPS_MIN_COMPLETE, "q-FPS completed on only {qfps_complete} lattices");
 }
+
+/// Lattices (of 9) on which the q-FPS run of [`every_edge_passes_the_reference`] must find a
+/// path (measured 5 of 9 with these seeds; the run is deterministic).
+const QFPS_MIN_COMPLETE: usize = 5;
 
 #[test]
 fn goal_runs_return_a_path_to_the_goal() {
     let lattice = fixture("empty");
-    let req = PlanRequest {
-        nodes: 500,
-        start: Some(Point::new(1.5, 1.5)),
-        goal: Some((Point::new(14.5, 14.5), 1.5)),
-        ..PlanRequest::default()
-    };
     for algo in [Algo::Qrrt, Algo::Rrt] {
-        let report =
-            planning::run(&lattice, &PlanRequest { algo, ..req.clone() }, &mut Rng::seed_from_u64(2))
-                .unwrap();
-        assert!(report.is_complete(), "{algo:?}: {}", report.status);
+        let req = match algo {
+            Algo::Qrrt => PlanRequest::qrrt(500, 9, QrrtRule::Reference),
+            _ => PlanRequest::rrt(500),
+        }
+        .with_tree(|t| t.goal = Some((Point::new(14.5, 14.5), 1.5)));
+        let req = PlanRequest { start: Some(Point::new(1.5, 1.5)), ..req };
+        let report = planning::run(&lattice, &req, &mut Rng::seed_from_u64(2)).unwrap();
+        assert!(report.is_complete(), "{algo:?}: {:?}", report.status);
         let path = report.path.expect("path");
         assert_eq!(path.first(), Some(&[1.5, 1.5]));
         let last = path.last().unwrap();
@@ -155,17 +162,11 @@ fn unchecked_admissions_match_theorem_1() {
     let mut rng = Rng::seed_from_u64(31);
     let (mut observed, mut expected, mut variance, mut thm_pe, mut runs) =
         (0u64, 0.0f64, 0.0f64, 0.0f64, 0u64);
+    let req = PlanRequest::qrrt(2, n_qubits, QrrtRule::Exact).with_qrrt(|q| q.final_check = false);
     for &r in &[0.3f32, 0.45, 0.55, 0.65] {
         for _ in 0..8 {
             let lattice = planning::random_lattice(24, r, Default::default(), &mut rng).unwrap();
             for _ in 0..200 {
-                let req = PlanRequest {
-                    nodes: 2,
-                    qubits: n_qubits,
-                    rule: IterationRule::Exact,
-                    final_check: false,
-                    ..PlanRequest::default()
-                };
                 let report = planning::run(&lattice, &req, &mut rng).unwrap();
                 assert_eq!(report.databases, 1);
                 let m = report.marked_total as f64;
@@ -209,43 +210,54 @@ fn unchecked_admissions_match_theorem_1() {
 fn input_errors_come_before_any_work() {
     let lattice = fixture("walled-start");
     let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
-    let cfg = RrtConfig {
-        nodes: 5,
-        metric: Metric::L2,
-        sampling: Sampling::Uniform,
-        goal: None,
-        budget: Budget::default(),
-    };
+    let cfg = RrtConfig { nodes: 5, ..RrtConfig::paper() };
     let fresh = Rng::seed_from_u64(5).next_u64();
-    let cases: Vec<(Point, RrtConfig, Error)> = vec![
-        (Point::new(3.5, 3.5), cfg, Error::BlockedCell),
-        (Point::new(0.5, 0.5), RrtConfig { nodes: 9, ..cfg }, Error::CapacityExceeded),
+    let goal = |x: f32, y: f32| Some(Goal { point: Point::new(x, y), radius: 1.0 });
+    let cases: Vec<(Point, RrtConfig, PlanError)> = vec![
+        (Point::new(3.5, 3.5), cfg, PlanError::StartBlocked),
         (
             Point::new(0.5, 0.5),
-            RrtConfig { goal: Some(Goal { point: Point::new(9.5, 1.0), radius: 1.0 }), ..cfg },
-            Error::OutOfBounds,
+            RrtConfig { nodes: 9, ..cfg },
+            PlanError::NodesOutOfRange { nodes: 9, capacity: 8 },
         ),
-        (Point::new(-0.5, 0.5), cfg, Error::OutOfBounds),
+        (Point::new(0.5, 0.5), RrtConfig { goal: goal(9.5, 1.0), ..cfg }, PlanError::GoalOutside),
+        (Point::new(0.5, 0.5), RrtConfig { goal: goal(3.5, 3.5), ..cfg }, PlanError::GoalBlocked),
+        (
+            Point::new(0.5, 0.5),
+            RrtConfig { goal: Some(Goal { point: Point::new(1.5, 1.5), radius: f32::NAN }), ..cfg },
+            PlanError::GoalRadiusInvalid,
+        ),
+        (
+            Point::new(0.5, 0.5),
+            RrtConfig { sampling: Sampling::L1Sphere { distance: -1.0 }, ..cfg },
+            PlanError::SamplingDistanceInvalid,
+        ),
+        (Point::new(-0.5, 0.5), cfg, PlanError::StartOutside),
     ];
     for (start, cfg, want) in cases {
         let mut tree: Tree<8> = Tree::new(start).unwrap();
         let mut rng = Rng::seed_from_u64(5);
-        assert_eq!(rrt::plan(&lattice, &mut oracle, &cfg, &mut tree, &mut rng).unwrap_err(), want);
+        assert_eq!(rrt::plan(&mut oracle, &cfg, &mut tree, &mut rng).unwrap_err(), want);
         assert_eq!(rng.next_u64(), fresh, "the generator was used before the error");
         assert_eq!(tree.len(), 1);
     }
+    // A tree that already holds more than its root.
+    let mut tree: Tree<8> = Tree::new(Point::new(0.5, 0.5)).unwrap();
+    tree.push(Point::new(1.5, 0.5), 0).unwrap();
+    assert_eq!(
+        rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(5)).unwrap_err(),
+        PlanError::TreeNotFresh
+    );
     assert_eq!(oracle.evaluations(), 0);
     // The walled-in start is legal, but the tree can only grow inside its own cell, and the
     // budget bounds the work.
     let mut tree: Tree<8> = Tree::new(Point::new(4.5, 3.5)).unwrap();
     let cfg = RrtConfig { nodes: 8, budget: Budget { samples: 200, ..Budget::default() }, ..cfg };
-    let stats = rrt::plan(&lattice, &mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(1)).unwrap();
-    assert_eq!(stats.status, qrrt_kernel::plan::Status::BudgetExhausted);
+    let stats = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(1)).unwrap();
+    assert_eq!(stats.status, Status::BudgetExhausted);
     assert_eq!((stats.samples, stats.oracle_calls), (200, 200));
     assert!(tree.nodes().iter().all(|p| p.x.floor() == 4.0 && p.y.floor() == 3.0), "{:?}", tree.nodes());
 }
-
-use qrrt_kernel::oracle::Reachability;
 
 #[test]
 fn golden_trees() {
@@ -272,13 +284,20 @@ fn experiment_is_deterministic_across_threads() {
         qubits: vec![7],
         ..Default::default()
     };
-    let a = run(&cfg, &|| ()).unwrap();
-    let b = run(&cfg, &|| ()).unwrap();
     let key = |v: &[qrrt_harness::experiment::CaseResult]| {
-        v.iter().map(|c| (c.case, c.algorithm, c.oracle_calls, c.databases, c.status)).collect::<Vec<_>>()
+        v.iter()
+            .map(|c| (c.r.to_bits(), c.case, c.algorithm, c.oracle_calls, c.databases, c.status))
+            .collect::<Vec<_>>()
     };
-    assert_eq!(key(&a), key(&b));
-    let rows = summarize(&a, &cfg.concentrations);
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| run(&cfg, &|| ()).unwrap())
+    };
+    let one = on(1);
+    let three = on(3);
+    assert_eq!(key(&one), key(&three), "results depend on the thread count");
+    assert!(one.iter().any(|c| c.oracle_calls > 0));
+    let rows = summarize(&one, &cfg.concentrations);
     assert_eq!(rows.len(), 6);
     assert!(rows.iter().all(|r| r.runs == 4 || r.r.is_nan()));
 }
@@ -288,11 +307,13 @@ fn oracle_calls_follow_spec_3() {
     // SPEC 3: one Q = 1 call, one final check = 1 call, counting with t bits = 2^t - 1 calls,
     // one RRT sample = 1 call; the mask evaluations are counted apart.
     let lattice = fixture("gen-48-r45-s3");
-    let base = PlanRequest { nodes: 10, qubits: 7, seed: 5, ..PlanRequest::default() };
+    let run = |req: PlanRequest| {
+        let req = PlanRequest { seed: 5, ..req };
+        planning::run(&lattice, &req, &mut Rng::seed_from_u64(5)).unwrap()
+    };
     let n = 1u64 << 7;
-    for rule in [IterationRule::Paper, IterationRule::Reference, IterationRule::P2, IterationRule::Exact] {
-        let r = planning::run(&lattice, &PlanRequest { rule, ..base.clone() }, &mut Rng::seed_from_u64(5))
-            .unwrap();
+    for rule in [QrrtRule::Paper, QrrtRule::Reference, QrrtRule::P2, QrrtRule::Exact] {
+        let r = run(PlanRequest::qrrt(10, 7, rule));
         assert!(r.is_complete());
         assert_eq!(
             r.oracle_calls,
@@ -303,27 +324,24 @@ fn oracle_calls_follow_spec_3() {
         assert_eq!(r.databases, r.failed_final_checks + 9);
     }
     let t = 5u32;
-    let req = PlanRequest { rule: IterationRule::Counting(t), counting_bits: t, ..base.clone() };
-    let r = planning::run(&lattice, &req, &mut Rng::seed_from_u64(5)).unwrap();
+    let r = run(PlanRequest::qrrt(10, 7, QrrtRule::Counting { bits: t }));
     assert_eq!(r.oracle_calls, r.grover_iterations + r.databases + r.databases * ((1 << t) - 1));
     // Without the final check: only the iterates.
-    let req = PlanRequest { rule: IterationRule::Exact, final_check: false, ..base.clone() };
-    let r = planning::run(&lattice, &req, &mut Rng::seed_from_u64(5)).unwrap();
+    let r = run(PlanRequest::qrrt(10, 7, QrrtRule::Exact).with_qrrt(|q| q.final_check = false));
     assert_eq!(r.oracle_calls, r.grover_iterations);
     assert_eq!(r.databases, 9);
     // BBHT: every measurement is checked, so calls exceed iterates by at least one per database.
-    let req = PlanRequest { rule: IterationRule::Bbht, ..base.clone() };
-    let r = planning::run(&lattice, &req, &mut Rng::seed_from_u64(5)).unwrap();
+    let r = run(PlanRequest::qrrt(10, 7, QrrtRule::Bbht));
     assert!(r.oracle_calls >= r.grover_iterations + r.databases);
     assert_eq!(r.failed_final_checks, 0);
     // Classical RRT: one call per sample, no mask.
-    let req = PlanRequest { algo: Algo::Rrt, ..base.clone() };
-    let r = planning::run(&lattice, &req, &mut Rng::seed_from_u64(5)).unwrap();
+    let r = run(PlanRequest::rrt(10));
     assert_eq!((r.oracle_calls, r.oracle_evaluations, r.databases), (r.samples, 0, 0));
 }
 
-/// A synthetic ground truth: `t` is reachable iff a hash of its bits falls below `GOOD`.
-struct Truth;
+/// A synthetic ground truth on a grid: `t` is reachable iff a hash of its bits falls below
+/// `GOOD`.
+struct Truth<'a>(&'a HostLattice);
 const GOOD: f64 = 0.3;
 
 fn truth(t: Point) -> bool {
@@ -331,8 +349,12 @@ fn truth(t: Point) -> bool {
     ((h >> 11) as f64 / (1u64 << 53) as f64) < GOOD
 }
 
-impl qrrt_kernel::oracle::Reachability for Truth {
-    fn reachable(&mut self, _p: Point, t: Point, _rng: &mut Rng) -> Result<bool, Error> {
+impl Reachability for Truth<'_> {
+    type Grid = HostLattice;
+    fn grid(&self) -> &HostLattice {
+        self.0
+    }
+    fn reachable(&mut self, _p: Point, t: Point, _rng: &mut Rng) -> Result<bool, OracleError> {
         Ok(truth(t))
     }
     fn evaluations(&self) -> u64 {
@@ -345,73 +367,79 @@ fn imperfect_oracle_admissions_match_proposition_1() {
     // One database per run (M = 2), exact rule on the oracle's tags, no final check. Replaying
     // the run's generator gives every entry's truth and tag, so the chance that the admitted
     // entry is truly unreachable is known exactly per round:
-    //   P = S * FP / m + (1 - S) * TN / (N - m),  S = sin^2((2k + 1) theta_m).
-    // Proposition 1 writes the same with q' = FP / m and v' = FN / (N - m):
-    //   P(not G) = P(E) + P(E^c) q' - P(E) v'.
+    //   P = S FP / m + (1 - S) TN / (N - m),  S = sin^2((2k + 1) theta_m).
+    // Proposition 1 predicts it from two constant rates and P(E) = 1 - S alone:
+    //   P(not G) = 1 - [(-1 + q + v) P(E) + 1 - q].
+    // With q and v the pooled tag-conditional rates (q = FP / m, v = FN / (N - m) over all
+    // rounds) it must match what is observed; with the nominal rates (conditional on the truth,
+    // as ImperfectOracle draws them) it must not.
     use qrrt_kernel::oracle::ImperfectOracle;
-    use qrrt_kernel::plan::candidate;
-    use qrrt_kernel::qrrt::{self as kq, Entry, QrrtConfig, Workspace};
+    use qrrt_kernel::planner::candidate;
+    use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
+    use qrrt_kernel::planner::rules::{IterationRule, Strategy};
+    use qrrt_kernel::quantum::Amp;
     let lattice = fixture("empty");
     let (q, v) = (0.1f32, 0.2f32);
     let n_qubits = 8u32;
     let n = 1usize << n_qubits;
     let cfg = QrrtConfig {
         nodes: 2,
-        qubits: n_qubits,
-        rule: IterationRule::Exact,
-        concentration: 0.0,
-        length: 16.0,
-        metric: Metric::L2,
-        sampling: Sampling::Uniform,
+        strategy: Strategy::Fixed(IterationRule::Exact),
         final_check: false,
-        goal: None,
-        budget: Budget::default(),
+        ..QrrtConfig::default()
     };
     let root = Point::new(8.5, 8.5);
-    let (mut observed, mut expected, mut variance, mut prop1, mut nominal) =
-        (0u64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let runs = 3000u64;
+    let (mut observed, mut expected, mut variance) = (0u64, 0.0f64, 0.0f64);
+    // Per round: S, and the pooled counts.
+    let mut rounds: Vec<f64> = Vec::new();
+    let (mut fp_all, mut m_all, mut fn_all, mut unmarked_all) = (0usize, 0usize, 0usize, 0usize);
     for seed in 0..runs {
-        let mut amps = vec![qrrt_kernel::qaa::Amp::new(0.0, 0.0); n];
+        let mut amps = vec![Amp::new(0.0, 0.0); n];
         let mut entries = vec![Entry::default(); n];
         let mut mask = vec![0u32; n / 32];
         let mut tree: Tree<2> = Tree::new(root).unwrap();
-        let mut oracle = ImperfectOracle::new(Truth, q, v).unwrap();
-        let ws = Workspace { amps: &mut amps, entries: &mut entries, mask: &mut mask };
-        let stats =
-            kq::plan(&lattice, &mut oracle, &cfg, ws, &mut tree, &mut Rng::seed_from_u64(seed)).unwrap();
+        let mut oracle = ImperfectOracle::new(Truth(&lattice), q, v).unwrap();
+        let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask).unwrap();
+        let stats = kq::plan(&mut oracle, &cfg, ws, &mut tree, &mut Rng::seed_from_u64(seed)).unwrap();
         // Replay: the same draws in the same order (candidates, then one flip per entry).
         let mut rng = Rng::seed_from_u64(seed);
         let one: Tree<2> = Tree::new(root).unwrap();
         let points: Vec<Point> =
             (0..n).map(|_| candidate(&one, Metric::L2, Sampling::Uniform, 16, 16, &mut rng).0).collect();
-        let (mut m, mut fp, mut tn) = (0usize, 0usize, 0usize);
+        let (mut m, mut fp, mut tn, mut fnn) = (0usize, 0usize, 0usize, 0usize);
         for &t in &points {
             let good = truth(t);
             let tag = good != rng.chance(if good { v } else { q });
             m += usize::from(tag);
             fp += usize::from(tag && !good);
             tn += usize::from(!tag && !good);
+            fnn += usize::from(!tag && good);
         }
         assert_eq!(m as u64, stats.marked_total, "replay diverged from the planner at seed {seed}");
         let admitted = tree.nodes()[1];
         observed += u64::from(!truth(admitted));
         let theta = (m as f64 / n as f64).sqrt().asin();
         let s = ((2.0 * stats.grover_iterations as f64 + 1.0) * theta).sin().powi(2);
-        let (q_eff, tn_share) = (fp as f64 / m.max(1) as f64, tn as f64 / (n - m).max(1) as f64);
-        let p = s * q_eff + (1.0 - s) * tn_share;
+        let p = s * fp as f64 / m.max(1) as f64 + (1.0 - s) * tn as f64 / (n - m).max(1) as f64;
         expected += p;
         variance += p * (1.0 - p);
-        let v_eff = 1.0 - tn_share;
-        prop1 += (1.0 - s) + s * q_eff - (1.0 - s) * v_eff;
-        nominal += (1.0 - s) + s * f64::from(q) - (1.0 - s) * f64::from(v);
+        rounds.push(s);
+        (fp_all, m_all, fn_all, unmarked_all) = (fp_all + fp, m_all + m, fn_all + fnn, unmarked_all + n - m);
     }
     let sigma = variance.sqrt();
+    let prop1 = |q: f64, v: f64| -> f64 {
+        rounds.iter().map(|&s| 1.0 - ((-1.0 + q + v) * (1.0 - s) + 1.0 - q)).sum()
+    };
+    let (q_tag, v_tag) = (fp_all as f64 / m_all as f64, fn_all as f64 / unmarked_all as f64);
+    let pooled = prop1(q_tag, v_tag);
+    let nominal = prop1(f64::from(q), f64::from(v));
     eprintln!(
         "imperfect oracle q = {q}, v = {v}: {runs} rounds, {observed} truly unreachable admissions; \
-         predicted {expected:.1} +- {sigma:.1}; Proposition 1 with the realised q', v' gives {prop1:.1}, \
-         with the nominal q, v (rates conditional on the truth, not on the tag) {nominal:.1}"
+         exact per-round prediction {expected:.1} +- {sigma:.1}; Proposition 1 with the pooled tag-conditional \
+         rates q' = {q_tag:.4}, v' = {v_tag:.4} gives {pooled:.1}; with the nominal q, v (conditional on the truth) {nominal:.1}"
     );
-    assert!((observed as f64 - expected).abs() <= 4.0 * sigma);
-    assert!((prop1 - expected).abs() < 1e-6 * runs as f64);
+    assert!((observed as f64 - expected).abs() <= 4.0 * sigma, "the planner's admissions are off");
+    assert!((observed as f64 - pooled).abs() <= 4.0 * sigma, "Proposition 1 (tag-conditional rates) fails");
+    assert!((observed as f64 - nominal).abs() > 4.0 * sigma, "the nominal reading of Proposition 1 fits too");
 }

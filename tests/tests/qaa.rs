@@ -2,10 +2,10 @@
 //! state vector, Born sampling, quantum counting and BBHT.
 
 use qrrt_harness::reference::quantum as refq;
-use qrrt_kernel::bbht::{self, SearchStatus};
-use qrrt_kernel::counting;
-use qrrt_kernel::marked::{words_for, MarkedSet};
-use qrrt_kernel::qaa::{Amp, StateVector, TwoAmplitude};
+use qrrt_kernel::quantum::bbht::{self, SearchStatus};
+use qrrt_kernel::quantum::counting;
+use qrrt_kernel::quantum::{words_for, MarkedSet};
+use qrrt_kernel::quantum::{Amp, StateVector, TwoAmplitude};
 use qrrt_kernel::theory;
 use qrrt_kernel::Rng;
 

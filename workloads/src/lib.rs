@@ -7,14 +7,10 @@
 //! branches, which the firmware's panic-never link forbids).
 #![no_std]
 
-use qrrt_kernel::marked::{words_for, MarkedSet};
-use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
-use qrrt_kernel::plan::{Budget, Sampling};
-use qrrt_kernel::qaa::{Amp, StateVector};
-use qrrt_kernel::qrrt::{self as kq, Entry, IterationRule, QrrtConfig};
-use qrrt_kernel::rrt::{self, RrtConfig};
-use qrrt_kernel::tree::{Metric, Tree};
-use qrrt_kernel::{counting, theory, Error, Lattice, Point, Rng};
+use qrrt_kernel::grid::sample::{clamp_half_open, point_in_cell, uniform_point};
+use qrrt_kernel::prelude::*;
+use qrrt_kernel::quantum::{counting, Amp, MarkedSet, QaaError, StateVector};
+use qrrt_kernel::theory;
 
 /// Where digest bytes go (semihosting on the firmware, stdout on the host).
 pub trait Sink {
@@ -102,8 +98,6 @@ pub struct Profile {
     pub name: &'static str,
     /// Map file bytes.
     pub map: &'static [u8],
-    /// Database qubits.
-    pub qubits: u32,
     /// Tree size.
     pub nodes: usize,
     /// Start point (a free cell of the largest component).
@@ -111,24 +105,26 @@ pub struct Profile {
 }
 
 /// Cortex-M4F: L = 72 lattice, n = 9 database, M = 64 tree.
-pub const M4F: Profile =
-    Profile { name: "m4f", map: MAP_72, qubits: 9, nodes: 64, start: Point::new(48.5, 44.5) };
+pub const M4F: Profile = Profile { name: "m4f", map: MAP_72, nodes: 64, start: Point::new(48.5, 44.5) };
 /// Cortex-M0: L = 32 lattice, n = 8 database, M = 32 tree.
-pub const M0: Profile =
-    Profile { name: "m0", map: MAP_32, qubits: 8, nodes: 32, start: Point::new(18.5, 25.5) };
+pub const M0: Profile = Profile { name: "m0", map: MAP_32, nodes: 32, start: Point::new(18.5, 25.5) };
 
-/// Run the M4F profile with its buffers (about 11 KiB of stack).
+/// Run the M4F profile: an L = 72 lattice, a 2^9 database, a 64-node tree (about 13 KiB of
+/// stack).
 pub fn run_m4f<S: Sink>(sink: &mut S) -> Result<(), Error> {
-    run::<S, { qrrt_kernel::lattice::words_for(72 * 72) }, 512, 16, 64>(&M4F, sink)
+    run::<S, { words_for(72 * 72) }, 512, { words_for(512) }, 64>(&M4F, sink)
 }
 
-/// Run the M0 profile with its buffers (about 5 KiB of stack).
+/// Run the M0 profile: an L = 32 lattice, a 2^8 database, a 32-node tree (about 8 KiB of
+/// stack).
 pub fn run_m0<S: Sink>(sink: &mut S) -> Result<(), Error> {
-    run::<S, { qrrt_kernel::lattice::words_for(32 * 32) }, 256, 8, 32>(&M0, sink)
+    run::<S, { words_for(32 * 32) }, 256, { words_for(256) }, 32>(&M0, sink)
 }
 
-/// All workloads of one profile: `WORDS` lattice words, `N` database entries, `MW` mask
-/// words, `M` tree nodes. The digest line of a failed step names the error.
+/// All workloads of one profile: `WORDS` lattice words, a database of `N` entries (`MW`
+/// mask words; [`QrrtBuffers`] checks both at compile time and derives the qubits), `M` tree
+/// nodes. A failed step stops the run and returns its error, so the digest then ends without
+/// its `end` line.
 pub fn run<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: usize>(
     p: &Profile,
     sink: &mut S,
@@ -136,23 +132,17 @@ pub fn run<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M
     let mut d = Digest::new(sink);
     d.s("profile ").s(p.name).nl();
     let mut lattice = Lattice::<WORDS>::new(1, 1)?;
-    if qrrt_kernel::map::parse_map(p.map, &mut lattice).is_err() {
-        d.s("map parse error").nl();
-        return Err(Error::InvalidArgument);
-    }
+    parse_map(p.map, &mut lattice)?;
     d.s("map").dec(u64::from(lattice.width())).dec(u64::from(lattice.height()));
     d.dec(lattice.blocked_count() as u64).nl();
     oracle_pairs(&lattice, &mut d)?;
-    grover::<S, N, MW>(p.qubits, &mut d)?;
+    grover::<S, N, MW>(&mut d)?;
     plans::<S, WORDS, N, MW, M>(p, &lattice, &mut d)?;
     d.s("end").nl();
     Ok(())
 }
 
-fn oracle_pairs<S: Sink, const WORDS: usize>(
-    lattice: &Lattice<WORDS>,
-    d: &mut Digest<'_, S>,
-) -> Result<(), Error> {
+fn oracle_pairs<S: Sink, G: Grid>(lattice: &G, d: &mut Digest<'_, S>) -> Result<(), Error> {
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
     let mut rng = Rng::seed_from_u64(101);
     let (mut lo, mut hi, mut reachable) = (0u32, 0u32, 0u64);
@@ -161,21 +151,19 @@ fn oracle_pairs<S: Sink, const WORDS: usize>(
         let mut parent = Point::new(0.5, 0.5);
         for _ in 0..1000 {
             let c = rng.below(lattice.cells() as u64)? as usize;
-            if !lattice.blocked_index(c) {
-                let cell = lattice.cell_at(c).ok_or(Error::OutOfBounds)?;
-                let (x, y) = qrrt_kernel::sample::point_in_cell(cell, &mut rng);
-                parent = Point::new(x, y);
+            if lattice.is_free_index(c) {
+                let w = lattice.width() as usize;
+                let cell = (c.checked_rem(w).unwrap_or(0) as u32, c.checked_div(w).unwrap_or(0) as u32);
+                parent = point_in_cell(cell, &mut rng);
                 break;
             }
         }
-        let (tx, ty) = qrrt_kernel::sample::uniform_point(lattice.width(), lattice.height(), &mut rng);
+        let Point { x: tx, y: ty } = uniform_point(lattice.width(), lattice.height(), &mut rng);
         // Half the targets near the parent so that some are reachable.
         let t = if i % 2 == 0 {
             Point::new(tx, ty)
         } else {
-            let near = |v: f32, hi: f32, u: f32| {
-                qrrt_kernel::sample::clamp_half_open(v + (u * 2.0 - 1.0) * 3.0, 0.0, hi)
-            };
+            let near = |v: f32, hi: f32, u: f32| clamp_half_open(v + (u * 2.0 - 1.0) * 3.0, 0.0, hi);
             Point::new(
                 near(parent.x, lattice.width() as f32, tx / lattice.width() as f32),
                 near(parent.y, lattice.height() as f32, ty / lattice.height() as f32),
@@ -195,12 +183,13 @@ fn oracle_pairs<S: Sink, const WORDS: usize>(
     Ok(())
 }
 
-fn grover<S: Sink, const N: usize, const MW: usize>(qubits: u32, d: &mut Digest<'_, S>) -> Result<(), Error> {
+fn grover<S: Sink, const N: usize, const MW: usize>(d: &mut Digest<'_, S>) -> Result<(), Error> {
+    let qubits = QrrtBuffers::<N, MW>::QUBITS;
     let n = 1usize << qubits;
     let mut amps = [Amp::new(0.0, 0.0); N];
     let mut words = [0u32; MW];
     if words_for(n) > MW {
-        return Err(Error::CapacityExceeded);
+        return Err(QaaError::BufferTooSmall { need: words_for(n), have: MW }.into());
     }
     let mut marked = MarkedSet::new(&mut words, n)?;
     for i in 0..5 {
@@ -229,7 +218,7 @@ fn tree_digest<S: Sink, const M: usize>(
     d: &mut Digest<'_, S>,
     name: &str,
     tree: &Tree<M>,
-    stats: &qrrt_kernel::plan::PlanStats,
+    stats: &PlanStats,
 ) {
     d.s(name).s(" status ").s(stats.status.as_str()).s(" nodes").dec(tree.len() as u64);
     d.s(" calls").dec(stats.oracle_calls).s(" evaluations").dec(stats.oracle_evaluations);
@@ -248,32 +237,19 @@ fn plans<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: 
     let length = qrrt_kernel::math::sqrt(lattice.cells() as f32);
     let budget = Budget { databases: 5_000, samples: 1_000_000, oracle_calls: 1_000_000 };
     {
-        let mut amps = [Amp::new(0.0, 0.0); N];
-        let mut entries = [Entry::default(); N];
-        let mut mask = [0u32; MW];
-        let cfg = QrrtConfig {
-            nodes: p.nodes,
-            qubits: p.qubits,
-            rule: IterationRule::Reference,
-            concentration: r,
-            length,
-            metric: Metric::L2,
-            sampling: Sampling::Uniform,
-            final_check: true,
-            goal: None,
-            budget,
-        };
+        let mut buffers = QrrtBuffers::<N, MW>::new();
+        let env = Environment { concentration: r, length };
+        let cfg = QrrtConfig { nodes: p.nodes, budget, ..QrrtConfig::paper(env) };
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
         let mut tree = Tree::<M>::new(p.start)?;
-        let ws = kq::Workspace { amps: &mut amps, entries: &mut entries, mask: &mut mask };
-        let stats = kq::plan(lattice, &mut oracle, &cfg, ws, &mut tree, &mut Rng::seed_from_u64(303))?;
+        let stats =
+            qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(303))?;
         tree_digest(d, "qrrt", &tree, &stats);
     }
-    let cfg =
-        RrtConfig { nodes: p.nodes, metric: Metric::L2, sampling: Sampling::Uniform, goal: None, budget };
+    let cfg = RrtConfig { nodes: p.nodes, budget, ..RrtConfig::paper() };
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
     let mut tree = Tree::<M>::new(p.start)?;
-    let stats = rrt::plan(lattice, &mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(404))?;
+    let stats = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(404))?;
     tree_digest(d, "rrt", &tree, &stats);
     Ok(())
 }

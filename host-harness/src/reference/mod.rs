@@ -217,8 +217,8 @@ fn point_segment_distance(q: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
     ((q.0 - px).powi(2) + (q.1 - py).powi(2)).sqrt()
 }
 
-/// `exp(M s) e` by eigen-decomposition for real distinct eigenvalues (including the
-/// diagonal case) and by a Taylor series with scaling and squaring otherwise.
+/// `exp(M s) e`: exactly for a diagonal `M` (`e^{m_kk s}` per axis), otherwise by a Taylor
+/// series with scaling and squaring.
 pub fn expm_apply(m: [[f64; 2]; 2], s: f64, e: (f64, f64)) -> (f64, f64) {
     if m[0][1] == 0.0 && m[1][0] == 0.0 {
         return ((m[0][0] * s).exp() * e.0, (m[1][1] * s).exp() * e.1);
@@ -251,6 +251,23 @@ pub fn expm_apply(m: [[f64; 2]; 2], s: f64, e: (f64, f64)) -> (f64, f64) {
         sum = mul(sum, sum);
     }
     (sum[0][0] * e.0 + sum[0][1] * e.1, sum[1][0] * e.0 + sum[1][1] * e.1)
+}
+
+/// The closed loop `A - B K` of any system, in `f64` from its `f32` entries (the paper's own
+/// system gives [`paper_closed_loop`] exactly).
+pub fn closed_loop_f64(system: &qrrt_kernel::oracle::LtiSystem) -> [[f64; 2]; 2] {
+    if *system == qrrt_kernel::oracle::LtiSystem::PAPER {
+        return paper_closed_loop();
+    }
+    let f = |m: [[f32; 2]; 2]| m.map(|r| r.map(f64::from));
+    let (a, b, k) = (f(system.a), f(system.b), f(system.k));
+    let mut m = [[0.0; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            m[i][j] = a[i][j] - (b[i][0] * k[0][j] + b[i][1] * k[1][j]);
+        }
+    }
+    m
 }
 
 /// The paper's closed loop `A - B K` computed in `f64` from the printed matrices.

@@ -1,5 +1,4 @@
-//! Quantum amplitude amplification on a simulated register (SPEC section 3, paper section II
-//! and Algorithms 1 and 2).
+//! The simulated register (SPEC section 3, paper section II and Algorithms 1 and 2).
 //!
 //! [`StateVector`] holds `2^n` amplitudes `Complex<f32>` in caller-lent storage (no `2^n x 2^n`
 //! matrix anywhere; every operation is `O(2^n)` time). The Grover iterate is
@@ -14,9 +13,9 @@
 //! lanes (it vectorises); block sums combine in a pairwise cascade (error `O(log N)` ulps).
 //! The order of every operation is fixed, so results are bit-identical on every target.
 
-use crate::marked::MarkedSet;
+use super::{MarkedSet, QaaError};
+use crate::math;
 use crate::rng::Rng;
-use crate::{math, Error};
 use num_complex::Complex;
 
 /// One amplitude.
@@ -143,14 +142,15 @@ pub struct StateVector<'a> {
 
 impl<'a> StateVector<'a> {
     /// A register of `qubits` qubits over the first `2^qubits` entries of `buf`, set to the
-    /// uniform superposition. A short buffer or `qubits > MAX_QUBITS` is
-    /// [`Error::CapacityExceeded`].
-    pub fn new(buf: &'a mut [Amp], qubits: u32) -> Result<Self, Error> {
+    /// uniform superposition. `qubits > MAX_QUBITS` is [`QaaError::TooManyQubits`], a short
+    /// buffer [`QaaError::BufferTooSmall`].
+    pub fn new(buf: &'a mut [Amp], qubits: u32) -> Result<Self, QaaError> {
         if qubits > MAX_QUBITS {
-            return Err(Error::CapacityExceeded);
+            return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS });
         }
         let n = 1usize << qubits;
-        let amps = buf.get_mut(..n).ok_or(Error::CapacityExceeded)?;
+        let have = buf.len();
+        let amps = buf.get_mut(..n).ok_or(QaaError::BufferTooSmall { need: n, have })?;
         let mut s = StateVector { amps, qubits, is_uniform: false };
         s.uniform();
         Ok(s)
@@ -193,12 +193,18 @@ impl<'a> StateVector<'a> {
         1.0 / math::sqrt(self.amps.len() as f32)
     }
 
-    fn check(&self, marked: &MarkedSet<'_>) -> Result<(), Error> {
+    fn check(&self, marked: &MarkedSet<'_>) -> Result<(), QaaError> {
         if marked.len() == self.amps.len() {
             Ok(())
         } else {
-            Err(Error::InvalidArgument)
+            Err(QaaError::SizeMismatch { state: self.amps.len(), marked: marked.len() })
         }
+    }
+
+    /// `N - 2m`, the sum of the signs: exact in integers, rounded once to `f32` (so exact for
+    /// registers up to `2^24` entries, correctly rounded up to [`MAX_QUBITS`]).
+    fn unmarked_minus_marked(&self, marked: &MarkedSet<'_>) -> f32 {
+        (self.amps.len() as i64 - 2 * marked.count() as i64) as f32
     }
 
     /// `sum_i s_i a_i` with `s_i = -1` on marked entries.
@@ -213,7 +219,7 @@ impl<'a> StateVector<'a> {
     }
 
     /// The phase oracle alone: negate every marked amplitude.
-    pub fn phase_oracle(&mut self, marked: &MarkedSet<'_>) -> Result<(), Error> {
+    pub fn phase_oracle(&mut self, marked: &MarkedSet<'_>) -> Result<(), QaaError> {
         self.check(marked)?;
         self.is_uniform = false;
         for (i, a) in self.amps.iter_mut().enumerate() {
@@ -257,22 +263,20 @@ impl<'a> StateVector<'a> {
             }
             c.push(lanes_total(&re, &im));
         }
-        // N - 2m, exact in f32 for every register up to 2^24 entries.
-        let unmarked_minus_marked = self.amps.len() as f32 - 2.0 * marked.count() as f32;
-        two_mean * unmarked_minus_marked - c.total()
+        two_mean * self.unmarked_minus_marked(marked) - c.total()
     }
 
     /// Apply the Grover iterate `Q` `k` times (Alg. 2 lines 12-14; Alg. 1 lines 9-11).
     /// `k` iterates are `k` oracle calls in SPEC 3's accounting; the caller counts them.
-    pub fn grover(&mut self, marked: &MarkedSet<'_>, k: u32) -> Result<(), Error> {
+    pub fn grover(&mut self, marked: &MarkedSet<'_>, k: u32) -> Result<(), QaaError> {
         self.check(marked)?;
         if k == 0 {
             return Ok(());
         }
         let scale = 2.0 / self.amps.len() as f32;
         let mut sum = if self.is_uniform {
-            // N - 2m copies of 1/sqrt(N), exact in f32 up to 2^24 entries.
-            Amp::new((self.amps.len() as f32 - 2.0 * marked.count() as f32) * self.uniform_amplitude(), 0.0)
+            // N - 2m copies of 1/sqrt(N).
+            Amp::new(self.unmarked_minus_marked(marked) * self.uniform_amplitude(), 0.0)
         } else {
             self.signed_sum(marked)
         };
@@ -284,7 +288,7 @@ impl<'a> StateVector<'a> {
     }
 
     /// Probability of measuring a marked entry, `sum_{i marked} |a_i|^2`.
-    pub fn probability(&self, marked: &MarkedSet<'_>) -> Result<f32, Error> {
+    pub fn probability(&self, marked: &MarkedSet<'_>) -> Result<f32, QaaError> {
         self.check(marked)?;
         let mut c = Cascade::new();
         for (block, words) in self.amps.chunks(BLOCK).zip(marked.words().chunks(BLOCK / 32)) {
@@ -314,11 +318,11 @@ impl<'a> StateVector<'a> {
     /// Born-rule measurement: one basis state drawn with probability `|a_i|^2 / sum |a|^2`
     /// from one [`Rng::unit_f64`] draw (cumulative sums in `f64`, so no `f32` drift for large
     /// `N`). Does not collapse the stored state, so repeated calls are repeated shots of the
-    /// same preparation. A zero state is [`Error::InvalidArgument`].
-    pub fn measure(&self, rng: &mut Rng) -> Result<usize, Error> {
+    /// same preparation. A zero state is [`QaaError::ZeroState`].
+    pub fn measure(&self, rng: &mut Rng) -> Result<usize, QaaError> {
         let total: f64 = self.amps.iter().map(|a| f64::from(a.norm_sqr())).sum();
         if total.is_nan() || total <= 0.0 {
-            return Err(Error::InvalidArgument);
+            return Err(QaaError::ZeroState);
         }
         let target = rng.unit_f64() * total;
         let mut cum = 0.0f64;
@@ -337,55 +341,10 @@ impl<'a> StateVector<'a> {
     }
 }
 
-/// The two-amplitude model: for a phase oracle the state stays
-/// `g sum_{marked} |i> + b sum_{unmarked} |i>`, so two numbers (kept in `f64`) describe it
-/// exactly. `O(1)` per iterate; used as a fast path and to cross-check [`StateVector`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TwoAmplitude {
-    n: f64,
-    m: f64,
-    /// Amplitude of each marked entry.
-    pub good: f64,
-    /// Amplitude of each unmarked entry.
-    pub bad: f64,
-}
-
-impl TwoAmplitude {
-    /// Uniform start over `n` entries with `m` marked (`m > n` or `n = 0` is
-    /// [`Error::InvalidArgument`]).
-    pub fn new(n: u64, m: u64) -> Result<Self, Error> {
-        if n == 0 || m > n {
-            return Err(Error::InvalidArgument);
-        }
-        let a = 1.0 / math::f64m::sqrt(n as f64);
-        Ok(TwoAmplitude { n: n as f64, m: m as f64, good: a, bad: a })
-    }
-
-    /// One Grover iterate: oracle (`good -> -good`), then inversion about the mean.
-    pub fn iterate(&mut self) {
-        let g = -self.good;
-        let mean = (self.m * g + (self.n - self.m) * self.bad) / self.n;
-        self.good = 2.0 * mean - g;
-        self.bad = 2.0 * mean - self.bad;
-    }
-
-    /// `k` iterates.
-    pub fn iterate_k(&mut self, k: u32) {
-        for _ in 0..k {
-            self.iterate();
-        }
-    }
-
-    /// Probability of measuring a marked entry, `m g^2`.
-    pub fn probability(&self) -> f64 {
-        self.m * self.good * self.good
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::marked::words_for;
+    use crate::quantum::{words_for, TwoAmplitude};
 
     #[test]
     fn paper_example_n10_m5_k11() {
@@ -427,12 +386,19 @@ mod tests {
     #[test]
     fn capacity_and_mismatch_are_errors() {
         let mut buf = [Amp::new(0.0, 0.0); 8];
-        assert_eq!(StateVector::new(&mut buf, 4).unwrap_err(), Error::CapacityExceeded);
+        assert_eq!(
+            StateVector::new(&mut buf, 4).unwrap_err(),
+            QaaError::BufferTooSmall { need: 16, have: 8 }
+        );
+        assert_eq!(
+            StateVector::new(&mut buf, 27).unwrap_err(),
+            QaaError::TooManyQubits { qubits: 27, max: 26 }
+        );
         let mut words = [0u32; 1];
         let m = MarkedSet::new(&mut words, 4).unwrap();
         let mut s = StateVector::new(&mut buf, 3).unwrap();
-        assert_eq!(s.grover(&m, 1), Err(Error::InvalidArgument));
-        assert_eq!(TwoAmplitude::new(4, 5), Err(Error::InvalidArgument));
+        assert_eq!(s.grover(&m, 1), Err(QaaError::SizeMismatch { state: 8, marked: 4 }));
+        assert_eq!(TwoAmplitude::new(4, 5), Err(QaaError::BadCount));
     }
 
     #[test]

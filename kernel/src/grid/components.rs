@@ -8,9 +8,9 @@
 //! get [`NO_COMPONENT`]. Time is `O(W H α)`, memory is what the caller lends: one `u32` per
 //! cell for labels and one per component for sizes ([`max_components`] bounds the latter).
 
-use crate::lattice::{Cell, Lattice};
+use super::{Cell, Grid, GridError};
+use crate::point::Point;
 use crate::rng::Rng;
-use crate::Error;
 
 /// Label of a blocked cell.
 pub const NO_COMPONENT: u32 = u32::MAX;
@@ -30,23 +30,24 @@ pub struct Components<'a> {
     width: u32,
 }
 
-fn find(labels: &mut [u32], mut i: u32) -> Result<u32, Error> {
+fn find(labels: &mut [u32], mut i: u32) -> Result<u32, GridError> {
     // Path halving; each step strictly decreases i, so `len` steps always suffice.
     for _ in 0..labels.len() {
-        let p = *labels.get(i as usize).ok_or(Error::OutOfBounds)?;
+        let p = *labels.get(i as usize).ok_or(GridError::CellOutside)?;
         if p == i {
             return Ok(i);
         }
-        let gp = *labels.get(p as usize).ok_or(Error::OutOfBounds)?;
+        let gp = *labels.get(p as usize).ok_or(GridError::CellOutside)?;
         if let Some(slot) = labels.get_mut(i as usize) {
             *slot = gp;
         }
         i = gp;
     }
-    Err(Error::BudgetExhausted)
+    // Not reached: each step strictly decreases `i`.
+    Err(GridError::CellOutside)
 }
 
-fn union(labels: &mut [u32], a: u32, b: u32) -> Result<(), Error> {
+fn union(labels: &mut [u32], a: u32, b: u32) -> Result<(), GridError> {
     let ra = find(labels, a)?;
     let rb = find(labels, b)?;
     let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
@@ -62,35 +63,36 @@ fn union(labels: &mut [u32], a: u32, b: u32) -> Result<(), Error> {
 ///
 /// `labels` needs at least `W * H` entries and `sizes` at least as many as there are
 /// components (always enough: [`max_components`]`(W * H)`); shorter buffers are
-/// [`Error::CapacityExceeded`].
-pub fn label_components<'a, const WORDS: usize>(
-    lattice: &Lattice<WORDS>,
+/// [`GridError::BufferTooSmall`].
+pub fn label_components<'a, G: Grid + ?Sized>(
+    grid: &G,
     labels: &'a mut [u32],
     sizes: &'a mut [u32],
-) -> Result<Components<'a>, Error> {
-    let n = lattice.cells();
-    let w = lattice.width() as usize;
+) -> Result<Components<'a>, GridError> {
+    let n = grid.cells();
+    let w = grid.width() as usize;
     if n >= RESOLVED as usize {
-        return Err(Error::CapacityExceeded);
+        return Err(GridError::TooLarge { need: n, have: RESOLVED as usize - 1 });
     }
-    let labels = labels.get_mut(..n).ok_or(Error::CapacityExceeded)?;
+    let have = labels.len();
+    let labels = labels.get_mut(..n).ok_or(GridError::BufferTooSmall { need: n, have })?;
     for (i, slot) in labels.iter_mut().enumerate() {
-        *slot = if lattice.blocked_index(i) { NO_COMPONENT } else { i as u32 };
+        *slot = if grid.is_free_index(i) { i as u32 } else { NO_COMPONENT };
     }
     for i in 0..n {
-        if lattice.blocked_index(i) {
+        if !grid.is_free_index(i) {
             continue;
         }
-        if i.checked_rem(w).unwrap_or(0) != 0 && !lattice.blocked_index(i - 1) {
+        if i.checked_rem(w).unwrap_or(0) != 0 && grid.is_free_index(i - 1) {
             union(labels, (i - 1) as u32, i as u32)?;
         }
-        if i >= w && !lattice.blocked_index(i - w) {
+        if i >= w && grid.is_free_index(i - w) {
             union(labels, (i - w) as u32, i as u32)?;
         }
     }
     let mut count: u32 = 0;
     for i in 0..n {
-        let p = *labels.get(i).ok_or(Error::OutOfBounds)?;
+        let p = *labels.get(i).ok_or(GridError::CellOutside)?;
         if p == NO_COMPONENT {
             continue;
         }
@@ -98,13 +100,15 @@ pub fn label_components<'a, const WORDS: usize>(
             count += 1;
             RESOLVED | (count - 1)
         } else {
-            *labels.get(p as usize).ok_or(Error::OutOfBounds)?
+            *labels.get(p as usize).ok_or(GridError::CellOutside)?
         };
         if let Some(slot) = labels.get_mut(i) {
             *slot = resolved;
         }
     }
-    let sizes = sizes.get_mut(..count as usize).ok_or(Error::CapacityExceeded)?;
+    let have = sizes.len();
+    let sizes =
+        sizes.get_mut(..count as usize).ok_or(GridError::BufferTooSmall { need: count as usize, have })?;
     sizes.iter_mut().for_each(|s| *s = 0);
     for slot in labels.iter_mut() {
         if *slot != NO_COMPONENT {
@@ -114,7 +118,7 @@ pub fn label_components<'a, const WORDS: usize>(
             }
         }
     }
-    Ok(Components { labels, sizes, width: lattice.width() })
+    Ok(Components { labels, sizes, width: grid.width() })
 }
 
 impl Components<'_> {
@@ -156,35 +160,35 @@ impl Components<'_> {
 
     /// A uniformly random cell of component `id`: one [`Rng::below`] draw over its size,
     /// then a row-major scan to that cell.
-    pub fn random_cell(&self, id: u32, rng: &mut Rng) -> Result<Cell, Error> {
-        let size = *self.sizes.get(id as usize).ok_or(Error::InvalidArgument)?;
+    pub fn random_cell(&self, id: u32, rng: &mut Rng) -> Result<Cell, GridError> {
+        let size = *self.sizes.get(id as usize).ok_or(GridError::NoSuchComponent)?;
         let mut k = rng.below(u64::from(size))?;
         for (i, &l) in self.labels.iter().enumerate() {
             if l == id {
                 if k == 0 {
                     let w = self.width as usize;
-                    let x = i.checked_rem(w).ok_or(Error::InvalidArgument)?;
-                    let y = i.checked_div(w).ok_or(Error::InvalidArgument)?;
+                    let x = i.checked_rem(w).ok_or(GridError::ZeroSize)?;
+                    let y = i.checked_div(w).ok_or(GridError::ZeroSize)?;
                     return Ok((x as u32, y as u32));
                 }
                 k -= 1;
             }
         }
-        Err(Error::InvalidArgument)
+        Err(GridError::NoSuchComponent)
     }
 
     /// A uniformly random point of component `id` (a random cell, then a uniform point in it;
-    /// see [`crate::sample::point_in_cell`]).
-    pub fn random_point(&self, id: u32, rng: &mut Rng) -> Result<(f32, f32), Error> {
+    /// see [`super::sample::point_in_cell`]).
+    pub fn random_point(&self, id: u32, rng: &mut Rng) -> Result<Point, GridError> {
         let cell = self.random_cell(id, rng)?;
-        Ok(crate::sample::point_in_cell(cell, rng))
+        Ok(super::sample::point_in_cell(cell, rng))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::Lattice32;
+    use crate::grid::Lattice32;
 
     #[test]
     fn checkerboard_and_bars() {
@@ -217,7 +221,10 @@ mod tests {
         assert_eq!(c.count(), 13);
         let mut few = [0u32; 12];
         let mut labels = [0u32; 25];
-        assert_eq!(label_components(&cb, &mut labels, &mut few).unwrap_err(), Error::CapacityExceeded);
+        assert_eq!(
+            label_components(&cb, &mut labels, &mut few).unwrap_err(),
+            GridError::BufferTooSmall { need: 13, have: 12 }
+        );
     }
 
     #[test]
@@ -233,8 +240,8 @@ mod tests {
         for _ in 0..200 {
             let (x, _) = c.random_cell(1, &mut rng).unwrap();
             assert!(x > 4);
-            let (px, py) = c.random_point(0, &mut rng).unwrap();
-            assert!(px < 4.0 && (0.0..8.0).contains(&py));
+            let p = c.random_point(0, &mut rng).unwrap();
+            assert!(p.x < 4.0 && (0.0..8.0).contains(&p.y));
         }
     }
 }

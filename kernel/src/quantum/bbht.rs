@@ -8,11 +8,9 @@
 //! When no entry is marked the search never succeeds, so every run has a budget of oracle
 //! calls and reports [`SearchStatus::BudgetExhausted`] when it runs out.
 
-use crate::marked::MarkedSet;
+use super::{MarkedSet, QaaError, StateVector};
 use crate::math::f64m;
-use crate::qaa::StateVector;
 use crate::rng::Rng;
-use crate::Error;
 
 /// BBHT's growth factor `lambda` (any value in `(1, 4/3)` works; the paper and SPEC use 6/5).
 pub const LAMBDA: f64 = 6.0 / 5.0;
@@ -48,9 +46,9 @@ pub fn search(
     marked: &MarkedSet<'_>,
     budget: u64,
     rng: &mut Rng,
-) -> Result<SearchOutcome, Error> {
+) -> Result<SearchOutcome, QaaError> {
     if marked.len() != state.len() {
-        return Err(Error::InvalidArgument);
+        return Err(QaaError::SizeMismatch { state: state.len(), marked: marked.len() });
     }
     let sqrt_n = f64m::sqrt(state.len() as f64);
     let mut m = 1.0f64;

@@ -12,7 +12,7 @@
 //! 1-based line number and what was wrong. Line ends may be `\n` or `\r\n`; blank lines after
 //! the last row are allowed.
 
-use crate::lattice::Lattice;
+use super::{BitGrid, Grid};
 use core::fmt;
 
 /// What was wrong with a `.map` file.
@@ -54,8 +54,10 @@ pub enum MapErrorKind {
     },
     /// A non-blank line after the `H`-th row.
     ExtraRow,
-    /// `W x H` exceeds this build's lattice capacity (or a side is over 65535).
+    /// `W x H` exceeds the lattice's capacity (or a side is over 65535).
     TooLarge,
+    /// A second `height` or `width` line.
+    DuplicateHeader,
 }
 
 /// A `.map` parse error: the 1-based line it was found on and what was wrong.
@@ -89,7 +91,8 @@ impl fmt::Display for MapError {
                 write!(f, "file ends after {found} map rows, fewer than `height`")
             }
             MapErrorKind::ExtraRow => f.write_str("extra row after the last map row"),
-            MapErrorKind::TooLarge => f.write_str("map is larger than this build's capacity"),
+            MapErrorKind::TooLarge => f.write_str("map is larger than the lattice's capacity"),
+            MapErrorKind::DuplicateHeader => f.write_str("`height` or `width` given twice"),
         }
     }
 }
@@ -105,6 +108,13 @@ pub struct MapHeader {
     pub height: u32,
     /// 1-based number of the `map` line (= 0-based index of the first row).
     first_row: u32,
+}
+
+impl MapHeader {
+    /// 1-based number of the `map` line (where a size error is reported).
+    pub fn map_line(&self) -> u32 {
+        self.first_row
+    }
 }
 
 /// Lines of a byte slice with their 1-based numbers, `\r` stripped.
@@ -160,10 +170,16 @@ pub fn parse_header(bytes: &[u8]) -> Result<MapHeader, MapError> {
             let width = width.ok_or(MapError { line: n, kind: MapErrorKind::MissingWidth })?;
             return Ok(MapHeader { width, height, first_row: n });
         }
-        if let Some(rest) = t.strip_prefix(b"height") {
-            height = Some(parse_number(rest).ok_or(MapError { line: n, kind: MapErrorKind::BadNumber })?);
-        } else if let Some(rest) = t.strip_prefix(b"width") {
-            width = Some(parse_number(rest).ok_or(MapError { line: n, kind: MapErrorKind::BadNumber })?);
+        let slot = match (t.strip_prefix(b"height"), t.strip_prefix(b"width")) {
+            (Some(rest), _) => Some((&mut height, rest)),
+            (None, Some(rest)) => Some((&mut width, rest)),
+            (None, None) => None,
+        };
+        if let Some((slot, rest)) = slot {
+            if slot.is_some() {
+                return Err(MapError { line: n, kind: MapErrorKind::DuplicateHeader });
+            }
+            *slot = Some(parse_number(rest).ok_or(MapError { line: n, kind: MapErrorKind::BadNumber })?);
         } else {
             return Err(MapError { line: n, kind: MapErrorKind::UnknownHeader });
         }
@@ -172,10 +188,11 @@ pub fn parse_header(bytes: &[u8]) -> Result<MapHeader, MapError> {
     Err(MapError { line: last.max(1), kind })
 }
 
-/// Parse a `.map` file into `lattice` (resized to the file's `W x H`).
-pub fn parse_map<const WORDS: usize>(
+/// Parse a `.map` file into `lattice` (resized to the file's `W x H`; any word storage with
+/// room for it: a fixed [`super::Lattice`], lent words, or a host `Vec`).
+pub fn parse_map<S: AsRef<[u32]> + AsMut<[u32]>>(
     bytes: &[u8],
-    lattice: &mut Lattice<WORDS>,
+    lattice: &mut BitGrid<S>,
 ) -> Result<MapHeader, MapError> {
     let header = parse_header(bytes)?;
     lattice
@@ -221,13 +238,13 @@ pub fn parse_map<const WORDS: usize>(
     Ok(header)
 }
 
-/// Write `lattice` in the `.map` format (`type octile`, `.` free, `@` blocked, `\n` endings).
+/// Write any grid in the `.map` format (`type octile`, `.` free, `@` blocked, `\n` endings).
 /// [`parse_map`] reads back exactly the same lattice.
-pub fn write_map<const WORDS: usize, O: fmt::Write>(lattice: &Lattice<WORDS>, out: &mut O) -> fmt::Result {
-    write!(out, "type octile\nheight {}\nwidth {}\nmap\n", lattice.height(), lattice.width())?;
-    for y in 0..lattice.height() {
-        for x in 0..lattice.width() {
-            let c = if lattice.is_blocked(x, y).unwrap_or(true) { '@' } else { '.' };
+pub fn write_map<G: Grid + ?Sized, O: fmt::Write>(grid: &G, out: &mut O) -> fmt::Result {
+    write!(out, "type octile\nheight {}\nwidth {}\nmap\n", grid.height(), grid.width())?;
+    for y in 0..grid.height() {
+        for x in 0..grid.width() {
+            let c = if grid.is_free(i64::from(x), i64::from(y)) { '.' } else { '@' };
             out.write_char(c)?;
         }
         out.write_char('\n')?;
@@ -238,7 +255,7 @@ pub fn write_map<const WORDS: usize, O: fmt::Write>(lattice: &Lattice<WORDS>, ou
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::Lattice32;
+    use crate::grid::Lattice32;
 
     #[test]
     fn parses_and_reports_lines() {
@@ -246,7 +263,7 @@ mod tests {
         let ok = b"type octile\r\nheight 2\r\nwidth 3\r\nmap\r\n.@T\r\nGSO\r\n\r\n";
         let h = parse_map(ok, &mut l).unwrap();
         assert_eq!((h.width, h.height), (3, 2));
-        assert!(l.is_blocked(1, 0).unwrap() && l.is_blocked(2, 0).unwrap() && l.is_blocked(2, 1).unwrap());
+        assert!(l.is_blocked(1, 0) && l.is_blocked(2, 0) && l.is_blocked(2, 1));
         assert_eq!(l.blocked_count(), 3);
 
         let bad = b"type octile\nheight 2\nwidth 3\nmap\n.@.\n.x.\n";
@@ -268,6 +285,10 @@ mod tests {
         assert_eq!(
             parse_header(b"type octile\nwidth 3\nmap\n").unwrap_err().kind,
             MapErrorKind::MissingHeight
+        );
+        assert_eq!(
+            parse_header(b"type octile\nheight 3\nheight 4\nwidth 3\nmap\n").unwrap_err(),
+            MapError { line: 3, kind: MapErrorKind::DuplicateHeader }
         );
     }
 }

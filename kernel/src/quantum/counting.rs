@@ -11,9 +11,9 @@
 //! [`Rng::unit_f64`] draw, and returns `m~ = N sin^2(pi y / T)`. Its cost in SPEC 3's
 //! accounting is `2^t - 1` oracle calls (controlled `Q^{2^j}` for `j < t`).
 
+use super::QaaError;
 use crate::math::f64m;
 use crate::rng::Rng;
-use crate::Error;
 
 /// Most precision qubits accepted (`2^MAX_PRECISION` outcomes are summed per call).
 pub const MAX_PRECISION: u32 = 20;
@@ -43,11 +43,19 @@ fn fejer(d: f64, t_outcomes: f64) -> f64 {
     (num * num) / (t_outcomes * t_outcomes * den * den)
 }
 
-/// Probability of outcome `y` when counting `m` of `n` with `t` precision qubits.
-pub fn outcome_probability(n: u64, m: u64, t: u32, y: u32) -> Result<f64, Error> {
-    if n == 0 || m > n || t == 0 || t > MAX_PRECISION {
-        return Err(Error::InvalidArgument);
+fn check(n: u64, m: u64, t: u32) -> Result<(), QaaError> {
+    if t == 0 || t > MAX_PRECISION {
+        return Err(QaaError::PrecisionOutOfRange { bits: t, max: MAX_PRECISION });
     }
+    if n == 0 || m > n {
+        return Err(QaaError::BadCount);
+    }
+    Ok(())
+}
+
+/// Probability of outcome `y` when counting `m` of `n` with `t` precision qubits.
+pub fn outcome_probability(n: u64, m: u64, t: u32, y: u32) -> Result<f64, QaaError> {
+    check(n, m, t)?;
     let big_t = (1u64 << t) as f64;
     let theta = libm::asin(f64m::sqrt(m as f64 / n as f64));
     let phi = theta / PI;
@@ -57,10 +65,8 @@ pub fn outcome_probability(n: u64, m: u64, t: u32, y: u32) -> Result<f64, Error>
 
 /// Run quantum counting on a database of `n` entries of which `m` are marked (the true `m`
 /// is what the simulator knows; the algorithm only sees the sampled outcome).
-pub fn count(n: u64, m: u64, t: u32, rng: &mut Rng) -> Result<CountEstimate, Error> {
-    if n == 0 || m > n || t == 0 || t > MAX_PRECISION {
-        return Err(Error::InvalidArgument);
-    }
+pub fn count(n: u64, m: u64, t: u32, rng: &mut Rng) -> Result<CountEstimate, QaaError> {
+    check(n, m, t)?;
     let outcomes = 1u32 << t;
     let target = rng.unit_f64();
     let mut cum = 0.0f64;

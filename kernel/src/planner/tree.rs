@@ -1,11 +1,46 @@
-//! The planner's tree: at most `M` nodes (a compile-time capacity) with parent indices.
+//! The planner's tree (paper section IV-A): at most `M` nodes (a compile-time capacity) with parent indices.
 //!
 //! Node 0 is the root and its own parent; every other node's parent has a smaller index
 //! (nodes are only ever appended), so `parents[i] < i` for `i > 0` (SPEC section 5).
 
 use crate::point::Point;
-use crate::Error;
+use core::fmt;
 use heapless::Vec;
+
+/// Why the tree refused an operation.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum TreeError {
+    /// The capacity `M` is 0 or over 65536 (parent indices are `u16`).
+    BadCapacity,
+    /// No more nodes fit.
+    Full,
+    /// A node (or parent) index that is not in the tree.
+    UnknownNode,
+    /// The output slice is shorter than the path.
+    OutputTooShort {
+        /// Path length.
+        need: usize,
+        /// Slice length.
+        have: usize,
+    },
+}
+
+impl fmt::Display for TreeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TreeError::BadCapacity => f.write_str("tree capacity must be between 1 and 65536"),
+            TreeError::Full => f.write_str("the tree is full"),
+            TreeError::UnknownNode => f.write_str("no such node in the tree"),
+            TreeError::OutputTooShort { need, have } => {
+                write!(f, "path of {need} nodes does not fit in {have}")
+            }
+        }
+    }
+}
+
+impl core::error::Error for TreeError {}
 
 /// Nearest-parent metric (paper section IV-A uses Euclidean; the authors' code used L1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -37,15 +72,25 @@ pub struct Tree<const M: usize> {
 }
 
 impl<const M: usize> Tree<M> {
-    /// A tree holding only `root`. `M = 0` or `M > 65536` is [`Error::CapacityExceeded`].
-    pub fn new(root: Point) -> Result<Self, Error> {
+    /// A tree holding only `root`. `M = 0` or `M > 65536` is [`TreeError::BadCapacity`].
+    pub fn new(root: Point) -> Result<Self, TreeError> {
         if M == 0 || M > 1 << 16 {
-            return Err(Error::CapacityExceeded);
+            return Err(TreeError::BadCapacity);
         }
         let mut t = Tree { nodes: Vec::new(), parents: Vec::new() };
-        t.nodes.push(root).map_err(|_| Error::CapacityExceeded)?;
-        t.parents.push(0).map_err(|_| Error::CapacityExceeded)?;
+        t.nodes.push(root).map_err(|_| TreeError::BadCapacity)?;
+        t.parents.push(0).map_err(|_| TreeError::BadCapacity)?;
         Ok(t)
+    }
+
+    /// The root (node 0).
+    pub fn root(&self) -> Point {
+        self.nodes.first().copied().unwrap_or_default()
+    }
+
+    /// Node `i`.
+    pub fn node(&self, i: u16) -> Result<Point, TreeError> {
+        self.nodes.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
     }
 
     /// Number of nodes.
@@ -73,15 +118,15 @@ impl<const M: usize> Tree<M> {
         &self.parents
     }
 
-    /// Append `node` under `parent` ([`Error::InvalidArgument`] for an unknown parent,
-    /// [`Error::CapacityExceeded`] when full). Returns the new node's index.
-    pub fn push(&mut self, node: Point, parent: u16) -> Result<u16, Error> {
+    /// Append `node` under `parent` ([`TreeError::UnknownNode`] for an unknown parent,
+    /// [`TreeError::Full`] when full). Returns the new node's index.
+    pub fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError> {
         if usize::from(parent) >= self.nodes.len() {
-            return Err(Error::InvalidArgument);
+            return Err(TreeError::UnknownNode);
         }
         let index = self.nodes.len() as u16;
-        self.nodes.push(node).map_err(|_| Error::CapacityExceeded)?;
-        self.parents.push(parent).map_err(|_| Error::CapacityExceeded)?;
+        self.nodes.push(node).map_err(|_| TreeError::Full)?;
+        self.parents.push(parent).map_err(|_| TreeError::Full)?;
         Ok(index)
     }
 
@@ -100,11 +145,11 @@ impl<const M: usize> Tree<M> {
     }
 
     /// Write the path root -> `node` into `out`; returns its length.
-    /// [`Error::InvalidArgument`] for an unknown node, [`Error::CapacityExceeded`] if `out`
+    /// [`TreeError::UnknownNode`] for an unknown node, [`TreeError::OutputTooShort`] if `out`
     /// is too short.
-    pub fn path(&self, node: u16, out: &mut [Point]) -> Result<usize, Error> {
+    pub fn path(&self, node: u16, out: &mut [Point]) -> Result<usize, TreeError> {
         if usize::from(node) >= self.nodes.len() {
-            return Err(Error::InvalidArgument);
+            return Err(TreeError::UnknownNode);
         }
         // Count the depth first (parents strictly decrease, so at most len steps).
         let mut depth = 1usize;
@@ -113,14 +158,15 @@ impl<const M: usize> Tree<M> {
             if i == 0 {
                 break;
             }
-            i = self.parents.get(usize::from(i)).copied().ok_or(Error::InvalidArgument)?;
+            i = self.parents.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
             depth += 1;
         }
-        let out = out.get_mut(..depth).ok_or(Error::CapacityExceeded)?;
+        let have = out.len();
+        let out = out.get_mut(..depth).ok_or(TreeError::OutputTooShort { need: depth, have })?;
         let mut i = node;
         for slot in out.iter_mut().rev() {
-            *slot = self.nodes.get(usize::from(i)).copied().ok_or(Error::InvalidArgument)?;
-            i = self.parents.get(usize::from(i)).copied().ok_or(Error::InvalidArgument)?;
+            *slot = self.nodes.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
+            i = self.parents.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
         }
         Ok(depth)
     }
@@ -138,15 +184,15 @@ mod tests {
         // From (0, 0): b is nearer in L2 (2.83 < 3) but farther in L1 (4 > 3).
         assert_eq!(t.nearest(Point::new(0.0, 0.0), Metric::L2), b);
         assert_eq!(t.nearest(Point::new(0.0, 0.0), Metric::L1), a);
-        assert_eq!(t.push(Point::new(1.0, 1.0), 9), Err(Error::InvalidArgument));
+        assert_eq!(t.push(Point::new(1.0, 1.0), 9), Err(TreeError::UnknownNode));
         t.push(Point::new(1.0, 1.0), 0).unwrap();
         assert!(t.is_full());
-        assert_eq!(t.push(Point::new(1.0, 1.0), 0), Err(Error::CapacityExceeded));
+        assert_eq!(t.push(Point::new(1.0, 1.0), 0), Err(TreeError::Full));
         let mut out = [Point::default(); 4];
         assert_eq!(t.path(b, &mut out).unwrap(), 3);
         assert_eq!(&out[..3], &[Point::new(10.0, 10.0), Point::new(3.0, 0.0), Point::new(2.0, 2.0)]);
         let mut short = [Point::default(); 2];
-        assert_eq!(t.path(b, &mut short), Err(Error::CapacityExceeded));
+        assert_eq!(t.path(b, &mut short), Err(TreeError::OutputTooShort { need: 3, have: 2 }));
         assert!(Tree::<0>::new(Point::default()).is_err());
     }
 }

@@ -1,16 +1,16 @@
 //! Random lattices from `(W, H, r, seed)` (SPEC section 1).
 //!
 //! * [`Generator::Exact`] (default): exactly `round(r W H)` distinct cells blocked, uniformly
-//!   without replacement, as the paper's authors ran it. Robert Floyd's sampling algorithm
+//!   without replacement. (The authors' code places `floor(r W H)` and never blocks the two
+//!   corner cells; SPEC 1 names that variant `authors`.) Robert Floyd's sampling algorithm
 //!   uses the lattice's own bits as the "already chosen" set, so it needs no extra memory and
 //!   draws exactly `round(r W H)` integers. `round` is computed in `f64`
 //!   (half away from zero).
 //! * [`Generator::Bernoulli`]: every cell blocked independently with probability `r` (the
 //!   paper's text), one [`Rng::chance`] per cell in row-major order.
 
-use crate::lattice::Lattice;
+use super::{BitGrid, GridError};
 use crate::rng::Rng;
-use crate::Error;
 
 /// Which random-lattice model to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -24,30 +24,30 @@ pub enum Generator {
 }
 
 /// Number of cells [`Generator::Exact`] blocks: `round(r * cells)`.
-pub fn exact_blocked_count(r: f32, cells: usize) -> Result<usize, Error> {
+pub fn exact_blocked_count(r: f32, cells: usize) -> Result<usize, GridError> {
     check_concentration(r)?;
     let k = crate::math::f64m::round(f64::from(r) * cells as f64);
     Ok((k as usize).min(cells))
 }
 
-fn check_concentration(r: f32) -> Result<(), Error> {
+fn check_concentration(r: f32) -> Result<(), GridError> {
     if (0.0..=1.0).contains(&r) {
         Ok(())
     } else {
-        Err(Error::InvalidArgument)
+        Err(GridError::ConcentrationOutOfRange)
     }
 }
 
 /// Fill `lattice` (resized to `width x height`) with a random lattice of concentration `r`.
-/// `r` outside `[0, 1]` or NaN is [`Error::InvalidArgument`].
-pub fn random_lattice<const WORDS: usize>(
-    lattice: &mut Lattice<WORDS>,
+/// `r` outside `[0, 1]` or NaN is [`GridError::ConcentrationOutOfRange`].
+pub fn random_lattice<S: AsRef<[u32]> + AsMut<[u32]>>(
+    lattice: &mut BitGrid<S>,
     width: u32,
     height: u32,
     r: f32,
     generator: Generator,
     rng: &mut Rng,
-) -> Result<(), Error> {
+) -> Result<(), GridError> {
     check_concentration(r)?;
     lattice.reset(width, height)?;
     let n = lattice.cells();
@@ -57,7 +57,7 @@ pub fn random_lattice<const WORDS: usize>(
             // Floyd: for j in n-k..n, pick t in [0, j]; block t, or j if t is taken.
             for j in (n - k)..n {
                 let t = rng.below(j as u64 + 1)? as usize;
-                let pick = if lattice.blocked_index(t) { j } else { t };
+                let pick = if lattice.is_blocked_index(t) { j } else { t };
                 lattice.set_blocked_index(pick, true)?;
             }
         }
@@ -75,7 +75,7 @@ pub fn random_lattice<const WORDS: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::Lattice72;
+    use crate::grid::Lattice72;
 
     #[test]
     fn exact_blocks_exactly() {
@@ -87,12 +87,12 @@ mod tests {
         }
         assert_eq!(
             random_lattice(&mut l, 72, 72, f32::NAN, Generator::Exact, &mut rng),
-            Err(Error::InvalidArgument)
+            Err(GridError::ConcentrationOutOfRange)
         );
-        assert_eq!(
+        assert!(matches!(
             random_lattice(&mut l, 73, 72, 0.5, Generator::Exact, &mut rng),
-            Err(Error::CapacityExceeded)
-        );
+            Err(GridError::TooLarge { .. })
+        ));
     }
 
     #[test]

@@ -7,10 +7,9 @@
 //! 4-connectivity). A crossing exactly at the end point (`s = inf` for the LTI curve, `u = 1`
 //! for a segment) still enters the end point's cell, so the end cell is always checked.
 
-use crate::lattice::{Cell, Lattice};
+use super::{Cell, Grid, GridError};
 use crate::math;
 use crate::point::Point;
-use crate::Error;
 
 /// How crossing times are computed on one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,11 +73,11 @@ impl Axis {
     }
 }
 
-/// Whether every cell entered going from `p` to `t` is inside `lattice` and free, given that
+/// Whether every cell entered going from `p` to `t` is inside `grid` and free, given that
 /// `start` (the cell of `p`) is. Each iteration consumes at least one crossing, and there are
 /// at most `W + H` of them, so the loop's budget is never the reason it ends.
-pub(crate) fn free_walk<const W: usize>(
-    lattice: &Lattice<W>,
+pub(crate) fn free_walk<G: Grid + ?Sized>(
+    grid: &G,
     clock_x: Clock,
     clock_y: Clock,
     p: Point,
@@ -88,7 +87,7 @@ pub(crate) fn free_walk<const W: usize>(
     let mut ax = Axis::new(p.x, t.x, clock_x);
     let mut ay = Axis::new(p.y, t.y, clock_y);
     let (mut cx, mut cy) = (i64::from(start.0), i64::from(start.1));
-    let budget = lattice.width() + lattice.height() + 2;
+    let budget = grid.width() + grid.height() + 2;
     for _ in 0..budget {
         match (ax.next_time(), ay.next_time()) {
             (None, None) => return true,
@@ -109,7 +108,7 @@ pub(crate) fn free_walk<const W: usize>(
                     ay.advance();
                 } else {
                     // Through a grid corner: both side cells, then the diagonal one.
-                    if !lattice.is_free(cx + ax.dir, cy) || !lattice.is_free(cx, cy + ay.dir) {
+                    if !grid.is_free(cx + ax.dir, cy) || !grid.is_free(cx, cy + ay.dir) {
                         return false;
                     }
                     cx += ax.dir;
@@ -119,7 +118,7 @@ pub(crate) fn free_walk<const W: usize>(
                 }
             }
         }
-        if !lattice.is_free(cx, cy) {
+        if !grid.is_free(cx, cy) {
             return false;
         }
     }
@@ -128,20 +127,20 @@ pub(crate) fn free_walk<const W: usize>(
 }
 
 /// Whether the straight segment `a -> b` enters only free cells inside the lattice (exact,
-/// corner-conservative). Points outside `[0, W) x [0, H)` are [`Error::OutOfBounds`].
-pub fn segment_free<const W: usize>(lattice: &Lattice<W>, a: Point, b: Point) -> Result<bool, Error> {
-    let start = lattice.cell_of(a.x, a.y)?;
-    lattice.cell_of(b.x, b.y)?;
-    if !lattice.is_free(i64::from(start.0), i64::from(start.1)) {
+/// corner-conservative). Points outside `[0, W) x [0, H)` are [`GridError::PointOutside`].
+pub fn segment_free<G: Grid + ?Sized>(grid: &G, a: Point, b: Point) -> Result<bool, GridError> {
+    let start = grid.cell_of(a)?;
+    grid.cell_of(b)?;
+    if !grid.is_free(i64::from(start.0), i64::from(start.1)) {
         return Ok(false);
     }
-    Ok(free_walk(lattice, Clock::Linear, Clock::Linear, a, b, start))
+    Ok(free_walk(grid, Clock::Linear, Clock::Linear, a, b, start))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::Lattice32;
+    use crate::grid::Lattice32;
 
     #[test]
     fn segments_respect_corners() {
@@ -151,6 +150,9 @@ mod tests {
         assert!(!segment_free(&l, Point::new(0.5, 0.5), Point::new(1.5, 1.5)).unwrap());
         assert!(segment_free(&l, Point::new(0.5, 1.5), Point::new(3.5, 3.5)).unwrap());
         assert!(!segment_free(&l, Point::new(0.5, 0.5), Point::new(3.5, 0.5)).unwrap());
-        assert_eq!(segment_free(&l, Point::new(0.5, 0.5), Point::new(4.5, 0.5)), Err(Error::OutOfBounds));
+        assert_eq!(
+            segment_free(&l, Point::new(0.5, 0.5), Point::new(4.5, 0.5)),
+            Err(GridError::PointOutside)
+        );
     }
 }

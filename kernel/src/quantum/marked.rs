@@ -4,7 +4,7 @@
 //! from a predicate evaluates it exactly once per entry and reports how many evaluations
 //! that took: the simulator's `oracle_evaluations`, never mixed into `oracle_calls`.
 
-use crate::Error;
+use super::QaaError;
 
 /// Words needed for `entries` bits.
 pub const fn words_for(entries: usize) -> usize {
@@ -21,42 +21,50 @@ pub struct MarkedSet<'a> {
 
 impl<'a> MarkedSet<'a> {
     /// An empty set over `len` entries; `words` needs [`words_for`]`(len)` words
-    /// ([`Error::CapacityExceeded`] otherwise).
-    pub fn new(words: &'a mut [u32], len: usize) -> Result<Self, Error> {
+    /// ([`QaaError::BufferTooSmall`] otherwise).
+    pub fn new(words: &'a mut [u32], len: usize) -> Result<Self, QaaError> {
         let need = words_for(len);
-        let words = words.get_mut(..need).ok_or(Error::CapacityExceeded)?;
+        let have = words.len();
+        let words = words.get_mut(..need).ok_or(QaaError::BufferTooSmall { need, have })?;
         words.iter_mut().for_each(|w| *w = 0);
         Ok(MarkedSet { words, len, count: 0 })
     }
 
     /// Mark exactly the entries where `pred(i)` is true, calling it once per entry in
-    /// order; returns the number of evaluations (`len`). A predicate error stops the build.
-    pub fn fill_from<F>(&mut self, mut pred: F) -> Result<u64, Error>
+    /// order; returns the number of evaluations (`len`). A predicate error stops the build and
+    /// is returned as it is.
+    pub fn fill_from<F, E>(&mut self, mut pred: F) -> Result<u64, E>
     where
-        F: FnMut(usize) -> Result<bool, Error>,
+        F: FnMut(usize) -> Result<bool, E>,
     {
         self.words.iter_mut().for_each(|w| *w = 0);
         self.count = 0;
         for i in 0..self.len {
             if pred(i)? {
-                self.insert(i)?;
+                self.mark(i);
             }
         }
         Ok(self.len as u64)
     }
 
-    /// Mark entry `i` ([`Error::OutOfBounds`] past the end).
-    pub fn insert(&mut self, i: usize) -> Result<(), Error> {
+    /// Mark entry `i` ([`QaaError::EntryOutside`] past the end).
+    pub fn insert(&mut self, i: usize) -> Result<(), QaaError> {
         if i >= self.len {
-            return Err(Error::OutOfBounds);
+            return Err(QaaError::EntryOutside);
         }
-        let w = self.words.get_mut(i / 32).ok_or(Error::OutOfBounds)?;
+        self.mark(i);
+        Ok(())
+    }
+
+    /// Mark entry `i < len` (a no-op past the words).
+    #[inline]
+    fn mark(&mut self, i: usize) {
+        let Some(w) = self.words.get_mut(i / 32) else { return };
         let bit = 1u32 << (i % 32);
         if *w & bit == 0 {
             *w |= bit;
             self.count += 1;
         }
-        Ok(())
     }
 
     /// Whether entry `i` is marked (`false` past the end).

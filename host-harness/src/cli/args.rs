@@ -1,0 +1,103 @@
+//! Value parsers and argument groups shared by several subcommands.
+
+use qrrt_kernel::grid::generate::Generator;
+use qrrt_kernel::oracle::LtiSystem;
+use qrrt_kernel::Point;
+
+/// A probability, rate or concentration: a number in `[0, 1]`.
+pub fn probability(s: &str) -> Result<f32, String> {
+    let v: f32 = s.trim().parse().map_err(|_| format!("expected a number in [0, 1], got {s:?}"))?;
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be in [0, 1], got {s}"))
+    }
+}
+
+/// A positive, finite number.
+pub fn positive(s: &str) -> Result<f32, String> {
+    let v: f32 = s.trim().parse().map_err(|_| format!("expected a positive number, got {s:?}"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be positive and finite, got {s}"))
+    }
+}
+
+/// A non-negative, finite number.
+pub fn non_negative(s: &str) -> Result<f32, String> {
+    let v: f32 = s.trim().parse().map_err(|_| format!("expected a number >= 0, got {s:?}"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be >= 0 and finite, got {s}"))
+    }
+}
+
+/// A point `x,y` of finite coordinates.
+pub fn point(s: &str) -> Result<Point, String> {
+    let (a, b) = s.split_once(',').ok_or_else(|| format!("expected x,y, got {s:?}"))?;
+    let x: f32 = a.trim().parse().map_err(|_| format!("bad number {a:?} in {s:?}"))?;
+    let y: f32 = b.trim().parse().map_err(|_| format!("bad number {b:?} in {s:?}"))?;
+    if !x.is_finite() || !y.is_finite() {
+        return Err(format!("coordinates must be finite, got {s:?}"));
+    }
+    Ok(Point::new(x, y))
+}
+
+/// A 2 x 2 matrix `m11,m12,m21,m22` of finite numbers.
+pub fn mat2(s: &str) -> Result<[[f32; 2]; 2], String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f32>().map_err(|_| format!("bad number {x:?} in matrix {s:?}")))
+        .collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [a, b, c, d] if v.iter().all(|x| x.is_finite()) => Ok([[*a, *b], [*c, *d]]),
+        _ => Err(format!("a matrix is 4 finite numbers m11,m12,m21,m22, got {s:?}")),
+    }
+}
+
+/// The oracle's plant and controller (SPEC 2); each matrix row-major as `m11,m12,m21,m22`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SystemArgs {
+    /// State matrix A (default: the paper's -1.5,-2,1,3).
+    #[arg(long = "a", value_parser = mat2, allow_hyphen_values = true)]
+    pub a: Option<[[f32; 2]; 2]>,
+    /// Input matrix B (default: 0.5,0.25,0,1).
+    #[arg(long = "b", value_parser = mat2, allow_hyphen_values = true)]
+    pub b: Option<[[f32; 2]; 2]>,
+    /// Feedback gain K (default: 1.9,-7.5,1,7).
+    #[arg(long = "k", value_parser = mat2, allow_hyphen_values = true)]
+    pub k: Option<[[f32; 2]; 2]>,
+}
+
+impl SystemArgs {
+    /// The system with the paper's matrices where none was given.
+    pub fn system(&self) -> LtiSystem {
+        let p = LtiSystem::PAPER;
+        LtiSystem { a: self.a.unwrap_or(p.a), b: self.b.unwrap_or(p.b), k: self.k.unwrap_or(p.k) }
+    }
+
+    /// Whether any matrix was given.
+    pub fn given(&self) -> bool {
+        self.a.is_some() || self.b.is_some() || self.k.is_some()
+    }
+}
+
+/// The random-lattice model (SPEC 1).
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum GeneratorArg {
+    /// Exactly round(r W H) blocked cells.
+    Exact,
+    /// Each cell blocked with probability r.
+    Bernoulli,
+}
+
+impl From<GeneratorArg> for Generator {
+    fn from(g: GeneratorArg) -> Self {
+        match g {
+            GeneratorArg::Exact => Generator::Exact,
+            GeneratorArg::Bernoulli => Generator::Bernoulli,
+        }
+    }
+}

@@ -1,0 +1,140 @@
+//! `qrrt experiment`: the paper's sections V-B and V-C (the main job).
+
+use super::{emit, emitln, write_file};
+use clap::{Args, ValueEnum};
+use qrrt_harness::experiment::{self, ExperimentConfig};
+use qrrt_harness::planning::{QrrtRule, MAX_PLAN_QUBITS};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The q-RRT rules the experiment can run (`l1` needs an L1 distance: use `qrrt plan`).
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExperimentRule {
+    /// Eq. pstar as printed.
+    Paper,
+    /// The authors' code.
+    Reference,
+    /// Theorem 2.
+    P2,
+    /// The true m (simulator only).
+    Exact,
+    /// Quantum counting with 7 precision bits.
+    Counting,
+    /// BBHT search.
+    Bbht,
+}
+
+impl From<ExperimentRule> for QrrtRule {
+    fn from(r: ExperimentRule) -> Self {
+        match r {
+            ExperimentRule::Paper => QrrtRule::Paper,
+            ExperimentRule::Reference => QrrtRule::Reference,
+            ExperimentRule::P2 => QrrtRule::P2,
+            ExperimentRule::Exact => QrrtRule::Exact,
+            ExperimentRule::Counting => QrrtRule::Counting { bits: 7 },
+            ExperimentRule::Bbht => QrrtRule::Bbht,
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct ExperimentArgs {
+    /// Lattice side L.
+    #[arg(long, default_value_t = 72)]
+    size: u32,
+    /// Tree size M.
+    #[arg(long, default_value_t = 11)]
+    nodes: usize,
+    /// Database qubits, comma-separated (e.g. 8,9 for section V-C).
+    #[arg(long, value_delimiter = ',', default_value = "9")]
+    qubits: Vec<u32>,
+    /// q-RRT iteration rule.
+    #[arg(long, value_enum, default_value_t = ExperimentRule::Reference)]
+    rule: ExperimentRule,
+    /// Concentrations, comma-separated, each in [0, 1].
+    #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = super::args::probability)]
+    concentrations: Vec<f32>,
+    /// Cases per concentration.
+    #[arg(long, default_value_t = 50)]
+    cases: usize,
+    /// Master seed.
+    #[arg(long, default_value_t = 2023)]
+    seed: u64,
+    /// Skip classical RRT.
+    #[arg(long)]
+    no_rrt: bool,
+    /// Output folder.
+    #[arg(long, default_value = "out/experiment")]
+    out: PathBuf,
+}
+
+pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
+    if let Some(q) = a.qubits.iter().find(|&&q| q > MAX_PLAN_QUBITS) {
+        return Err(format!("--qubits {q} is over {MAX_PLAN_QUBITS}"));
+    }
+    let cfg = ExperimentConfig {
+        size: a.size,
+        nodes: a.nodes,
+        qubits: a.qubits.clone(),
+        rule: a.rule.into(),
+        concentrations: a.concentrations.clone(),
+        cases: a.cases,
+        seed: a.seed,
+        rrt: !a.no_rrt,
+    };
+    let out = &a.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let total = (a.cases * a.concentrations.len()) as u64;
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} cases, {elapsed} elapsed, eta {eta}",
+        )
+        .map_err(|e| e.to_string())?,
+    );
+    bar.set_message(format!("L={} M={}", a.size, a.nodes));
+    let t = std::time::Instant::now();
+    let results = experiment::run(&cfg, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let rows = experiment::summarize(&results, &a.concentrations);
+    emitln(&format!(
+        "q-RRT vs RRT, L = {}, M = {}, rule {}, {} cases per r, seed {} ({:.1} s on {} threads)",
+        a.size,
+        a.nodes,
+        cfg.rule.name(),
+        a.cases,
+        a.seed,
+        t.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    ))?;
+    emit(&experiment::table(&rows))?;
+    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
+    write_file(&out.join("results.json"), json.as_bytes())?;
+    write_file(&out.join("summary.csv"), experiment::csv(&rows).as_bytes())?;
+    if rows.iter().any(|r| !r.r.is_nan() && r.runs > 0) {
+        experiment::plot(
+            &rows,
+            &out.join("oracle_calls.svg"),
+            "Mean oracle calls to build the tree",
+            "oracle calls",
+            |r| r.mean_oracle_calls,
+        )?;
+        experiment::plot(
+            &rows,
+            &out.join("run_time.svg"),
+            "Mean planning time per case (simulated QAA)",
+            "ms",
+            |r| r.mean_ms,
+        )?;
+        emitln(&format!(
+            "wrote {}/{{results.json, summary.csv, oracle_calls.svg, run_time.svg}}",
+            out.display()
+        ))?;
+    } else {
+        emitln(&format!(
+            "no cases ran: wrote {}/{{results.json, summary.csv}} and no figures",
+            out.display()
+        ))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,121 @@
+//! `qrrt figure pstar` (Fig. pstarest, section V-A) and `qrrt figure l1` (Fig.
+//! L1Connectivity, section V-D).
+
+use super::args::probability;
+use super::emitln;
+use clap::{Args, Subcommand};
+use qrrt_harness::experiment;
+use qrrt_kernel::theory::{self, PStarCoefficients};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct FigureArgs {
+    #[command(subcommand)]
+    which: FigureCommand,
+}
+
+#[derive(Subcommand)]
+enum FigureCommand {
+    /// Fig. pstarest: share of reachable entries in a fresh 2^n database after an M-node tree,
+    /// over random lattices, with p*(r, L) and p2*(r, L, M) marked.
+    Pstar {
+        /// Lattice side L.
+        #[arg(long, default_value_t = 32)]
+        size: u32,
+        /// Concentration r.
+        #[arg(long, default_value_t = 0.6, value_parser = probability)]
+        concentration: f32,
+        /// Tree size M (1 to 64).
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=64))]
+        nodes: u32,
+        /// Database qubits n (at most 20).
+        #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u32).range(0..=20))]
+        qubits: u32,
+        /// Random cases (at least 1).
+        #[arg(long, default_value_t = 250, value_parser = clap::value_parser!(u64).range(1..))]
+        cases: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 2023)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+    },
+    /// Fig. L1Connectivity: measured same-component and LTI-reachable shares at L1 distance D,
+    /// against Eq. (L1).
+    L1 {
+        /// Lattice side L.
+        #[arg(long, default_value_t = 72)]
+        size: u32,
+        /// Concentrations, each in [0, 1].
+        #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = probability)]
+        concentrations: Vec<f32>,
+        /// L1 distances, each positive.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6,8,10,12", value_parser = super::args::positive)]
+        distances: Vec<f32>,
+        /// Random lattices per concentration (at least 1).
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+        lattices: u64,
+        /// Pairs per lattice and distance (at least 1).
+        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..))]
+        pairs: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 2023)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+    },
+}
+
+pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
+    match a.which {
+        FigureCommand::Pstar { size, concentration, nodes, qubits, cases, seed, out } => {
+            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            let shares =
+                experiment::pstar_shares(size, concentration, nodes as usize, qubits, cases as usize, seed)?;
+            let l = size as f32;
+            let p1 = theory::p_star(concentration, l, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
+            let p2 = theory::p2_star(concentration, l, nodes, PStarCoefficients::PAPER)
+                .map_err(|e| e.to_string())?;
+            let mean = shares.iter().sum::<f64>() / shares.len().max(1) as f64;
+            let above = shares.iter().filter(|&&s| s > f64::from(p2)).count();
+            emitln(&format!(
+                "L = {size}, r = {concentration}, M = {nodes}, 2^{qubits} entries, {cases} cases: mean reachable share {mean:.4}, \
+                 p* = {p1:.4}, p2* = {p2:.4}; {above} cases above p2*"
+            ))?;
+            let path = out.join("pstar.svg");
+            experiment::plot_pstar(
+                &shares,
+                f64::from(p1),
+                f64::from(p2),
+                &path,
+                &format!(
+                    "Reachable share of a 2^{qubits} database, L = {size}, r = {concentration}, M = {nodes}"
+                ),
+            )?;
+            emitln(&format!("wrote {}", path.display()))?;
+        }
+        FigureCommand::L1 { size, concentrations, distances, lattices, pairs, seed, out } => {
+            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            let rows = experiment::l1_connectivity(
+                size,
+                &concentrations,
+                &distances,
+                lattices as usize,
+                pairs as usize,
+                seed,
+            )?;
+            emitln("    r     D   same component   LTI reachable   Eq. L1")?;
+            for (r, d, reach, conn) in &rows {
+                let model = theory::l1_connectivity(*r, *d).map_err(|e| e.to_string())?;
+                emitln(&format!("{r:5.2} {d:5.1} {conn:16.4} {reach:15.4} {model:8.4}"))?;
+            }
+            let path = out.join("l1_connectivity.svg");
+            experiment::plot_l1(&rows, &path)?;
+            emitln(&format!("wrote {}", path.display()))?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

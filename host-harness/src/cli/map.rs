@@ -1,0 +1,60 @@
+//! `qrrt map stats FILE` and `qrrt map random ...`.
+
+use super::args::{probability, GeneratorArg};
+use super::{emitln, write_file};
+use clap::{Args, Subcommand};
+use qrrt_harness::maps;
+use qrrt_kernel::grid::generate::random_lattice;
+use qrrt_kernel::Rng;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct MapArgs {
+    #[command(subcommand)]
+    command: MapCommand,
+}
+
+#[derive(Subcommand)]
+enum MapCommand {
+    /// Print one JSON object: width, height, blocked, components, largest_component.
+    Stats {
+        /// The map file.
+        file: PathBuf,
+    },
+    /// Write a random L x L lattice.
+    Random {
+        /// Side length L.
+        #[arg(long)]
+        size: u32,
+        /// Concentration r of blocked cells, in [0, 1].
+        #[arg(long, value_parser = probability)]
+        concentration: f32,
+        /// Seed.
+        #[arg(long)]
+        seed: u64,
+        /// `exact` (round(r L^2) blocked cells) or `bernoulli`.
+        #[arg(long, value_enum, default_value_t = GeneratorArg::Exact)]
+        generator: GeneratorArg,
+        /// Output file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+pub fn run(args: MapArgs) -> Result<ExitCode, String> {
+    match args.command {
+        MapCommand::Stats { file } => {
+            let lattice = maps::load(&file)?;
+            emitln(&serde_json::to_string(&maps::stats(&lattice)).map_err(|e| e.to_string())?)?;
+        }
+        MapCommand::Random { size, concentration, seed, generator, out } => {
+            let mut lattice = maps::lattice(size.max(1), size.max(1))?;
+            let mut rng = Rng::seed_from_u64(seed);
+            random_lattice(&mut lattice, size, size, concentration, generator.into(), &mut rng)
+                .map_err(|e| format!("cannot make a {size} x {size} lattice: {e}"))?;
+            write_file(&out, maps::to_text(&lattice).as_bytes())?;
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

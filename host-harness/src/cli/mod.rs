@@ -1,0 +1,132 @@
+//! The command line: parsing, dispatch, and the one-line error contract (exit 2 on bad
+//! input, with `qrrt: error: ...` on stderr; `qrrt plan` also exits 3 when a budget ran out).
+
+mod args;
+mod bench;
+mod digest;
+mod experiment;
+mod figure;
+mod grover;
+mod map;
+mod plan;
+mod reach;
+mod theory;
+mod validate;
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "qrrt", version, about = "Quantum search approaches to sampling-based motion planning")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Map files: statistics and random lattices.
+    Map(map::MapArgs),
+    /// Answer reachability queries: one line `1` or `0` per `px,py,tx,ty` line of PAIRS.
+    Reach(reach::ReachArgs),
+    /// Cross-check the kernel oracle against the f64 reference on random lattices and the
+    /// shared real maps, printing agreement counts.
+    Validate(validate::ValidateArgs),
+    /// Simulate Grover search: m random marked entries of 2^n, k iterates, S shots.
+    Grover(grover::GroverArgs),
+    /// The paper's closed-form quantities as JSON, for a database (--qubits, --marked) or a
+    /// lattice (--concentration, --size [--nodes]).
+    Theory(theory::TheoryArgs),
+    /// Plan with q-RRT, classical RRT or q-FPS and print the tree (SPEC 5 JSON with --json).
+    /// Exit status: 0 complete, 3 budget exhausted (or tree full before the goal), 2 bad input.
+    Plan(plan::PlanArgs),
+    /// The paper's experiment (sections V-B, V-C): q-RRT vs classical RRT building an
+    /// M-node tree in random L x L lattices over a sweep of r; prints a table and writes
+    /// results.json, summary.csv and two SVG figures. The main job: runs on defaults.
+    Experiment(experiment::ExperimentArgs),
+    /// The paper's other figures: `pstar` (section V-A, p* and p2* against measured
+    /// database shares) and `l1` (section V-D, connectivity against L1 distance).
+    Figure(figure::FigureArgs),
+    /// Print the firmware workloads' digest as the host computes it (firmware/check compares
+    /// it byte for byte with the Cortex-M4F and Cortex-M0 runs under QEMU).
+    Digest(digest::DigestArgs),
+    /// Benchmarks (real work, timed in this run against a baseline measured in the same run).
+    Bench(bench::BenchArgs),
+}
+
+/// Parse, run, and turn every failure into one line on stderr.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_error(e),
+    };
+    let result = match cli.command {
+        Command::Map(a) => map::run(a),
+        Command::Reach(a) => reach::run(a),
+        Command::Validate(a) => validate::run(a),
+        Command::Grover(a) => grover::run(a),
+        Command::Theory(a) => theory::run(a),
+        Command::Plan(a) => plan::run(a),
+        Command::Experiment(a) => experiment::run(a),
+        Command::Figure(a) => figure::run(a),
+        Command::Digest(a) => digest::run(a),
+        Command::Bench(a) => bench::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(msg) => {
+            eprintln!("qrrt: error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Help and version go to stdout with status 0; a parse error becomes one line, status 2.
+fn clap_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = write!(std::io::stdout(), "{e}");
+            ExitCode::SUCCESS
+        }
+        _ => {
+            // Clap's message spans lines (the error, the arguments it names, a usage block):
+            // keep the message and the names, on one line.
+            let text = e.to_string();
+            let message: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+                .filter(|l| !l.is_empty())
+                .collect();
+            let message = message.join(" ");
+            let message = message.strip_prefix("error: ").unwrap_or(&message);
+            eprintln!("qrrt: error: {message} (see `qrrt --help`)");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Write `text` to stdout. A closed pipe (`qrrt ... | head`) is not an error: the reader has
+/// what it wanted.
+pub(crate) fn emit(text: &str) -> Result<(), String> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(format!("cannot write to standard output: {e}")),
+    }
+}
+
+/// [`emit`] with a newline.
+pub(crate) fn emitln(text: &str) -> Result<(), String> {
+    emit(&format!("{text}\n"))
+}
+
+/// Write a file, naming it in the error.
+pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
+    std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}

@@ -1,0 +1,304 @@
+//! `qrrt plan`: one planner run, SPEC 5 JSON or a summary line, optionally an SVG picture.
+//! Every option belongs to the planners it applies to; giving it to another is refused.
+
+use super::args::{non_negative, point, positive, probability, GeneratorArg, SystemArgs};
+use super::{emitln, write_file};
+use clap::{ArgGroup, Args, ValueEnum};
+use qrrt_harness::maps;
+use qrrt_harness::planning::{
+    self, Algo, L1Request, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule, TreeRequest,
+};
+use qrrt_harness::svg::{self, Edges};
+use qrrt_kernel::planner::qfps::PathCount;
+use qrrt_kernel::planner::{Budget, Metric};
+use qrrt_kernel::{Point, Rng};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// q-RRT iteration rules and strategies (SPEC 3; `l1` is section V-D's Eq. L1).
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RuleArg {
+    /// Eq. pstar as printed (needs r, L).
+    Paper,
+    /// The authors' code (needs r, L).
+    Reference,
+    /// Theorem 2 (needs r, L, M).
+    P2,
+    /// The true m (simulator only).
+    Exact,
+    /// Quantum counting (--counting-bits).
+    Counting,
+    /// BBHT search (needs nothing).
+    Bbht,
+    /// Eq. L1 (needs r and an L1 distance).
+    L1,
+}
+
+impl RuleArg {
+    /// The harness rule, with the counting precision when it is the counting rule.
+    pub fn rule(self, counting_bits: u32) -> QrrtRule {
+        match self {
+            RuleArg::Paper => QrrtRule::Paper,
+            RuleArg::Reference => QrrtRule::Reference,
+            RuleArg::P2 => QrrtRule::P2,
+            RuleArg::Exact => QrrtRule::Exact,
+            RuleArg::Counting => QrrtRule::Counting { bits: counting_bits },
+            RuleArg::Bbht => QrrtRule::Bbht,
+            RuleArg::L1 => QrrtRule::L1,
+        }
+    }
+}
+
+/// The nearest-parent metric.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MetricArg {
+    /// Euclidean (the paper's text).
+    L2,
+    /// Manhattan (the authors' code).
+    L1,
+}
+
+impl From<MetricArg> for Metric {
+    fn from(m: MetricArg) -> Self {
+        match m {
+            MetricArg::L2 => Metric::L2,
+            MetricArg::L1 => Metric::L1,
+        }
+    }
+}
+
+#[derive(Args)]
+#[command(group(ArgGroup::new("lattice").required(true).args(["map", "random"])))]
+pub struct PlanArgs {
+    /// A .map file.
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// A random L x L lattice (generated with the run's seed, before planning; needs
+    /// --concentration).
+    #[arg(long)]
+    random: Option<u32>,
+    /// Concentration r: of the random lattice, or (with --map) the r the p* and l1 rules
+    /// assume (default: the map's blocked share).
+    #[arg(long, value_parser = probability)]
+    concentration: Option<f32>,
+    /// Random-lattice generator.
+    #[arg(long, value_enum, requires = "random")]
+    generator: Option<GeneratorArg>,
+    /// Planner.
+    #[arg(long, value_enum, default_value_t = Algo::Qrrt)]
+    algo: Algo,
+    /// rrt, qrrt: target tree size M [default: 11].
+    #[arg(long)]
+    nodes: Option<usize>,
+    /// qrrt, qfps: database qubits n (2^n entries) [default: 9].
+    #[arg(long)]
+    qubits: Option<u32>,
+    /// qrrt: iteration rule (SPEC 3; `l1` is section V-D's Eq. L1) [default: reference].
+    #[arg(long, value_enum)]
+    rule: Option<RuleArg>,
+    /// rrt, qrrt: nearest-parent metric [default: l2].
+    #[arg(long, value_enum)]
+    metric: Option<MetricArg>,
+    /// Start point x,y (default: centre of a random cell of the largest component).
+    #[arg(long, value_parser = point)]
+    start: Option<Point>,
+    /// Goal point x,y (required by qfps).
+    #[arg(long, value_parser = point)]
+    goal: Option<Point>,
+    /// Goal radius in cells [default: 1].
+    #[arg(long, requires = "goal", value_parser = positive)]
+    goal_radius: Option<f32>,
+    /// rrt, qrrt: candidates at this L1 distance from their parent (section V-D).
+    #[arg(long, conflicts_with = "oracle_budget", value_parser = positive)]
+    l1_distance: Option<f32>,
+    /// rrt, qrrt: per-node oracle-call budget N_X; gives the L1 distance by Eq. L1inverse.
+    #[arg(long, value_parser = positive)]
+    oracle_budget: Option<f32>,
+    /// rrt, qrrt: with an L1 distance, sample uniformly in the L1 ball instead of on its sphere.
+    #[arg(long)]
+    l1_ball: bool,
+    /// qrrt, qfps: admit the measured entry without the final check (Theorem 1 experiments).
+    #[arg(long)]
+    no_final_check: bool,
+    /// Seed of the run's generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print SPEC 5's JSON object (otherwise a short summary).
+    #[arg(long)]
+    json: bool,
+    /// Draw the lattice, tree, root, goal and path to this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// qrrt, qfps: database budget [default: 100000].
+    #[arg(long)]
+    max_databases: Option<u64>,
+    /// rrt: sample budget [default: 10000000].
+    #[arg(long)]
+    max_samples: Option<u64>,
+    /// Oracle-call budget [default: 100000000].
+    #[arg(long)]
+    max_oracle_calls: Option<u64>,
+    /// qfps: intermediate waypoints K per path [default: 3].
+    #[arg(long)]
+    waypoints: Option<usize>,
+    /// qfps: largest waypoint perturbation per axis, in cells [default: 8].
+    #[arg(long, value_parser = non_negative)]
+    deviation: Option<f32>,
+    /// qfps: count feasible paths exactly (simulator-only) instead of by quantum counting.
+    #[arg(long)]
+    exact_count: bool,
+    /// Precision bits t of quantum counting (qfps, and qrrt's `counting` rule) [default: 7].
+    #[arg(long)]
+    counting_bits: Option<u32>,
+    /// Imperfect oracle (Proposition 1): probability an unreachable target is tagged reachable.
+    #[arg(long, default_value_t = 0.0, value_parser = probability)]
+    false_positive: f32,
+    /// Imperfect oracle (Proposition 1): probability a reachable target is tagged unreachable.
+    #[arg(long, default_value_t = 0.0, value_parser = probability)]
+    false_negative: f32,
+    #[command(flatten)]
+    system: SystemArgs,
+}
+
+impl PlanArgs {
+    /// Refuse every option given that `self.algo` does not use.
+    fn refuse_foreign_options(&self) -> Result<(), String> {
+        let algo = self.algo;
+        let given: [(&str, bool, &[Algo]); 16] = [
+            ("--nodes", self.nodes.is_some(), &[Algo::Rrt, Algo::Qrrt]),
+            ("--qubits", self.qubits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
+            ("--rule", self.rule.is_some(), &[Algo::Qrrt]),
+            ("--metric", self.metric.is_some(), &[Algo::Rrt, Algo::Qrrt]),
+            ("--l1-distance", self.l1_distance.is_some(), &[Algo::Rrt, Algo::Qrrt]),
+            ("--oracle-budget", self.oracle_budget.is_some(), &[Algo::Rrt, Algo::Qrrt]),
+            ("--l1-ball", self.l1_ball, &[Algo::Rrt, Algo::Qrrt]),
+            ("--no-final-check", self.no_final_check, &[Algo::Qrrt, Algo::Qfps]),
+            ("--max-databases", self.max_databases.is_some(), &[Algo::Qrrt, Algo::Qfps]),
+            ("--max-samples", self.max_samples.is_some(), &[Algo::Rrt]),
+            ("--waypoints", self.waypoints.is_some(), &[Algo::Qfps]),
+            ("--deviation", self.deviation.is_some(), &[Algo::Qfps]),
+            ("--exact-count", self.exact_count, &[Algo::Qfps]),
+            ("--counting-bits", self.counting_bits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
+            ("--a/--b/--k", self.system.given(), &[Algo::Rrt, Algo::Qrrt]),
+            (
+                "--l1-ball without an L1 distance",
+                self.l1_ball && self.l1_distance.is_none() && self.oracle_budget.is_none(),
+                &[],
+            ),
+        ];
+        for (flag, is_given, applies) in given {
+            if is_given && !applies.contains(&algo) {
+                if applies.is_empty() {
+                    return Err(format!("{flag} has no effect: give --l1-distance D or --oracle-budget NX"));
+                }
+                let names: Vec<&str> = applies.iter().map(|a| a.name()).collect();
+                return Err(format!(
+                    "{flag} applies to --algo {} only, not {}",
+                    names.join(" or "),
+                    algo.name()
+                ));
+            }
+        }
+        let counting =
+            matches!(self.rule, Some(RuleArg::Counting)) || (algo == Algo::Qfps && !self.exact_count);
+        if self.counting_bits.is_some() && !counting {
+            return Err("--counting-bits applies to quantum counting only: qrrt with --rule counting, or qfps without --exact-count".into());
+        }
+        Ok(())
+    }
+
+    fn request(&self, concentration: Option<f32>) -> Result<PlanRequest, String> {
+        let bits = self.counting_bits.unwrap_or(7);
+        let tree = || TreeRequest {
+            nodes: self.nodes.unwrap_or(11),
+            metric: self.metric.map(Metric::from).unwrap_or(Metric::L2),
+            goal: self.goal.map(|g| (g, self.goal_radius.unwrap_or(1.0))),
+            l1: match (self.l1_distance, self.oracle_budget) {
+                (Some(d), _) => L1Request::Distance(d),
+                (None, Some(nx)) => L1Request::OracleBudget(nx),
+                (None, None) => L1Request::None,
+            },
+            l1_ball: self.l1_ball,
+        };
+        let planner = match self.algo {
+            Algo::Rrt => Planner::Rrt(tree()),
+            Algo::Qrrt => {
+                let rule = self.rule.unwrap_or(RuleArg::Reference);
+                if rule == RuleArg::L1 && self.l1_distance.is_none() && self.oracle_budget.is_none() {
+                    return Err("--rule l1 needs --l1-distance D or --oracle-budget NX".into());
+                }
+                Planner::Qrrt(QrrtRequest {
+                    tree: tree(),
+                    qubits: self.qubits.unwrap_or(9),
+                    rule: rule.rule(bits),
+                    final_check: !self.no_final_check,
+                })
+            }
+            Algo::Qfps => {
+                let goal = self.goal.ok_or("--algo qfps needs --goal x,y")?;
+                let base = QfpsRequest::to(goal);
+                Planner::Qfps(QfpsRequest {
+                    goal: (goal, self.goal_radius.unwrap_or(1.0)),
+                    qubits: self.qubits.unwrap_or(base.qubits),
+                    waypoints: self.waypoints.unwrap_or(base.waypoints),
+                    deviation: self.deviation.unwrap_or(base.deviation),
+                    count: if self.exact_count { PathCount::Exact } else { PathCount::Counting { bits } },
+                    final_check: !self.no_final_check,
+                })
+            }
+        };
+        let d = Budget::default();
+        Ok(PlanRequest {
+            planner,
+            start: self.start,
+            concentration,
+            budget: Budget {
+                databases: self.max_databases.unwrap_or(d.databases),
+                samples: self.max_samples.unwrap_or(d.samples),
+                oracle_calls: self.max_oracle_calls.unwrap_or(d.oracle_calls),
+            },
+            seed: self.seed,
+            system: self.system.system(),
+            false_positive: self.false_positive,
+            false_negative: self.false_negative,
+        })
+    }
+}
+
+pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
+    args.refuse_foreign_options()?;
+    let mut rng = Rng::seed_from_u64(args.seed);
+    let (lattice, concentration) = match (&args.map, args.random) {
+        (Some(path), _) => (maps::load(path)?, args.concentration),
+        (None, Some(size)) => {
+            let r = args.concentration.ok_or("--random needs --concentration r")?;
+            let generator = args.generator.unwrap_or(GeneratorArg::Exact).into();
+            (planning::random_lattice(size, r, generator, &mut rng)?, Some(r))
+        }
+        (None, None) => return Err("give --map FILE or --random L".into()),
+    };
+    let req = args.request(concentration)?;
+    let report = planning::run(&lattice, &req, &mut rng)?;
+    if let Some(path) = &args.svg {
+        let edges = Edges::Lti(qrrt_harness::reference::closed_loop_f64(&req.system));
+        write_file(path, svg::render(&lattice, &report, edges).as_bytes())?;
+    }
+    if args.json {
+        emitln(&serde_json::to_string(&report).map_err(|e| e.to_string())?)?;
+    } else {
+        emitln(&format!(
+            "{} on {}x{}: {} nodes, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}",
+            report.algorithm.name(),
+            report.map.width,
+            report.map.height,
+            report.nodes.len(),
+            report.oracle_calls,
+            report.oracle_evaluations,
+            report.databases,
+            report.failed_final_checks,
+            report.status.as_str(),
+            report.path.as_ref().map(|p| format!(", path of {} nodes", p.len())).unwrap_or_default()
+        ))?;
+    }
+    Ok(if report.is_complete() { ExitCode::SUCCESS } else { ExitCode::from(3) })
+}

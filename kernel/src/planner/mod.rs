@@ -1,0 +1,315 @@
+//! The planner layer: classical RRT (the paper's baseline, section V-B), q-RRT (Algorithm 2)
+//! and q-FPS (Algorithm 1), over the oracle layer's traits.
+//!
+//! * [`tree`]: the fixed-capacity tree and nearest-parent search (section IV-A);
+//! * [`candidate`]: how candidate points are drawn (Algorithm 2 lines 4-5, section V-D);
+//! * [`rules`]: fixed-`k` iteration rules (SPEC 3), kept apart from search strategies (BBHT);
+//! * `round` (private): the quantum round both quantum planners share: database, phase
+//!   mask, amplification, measurement, final check;
+//! * [`rrt`], [`qrrt`], [`qfps`]: the planners.
+//!
+//! A planner takes an oracle (which owns its grid), a config, caller-lent or owned buffers,
+//! and the run's generator; nothing else. Oracle-call accounting follows SPEC 3 exactly: one
+//! Grover iterate = 1 call, one final check = 1 call, quantum counting with `t` bits =
+//! `2^t - 1` calls, one classical RRT sample = 1 call. The classical evaluations the simulator
+//! makes to build a phase mask are counted separately in [`PlanStats::oracle_evaluations`].
+
+pub mod candidate;
+pub mod qfps;
+pub mod qrrt;
+mod round;
+pub mod rrt;
+pub mod rules;
+pub mod tree;
+
+pub use candidate::{candidate, Sampling};
+pub use tree::{Metric, Tree, TreeError};
+
+use crate::grid::Grid;
+use crate::oracle::OracleError;
+use crate::point::Point;
+use crate::quantum::QaaError;
+use crate::rng::RngError;
+use crate::theory::TheoryError;
+use core::fmt;
+
+/// Stop when a node lands within `radius` of `point` (classic RRT use).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Goal {
+    /// The goal.
+    pub point: Point,
+    /// Euclidean radius.
+    pub radius: f32,
+}
+
+/// Limits every planner checks before each unit of work.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Budget {
+    /// Databases (q-RRT, q-FPS).
+    pub databases: u64,
+    /// Samples (classical RRT).
+    pub samples: u64,
+    /// Oracle calls (all planners; SPEC 3 accounting).
+    pub oracle_calls: u64,
+}
+
+impl Default for Budget {
+    /// 100,000 databases, 10^7 samples, 10^8 oracle calls.
+    fn default() -> Self {
+        Budget { databases: 100_000, samples: 10_000_000, oracle_calls: 100_000_000 }
+    }
+}
+
+/// How a plan ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Status {
+    /// The tree reached its target size, or (with a goal) the goal was reached.
+    Complete,
+    /// A goal was given, and the tree reached its target size first.
+    TreeFull,
+    /// A budget ran out; the partial tree is kept.
+    BudgetExhausted,
+}
+
+impl Status {
+    /// The SPEC 5 spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Complete => "complete",
+            Status::TreeFull => "tree_full",
+            Status::BudgetExhausted => "budget_exhausted",
+        }
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Counters of one plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PlanStats {
+    /// Oracle calls (SPEC 3).
+    pub oracle_calls: u64,
+    /// Classical evaluations the simulator made to build phase masks.
+    pub oracle_evaluations: u64,
+    /// Databases built.
+    pub databases: u64,
+    /// Candidate points drawn (database entries or RRT samples).
+    pub samples: u64,
+    /// Final checks that rejected the measured entry.
+    pub failed_final_checks: u64,
+    /// Entries admitted without a final check that the oracle had tagged unreachable
+    /// (Theorem 1's event E).
+    pub unmarked_admissions: u64,
+    /// Sum over databases of the number of marked entries `m`.
+    pub marked_total: u64,
+    /// Grover iterates applied.
+    pub grover_iterations: u64,
+    /// The tree node within the goal radius, if one was reached.
+    pub goal_node: Option<u16>,
+    /// How the plan ended.
+    pub status: Status,
+}
+
+impl PlanStats {
+    pub(crate) fn new() -> Self {
+        PlanStats {
+            oracle_calls: 0,
+            oracle_evaluations: 0,
+            databases: 0,
+            samples: 0,
+            failed_final_checks: 0,
+            unmarked_admissions: 0,
+            marked_total: 0,
+            grover_iterations: 0,
+            goal_node: None,
+            status: Status::BudgetExhausted,
+        }
+    }
+}
+
+/// Every way a plan can be refused or fail. Input errors are reported before any work (and
+/// before the generator is touched).
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum PlanError {
+    /// The start (the tree's root) lies outside the map or is not finite.
+    StartOutside,
+    /// The start lies in a blocked cell.
+    StartBlocked,
+    /// The goal lies outside the map or is not finite.
+    GoalOutside,
+    /// The goal lies in a blocked cell: no tree can reach it.
+    GoalBlocked,
+    /// The goal radius is not positive and finite.
+    GoalRadiusInvalid,
+    /// q-FPS needs a goal.
+    GoalMissing,
+    /// The target tree size is zero or over the tree's capacity.
+    NodesOutOfRange {
+        /// Nodes asked for.
+        nodes: usize,
+        /// The tree's capacity `M`.
+        capacity: usize,
+    },
+    /// The tree given to the planner holds more than its root.
+    TreeNotFresh,
+    /// A lent buffer is shorter than the database needs.
+    WorkspaceTooSmall {
+        /// Entries (or words) needed.
+        need: usize,
+        /// Entries (or words) lent.
+        have: usize,
+    },
+    /// The amplitude buffer's length (the database size) is not a power of two.
+    WorkspaceNotPowerOfTwo {
+        /// Amplitudes lent.
+        len: usize,
+    },
+    /// The `l1` iteration rule needs L1-sphere or L1-ball sampling (section V-D).
+    RuleNeedsL1Sampling,
+    /// An L1 sampling distance that is not positive and finite.
+    SamplingDistanceInvalid,
+    /// A q-FPS waypoint deviation that is negative or not finite.
+    DeviationInvalid,
+    /// A rule's parameters (`r`, `L`, `D`) are outside its equation's domain.
+    Theory(TheoryError),
+    /// The oracle could not answer.
+    Oracle(OracleError),
+    /// The quantum simulation failed (qubits over the limit, a bad counting precision, ...).
+    Qaa(QaaError),
+    /// The tree refused a node.
+    Tree(TreeError),
+    /// The random generator failed.
+    Rng(RngError),
+}
+
+macro_rules! from_error {
+    ($($t:ty => $v:ident),*) => {$(
+        impl From<$t> for PlanError {
+            fn from(e: $t) -> Self {
+                PlanError::$v(e)
+            }
+        }
+    )*};
+}
+from_error!(TheoryError => Theory, OracleError => Oracle, QaaError => Qaa, TreeError => Tree, RngError => Rng);
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlanError::StartOutside => f.write_str("the start lies outside the map"),
+            PlanError::StartBlocked => f.write_str("the start lies in a blocked cell"),
+            PlanError::GoalOutside => f.write_str("the goal lies outside the map"),
+            PlanError::GoalBlocked => f.write_str("the goal lies in a blocked cell"),
+            PlanError::GoalRadiusInvalid => f.write_str("the goal radius must be positive and finite"),
+            PlanError::GoalMissing => f.write_str("q-FPS plans from a start to a goal: give a goal"),
+            PlanError::NodesOutOfRange { nodes, capacity } => {
+                write!(f, "a tree of {nodes} nodes: must be between 1 and the capacity {capacity}")
+            }
+            PlanError::TreeNotFresh => f.write_str("the tree must hold only its root when planning starts"),
+            PlanError::WorkspaceTooSmall { need, have } => {
+                write!(f, "workspace too small: {need} entries needed, {have} lent")
+            }
+            PlanError::WorkspaceNotPowerOfTwo { len } => {
+                write!(f, "a database of {len} amplitudes: the size must be a power of two")
+            }
+            PlanError::RuleNeedsL1Sampling => {
+                f.write_str("the l1 iteration rule needs an L1 sampling distance (section V-D)")
+            }
+            PlanError::SamplingDistanceInvalid => {
+                f.write_str("the L1 sampling distance must be positive and finite")
+            }
+            PlanError::DeviationInvalid => {
+                f.write_str("the waypoint deviation must be non-negative and finite")
+            }
+            PlanError::Theory(e) => write!(f, "iteration rule: {e}"),
+            PlanError::Oracle(e) => write!(f, "oracle: {e}"),
+            PlanError::Qaa(e) => write!(f, "quantum simulation: {e}"),
+            PlanError::Tree(e) => write!(f, "tree: {e}"),
+            PlanError::Rng(e) => fmt::Display::fmt(e, f),
+        }
+    }
+}
+
+impl core::error::Error for PlanError {}
+
+/// Check a start point: inside the map and in a free cell.
+pub fn check_start<G: Grid + ?Sized>(grid: &G, start: Point) -> Result<(), PlanError> {
+    let (cx, cy) = grid.cell_of(start).map_err(|_| PlanError::StartOutside)?;
+    if !grid.is_free(i64::from(cx), i64::from(cy)) {
+        return Err(PlanError::StartBlocked);
+    }
+    Ok(())
+}
+
+/// Check a goal: inside the map, in a free cell, with a positive, finite radius.
+pub fn check_goal<G: Grid + ?Sized>(grid: &G, goal: &Goal) -> Result<(), PlanError> {
+    let (cx, cy) = grid.cell_of(goal.point).map_err(|_| PlanError::GoalOutside)?;
+    if !grid.is_free(i64::from(cx), i64::from(cy)) {
+        return Err(PlanError::GoalBlocked);
+    }
+    if goal.radius.is_nan() || goal.radius <= 0.0 || goal.radius.is_infinite() {
+        return Err(PlanError::GoalRadiusInvalid);
+    }
+    Ok(())
+}
+
+/// The checks every tree planner makes before any work: target size, a fresh tree whose
+/// root is a valid start, a valid goal, a valid sampling distance.
+pub(crate) fn check_tree_plan<G: Grid + ?Sized, const M: usize>(
+    grid: &G,
+    nodes: usize,
+    goal: Option<&Goal>,
+    sampling: Sampling,
+    tree: &Tree<M>,
+) -> Result<(), PlanError> {
+    if nodes == 0 || nodes > M {
+        return Err(PlanError::NodesOutOfRange { nodes, capacity: M });
+    }
+    if tree.len() != 1 {
+        return Err(PlanError::TreeNotFresh);
+    }
+    check_start(grid, tree.root())?;
+    if let Some(g) = goal {
+        check_goal(grid, g)?;
+    }
+    sampling.check()
+}
+
+/// Record an admitted node; returns whether the plan is now complete.
+pub(crate) fn admit<const M: usize>(
+    tree: &mut Tree<M>,
+    node: Point,
+    parent: u16,
+    target: usize,
+    goal: Option<&Goal>,
+    stats: &mut PlanStats,
+) -> Result<bool, PlanError> {
+    let index = tree.push(node, parent)?;
+    if let Some(g) = goal {
+        if node.dist2(g.point) <= g.radius * g.radius {
+            stats.goal_node = Some(index);
+            stats.status = Status::Complete;
+            return Ok(true);
+        }
+        if tree.len() >= target {
+            stats.status = Status::TreeFull;
+            return Ok(true);
+        }
+        return Ok(false);
+    }
+    if tree.len() >= target {
+        stats.status = Status::Complete;
+        return Ok(true);
+    }
+    Ok(false)
+}

@@ -1,0 +1,191 @@
+//! q-FPS, the paper's Algorithm 1: a database of `2^n` random paths from start to goal
+//! (lines 2-4), quantum counting of the feasible ones (line 5), `floor(pi/4 sqrt(2^n / m))`
+//! Grover iterates (lines 6-11), a measurement and a final check (lines 12-13); a fresh
+//! database when the check fails.
+//!
+//! Each path is a polyline `start, w_1, ..., w_K, goal` whose waypoints start evenly spaced on
+//! the straight line (`w_j` at fraction `j / (K + 1)`) and are perturbed uniformly by up to
+//! `deviation` on each axis, clamped into the map. Feasibility is the [`PathOracle`]'s
+//! (for [`crate::oracle::SegmentPaths`]: every straight leg passes the exact,
+//! corner-conservative walk). Checking one path is one oracle evaluation (mask building) or
+//! one oracle call (final check).
+
+use super::qrrt::qubits_of;
+use super::round::Amplifier;
+use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::sample::clamp_half_open;
+use crate::grid::Grid;
+use crate::oracle::{OracleError, PathOracle};
+use crate::point::Point;
+use crate::quantum::{counting, words_for, Amp, QaaError};
+use crate::rng::Rng;
+use crate::theory;
+
+/// How q-FPS learns the number of feasible paths `m` (Algorithm 1 line 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum PathCount {
+    /// Quantum counting with `bits` precision bits (`2^bits - 1` calls).
+    Counting {
+        /// Precision bits `t`.
+        bits: u32,
+    },
+    /// The true `m` (a simulator-only baseline).
+    Exact,
+}
+
+/// q-FPS settings. The database size comes from the workspace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct QfpsConfig {
+    /// Intermediate waypoints `K` per path.
+    pub waypoints: usize,
+    /// Largest perturbation of a waypoint on each axis (cells).
+    pub deviation: f32,
+    /// How `m` is found.
+    pub count: PathCount,
+    /// Check the measured path before returning it (on by default).
+    pub final_check: bool,
+    /// Budget (databases and oracle calls).
+    pub budget: Budget,
+}
+
+impl Default for QfpsConfig {
+    /// 3 waypoints perturbed by up to 8 cells, quantum counting with 7 bits, the final check.
+    fn default() -> Self {
+        QfpsConfig {
+            waypoints: 3,
+            deviation: 8.0,
+            count: PathCount::Counting { bits: 7 },
+            final_check: true,
+            budget: Budget::default(),
+        }
+    }
+}
+
+/// Caller-lent buffers: `N = 2^n` amplitudes, `N * K` waypoints, `ceil(N / 32)` mask words.
+/// The database size `N` is the amplitude buffer's length.
+#[derive(Debug)]
+pub struct QfpsWorkspace<'a> {
+    amps: &'a mut [Amp],
+    waypoints: &'a mut [Point],
+    mask: &'a mut [u32],
+    qubits: u32,
+}
+
+impl<'a> QfpsWorkspace<'a> {
+    /// Lend the buffers (`amps.len()` a power of two; the waypoint count is checked against
+    /// the config's `K` when planning).
+    pub fn new(
+        amps: &'a mut [Amp],
+        waypoints: &'a mut [Point],
+        mask: &'a mut [u32],
+    ) -> Result<Self, PlanError> {
+        let qubits = qubits_of(amps.len())?;
+        let need = words_for(amps.len());
+        if mask.len() < need {
+            return Err(PlanError::WorkspaceTooSmall { need, have: mask.len() });
+        }
+        Ok(QfpsWorkspace { amps, waypoints, mask, qubits })
+    }
+
+    /// Database qubits `n`.
+    pub fn qubits(&self) -> u32 {
+        self.qubits
+    }
+}
+
+/// Search for a path from `start` to `goal.point` on `paths`' grid. On success the path
+/// (start, the `K` waypoints, goal) is written to `out` (length `K + 2`) and the status is
+/// [`Status::Complete`]; otherwise [`Status::BudgetExhausted`] with length 0.
+pub fn plan<P: PathOracle + ?Sized>(
+    paths: &mut P,
+    start: Point,
+    goal: &Goal,
+    cfg: &QfpsConfig,
+    ws: QfpsWorkspace<'_>,
+    out: &mut [Point],
+    rng: &mut Rng,
+) -> Result<(PlanStats, usize), PlanError> {
+    let (width, height) = (paths.grid().width(), paths.grid().height());
+    check_start(paths.grid(), start)?;
+    check_goal(paths.grid(), goal)?;
+    if cfg.deviation.is_nan() || cfg.deviation < 0.0 || cfg.deviation.is_infinite() {
+        return Err(PlanError::DeviationInvalid);
+    }
+    if let PathCount::Counting { bits } = cfg.count {
+        if bits == 0 || bits > counting::MAX_PRECISION {
+            return Err(QaaError::PrecisionOutOfRange { bits, max: counting::MAX_PRECISION }.into());
+        }
+    }
+    let k_pts = cfg.waypoints;
+    let QfpsWorkspace { amps, waypoints, mask, qubits } = ws;
+    let n = 1usize << qubits;
+    let need = n
+        .checked_mul(k_pts)
+        .ok_or(PlanError::WorkspaceTooSmall { need: usize::MAX, have: waypoints.len() })?;
+    let have = waypoints.len();
+    let waypoints = waypoints.get_mut(..need).ok_or(PlanError::WorkspaceTooSmall { need, have })?;
+    let len = k_pts + 2;
+    if out.len() < len {
+        return Err(PlanError::WorkspaceTooSmall { need: len, have: out.len() });
+    }
+    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    let mut stats = PlanStats::new();
+    let (w, h) = (width as f32, height as f32);
+    let g = goal.point;
+    for _ in 0..cfg.budget.databases {
+        if stats.oracle_calls >= cfg.budget.oracle_calls {
+            break;
+        }
+        stats.databases += 1;
+        // Lines 2-4: 2^n random paths.
+        for path in waypoints.chunks_mut(k_pts.max(1)).take(if k_pts == 0 { 0 } else { n }) {
+            for (j, wp) in path.iter_mut().enumerate() {
+                let f = (j + 1) as f32 / (k_pts + 1) as f32;
+                let bx = start.x + (g.x - start.x) * f;
+                let by = start.y + (g.y - start.y) * f;
+                let dx = (rng.unit_f32() * 2.0 - 1.0) * cfg.deviation;
+                let dy = (rng.unit_f32() * 2.0 - 1.0) * cfg.deviation;
+                *wp = Point::new(clamp_half_open(bx + dx, 0.0, w), clamp_half_open(by + dy, 0.0, h));
+            }
+        }
+        stats.samples += n as u64;
+        let path_of = |i: usize| waypoints.get(i * k_pts..(i + 1) * k_pts).ok_or(OracleError::PointOutside);
+        let m = amp.mark(&mut stats, |i| paths.path_free(start, path_of(i)?, g, rng))?;
+        // Line 5: QCA (or the true m).
+        let m_est = match cfg.count {
+            PathCount::Exact => m as f64,
+            PathCount::Counting { bits } => {
+                let est = counting::count(n as u64, m as u64, bits, rng)?;
+                stats.oracle_calls += est.oracle_calls;
+                est.estimate
+            }
+        };
+        if m_est < 0.5 {
+            continue;
+        }
+        // Lines 6-12.
+        let k = theory::i_max(n as f32, (m_est as f32).min(n as f32))?;
+        let i = amp.amplify_and_measure(k, &mut stats, rng)?;
+        // Line 13: the final check.
+        if !amp.check(i, cfg.final_check, &mut stats, || paths.path_free(start, path_of(i)?, g, rng))? {
+            continue;
+        }
+        let path = path_of(i)?;
+        let dst = out.get_mut(..len).ok_or(PlanError::WorkspaceTooSmall { need: len, have })?;
+        if let Some(first) = dst.first_mut() {
+            *first = start;
+        }
+        if let Some(last) = dst.last_mut() {
+            *last = g;
+        }
+        if let Some(mid) = dst.get_mut(1..len - 1) {
+            mid.copy_from_slice(path);
+        }
+        stats.status = Status::Complete;
+        return Ok((stats, len));
+    }
+    stats.status = Status::BudgetExhausted;
+    Ok((stats, 0))
+}

@@ -1,0 +1,252 @@
+//! q-RRT, the paper's Algorithm 2: per round a database of `2^n` (point, nearest parent)
+//! pairs (lines 3-7), a phase mask from the oracle, `k` Grover iterates chosen by a
+//! [`Strategy`] (lines 8-14), a Born-rule measurement (line 15) and, by default, a final
+//! classical check before the entry joins the tree (line 16).
+
+use super::candidate::{candidate, Sampling};
+use super::round::Amplifier;
+use super::rules::{Environment, IterationRule, RoundView, Strategy};
+use super::tree::{Metric, Tree};
+use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::Grid;
+use crate::math;
+use crate::oracle::{OracleError, Reachability};
+use crate::point::Point;
+use crate::quantum::{words_for, Amp, QaaError, MAX_QUBITS};
+use crate::rng::Rng;
+
+/// q-RRT settings. The database size comes from the workspace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct QrrtConfig {
+    /// Stop when the tree has this many nodes (the paper's `M`).
+    pub nodes: usize,
+    /// How each database is searched.
+    pub strategy: Strategy,
+    /// Nearest-parent metric.
+    pub metric: Metric,
+    /// Candidate sampling.
+    pub sampling: Sampling,
+    /// Check the measured entry classically before admitting it (the paper's final check;
+    /// on by default). Off admits the measured entry unchecked (Theorem 1). BBHT always
+    /// checks.
+    pub final_check: bool,
+    /// Optional goal.
+    pub goal: Option<Goal>,
+    /// Budget (databases and oracle calls).
+    pub budget: Budget,
+}
+
+impl QrrtConfig {
+    /// The paper's experiment (sections V-B, V-C): an 11-node tree with the authors'
+    /// `reference` rule on a random lattice of concentration `r` and length `L`.
+    pub fn paper(env: Environment) -> Self {
+        QrrtConfig { strategy: Strategy::Fixed(IterationRule::Reference(env)), ..QrrtConfig::default() }
+    }
+}
+
+impl Default for QrrtConfig {
+    /// An 11-node tree searched with BBHT (which needs no knowledge of the map), Euclidean
+    /// parent, uniform samples, the default budget.
+    fn default() -> Self {
+        QrrtConfig {
+            nodes: 11,
+            strategy: Strategy::Bbht,
+            metric: Metric::L2,
+            sampling: Sampling::Uniform,
+            final_check: true,
+            goal: None,
+            budget: Budget::default(),
+        }
+    }
+}
+
+/// One database entry: a candidate point and its nearest tree node.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Entry {
+    /// Candidate point `t`.
+    pub point: Point,
+    /// Index of its nearest node `P`.
+    pub parent: u16,
+}
+
+const EMPTY: Entry = Entry { point: Point::new(0.0, 0.0), parent: 0 };
+
+/// Caller-lent buffers for one q-RRT run: `N = 2^n` amplitudes, `N` entries and
+/// `ceil(N / 32)` mask words. The database size `N` is the amplitude buffer's length.
+#[derive(Debug)]
+pub struct QrrtWorkspace<'a> {
+    amps: &'a mut [Amp],
+    entries: &'a mut [Entry],
+    mask: &'a mut [u32],
+    qubits: u32,
+}
+
+impl<'a> QrrtWorkspace<'a> {
+    /// Lend the three buffers. `amps.len()` must be a power of two up to `2^MAX_QUBITS`;
+    /// `entries` needs as many entries and `mask` [`words_for`] that many words.
+    pub fn new(
+        amps: &'a mut [Amp],
+        entries: &'a mut [Entry],
+        mask: &'a mut [u32],
+    ) -> Result<Self, PlanError> {
+        let qubits = qubits_of(amps.len())?;
+        let n = amps.len();
+        if entries.len() < n {
+            return Err(PlanError::WorkspaceTooSmall { need: n, have: entries.len() });
+        }
+        if mask.len() < words_for(n) {
+            return Err(PlanError::WorkspaceTooSmall { need: words_for(n), have: mask.len() });
+        }
+        Ok(QrrtWorkspace { amps, entries, mask, qubits })
+    }
+
+    /// Database qubits `n`.
+    pub fn qubits(&self) -> u32 {
+        self.qubits
+    }
+}
+
+/// The qubits of a database of `len` entries (a power of two up to `2^MAX_QUBITS`).
+pub(crate) fn qubits_of(len: usize) -> Result<u32, PlanError> {
+    if !len.is_power_of_two() {
+        return Err(PlanError::WorkspaceNotPowerOfTwo { len });
+    }
+    let qubits = len.trailing_zeros();
+    if qubits > MAX_QUBITS {
+        return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
+    }
+    Ok(qubits)
+}
+
+/// Owned q-RRT buffers for a database of `N` entries (`N` a power of two, `MW =
+/// words_for(N)` mask words; both checked at compile time). For firmware: one value on the
+/// stack or in a `static`, no slices to line up. `QrrtBuffers<512, { words_for(512) }>` is
+/// the paper's `n = 9` database (about 10 KiB).
+#[derive(Debug, Clone)]
+pub struct QrrtBuffers<const N: usize, const MW: usize> {
+    amps: [Amp; N],
+    entries: [Entry; N],
+    mask: [u32; MW],
+}
+
+impl<const N: usize, const MW: usize> QrrtBuffers<N, MW> {
+    const SIZES_OK: () = assert!(
+        N.is_power_of_two() && N <= 1 << MAX_QUBITS && MW == words_for(N),
+        "QrrtBuffers<N, MW>: N must be a power of two up to 2^26 and MW == words_for(N)"
+    );
+    /// Database qubits `n = log2 N`.
+    pub const QUBITS: u32 = {
+        let () = Self::SIZES_OK;
+        N.trailing_zeros()
+    };
+
+    /// Zeroed buffers.
+    pub const fn new() -> Self {
+        let () = Self::SIZES_OK;
+        QrrtBuffers { amps: [Amp::new(0.0, 0.0); N], entries: [EMPTY; N], mask: [0; MW] }
+    }
+
+    /// Lend the buffers to one plan.
+    pub fn workspace(&mut self) -> QrrtWorkspace<'_> {
+        QrrtWorkspace {
+            amps: &mut self.amps,
+            entries: &mut self.entries,
+            mask: &mut self.mask,
+            qubits: Self::QUBITS,
+        }
+    }
+}
+
+impl<const N: usize, const MW: usize> Default for QrrtBuffers<N, MW> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Grow `tree` (holding only the root) with q-RRT on `oracle`'s grid. Input errors are
+/// reported before any work; running out of budget is [`Status::BudgetExhausted`] with the
+/// partial tree.
+pub fn plan<O: Reachability + ?Sized, const M: usize>(
+    oracle: &mut O,
+    cfg: &QrrtConfig,
+    ws: QrrtWorkspace<'_>,
+    tree: &mut Tree<M>,
+    rng: &mut Rng,
+) -> Result<PlanStats, PlanError> {
+    let (width, height) = (oracle.grid().width(), oracle.grid().height());
+    check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, tree)?;
+    let l1_distance = cfg.sampling.l1_distance();
+    if let Strategy::Fixed(rule) = cfg.strategy {
+        rule.check(l1_distance)?;
+    }
+    let QrrtWorkspace { amps, entries, mask, qubits } = ws;
+    let n = 1usize << qubits;
+    let have = entries.len();
+    let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
+    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    let mut stats = PlanStats::new();
+    if tree.len() >= cfg.nodes && cfg.goal.is_none() {
+        stats.status = Status::Complete;
+        return Ok(stats);
+    }
+    for _ in 0..cfg.budget.databases {
+        if stats.oracle_calls >= cfg.budget.oracle_calls {
+            break;
+        }
+        stats.databases += 1;
+        // Algorithm 2 lines 3-7: the database.
+        for e in entries.iter_mut() {
+            let (point, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng);
+            *e = Entry { point, parent };
+        }
+        stats.samples += n as u64;
+        let entry = |i: usize| -> Result<(Point, Point), OracleError> {
+            let e = entries.get(i).ok_or(OracleError::PointOutside)?;
+            let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
+            Ok((from, e.point))
+        };
+        // The phase mask: one classical evaluation per entry (oracle_evaluations).
+        let m = amp.mark(&mut stats, |i| {
+            let (from, to) = entry(i)?;
+            oracle.reachable(from, to, rng)
+        })?;
+        let measured = match cfg.strategy {
+            Strategy::Bbht => {
+                let remaining = cfg.budget.oracle_calls.saturating_sub(stats.oracle_calls);
+                // BBHT's expected cost is at most 9/2 sqrt(N/m); give one database twice the
+                // m = 1 figure before moving on to a fresh one.
+                let per_db = (9.0 * math::sqrt(n as f32)) as u64 + 1;
+                amp.search(remaining.min(per_db), &mut stats, rng)?
+            }
+            Strategy::Fixed(rule) => {
+                // Lines 11-15: choose k, apply Q^k to W|0>, measure.
+                let view = RoundView {
+                    databases: stats.databases,
+                    tree_len: tree.len(),
+                    entries: n,
+                    marked: m,
+                    l1_distance,
+                };
+                let (k, counting_calls) = rule.iterations(&view, rng)?;
+                stats.oracle_calls += counting_calls;
+                let i = amp.amplify_and_measure(k, &mut stats, rng)?;
+                // Line 16's final check.
+                let ok = amp.check(i, cfg.final_check, &mut stats, || {
+                    let (from, to) = entry(i)?;
+                    oracle.reachable(from, to, rng)
+                })?;
+                ok.then_some(i)
+            }
+        };
+        // Line 16: add to the tree.
+        if let Some(i) = measured {
+            let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+            if admit(tree, e.point, e.parent, cfg.nodes, cfg.goal.as_ref(), &mut stats)? {
+                return Ok(stats);
+            }
+        }
+    }
+    stats.status = Status::BudgetExhausted;
+    Ok(stats)
+}

@@ -1,0 +1,94 @@
+//! The quantum round q-RRT and q-FPS share (Algorithm 2 lines 8-16, Algorithm 1 lines 5-13):
+//! a phase mask over the database, `W|0>`, `k` Grover iterates, a Born-rule measurement, and
+//! the final classical check of the measured entry.
+
+use super::{PlanError, PlanStats};
+use crate::oracle::OracleError;
+use crate::quantum::bbht::{self, SearchStatus};
+use crate::quantum::{Amp, MarkedSet, StateVector};
+use crate::rng::Rng;
+
+/// The register and phase mask of one planner run, reused for every database.
+pub(crate) struct Amplifier<'b> {
+    state: StateVector<'b>,
+    marked: MarkedSet<'b>,
+}
+
+impl<'b> Amplifier<'b> {
+    /// A `2^qubits` register over `amps` and a mask over `mask`.
+    pub(crate) fn new(amps: &'b mut [Amp], mask: &'b mut [u32], qubits: u32) -> Result<Self, PlanError> {
+        let state = StateVector::new(amps, qubits)?;
+        let marked = MarkedSet::new(mask, state.len())?;
+        Ok(Amplifier { state, marked })
+    }
+
+    /// Build the phase mask: entry `i` is marked iff `tag(i)` (one classical evaluation each,
+    /// counted in `oracle_evaluations`, never in `oracle_calls`). Returns `m`.
+    pub(crate) fn mark<F>(&mut self, stats: &mut PlanStats, tag: F) -> Result<usize, PlanError>
+    where
+        F: FnMut(usize) -> Result<bool, OracleError>,
+    {
+        stats.oracle_evaluations += self.marked.fill_from(tag)?;
+        let m = self.marked.count();
+        stats.marked_total += m as u64;
+        Ok(m)
+    }
+
+    /// `W|0>`, then `Q^k` (`k` oracle calls), then one measurement.
+    pub(crate) fn amplify_and_measure(
+        &mut self,
+        k: u32,
+        stats: &mut PlanStats,
+        rng: &mut Rng,
+    ) -> Result<usize, PlanError> {
+        self.state.uniform();
+        self.state.grover(&self.marked, k)?;
+        stats.oracle_calls += u64::from(k);
+        stats.grover_iterations += u64::from(k);
+        Ok(self.state.measure(rng)?)
+    }
+
+    /// BBHT on this database within `budget` calls (its checks included); the found entry.
+    pub(crate) fn search(
+        &mut self,
+        budget: u64,
+        stats: &mut PlanStats,
+        rng: &mut Rng,
+    ) -> Result<Option<usize>, PlanError> {
+        let out = bbht::search(&mut self.state, &self.marked, budget, rng)?;
+        stats.oracle_calls += out.oracle_calls;
+        stats.grover_iterations += out.grover_iterations;
+        Ok(match out.status {
+            SearchStatus::Found(i) => Some(i),
+            SearchStatus::BudgetExhausted => None,
+        })
+    }
+
+    /// The final check of measured entry `i` (one oracle call), or, with the check off, an
+    /// unchecked admission (counted as Theorem 1's event E when `i` is unmarked). Returns
+    /// whether the entry is admitted.
+    pub(crate) fn check<F>(
+        &self,
+        i: usize,
+        final_check: bool,
+        stats: &mut PlanStats,
+        check: F,
+    ) -> Result<bool, PlanError>
+    where
+        F: FnOnce() -> Result<bool, OracleError>,
+    {
+        let ok = if final_check {
+            stats.oracle_calls += 1;
+            check()?
+        } else {
+            if !self.marked.contains(i) {
+                stats.unmarked_admissions += 1;
+            }
+            true
+        };
+        if !ok {
+            stats.failed_final_checks += 1;
+        }
+        Ok(ok)
+    }
+}

@@ -1,0 +1,79 @@
+//! Classical RRT, the paper's baseline (section V-B): sample a point, take its nearest node,
+//! one oracle call, admit the point if reachable.
+
+use super::candidate::{candidate, Sampling};
+use super::tree::{Metric, Tree};
+use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::Grid;
+use crate::oracle::Reachability;
+use crate::rng::Rng;
+
+/// Classical RRT settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct RrtConfig {
+    /// Stop when the tree has this many nodes (the paper's experiments use 11).
+    pub nodes: usize,
+    /// Nearest-parent metric.
+    pub metric: Metric,
+    /// Candidate sampling.
+    pub sampling: Sampling,
+    /// Optional goal (then `nodes` only caps the tree).
+    pub goal: Option<Goal>,
+    /// Budget (samples and oracle calls).
+    pub budget: Budget,
+}
+
+impl RrtConfig {
+    /// The paper's baseline (section V-B): an 11-node tree, Euclidean parent, uniform samples.
+    pub fn paper() -> Self {
+        RrtConfig {
+            nodes: 11,
+            metric: Metric::L2,
+            sampling: Sampling::Uniform,
+            goal: None,
+            budget: Budget::default(),
+        }
+    }
+}
+
+impl Default for RrtConfig {
+    /// [`RrtConfig::paper`].
+    fn default() -> Self {
+        RrtConfig::paper()
+    }
+}
+
+/// Grow `tree` (holding only the root) with classical RRT on `oracle`'s grid. Input errors
+/// (root outside or blocked, target over capacity, bad goal) are reported before any work;
+/// running out of budget is [`Status::BudgetExhausted`] with the partial tree.
+pub fn plan<O: Reachability + ?Sized, const M: usize>(
+    oracle: &mut O,
+    cfg: &RrtConfig,
+    tree: &mut Tree<M>,
+    rng: &mut Rng,
+) -> Result<PlanStats, PlanError> {
+    let (width, height) = (oracle.grid().width(), oracle.grid().height());
+    check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, tree)?;
+    let mut stats = PlanStats::new();
+    if tree.len() >= cfg.nodes && cfg.goal.is_none() {
+        stats.status = Status::Complete;
+        return Ok(stats);
+    }
+    for _ in 0..cfg.budget.samples {
+        if stats.oracle_calls >= cfg.budget.oracle_calls {
+            break;
+        }
+        let (t, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng);
+        stats.samples += 1;
+        stats.oracle_calls += 1;
+        let from = tree.node(parent)?;
+        if oracle.reachable(from, t, rng)?
+            && admit(tree, t, parent, cfg.nodes, cfg.goal.as_ref(), &mut stats)?
+        {
+            return Ok(stats);
+        }
+    }
+    stats.status = Status::BudgetExhausted;
+    Ok(stats)
+}

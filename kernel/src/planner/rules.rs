@@ -1,0 +1,160 @@
+//! How many Grover iterates one q-RRT database gets (SPEC section 3; Algorithm 2 line 11).
+//!
+//! A [`IterationRule`] picks a fixed `k` per database from what it is told (an estimate of
+//! the reachable share `p`, the true `m`, or a quantum-counting estimate), then the database
+//! gets one amplification, one measurement and one final check. A search [`Strategy`] such as
+//! BBHT instead chooses its own sequence of iterate counts and checks inside one database.
+//! Rules that model the environment carry what they assume about it ([`Environment`]), so a
+//! rule that needs no knowledge cannot read any.
+
+use super::PlanError;
+use crate::math;
+use crate::quantum::counting;
+use crate::rng::Rng;
+use crate::theory::{self, iterations_for_share, PStarCoefficients};
+
+const PI_4: f32 = core::f32::consts::FRAC_PI_4;
+
+/// What the `p*` rules assume about the map: the concentration `r` of blocked cells of a
+/// random lattice and its characteristic length `L` (Eq. pstar).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Environment {
+    /// Concentration `r` in `[0, 1]`.
+    pub concentration: f32,
+    /// Characteristic length `L > 0` (`sqrt(W H)` for a `W x H` map).
+    pub length: f32,
+}
+
+impl Environment {
+    /// The paper's random lattices: `L = 72` at concentration `r`.
+    pub const fn paper(concentration: f32) -> Self {
+        Environment { concentration, length: 72.0 }
+    }
+}
+
+/// A fixed-`k` iteration rule (SPEC 3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum IterationRule {
+    /// `floor(pi/4 sqrt(1 / p*(r, L)))`, the paper's printed Eq. (pstar) coefficients.
+    Paper(Environment),
+    /// The authors' code: `floor((k1 + k2) / 2)`, `k1 = pi/4 sqrt(1/p*(r, L))`,
+    /// `k2 = pi/4 sqrt(1/p*(r, L/sqrt(c)))`, `c` = databases built so far (from 1), with the
+    /// code's coefficients.
+    Reference(Environment),
+    /// Theorem 2: `p*` at `L* = 3 L / sqrt(M)`, `M` the current tree size.
+    P2(Environment),
+    /// Section V-D: `floor(pi/4 sqrt(1/p))` with `p` from Eq. (L1) at concentration `r` and
+    /// the L1 sampling distance (needs L1 sampling).
+    L1 {
+        /// Concentration `r`.
+        concentration: f32,
+    },
+    /// From the true number of marked entries (a simulator-only baseline).
+    Exact,
+    /// From a quantum-counting estimate with `bits` precision bits (its `2^bits - 1` oracle
+    /// calls are counted).
+    Counting {
+        /// Precision bits `t`.
+        bits: u32,
+    },
+}
+
+/// How one database is searched.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Strategy {
+    /// One amplification with the rule's `k`, one measurement, then the final check.
+    Fixed(IterationRule),
+    /// Boyer-Brassard-Hoyer-Tapp search for an unknown number of marked entries
+    /// (`lambda = 6/5`). Its measurements are checked classically as part of the algorithm
+    /// (one call each), so there is no separate final check; one database gets at most
+    /// `9 sqrt(N)` calls before a fresh one is built.
+    Bbht,
+}
+
+/// What a rule may look at when it picks `k` for one database.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RoundView {
+    /// Databases built so far, this one included.
+    pub databases: u64,
+    /// Current tree size.
+    pub tree_len: usize,
+    /// Entries `N`.
+    pub entries: usize,
+    /// Marked entries `m` (only [`IterationRule::Exact`] and the counting simulation read it).
+    pub marked: usize,
+    /// The L1 sampling distance, if any.
+    pub l1_distance: Option<f32>,
+}
+
+impl IterationRule {
+    /// Check the rule's parameters before any work: `r` and `L` in their domains, the L1
+    /// rule with L1 sampling, a counting precision the simulator accepts.
+    pub(crate) fn check(&self, l1_distance: Option<f32>) -> Result<(), PlanError> {
+        match *self {
+            IterationRule::Paper(env) | IterationRule::Reference(env) | IterationRule::P2(env) => {
+                theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?;
+            }
+            IterationRule::L1 { concentration } => {
+                let d = l1_distance.ok_or(PlanError::RuleNeedsL1Sampling)?;
+                theory::l1_connectivity(concentration, d)?;
+            }
+            IterationRule::Counting { bits } => {
+                if bits == 0 || bits > counting::MAX_PRECISION {
+                    return Err(crate::quantum::QaaError::PrecisionOutOfRange {
+                        bits,
+                        max: counting::MAX_PRECISION,
+                    }
+                    .into());
+                }
+            }
+            IterationRule::Exact => {}
+        }
+        Ok(())
+    }
+
+    /// Line 11's iterate count for one database, and the oracle calls the rule itself spent
+    /// (quantum counting's `2^t - 1`; zero otherwise).
+    pub(crate) fn iterations(&self, view: &RoundView, rng: &mut Rng) -> Result<(u32, u64), PlanError> {
+        let (n, m) = (view.entries, view.marked);
+        let k = match *self {
+            IterationRule::Paper(env) => {
+                iterations_for_share(theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?)
+            }
+            IterationRule::Reference(env) => {
+                let c = PStarCoefficients::REFERENCE;
+                let p1 = theory::p_star(env.concentration, env.length, c)?;
+                let l2 = env.length / math::sqrt(view.databases as f32);
+                let p2 = theory::p_star(env.concentration, l2, c)?;
+                let k1 = PI_4 * math::sqrt(1.0 / p1);
+                let k2 = PI_4 * math::sqrt(1.0 / p2);
+                math::to_u32_sat(math::floor((k1 + k2) / 2.0))
+            }
+            IterationRule::P2(env) => iterations_for_share(theory::p2_star(
+                env.concentration,
+                env.length,
+                view.tree_len as u32,
+                PStarCoefficients::PAPER,
+            )?),
+            IterationRule::Exact => {
+                if m == 0 {
+                    0
+                } else {
+                    theory::i_max(n as f32, m as f32)?
+                }
+            }
+            IterationRule::Counting { bits } => {
+                let est = counting::count(n as u64, m as u64, bits, rng)?;
+                let k = if est.estimate < 0.5 { 0 } else { theory::i_max(n as f32, est.estimate as f32)? };
+                return Ok((k, est.oracle_calls));
+            }
+            IterationRule::L1 { concentration } => iterations_for_share(theory::l1_connectivity(
+                concentration,
+                view.l1_distance.ok_or(PlanError::RuleNeedsL1Sampling)?,
+            )?),
+        };
+        Ok((k, 0))
+    }
+}
