@@ -348,3 +348,76 @@ fn figures_and_experiment_write_their_files() {
         assert!(text.len() > 100, "{f} is nearly empty");
     }
 }
+
+#[test]
+fn options_that_do_not_apply_are_refused_not_ignored() {
+    let map = fixture("gen-32-r30-s1");
+    let bad: &[(&[&str], &str)] = &[
+        (&["plan", "--map", &map, "--algo", "rrt", "--rule", "exact"], "--rule applies to --algo qrrt only"),
+        (&["plan", "--map", &map, "--algo", "rrt", "--qubits", "7"], "--qubits applies to"),
+        (
+            &["plan", "--map", &map, "--algo", "qrrt", "--waypoints", "4"],
+            "--waypoints applies to --algo qfps",
+        ),
+        (
+            &["plan", "--map", &map, "--algo", "qrrt", "--counting-bits", "5"],
+            "--counting-bits applies to quantum counting",
+        ),
+        (
+            &["plan", "--map", &map, "--algo", "qfps", "--goal", "12.5,9.5", "--k", "0,0,0,0"],
+            "--a/--b/--k applies to",
+        ),
+        (
+            &["plan", "--map", &map, "--algo", "qfps", "--goal", "12.5,9.5", "--nodes", "5"],
+            "--nodes applies to",
+        ),
+        (&["plan", "--map", &map, "--l1-ball"], "--l1-ball without an L1 distance has no effect"),
+        (&["experiment", "--rule", "l1"], "invalid value 'l1'"),
+        (&["plan", "--map", &map, "--false-positive", "1.5"], "must be in [0, 1]"),
+        (&["theory", "--qubits", "3"], "--marked"),
+    ];
+    for (args, needle) in bad {
+        let (code, out, err) = qrrt(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}");
+        assert!(err.starts_with("qrrt: error:"), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: one line, got {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn qfps_honours_the_imperfect_oracle() {
+    let map = fixture("gen-32-r30-s1");
+    let base = [
+        "plan", "--map", &map, "--algo", "qfps", "--start", "2.5,2.5", "--goal", "12.5,9.5", "--qubits", "6",
+    ];
+    let (code, plain, err) = qrrt(&[&base[..], &["--json"]].concat());
+    assert!(code == 0 || code == 3, "{err}");
+    let (code, noisy, err) = qrrt(&[&base[..], &["--false-positive", "0.9", "--json"]].concat());
+    assert!(code == 0 || code == 3, "{err}");
+    let (p, n): (serde_json::Value, serde_json::Value) =
+        (serde_json::from_str(plain.trim()).unwrap(), serde_json::from_str(noisy.trim()).unwrap());
+    // With 90% of infeasible paths tagged feasible, far more entries are marked.
+    assert!(n["marked_total"].as_u64() > p["marked_total"].as_u64(), "{p} vs {n}");
+}
+
+#[test]
+fn help_is_not_an_error_and_a_closed_pipe_is_not_a_crash() {
+    let (code, out, _) = qrrt(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("experiment"));
+    // `qrrt ... | head -c 1`: the reader goes away after one byte.
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_qrrt"))
+        .args(["digest", "--board", "m4f"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut one = [0u8; 1];
+    child.stdout.take().unwrap().read_exact(&mut one).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{:?}", out.status);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}
