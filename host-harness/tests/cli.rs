@@ -372,7 +372,7 @@ fn options_that_do_not_apply_are_refused_not_ignored() {
             "--nodes applies to",
         ),
         (&["plan", "--map", &map, "--l1-ball"], "--l1-ball without an L1 distance has no effect"),
-        (&["experiment", "--rule", "l1"], "invalid value 'l1'"),
+        (&["experiment", "--rule", "l1"], "the l1 rule needs an L1 distance"),
         (&["plan", "--map", &map, "--false-positive", "1.5"], "must be in [0, 1]"),
         (&["theory", "--qubits", "3"], "--marked"),
     ];

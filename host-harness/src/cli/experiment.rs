@@ -1,39 +1,19 @@
 //! `qrrt experiment`: the paper's sections V-B and V-C (the main job).
 
+use super::plan::RuleArg;
 use super::{emit, emitln, write_file};
 use clap::{Args, ValueEnum};
 use qrrt_harness::experiment::{self, ExperimentConfig};
-use qrrt_harness::planning::{QrrtRule, MAX_PLAN_QUBITS};
+use qrrt_harness::planning::MAX_PLAN_QUBITS;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// The q-RRT rules the experiment can run (`l1` needs an L1 distance: use `qrrt plan`).
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ExperimentRule {
-    /// Eq. pstar as printed.
-    Paper,
-    /// The authors' code.
-    Reference,
-    /// Theorem 2.
-    P2,
-    /// The true m (simulator only).
-    Exact,
-    /// Quantum counting with 7 precision bits.
-    Counting,
-    /// BBHT search.
-    Bbht,
-}
-
-impl From<ExperimentRule> for QrrtRule {
-    fn from(r: ExperimentRule) -> Self {
-        match r {
-            ExperimentRule::Paper => QrrtRule::Paper,
-            ExperimentRule::Reference => QrrtRule::Reference,
-            ExperimentRule::P2 => QrrtRule::P2,
-            ExperimentRule::Exact => QrrtRule::Exact,
-            ExperimentRule::Counting => QrrtRule::Counting { bits: 7 },
-            ExperimentRule::Bbht => QrrtRule::Bbht,
-        }
+/// A q-RRT rule for the experiment: any of `qrrt plan`'s except `l1`, which needs an L1
+/// distance (use `qrrt plan` for section V-D's variant).
+fn experiment_rule(s: &str) -> Result<RuleArg, String> {
+    match RuleArg::from_str(s, true)? {
+        RuleArg::L1 => Err("the l1 rule needs an L1 distance; use `qrrt plan --rule l1`".into()),
+        rule => Ok(rule),
     }
 }
 
@@ -48,9 +28,9 @@ pub struct ExperimentArgs {
     /// Database qubits, comma-separated (e.g. 8,9 for section V-C).
     #[arg(long, value_delimiter = ',', default_value = "9")]
     qubits: Vec<u32>,
-    /// q-RRT iteration rule.
-    #[arg(long, value_enum, default_value_t = ExperimentRule::Reference)]
-    rule: ExperimentRule,
+    /// q-RRT iteration rule: paper, reference, p2, exact, counting (7 bits) or bbht.
+    #[arg(long, default_value = "reference", value_parser = experiment_rule)]
+    rule: RuleArg,
     /// Concentrations, comma-separated, each in [0, 1].
     #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = super::args::probability)]
     concentrations: Vec<f32>,
@@ -76,7 +56,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         size: a.size,
         nodes: a.nodes,
         qubits: a.qubits.clone(),
-        rule: a.rule.into(),
+        rule: a.rule.rule(7),
         concentrations: a.concentrations.clone(),
         cases: a.cases,
         seed: a.seed,
