@@ -1,4 +1,5 @@
-//! Points of the continuous configuration space `[0, W) x [0, H)`.
+//! Points of the continuous configuration space `[0, W) x [0, H)` (SPEC 1), and the two distances
+//! of the nearest-parent search (paper section IV-A).
 
 /// A point `(x, y)`; `x` is the column axis, `y` the row axis (SPEC section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -1,4 +1,5 @@
-//! Uniform points: in the whole lattice, or in one cell.
+//! Uniform points (SPEC 1: points are `f32` pairs in `[0, W) x [0, H)`): in the whole map, Algorithm
+//! 2 line 4's random point, or in one cell (a random start).
 
 use super::Cell;
 use crate::point::Point;
