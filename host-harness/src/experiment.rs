@@ -296,48 +296,51 @@ pub fn plot(
     }
     let (rmin, rmax) =
         pts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), r| (a.min(r.r), b.max(r.r)));
-    let root = SVGBackend::new(path, (720, 440)).into_drawing_area();
-    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(64)
-        .build_cartesian_2d(
-            (rmin as f64 - 0.02)..(rmax as f64 + 0.02),
-            (decade_below(lo)..decade_above(hi)).log_scale(),
-        )
-        .map_err(e)?;
-    chart.configure_mesh().x_desc("concentration r").y_desc(y_desc).draw().map_err(e)?;
-    let mut names: Vec<&str> = pts.iter().map(|r| r.series.as_str()).collect();
-    names.sort();
-    names.dedup();
-    let palette =
-        [RGBColor(30, 136, 229), RGBColor(216, 27, 96), RGBColor(0, 137, 123), RGBColor(255, 143, 0)];
-    for (i, name) in names.iter().enumerate() {
-        let color = palette[i % palette.len()];
-        let line: Vec<(f64, f64)> = pts
-            .iter()
-            .filter(|r| r.series == *name)
-            .map(|r| (r.r as f64, value(r).max(decade_below(lo))))
-            .collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d(
+                (rmin as f64 - 0.02)..(rmax as f64 + 0.02),
+                (decade_below(lo)..decade_above(hi)).log_scale(),
+            )
+            .map_err(e)?;
+        chart.configure_mesh().x_desc("concentration r").y_desc(y_desc).draw().map_err(e)?;
+        let mut names: Vec<&str> = pts.iter().map(|r| r.series.as_str()).collect();
+        names.sort();
+        names.dedup();
+        let palette =
+            [RGBColor(30, 136, 229), RGBColor(216, 27, 96), RGBColor(0, 137, 123), RGBColor(255, 143, 0)];
+        for (i, name) in names.iter().enumerate() {
+            let color = palette[i % palette.len()];
+            let line: Vec<(f64, f64)> = pts
+                .iter()
+                .filter(|r| r.series == *name)
+                .map(|r| (r.r as f64, value(r).max(decade_below(lo))))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+                .map_err(e)?
+                .label(*name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(e)?;
+        }
         chart
-            .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
-            .map_err(e)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-        chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(e)?;
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
+        root.present().map_err(e)?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(e)?;
-    root.present().map_err(e)?;
-    Ok(())
+    crate::output::write_atomic(path, svg.as_bytes())
 }
 
 /// Section V-A (Fig. pstarest): the share of reachable entries in one fresh `2^n` database
@@ -349,6 +352,7 @@ pub fn pstar_shares(
     qubits: u32,
     cases: usize,
     seed: u64,
+    tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<f64>, String> {
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
     use qrrt_kernel::planner::{candidate, Metric, Sampling, Tree};
@@ -380,6 +384,7 @@ pub fn pstar_shares(
                 let from = tree.nodes()[parent as usize];
                 good += usize::from(oracle.reachable(from, t, &mut rng).map_err(|e| e.to_string())?);
             }
+            tick();
             Ok(good as f64 / n as f64)
         })
         .collect()
@@ -395,6 +400,7 @@ pub fn l1_connectivity(
     lattices: usize,
     pairs: usize,
     seed: u64,
+    tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<(f32, f32, f64, f64)>, String> {
     use qrrt_kernel::grid::components::{label_components, max_components};
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
@@ -436,6 +442,7 @@ pub fn l1_connectivity(
                     conn += usize::from(comps.label(tx as u32, ty as u32) == Some(id));
                 }
             }
+            tick();
             Ok((r, d, reach as f64 / total as f64, conn as f64 / total as f64))
         })
         .collect()
@@ -458,45 +465,62 @@ pub fn plot_pstar(
         counts[b] += 1;
     }
     let top = counts.iter().copied().max().unwrap_or(1) as f64 * 1.15;
-    let root = SVGBackend::new(path, (720, 440)).into_drawing_area();
-    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(50)
-        .build_cartesian_2d(0.0..hi, 0.0..top)
-        .map_err(e)?;
-    chart.configure_mesh().x_desc("share of reachable database entries").y_desc("cases").draw().map_err(e)?;
-    let blue = RGBColor(30, 136, 229);
-    chart
-        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-            Rectangle::new(
-                [(i as f64 * width, 0.0), ((i + 1) as f64 * width, c as f64)],
-                blue.mix(0.6).filled(),
-            )
-        }))
-        .map_err(e)?;
-    for (x, name, color) in [(p_star, "p*", RGBColor(216, 27, 96)), (p2_star, "p2*", RGBColor(0, 137, 123))] {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..hi, 0.0..top)
+            .map_err(e)?;
         chart
-            .draw_series(LineSeries::new(vec![(x, 0.0), (x, top)], color.stroke_width(2)))
-            .map_err(e)?
-            .label(format!("{name} = {x:.3}"))
-            .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], color.stroke_width(2)));
+            .configure_mesh()
+            .x_desc("share of reachable database entries")
+            .y_desc("cases")
+            .draw()
+            .map_err(e)?;
+        let blue = RGBColor(30, 136, 229);
+        chart
+            .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+                Rectangle::new(
+                    [(i as f64 * width, 0.0), ((i + 1) as f64 * width, c as f64)],
+                    blue.mix(0.6).filled(),
+                )
+            }))
+            .map_err(e)?;
+        for (x, name, color) in
+            [(p_star, "p*", RGBColor(216, 27, 96)), (p2_star, "p2*", RGBColor(0, 137, 123))]
+        {
+            chart
+                .draw_series(LineSeries::new(vec![(x, 0.0), (x, top)], color.stroke_width(2)))
+                .map_err(e)?
+                .label(format!("{name} = {x:.3}"))
+                .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .draw()
+            .map_err(e)?;
+        root.present().map_err(e)?;
     }
-    chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.8)).draw().map_err(e)?;
-    root.present().map_err(e)?;
-    Ok(())
+    crate::output::write_atomic(path, svg.as_bytes())
 }
 
 /// Measured L1 connectivity and reachability against Eq. (L1) (Fig. L1Connectivity).
 pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<(), String> {
-    let root = SVGBackend::new(path, (760, 480)).into_drawing_area();
-    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-    root.fill(&WHITE).map_err(e)?;
-    let dmax = rows.iter().map(|r| r.1 as f64).fold(1.0, f64::max);
-    let mut chart = ChartBuilder::on(&root)
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (760, 480)).into_drawing_area();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let dmax = rows.iter().map(|r| r.1 as f64).fold(1.0, f64::max);
+        let mut chart = ChartBuilder::on(&root)
         .caption(
             "L1 distance vs connectivity (dashed: Eq. L1; circles: same component; squares: LTI reachable)",
             ("sans-serif", 14),
@@ -506,50 +530,51 @@ pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<
         .y_label_area_size(56)
         .build_cartesian_2d(0.0..dmax + 0.5, (1e-3f64..1.0).log_scale())
         .map_err(e)?;
-    chart.configure_mesh().x_desc("L1 distance D").y_desc("share").draw().map_err(e)?;
-    let mut rs: Vec<f32> = rows.iter().map(|r| r.0).collect();
-    rs.sort_by(f32::total_cmp);
-    rs.dedup();
-    let palette = [
-        RGBColor(30, 136, 229),
-        RGBColor(216, 27, 96),
-        RGBColor(0, 137, 123),
-        RGBColor(255, 143, 0),
-        RGBColor(94, 53, 177),
-        RGBColor(109, 76, 65),
-    ];
-    for (i, &r) in rs.iter().enumerate() {
-        let c = palette[i % palette.len()];
-        let pts: Vec<&(f32, f32, f64, f64)> = rows.iter().filter(|x| x.0 == r).collect();
-        let model: Vec<(f64, f64)> = (0..=((dmax * 4.0) as usize))
-            .map(|k| k as f64 / 4.0)
-            .map(|d| {
-                let (a, b, c) = (f64::from(L1_A), f64::from(L1_B), f64::from(L1_C));
-                (d, (a * ((b * f64::from(r) + c) * d).exp()).clamp(1e-3, 1.0))
-            })
-            .collect();
+        chart.configure_mesh().x_desc("L1 distance D").y_desc("share").draw().map_err(e)?;
+        let mut rs: Vec<f32> = rows.iter().map(|r| r.0).collect();
+        rs.sort_by(f32::total_cmp);
+        rs.dedup();
+        let palette = [
+            RGBColor(30, 136, 229),
+            RGBColor(216, 27, 96),
+            RGBColor(0, 137, 123),
+            RGBColor(255, 143, 0),
+            RGBColor(94, 53, 177),
+            RGBColor(109, 76, 65),
+        ];
+        for (i, &r) in rs.iter().enumerate() {
+            let c = palette[i % palette.len()];
+            let pts: Vec<&(f32, f32, f64, f64)> = rows.iter().filter(|x| x.0 == r).collect();
+            let model: Vec<(f64, f64)> = (0..=((dmax * 4.0) as usize))
+                .map(|k| k as f64 / 4.0)
+                .map(|d| {
+                    let (a, b, c) = (f64::from(L1_A), f64::from(L1_B), f64::from(L1_C));
+                    (d, (a * ((b * f64::from(r) + c) * d).exp()).clamp(1e-3, 1.0))
+                })
+                .collect();
+            chart
+                .draw_series(DashedLineSeries::new(model, 6, 4, c.stroke_width(1)))
+                .map_err(e)?
+                .label(format!("r = {r}"))
+                .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], c.stroke_width(2)));
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new((p.1 as f64, p.3.max(1e-3)), 4, c.filled())))
+                .map_err(e)?;
+            chart
+                .draw_series(pts.iter().map(|p| {
+                    let (x, y) = (p.1 as f64, p.2.max(1e-3));
+                    Rectangle::new([(x - 0.08, y * 0.93), (x + 0.08, y / 0.93)], c.stroke_width(1))
+                }))
+                .map_err(e)?;
+        }
         chart
-            .draw_series(DashedLineSeries::new(model, 6, 4, c.stroke_width(1)))
-            .map_err(e)?
-            .label(format!("r = {r}"))
-            .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], c.stroke_width(2)));
-        chart
-            .draw_series(pts.iter().map(|p| Circle::new((p.1 as f64, p.3.max(1e-3)), 4, c.filled())))
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .draw()
             .map_err(e)?;
-        chart
-            .draw_series(pts.iter().map(|p| {
-                let (x, y) = (p.1 as f64, p.2.max(1e-3));
-                Rectangle::new([(x - 0.08, y * 0.93), (x + 0.08, y / 0.93)], c.stroke_width(1))
-            }))
-            .map_err(e)?;
+        root.present().map_err(e)?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.8))
-        .draw()
-        .map_err(e)?;
-    root.present().map_err(e)?;
-    Ok(())
+    crate::output::write_atomic(path, svg.as_bytes())
 }

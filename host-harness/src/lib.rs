@@ -7,7 +7,10 @@
 pub mod agreement;
 pub mod experiment;
 pub mod fixtures;
+pub mod limits;
 pub mod maps;
+pub mod output;
+pub mod pairs;
 pub mod planning;
 pub mod quantum;
 pub mod reference;

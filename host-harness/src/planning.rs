@@ -18,8 +18,6 @@ use serde::{Serialize, Serializer};
 pub const TREE_CAPACITY: usize = 4096;
 /// Largest database of the host build.
 pub const MAX_PLAN_QUBITS: u32 = 20;
-/// Most bytes of q-FPS waypoints one run may hold (`2^n * K * 8` bytes).
-pub const MAX_WAYPOINT_BYTES: usize = 1 << 30;
 
 /// The planner to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
@@ -347,6 +345,10 @@ pub struct PlanReport {
     /// Goal point.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal: Option<[f32; 2]>,
+    /// Tree edges (path legs for q-FPS) that the exact oracle rejects, checked after planning
+    /// (outside `oracle_calls`). Always 0 with a perfect oracle; with an imperfect one, edges
+    /// admitted without a final check can be infeasible.
+    pub infeasible_edges: u64,
 }
 
 impl PlanReport {
@@ -441,11 +443,13 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         length,
         l1_distance: None,
         goal: None,
+        infeasible_edges: 0,
     };
     let imperfect = req.false_positive > 0.0 || req.false_negative > 0.0;
     let rates = |e: qrrt_kernel::oracle::OracleError| e.to_string();
     let stats = match &req.planner {
         Planner::Qfps(q) => {
+            crate::limits::waypoints(q.waypoints, q.qubits)?;
             if req.system != LtiSystem::PAPER {
                 return Err(
                     "q-FPS checks straight path legs, not LTI curves: --a/--b/--k apply to rrt and qrrt only"
@@ -509,7 +513,26 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     report.unmarked_admissions = stats.unmarked_admissions;
     report.marked_total = stats.marked_total;
     report.status = stats.status;
+    report.infeasible_edges = infeasible_edges(lattice, req, &report)?;
     Ok(report)
+}
+
+/// Count the report's edges that the exact oracle rejects (or cannot decide): LTI curves for
+/// the tree planners, straight legs for q-FPS.
+fn infeasible_edges(lattice: &HostLattice, req: &PlanRequest, report: &PlanReport) -> Result<u64, String> {
+    let p = |v: [f32; 2]| Point::new(v[0], v[1]);
+    let mut exact = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
+    let mut bad = 0;
+    for (&node, &parent) in report.nodes.iter().zip(&report.parents).skip(1) {
+        let from = *report.nodes.get(usize::from(parent)).ok_or("a parent index outside the tree")?;
+        let ok = if report.algorithm == Algo::Qfps {
+            qrrt_kernel::oracle::paths::polyline_free(lattice, p(from), &[], p(node))
+        } else {
+            exact.query(p(from), p(node))
+        };
+        bad += u64::from(!ok.unwrap_or(false));
+    }
+    Ok(bad)
 }
 
 /// Run q-FPS with `paths` and fill the report's path.
@@ -523,10 +546,6 @@ fn find_path<P: PathOracle<Grid = HostLattice> + ?Sized>(
     rng: &mut Rng,
 ) -> Result<PlanStats, PlanError> {
     let n = 1usize << q.qubits;
-    let need = n.saturating_mul(q.waypoints).saturating_mul(std::mem::size_of::<Point>());
-    if need > MAX_WAYPOINT_BYTES {
-        return Err(PlanError::WorkspaceTooSmall { need, have: MAX_WAYPOINT_BYTES });
-    }
     let cfg = QfpsConfig {
         waypoints: q.waypoints,
         deviation: q.deviation,

@@ -3,7 +3,7 @@
 
 use crate::experiment::median;
 use crate::reference::quantum as refq;
-use qrrt_kernel::quantum::{words_for, Amp, MarkedSet, StateVector, MAX_QUBITS};
+use qrrt_kernel::quantum::{words_for, Amp, BornSampler, MarkedSet, StateVector, MAX_QUBITS};
 use qrrt_kernel::theory::{self, PStarCoefficients};
 use qrrt_kernel::Rng;
 use serde::Serialize;
@@ -44,13 +44,16 @@ pub struct GroverReport {
     pub iterations: u32,
     /// Closed form `sin^2((2k+1) theta)` in `f64`.
     pub p_theory: f64,
-    /// The kernel's `f32` state vector.
-    pub p_statevector: f32,
+    /// The kernel's `f32` state vector: the marked probability over the state's norm (the
+    /// `f32` iterate drifts the norm by up to ~1e-4 at n = 24), at most 1.
+    pub p_statevector: f64,
+    /// The state's total probability `sum |a_i|^2` as the `f32` state vector holds it.
+    pub norm: f32,
     /// Shots that measured a marked entry, over all shots.
     pub success_frequency: f64,
     /// Shots.
     pub shots: u64,
-    /// Oracle calls: `k` per shot (each shot re-prepares the state).
+    /// Oracle calls: `k` per shot (each shot re-prepares the state); 0 without shots.
     pub oracle_calls: u64,
     /// Oracle calls of one preparation.
     pub oracle_calls_per_shot: u64,
@@ -61,7 +64,9 @@ pub struct GroverReport {
 }
 
 /// Run `qrrt grover`: `m` distinct marked entries drawn with the seed (Floyd sampling), `k`
-/// iterates on the `f32` state vector, `shots` Born-rule measurements of that state.
+/// iterates on the `f32` state vector, `shots` Born-rule measurements of that state (one
+/// `O(N)` preparation, then `O(log N)` per shot; the same shots as the kernel's linear
+/// `measure`). Runs over the limits of [`crate::limits`] are refused before any work.
 pub fn grover(
     qubits: u32,
     marked: u64,
@@ -81,6 +86,10 @@ pub fn grover(
         Iterations::Optimal if marked == 0 => return Err("--iterations optimal needs --marked >= 1".into()),
         Iterations::Optimal => theory::i_max(n as f32, marked as f32).map_err(|e| e.to_string())?,
     };
+    crate::limits::grover_work(k, qubits)?;
+    if shots > crate::limits::MAX_SHOTS {
+        return Err(format!("--shots {shots}: at most {} per run", crate::limits::MAX_SHOTS));
+    }
     let mut rng = Rng::seed_from_u64(seed);
     let mut words = vec![0u32; words_for(n as usize)];
     let mut set = MarkedSet::new(&mut words, n as usize).map_err(|e| e.to_string())?;
@@ -93,20 +102,25 @@ pub fn grover(
     let mut state = StateVector::new(&mut buf, qubits).map_err(|e| e.to_string())?;
     state.grover(&set, k).map_err(|e| e.to_string())?;
     let p = state.probability(&set).map_err(|e| e.to_string())?;
+    let norm = state.norm_sqr();
     let mut hits = 0u64;
-    for _ in 0..shots {
-        let i = state.measure(&mut rng).map_err(|e| e.to_string())?;
-        hits += u64::from(set.contains(i));
+    if shots > 0 {
+        let mut cum = vec![0.0f64; n as usize];
+        let sampler = BornSampler::new(&state, &mut cum).map_err(|e| e.to_string())?;
+        for _ in 0..shots {
+            hits += u64::from(set.contains(sampler.sample(&mut rng)));
+        }
     }
     Ok(GroverReport {
         qubits,
         marked,
         iterations: k,
         p_theory: if marked == 0 { 0.0 } else { refq::grover_probability(n as f64, marked as f64, k) },
-        p_statevector: p,
+        p_statevector: (f64::from(p) / f64::from(norm)).min(1.0),
+        norm,
         success_frequency: if shots == 0 { 0.0 } else { hits as f64 / shots as f64 },
         shots,
-        oracle_calls: u64::from(k) * shots.max(1),
+        oracle_calls: u64::from(k) * shots,
         oracle_calls_per_shot: u64::from(k),
         oracle_evaluations: n,
         seed,
@@ -119,10 +133,11 @@ fn num(x: f32) -> serde_json::Value {
     x.to_string().parse::<f64>().map(serde_json::Value::from).unwrap_or(serde_json::Value::Null)
 }
 
-/// `qrrt theory --qubits n --marked m`.
+/// `qrrt theory --qubits n --marked m`. A value outside its equation's domain is `null`, with
+/// the reason in `notes`.
 pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, String> {
     if qubits > 62 {
-        return Err(format!("--qubits {qubits} is too large"));
+        return Err(format!("--qubits {qubits} is too large (at most 62)"));
     }
     let n = 1u64 << qubits;
     if marked == 0 || marked > n {
@@ -131,17 +146,29 @@ pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, St
     let (nf, mf) = (n as f32, marked as f32);
     let e = |r: Result<f32, theory::TheoryError>| r.map(num).map_err(|e| e.to_string());
     let i_max = theory::i_max(nf, mf).map_err(|e| e.to_string())?;
+    let fraction = marked as f64 / n as f64;
+    let mut notes = Vec::new();
+    // The paper fitted its linear P^(E) over m/N in (0.04, 0.75) only.
+    let p_e_linear = if fraction > 0.04 && fraction < 0.75 {
+        e(theory::p_e_linear(mf / nf))?
+    } else {
+        notes.push(format!(
+            "p_e_linear: the paper's linear fit of Eq. ThmPE holds for m/N in (0.04, 0.75); m/N = {fraction} is outside"
+        ));
+        serde_json::Value::Null
+    };
     Ok(serde_json::json!({
         "qubits": qubits,
         "database": n,
         "marked": marked,
-        "fraction": marked as f64 / n as f64,
+        "fraction": fraction,
         "i_max": i_max,
         "i_max_exact": e(theory::i_max_exact(nf, mf))?,
         "p_success_at_i_max": e(theory::success_probability(nf, mf, i_max))?,
         "p_e": e(theory::p_e(nf, mf))?,
-        "p_e_linear": e(theory::p_e_linear(mf / nf))?,
+        "p_e_linear": p_e_linear,
         "classical_expected_calls": n as f64 / marked as f64 / 2.0,
+        "notes": notes,
     }))
 }
 
@@ -161,10 +188,31 @@ pub fn theory_lattice(
         return Err(format!("--size must be positive, got {size}"));
     }
     let e = |r: Result<f32, theory::TheoryError>| r.map(num).map_err(|e| e.to_string());
+    let mut notes: Vec<String> = Vec::new();
+    // Eq. pstar is a fitted logistic model of a share: above 1 it is no probability.
+    let share = |notes: &mut Vec<String>, name: &str, value: f32, what: &str| -> serde_json::Value {
+        if (0.0..=1.0).contains(&value) {
+            num(value)
+        } else {
+            notes.push(format!(
+                "{name}: {what} gives {value} at r = {r}, L = {size}: above 1, not a probability (outside the model)"
+            ));
+            serde_json::Value::Null
+        }
+    };
     let p_star_f = theory::p_star(r, size, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
     let p_star_ref_f = theory::p_star(r, size, PStarCoefficients::REFERENCE).map_err(|e| e.to_string())?;
-    let (p_star, p_star_ref) = (num(p_star_f), num(p_star_ref_f));
-    let iters = theory::iterations_for_share;
+    let p_star = share(&mut notes, "p_star", p_star_f, "Eq. pstar (paper coefficients)");
+    let p_star_ref =
+        share(&mut notes, "p_star_reference", p_star_ref_f, "Eq. pstar (the code's coefficients)");
+    let valid = |p: f32| (0.0..=1.0).contains(&p);
+    let iters = |p: f32| {
+        if valid(p) {
+            serde_json::json!(theory::iterations_for_share(p))
+        } else {
+            serde_json::Value::Null
+        }
+    };
     let mut out = serde_json::json!({
         "concentration": num(r),
         "size": num(size),
@@ -174,19 +222,25 @@ pub fn theory_lattice(
         "iterations_reference": iters(p_star_ref_f),
         // Eq. (imax) and Theorem 1's P(E) for a database whose marked share is p*.
         "i_max": iters(p_star_f),
-        "p_e": e(theory::p_e(1.0, p_star_f.min(1.0)))?,
+        "p_e": if valid(p_star_f) { e(theory::p_e(1.0, p_star_f))? } else { serde_json::Value::Null },
     });
     if r > 0.0 {
         out["p_e_lim"] = serde_json::json!(e(theory::p_e_lim(r))?);
         out["p_g_lim"] = serde_json::json!(e(theory::p_g_lim(r, q, v))?);
         out["q"] = num(q);
         out["v"] = num(v);
+        notes.push(format!(
+            "p_e_lim: Eq. ThmPEupper as printed puts r = {r} in place of m/N, although the reachable share is at most 1 - r = {}",
+            1.0 - r
+        ));
     }
     if let Some(m) = nodes {
         out["nodes"] = serde_json::json!(m);
-        out["p2_star"] = serde_json::json!(e(theory::p2_star(r, size, m, PStarCoefficients::PAPER))?);
+        let p2 = theory::p2_star(r, size, m, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
+        let p2_ref = theory::p2_star(r, size, m, PStarCoefficients::REFERENCE).map_err(|e| e.to_string())?;
+        out["p2_star"] = share(&mut notes, "p2_star", p2, "Theorem 2 (paper coefficients)");
         out["p2_star_reference"] =
-            serde_json::json!(e(theory::p2_star(r, size, m, PStarCoefficients::REFERENCE))?);
+            share(&mut notes, "p2_star_reference", p2_ref, "Theorem 2 (the code's coefficients)");
         if r > 0.0 {
             out["p_f_bound"] = serde_json::json!(e(theory::p_f_bound(r, m))?);
             out["p_fstar_bound"] = serde_json::json!(e(theory::p_fstar_bound(r, q, v, m))?);
@@ -196,6 +250,7 @@ pub fn theory_lattice(
         out["oracle_budget"] = num(nx);
         out["l1_distance"] = serde_json::json!(e(theory::l1_distance(r, nx))?);
     }
+    out["notes"] = serde_json::json!(notes);
     Ok(out)
 }
 

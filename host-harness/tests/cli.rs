@@ -80,7 +80,7 @@ fn reach_answers_in_order_and_rejects_bad_input() {
     let (code, out, err) =
         qrrt(&["reach", "--map", &fixture("corridor"), "--pairs", pairs.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(out, "1\n0\n0\n");
+    assert_eq!(out, "1\n\n\n0\n0\n", "output line n answers input line n");
     let cases = [
         ("1,1,2\n", "expected 4"),
         ("1,1,2,zz\n", "bad number"),

@@ -34,6 +34,28 @@ pub fn non_negative(s: &str) -> Result<f32, String> {
     }
 }
 
+/// A seed: an integer in `[0, 2^64)`.
+pub fn seed(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    if t.starts_with('-') && t.len() > 1 && t[1..].chars().all(|c| c.is_ascii_digit()) {
+        return Err(format!("a seed must be >= 0, got {s}"));
+    }
+    t.parse::<u64>().map_err(|_| format!("a seed is an integer in [0, 2^64), got {s:?}"))
+}
+
+/// A progress bar on stderr for `len` steps: drawn only on a terminal (indicatif hides it
+/// when stderr is piped or redirected).
+pub fn progress(len: u64, message: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len}, {elapsed} elapsed, eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar.set_message(message.to_string());
+    bar
+}
+
 /// A point `x,y` of finite coordinates.
 pub fn point(s: &str) -> Result<Point, String> {
     let (a, b) = s.split_once(',').ok_or_else(|| format!("expected x,y, got {s:?}"))?;

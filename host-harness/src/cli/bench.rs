@@ -18,14 +18,14 @@ pub struct BenchArgs {
 enum BenchCommand {
     /// Median time per planning case, q-RRT and RRT, at the paper's configuration.
     Plan {
-        /// Cases (at least 1).
-        #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Cases (1 to 100000).
+        #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         cases: u64,
         /// Concentration.
         #[arg(long, default_value_t = 0.55, value_parser = super::args::probability)]
         r: f32,
         /// Seed.
-        #[arg(long, default_value_t = 7)]
+        #[arg(long, default_value_t = 7, value_parser = super::args::seed, allow_hyphen_values = true)]
         seed: u64,
     },
     /// One Grover iterate versus a memcpy of the same 2^n-amplitude buffer.
@@ -33,11 +33,11 @@ enum BenchCommand {
         /// Qubits n.
         #[arg(long, default_value_t = 20)]
         qubits: u32,
-        /// Interleaved repetitions (medians are reported).
-        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Interleaved repetitions (1 to 10000; medians are reported).
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=10_000))]
         reps: u64,
-        /// Iterates per batch for the amortised figure.
-        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+        /// Iterates per batch for the amortised figure (1 to 1000).
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
         batch: u32,
     },
 }
@@ -46,6 +46,7 @@ fn bench_plan(cases: usize, r: f32, seed: u64) -> Result<(), String> {
     let q = PlanRequest::qrrt(11, 9, QrrtRule::Reference);
     let c = PlanRequest::rrt(11);
     let (mut tq, mut tc, mut calls_q, mut calls_c) = (Vec::new(), Vec::new(), 0u64, 0u64);
+    let bar = super::args::progress(cases as u64, "bench plan cases");
     for case in 0..cases {
         let s = case_seed(seed, 0, case);
         let (lattice, start) = make_case(72, r, s)?;
@@ -55,7 +56,9 @@ fn bench_plan(cases: usize, r: f32, seed: u64) -> Result<(), String> {
         tc.push(sc);
         calls_q += rq.oracle_calls;
         calls_c += rc.oracle_calls;
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let (mq, mc) = (median(tq), median(tc));
     emitln(&format!(
         "paper configuration: L = 72, M = 11, n = 9, rule reference, r = {r}, {cases} cases, one thread"

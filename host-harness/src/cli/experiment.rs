@@ -19,12 +19,12 @@ fn experiment_rule(s: &str) -> Result<RuleArg, String> {
 
 #[derive(Args)]
 pub struct ExperimentArgs {
-    /// Lattice side L.
-    #[arg(long, default_value_t = 72)]
+    /// Lattice side L (1 to 4096).
+    #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=4096))]
     size: u32,
-    /// Tree size M.
-    #[arg(long, default_value_t = 11)]
-    nodes: usize,
+    /// Tree size M (1 to 4096).
+    #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    nodes: u64,
     /// Database qubits, comma-separated (e.g. 8,9 for section V-C).
     #[arg(long, value_delimiter = ',', default_value = "9")]
     qubits: Vec<u32>,
@@ -34,11 +34,11 @@ pub struct ExperimentArgs {
     /// Concentrations, comma-separated, each in [0, 1].
     #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = super::args::probability)]
     concentrations: Vec<f32>,
-    /// Cases per concentration.
-    #[arg(long, default_value_t = 50)]
-    cases: usize,
+    /// Cases per concentration (1 to 100000).
+    #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    cases: u64,
     /// Master seed.
-    #[arg(long, default_value_t = 2023)]
+    #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
     /// Skip classical RRT.
     #[arg(long)]
@@ -54,17 +54,17 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
     }
     let cfg = ExperimentConfig {
         size: a.size,
-        nodes: a.nodes,
+        nodes: a.nodes as usize,
         qubits: a.qubits.clone(),
         rule: a.rule.rule(7),
         concentrations: a.concentrations.clone(),
-        cases: a.cases,
+        cases: a.cases as usize,
         seed: a.seed,
         rrt: !a.no_rrt,
     };
     let out = &a.out;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let total = (a.cases * a.concentrations.len()) as u64;
+    let total = a.cases * a.concentrations.len() as u64;
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
         indicatif::ProgressStyle::with_template(

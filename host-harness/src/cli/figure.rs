@@ -32,11 +32,11 @@ enum FigureCommand {
         /// Database qubits n (at most 20).
         #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u32).range(0..=20))]
         qubits: u32,
-        /// Random cases (at least 1).
-        #[arg(long, default_value_t = 250, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Random cases (1 to 100000).
+        #[arg(long, default_value_t = 250, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         cases: u64,
         /// Seed.
-        #[arg(long, default_value_t = 2023)]
+        #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
         seed: u64,
         /// Output folder.
         #[arg(long, default_value = "out/figures")]
@@ -54,14 +54,14 @@ enum FigureCommand {
         /// L1 distances, each positive.
         #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6,8,10,12", value_parser = super::args::positive)]
         distances: Vec<f32>,
-        /// Random lattices per concentration (at least 1).
-        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Random lattices per concentration (1 to 10000).
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=10_000))]
         lattices: u64,
-        /// Pairs per lattice and distance (at least 1).
-        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..))]
+        /// Pairs per lattice and distance (1 to 10000000).
+        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
         pairs: u64,
         /// Seed.
-        #[arg(long, default_value_t = 2023)]
+        #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
         seed: u64,
         /// Output folder.
         #[arg(long, default_value = "out/figures")]
@@ -73,8 +73,17 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
     match a.which {
         FigureCommand::Pstar { size, concentration, nodes, qubits, cases, seed, out } => {
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-            let shares =
-                experiment::pstar_shares(size, concentration, nodes as usize, qubits, cases as usize, seed)?;
+            let bar = super::args::progress(cases, "figure pstar cases");
+            let shares = experiment::pstar_shares(
+                size,
+                concentration,
+                nodes as usize,
+                qubits,
+                cases as usize,
+                seed,
+                &|| bar.inc(1),
+            )?;
+            bar.finish_and_clear();
             let l = size as f32;
             let p1 = theory::p_star(concentration, l, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
             let p2 = theory::p2_star(concentration, l, nodes, PStarCoefficients::PAPER)
@@ -99,6 +108,10 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
         }
         FigureCommand::L1 { size, concentrations, distances, lattices, pairs, seed, out } => {
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            let bar = super::args::progress(
+                (concentrations.len() * distances.len()) as u64,
+                "figure l1 (r, D) points",
+            );
             let rows = experiment::l1_connectivity(
                 size,
                 &concentrations,
@@ -106,11 +119,16 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
                 lattices as usize,
                 pairs as usize,
                 seed,
+                &|| bar.inc(1),
             )?;
+            bar.finish_and_clear();
             emitln("    r     D   same component   LTI reachable   Eq. L1")?;
             for (r, d, reach, conn) in &rows {
                 let model = theory::l1_connectivity(*r, *d).map_err(|e| e.to_string())?;
-                emitln(&format!("{r:5.2} {d:5.1} {conn:16.4} {reach:15.4} {model:8.4}"))?;
+                // Eq. L1 grows with D for r < 0.392 and passes 1: no share there.
+                let model =
+                    if model <= 1.0 { format!("{model:8.4}") } else { "     > 1 (outside the fit)".into() };
+                emitln(&format!("{r:5.2} {d:5.1} {conn:16.4} {reach:15.4} {model}"))?;
             }
             let path = out.join("l1_connectivity.svg");
             experiment::plot_l1(&rows, &path)?;

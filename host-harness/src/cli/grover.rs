@@ -20,7 +20,7 @@ pub struct GroverArgs {
     #[arg(long, default_value_t = 1000)]
     shots: u64,
     /// Seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
     /// Print one JSON object (otherwise a short summary).
     #[arg(long)]

@@ -31,7 +31,7 @@ enum MapCommand {
         #[arg(long, value_parser = probability)]
         concentration: f32,
         /// Seed.
-        #[arg(long)]
+        #[arg(long, value_parser = super::args::seed, allow_hyphen_values = true)]
         seed: u64,
         /// `exact` (round(r L^2) blocked cells) or `bernoulli`.
         #[arg(long, value_enum, default_value_t = GeneratorArg::Exact)]

@@ -126,7 +126,8 @@ pub(crate) fn emitln(text: &str) -> Result<(), String> {
     emit(&format!("{text}\n"))
 }
 
-/// Write a file, naming it in the error.
+/// Write a file atomically (a temporary file in the same folder, then a rename), naming it in
+/// the error.
 pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
-    std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    qrrt_harness::output::write_atomic(path, bytes)
 }

@@ -121,7 +121,7 @@ pub struct PlanArgs {
     #[arg(long)]
     no_final_check: bool,
     /// Seed of the run's generator.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
     /// Print SPEC 5's JSON object (otherwise a short summary).
     #[arg(long)]
@@ -272,6 +272,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         (Some(path), _) => (maps::load(path)?, args.concentration),
         (None, Some(size)) => {
             let r = args.concentration.ok_or("--random needs --concentration r")?;
+            if size == 0 || size > maps::HOST_MAX_SIDE {
+                return Err(format!("--random {size}: the side must be in [1, {}]", maps::HOST_MAX_SIDE));
+            }
             let generator = args.generator.unwrap_or(GeneratorArg::Exact).into();
             (planning::random_lattice(size, r, generator, &mut rng)?, Some(r))
         }
@@ -279,6 +282,14 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
     };
     let req = args.request(concentration)?;
     let report = planning::run(&lattice, &req, &mut rng)?;
+    if report.infeasible_edges > 0 {
+        eprintln!(
+            "qrrt: warning: {} of {} tree edges fail the exact oracle (the imperfect oracle admitted them{})",
+            report.infeasible_edges,
+            report.nodes.len().saturating_sub(1),
+            if args.no_final_check { " without a final check" } else { "" }
+        );
+    }
     if let Some(path) = &args.svg {
         let edges = Edges::Lti(qrrt_harness::reference::closed_loop_f64(&req.system));
         write_file(path, svg::render(&lattice, &report, edges).as_bytes())?;

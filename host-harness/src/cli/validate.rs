@@ -9,14 +9,14 @@ use std::process::ExitCode;
 
 #[derive(Args)]
 pub struct ValidateArgs {
-    /// Pairs per random lattice.
-    #[arg(long, default_value_t = 5000)]
-    pairs: usize,
-    /// Pairs per real map.
-    #[arg(long, default_value_t = 2000)]
-    map_pairs: usize,
+    /// Pairs per random lattice (1 to 10000000).
+    #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pairs: u64,
+    /// Pairs per real map (0 to 10000000).
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(0..=10_000_000))]
+    map_pairs: u64,
     /// Seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
 }
 
@@ -37,27 +37,31 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode, String> {
     let mut rng = Rng::seed_from_u64(args.seed);
     let sizes = [8u32, 16, 32, 64, 128];
     let rs = [0.1f32, 0.3, 0.45, 0.6, 0.8];
+    let shared = maps::shared_maps();
+    let bar = super::args::progress((sizes.len() * rs.len() + shared.len()) as u64, "validate lattices");
     for &l in &sizes {
         let mut lattice = maps::lattice(l, l)?;
         for &r in &rs {
             random_lattice(&mut lattice, l, l, r, Generator::Exact, &mut rng).map_err(|e| e.to_string())?;
             let seed = args.seed ^ u64::from(l) << 8 ^ (r * 100.0) as u64;
-            let a = agreement::compare_oracle(&lattice, closed, m64, seed, args.pairs);
-            emitln(&line(&format!("L={l:3} r={r:.2}"), &a))?;
+            let a = agreement::compare_oracle(&lattice, closed, m64, seed, args.pairs as usize);
+            bar.suspend(|| emitln(&line(&format!("L={l:3} r={r:.2}"), &a)))?;
+            bar.inc(1);
             total.merge(a);
         }
     }
-    let shared = maps::shared_maps();
     if shared.is_empty() {
         eprintln!("qrrt validate: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only");
     }
     for path in shared {
         let lattice = maps::load(&path)?;
-        let a = agreement::compare_oracle(&lattice, closed, m64, args.seed, args.map_pairs);
+        let a = agreement::compare_oracle(&lattice, closed, m64, args.seed, args.map_pairs as usize);
         let name = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        emitln(&line(&name, &a))?;
+        bar.suspend(|| emitln(&line(&name, &a)))?;
+        bar.inc(1);
         total.merge(a);
     }
+    bar.finish_and_clear();
     emitln(&line("total", &total))?;
     for d in total.real.iter().take(10) {
         emitln(&format!("  disagreement: {d:?}"))?;

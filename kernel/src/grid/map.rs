@@ -208,6 +208,13 @@ pub fn parse_map<S: AsRef<[u32]> + AsMut<[u32]>>(
             }
             continue;
         }
+        // Characters first: a row with a character that is no cell (a multi-byte UTF-8 one
+        // included) is that error, whatever its length.
+        if let Some(x) =
+            line.iter().position(|c| !matches!(c, b'.' | b'G' | b'S' | b'@' | b'O' | b'T' | b'W'))
+        {
+            return Err(MapError { line: n, kind: MapErrorKind::BadCell { column: x as u32 } });
+        }
         let found = line.len() as u32;
         if found < header.width {
             return Err(MapError { line: n, kind: MapErrorKind::ShortRow { found } });
@@ -216,11 +223,7 @@ pub fn parse_map<S: AsRef<[u32]> + AsMut<[u32]>>(
             return Err(MapError { line: n, kind: MapErrorKind::LongRow { found } });
         }
         for (x, &c) in line.iter().enumerate() {
-            let blocked = match c {
-                b'.' | b'G' | b'S' => false,
-                b'@' | b'O' | b'T' | b'W' => true,
-                _ => return Err(MapError { line: n, kind: MapErrorKind::BadCell { column: x as u32 } }),
-            };
+            let blocked = matches!(c, b'@' | b'O' | b'T' | b'W');
             if blocked {
                 lattice
                     .set_blocked(x as u32, rows, true)
@@ -270,6 +273,11 @@ mod tests {
         assert_eq!(
             parse_map(bad, &mut l),
             Err(MapError { line: 6, kind: MapErrorKind::BadCell { column: 1 } })
+        );
+        let accent = "type octile\nheight 1\nwidth 9\nmap\n........\u{e9}\n".as_bytes();
+        assert_eq!(
+            parse_map(accent, &mut l),
+            Err(MapError { line: 5, kind: MapErrorKind::BadCell { column: 8 } })
         );
         let short = b"type octile\nheight 2\nwidth 3\nmap\n..\n...\n";
         assert_eq!(parse_map(short, &mut l).unwrap_err().line, 5);

@@ -13,7 +13,7 @@
 //! one except through `f32` rounding (about `1e-5` cells). The step count is capped at
 //! [`MAX_STEPS`]; a curve that needs more is [`OracleError::Undecided`], never a guess.
 
-use super::system::{mat_exp_apply, mget, Mat2, SystemError};
+use super::system::{mat_exp_apply, mget, power_of_two_scale, Mat2, SystemError};
 use super::OracleError;
 use crate::grid::Grid;
 use crate::math;
@@ -28,9 +28,16 @@ pub const STEP_FRACTION: f32 = 1.0 / 8.0;
 /// Step cap of the conservative method (reported as [`OracleError::Undecided`]).
 pub const MAX_STEPS: u32 = 1 << 20;
 
-/// The Lyapunov certificate of one closed loop.
+/// The Lyapunov certificate of one closed loop. Everything is computed for the closed loop
+/// scaled by a power of two, `M / sigma` with `sigma <= max |m_ij| < 2 sigma`: the curve is the
+/// same with time stretched by `sigma`, so the decision is unchanged, and the scaling is exact
+/// in binary floating point (bit-identical results for entries of moderate size) while huge or
+/// tiny entries no longer overflow or underflow the solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Lyapunov {
+    /// The closed loop as given.
+    original: Mat2,
+    /// `original / sigma`.
     m: Mat2,
     /// `P^-1` diagonal.
     pinv: [f32; 2],
@@ -42,7 +49,9 @@ pub(crate) struct Lyapunov {
 impl Lyapunov {
     /// Solve `(A^T P + P A) = -I` for `A = m`; a singular or indefinite solution means the
     /// loop is not stable ([`SystemError::Unstable`]).
-    pub(crate) fn new(m: Mat2) -> Result<Self, SystemError> {
+    pub(crate) fn new(original: Mat2) -> Result<Self, SystemError> {
+        let sigma = power_of_two_scale(&original);
+        let m = original.map(|row| row.map(|v| v / sigma));
         let (a, b, c, d) = (mget(&m, 0, 0), mget(&m, 0, 1), mget(&m, 1, 0), mget(&m, 1, 1));
         // For symmetric P = [[p11, p12], [p12, p22]]:
         //   2a p11 + 2c p12            = -1
@@ -63,12 +72,12 @@ impl Lyapunov {
             return Err(SystemError::Unstable);
         }
         let norm = math::sqrt(a * a + b * b + c * c + d * d);
-        Ok(Lyapunov { m, pinv: [p22 / pdet, p11 / pdet], p, lmin, norm })
+        Ok(Lyapunov { original, m, pinv: [p22 / pdet, p11 / pdet], p, lmin, norm })
     }
 
-    /// The closed-loop matrix.
+    /// The closed-loop matrix as given.
     pub(crate) fn matrix(&self) -> Mat2 {
-        self.m
+        self.original
     }
 }
 

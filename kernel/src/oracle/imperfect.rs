@@ -8,7 +8,9 @@ use crate::rng::Rng;
 /// An oracle with false-positive rate `q` and false-negative rate `v` (paper Proposition 1):
 /// each call asks the inner oracle, then draws one [`Rng::chance`] from the run's generator;
 /// a true answer turns false with probability `v`, a false one true with probability `q`.
-/// It wraps a point-to-point [`Reachability`] oracle or a q-FPS [`PathOracle`] alike.
+/// It wraps a point-to-point [`Reachability`] oracle or a q-FPS [`PathOracle`] alike. The
+/// final check ([`Reachability::check`], [`PathOracle::check_path`]) is the paper's
+/// deterministic classical check: it asks the inner oracle and draws no error.
 #[derive(Debug, Clone)]
 pub struct ImperfectOracle<O> {
     inner: O,
@@ -49,6 +51,9 @@ impl<O: Reachability> Reachability for ImperfectOracle<O> {
     fn evaluations(&self) -> u64 {
         self.inner.evaluations()
     }
+    fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
+        self.inner.check(p, t, rng)
+    }
 }
 
 impl<O: PathOracle> PathOracle for ImperfectOracle<O> {
@@ -68,5 +73,14 @@ impl<O: PathOracle> PathOracle for ImperfectOracle<O> {
     }
     fn evaluations(&self) -> u64 {
         self.inner.evaluations()
+    }
+    fn check_path(
+        &mut self,
+        start: Point,
+        waypoints: &[Point],
+        goal: Point,
+        rng: &mut Rng,
+    ) -> Result<bool, OracleError> {
+        self.inner.check_path(start, waypoints, goal, rng)
     }
 }

@@ -71,6 +71,12 @@ pub trait Reachability {
     fn reachable(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError>;
     /// How many times [`Reachability::reachable`] has been called.
     fn evaluations(&self) -> u64;
+    /// The final classical check of a measured entry (Algorithm 2 line 16): in the paper a
+    /// deterministic check with the true oracle. The default asks [`Reachability::reachable`];
+    /// [`ImperfectOracle`] asks its inner oracle and draws no error.
+    fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
+        self.reachable(p, t, rng)
+    }
 }
 
 /// Anything that answers "is the polyline `start, waypoints..., goal` feasible" (q-FPS,
@@ -90,6 +96,18 @@ pub trait PathOracle {
     ) -> Result<bool, OracleError>;
     /// How many paths have been checked.
     fn evaluations(&self) -> u64;
+    /// The final classical check of the measured path (Algorithm 1 line 13), with the true
+    /// oracle: the default asks [`PathOracle::path_free`]; [`ImperfectOracle`] asks its inner
+    /// oracle and draws no error.
+    fn check_path(
+        &mut self,
+        start: Point,
+        waypoints: &[Point],
+        goal: Point,
+        rng: &mut Rng,
+    ) -> Result<bool, OracleError> {
+        self.path_free(start, waypoints, goal, rng)
+    }
 }
 
 #[cfg(test)]
@@ -167,6 +185,16 @@ mod tests {
     }
 
     #[test]
+    fn huge_stable_loops_are_not_called_unstable() {
+        let l = Lattice32::new(8, 8).unwrap();
+        // A - B K with entries near 1e30: the unscaled Lyapunov solve overflows f32.
+        let big = ClosedLoop::from_matrix([[-1e30, 2.0], [-1.0, -1e30]], Method::Conservative).unwrap();
+        assert!(big.reachable(&l, Point::new(1.5, 1.5), Point::new(6.5, 5.5)).unwrap());
+        let small = ClosedLoop::from_matrix([[-1e-30, 1e-31], [0.0, -2e-30]], Method::Conservative).unwrap();
+        assert!(small.reachable(&l, Point::new(1.5, 1.5), Point::new(1.6, 1.5)).is_ok());
+    }
+
+    #[test]
     fn imperfect_rates() {
         let l = lat(&["....", "....", "...."]);
         let o = LtiOracle::new(&l, &LtiSystem::PAPER).unwrap();
@@ -180,6 +208,10 @@ mod tests {
         }
         assert!((850..1150).contains(&neg), "{neg}");
         assert_eq!(io.evaluations(), 4000);
+        // The final check is truthful and draws nothing from the generator.
+        let before = rng.clone().next_u64();
+        assert!(io.check(Point::new(0.5, 0.5), Point::new(3.5, 2.5), &mut rng).unwrap());
+        assert_eq!(rng.next_u64(), before);
         assert_eq!(
             ImperfectOracle::new(LtiOracle::new(&l, &LtiSystem::PAPER).unwrap(), 1.5, 0.0).unwrap_err(),
             OracleError::RateOutOfRange

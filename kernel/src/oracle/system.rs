@@ -109,7 +109,8 @@ pub(crate) fn mget(m: &Mat2, i: usize, j: usize) -> f32 {
 }
 
 impl ClosedLoop {
-    /// Check `A - B K` for Hurwitz stability (entries finite, `trace < 0`, `det > 0`) and pick
+    /// Check `A - B K` for Hurwitz stability (entries finite, `trace < 0`, `det > 0`, tested on
+    /// the matrix scaled by a power of two so that no size of entry overflows) and pick
     /// [`Method::Exact`] if it is diagonal, else [`Method::Conservative`].
     pub fn new(system: &LtiSystem) -> Result<Self, SystemError> {
         let m = system.closed_loop();
@@ -128,8 +129,12 @@ impl ClosedLoop {
         if !(a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()) {
             return Err(SystemError::NotFinite);
         }
-        let trace = a + d;
-        let det = a * d - b * c;
+        // Stability does not depend on scale: test the matrix scaled by a power of two, so
+        // that huge entries cannot overflow the determinant nor tiny ones underflow it.
+        let sigma = power_of_two_scale(&m);
+        let (sa, sb, sc, sd) = (a / sigma, b / sigma, c / sigma, d / sigma);
+        let trace = sa + sd;
+        let det = sa * sd - sb * sc;
         if trace.is_nan() || det.is_nan() || trace >= 0.0 || det <= 0.0 {
             return Err(SystemError::Unstable);
         }
@@ -183,6 +188,17 @@ impl ClosedLoop {
             Solver::General(l) => conservative::reachable(grid, &l, p, t),
         }
     }
+}
+
+/// The power of two `sigma` with `sigma <= max |m_ij| < 2 sigma` (1 for a zero matrix); the
+/// exponent is clamped to the normal range.
+pub(crate) fn power_of_two_scale(m: &Mat2) -> f32 {
+    let big = m.iter().flatten().fold(0.0f32, |acc, &v| if math::abs(v) > acc { math::abs(v) } else { acc });
+    if big.is_nan() || big <= 0.0 || big.is_infinite() {
+        return 1.0;
+    }
+    let exponent = ((big.to_bits() >> 23) & 0xff).clamp(1, 254);
+    f32::from_bits(exponent << 23)
 }
 
 /// `exp(M s) e` for a 2x2 matrix, via `M = mu I + N`, `N^2 = q I`.

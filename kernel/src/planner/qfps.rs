@@ -169,7 +169,7 @@ pub fn plan<P: PathOracle + ?Sized>(
         let k = theory::i_max(n as f32, (m_est as f32).min(n as f32))?;
         let i = amp.amplify_and_measure(k, &mut stats, rng)?;
         // Line 13: the final check.
-        if !amp.check(i, cfg.final_check, &mut stats, || paths.path_free(start, path_of(i)?, g, rng))? {
+        if !amp.check(i, cfg.final_check, &mut stats, || paths.check_path(start, path_of(i)?, g, rng))? {
             continue;
         }
         let path = path_of(i)?;

@@ -234,7 +234,7 @@ pub fn plan<O: Reachability + ?Sized, const M: usize>(
                 // Line 16's final check.
                 let ok = amp.check(i, cfg.final_check, &mut stats, || {
                     let (from, to) = entry(i)?;
-                    oracle.reachable(from, to, rng)
+                    oracle.check(from, to, rng)
                 })?;
                 ok.then_some(i)
             }

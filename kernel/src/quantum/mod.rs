@@ -15,7 +15,7 @@ mod state;
 mod two_amplitude;
 
 pub use marked::{words_for, MarkedSet};
-pub use state::{Amp, StateVector, MAX_QUBITS};
+pub use state::{Amp, BornSampler, StateVector, MAX_QUBITS};
 pub use two_amplitude::TwoAmplitude;
 
 use crate::rng::RngError;

@@ -341,6 +341,53 @@ impl<'a> StateVector<'a> {
     }
 }
 
+/// Born-rule sampling in `O(log N)` per shot after one `O(N)` preparation (many shots of one
+/// prepared state). The cumulative probabilities live in caller-lent `f64` storage; for the
+/// same draw of [`Rng::unit_f64`] a shot returns exactly the index [`StateVector::measure`]
+/// returns (the same sums in the same order, then a binary search for the first cumulative
+/// sum above the target), so the two are interchangeable shot for shot.
+#[derive(Debug)]
+pub struct BornSampler<'a> {
+    cum: &'a [f64],
+    total: f64,
+    last_nonzero: usize,
+}
+
+impl<'a> BornSampler<'a> {
+    /// Prepare sampling from `state` into `cum` (at least `N` entries,
+    /// [`QaaError::BufferTooSmall`] otherwise). A zero state is [`QaaError::ZeroState`].
+    pub fn new(state: &StateVector<'_>, cum: &'a mut [f64]) -> Result<Self, QaaError> {
+        let n = state.len();
+        let have = cum.len();
+        let cum = cum.get_mut(..n).ok_or(QaaError::BufferTooSmall { need: n, have })?;
+        let mut acc = 0.0f64;
+        let mut last_nonzero = 0;
+        for (i, (c, a)) in cum.iter_mut().zip(state.amplitudes()).enumerate() {
+            let p = f64::from(a.norm_sqr());
+            if p > 0.0 {
+                acc += p;
+                last_nonzero = i;
+            }
+            *c = acc;
+        }
+        if acc.is_nan() || acc <= 0.0 {
+            return Err(QaaError::ZeroState);
+        }
+        Ok(BornSampler { cum, total: acc, last_nonzero })
+    }
+
+    /// One shot: one [`Rng::unit_f64`] draw, one binary search.
+    pub fn sample(&self, rng: &mut Rng) -> usize {
+        let target = rng.unit_f64() * self.total;
+        let i = self.cum.partition_point(|&c| c <= target);
+        if i < self.cum.len() {
+            i
+        } else {
+            self.last_nonzero
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -399,6 +446,32 @@ mod tests {
         let mut s = StateVector::new(&mut buf, 3).unwrap();
         assert_eq!(s.grover(&m, 1), Err(QaaError::SizeMismatch { state: 8, marked: 4 }));
         assert_eq!(TwoAmplitude::new(4, 5), Err(QaaError::BadCount));
+    }
+
+    #[test]
+    fn born_sampler_gives_the_same_shots_as_measure() {
+        let mut buf = [Amp::new(0.0, 0.0); 64];
+        let mut words = [0u32; 2];
+        let mut m = MarkedSet::new(&mut words, 64).unwrap();
+        for i in [3, 9, 40] {
+            m.insert(i).unwrap();
+        }
+        let mut s = StateVector::new(&mut buf, 6).unwrap();
+        s.grover(&m, 2).unwrap();
+        s.amplitudes_mut()[5] = Amp::new(0.0, 0.0);
+        let mut cum = [0.0f64; 64];
+        let sampler = BornSampler::new(&s, &mut cum).unwrap();
+        let (mut a, mut b) = (Rng::seed_from_u64(8), Rng::seed_from_u64(8));
+        for _ in 0..20_000 {
+            let i = sampler.sample(&mut a);
+            assert_eq!(i, s.measure(&mut b).unwrap());
+            assert_ne!(i, 5, "an amplitude of zero is never measured");
+        }
+        let mut short = [0.0f64; 8];
+        assert_eq!(
+            BornSampler::new(&s, &mut short).unwrap_err(),
+            QaaError::BufferTooSmall { need: 64, have: 8 }
+        );
     }
 
     #[test]

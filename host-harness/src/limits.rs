@@ -1,0 +1,73 @@
+//! Resource limits: every size a run depends on is checked against what the run will need
+//! before anything is allocated or looped over. A refusal names the flag, the value, the
+//! limit and the reason.
+
+use qrrt_kernel::Point;
+
+/// Bytes in a GiB.
+const GIB: f64 = (1u64 << 30) as f64;
+
+/// Human size of `bytes`.
+pub fn bytes(bytes: f64) -> String {
+    if bytes >= GIB {
+        format!("{:.1} GiB", bytes / GIB)
+    } else {
+        format!("{:.1} MiB", bytes / (1u64 << 20) as f64)
+    }
+}
+
+/// Most bytes one buffer of a run may take.
+pub const MAX_BUFFER_BYTES: f64 = GIB;
+/// Most amplitude updates one `qrrt grover` preparation may take (`k * 2^n`; about 100 s at
+/// the measured 1.4 ns per amplitude).
+pub const MAX_GROVER_WORK: u64 = 1 << 36;
+/// Most shots of one `qrrt grover` run (each is one binary search after one preparation).
+pub const MAX_SHOTS: u64 = 1_000_000_000;
+/// Most cases per concentration of `qrrt experiment` (and of `figure pstar`, `bench plan`).
+pub const MAX_CASES: u64 = 100_000;
+/// Most oracle pairs per lattice of `qrrt validate` and `figure l1`.
+pub const MAX_PAIRS: u64 = 10_000_000;
+
+/// Refuse a buffer of `count` items of `size` bytes over [`MAX_BUFFER_BYTES`].
+pub fn buffer(
+    flag: &str,
+    value: impl std::fmt::Display,
+    count: f64,
+    size: usize,
+    what: &str,
+) -> Result<(), String> {
+    let need = count * size as f64;
+    if need > MAX_BUFFER_BYTES {
+        return Err(format!(
+            "{flag} {value} needs {} of {what}; at most {} per buffer",
+            bytes(need),
+            bytes(MAX_BUFFER_BYTES)
+        ));
+    }
+    Ok(())
+}
+
+/// Refuse q-FPS waypoint storage over the limit: `2^qubits * waypoints` points.
+pub fn waypoints(waypoints: usize, qubits: u32) -> Result<(), String> {
+    let count = (1u64 << qubits.min(63)) as f64 * waypoints as f64;
+    buffer(
+        "--waypoints",
+        waypoints,
+        count,
+        std::mem::size_of::<Point>(),
+        &format!("waypoints at --qubits {qubits} (2^{qubits} paths x {waypoints})"),
+    )
+}
+
+/// Refuse a Grover run whose preparation would take more than [`MAX_GROVER_WORK`] updates.
+pub fn grover_work(iterations: u32, qubits: u32) -> Result<(), String> {
+    let work = u64::from(iterations).saturating_mul(1u64 << qubits.min(63));
+    if work > MAX_GROVER_WORK {
+        return Err(format!(
+            "--iterations {iterations} at --qubits {qubits} needs {work} amplitude updates; at most {MAX_GROVER_WORK} \
+             (about 100 s), so at most {} iterations at this size",
+            MAX_GROVER_WORK >> qubits.min(63)
+        ));
+    }
+    Ok(())
+}
