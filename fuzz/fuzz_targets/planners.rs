@@ -1,0 +1,105 @@
+//! RRT and q-RRT with arbitrary configurations on arbitrary small lattices. Never panics;
+//! parents precede children; budgets hold; with the final check on (or BBHT), every edge is
+//! reachable under the exact oracle.
+#![no_main]
+
+use arbitrary::Arbitrary;
+use libfuzzer_sys::fuzz_target;
+use qrrt_kernel::grid::{Grid, Lattice32};
+use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
+use qrrt_kernel::planner::qrrt::{self, QrrtBuffers, QrrtConfig};
+use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanStats, Sampling, Tree};
+use qrrt_kernel::quantum::words_for;
+use qrrt_kernel::{Point, Rng};
+
+#[derive(Debug, Arbitrary)]
+struct Input {
+    size: u8,
+    bits: [u32; 8],
+    start: (u8, u8),
+    goal: Option<(u8, u8, u8)>,
+    nodes: u8,
+    rule: u8,
+    l1: Option<u8>,
+    metric_l1: bool,
+    final_check: bool,
+    databases: u8,
+    calls: u16,
+    seed: u64,
+    r: u8,
+}
+
+fn check_tree(lattice: &Lattice32, tree: &Tree<16>, checked: bool) {
+    let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).unwrap();
+    for (i, (&n, &p)) in tree.nodes().iter().zip(tree.parents()).enumerate().skip(1) {
+        assert!((p as usize) < i);
+        if checked {
+            let from = tree.nodes()[p as usize];
+            assert_eq!(oracle.query(from, n), Ok(true), "edge {p} -> {i} is not reachable");
+        }
+    }
+}
+
+fn within(stats: &PlanStats, budget: &Budget, per_database: u64) {
+    assert!(stats.databases <= budget.databases);
+    assert!(stats.samples <= budget.samples.max(stats.databases * 64));
+    assert!(stats.oracle_calls <= budget.oracle_calls + per_database, "{stats:?} over {budget:?}");
+}
+
+fuzz_target!(|input: Input| {
+    let side = u32::from(input.size % 16) + 1;
+    let Ok(mut lattice) = Lattice32::new(side, side) else { return };
+    for i in 0..lattice.cells() {
+        lattice.set_blocked_index(i, input.bits[i / 32] >> (i % 32) & 1 == 1).unwrap();
+    }
+    let cell = |v: u8| f32::from(v % side as u8) + 0.5;
+    let start = Point::new(cell(input.start.0), cell(input.start.1));
+    let goal = input.goal.map(|(x, y, r)| Goal { point: Point::new(cell(x), cell(y)), radius: f32::from(r % 4) });
+    let sampling = match input.l1 {
+        None => Sampling::Uniform,
+        Some(d) if d % 2 == 0 => Sampling::L1Sphere { distance: f32::from(d % 7) },
+        Some(d) => Sampling::L1Ball { distance: f32::from(d % 7) },
+    };
+    let metric = if input.metric_l1 { Metric::L1 } else { Metric::L2 };
+    let nodes = usize::from(input.nodes % 18);
+    let budget = Budget {
+        databases: u64::from(input.databases % 40),
+        samples: 2_000,
+        oracle_calls: u64::from(input.calls % 5_000),
+    };
+    let env = Environment { concentration: f32::from(input.r) / 255.0, length: side as f32 };
+    let strategy = match input.rule % 8 {
+        0 => Strategy::Fixed(IterationRule::Paper(env)),
+        1 => Strategy::Fixed(IterationRule::Reference(env)),
+        2 => Strategy::Fixed(IterationRule::P2(env)),
+        3 => Strategy::Fixed(IterationRule::Exact),
+        4 => Strategy::Fixed(IterationRule::Counting { bits: u32::from(input.rule % 5) }),
+        5 => Strategy::Fixed(IterationRule::L1 { concentration: env.concentration }),
+        _ => Strategy::Bbht,
+    };
+
+    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+    let cfg = RrtConfig { nodes, metric, sampling, goal, budget };
+    if let Ok(mut tree) = Tree::<16>::new(start) {
+        if let Ok(stats) = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(input.seed)) {
+            within(&stats, &budget, 1);
+            assert!(stats.samples <= budget.samples);
+            check_tree(&lattice, &tree, true);
+        }
+    }
+
+    let mut buffers = QrrtBuffers::<64, { words_for(64) }>::new();
+    let cfg = QrrtConfig { nodes, strategy, metric, sampling, final_check: input.final_check, goal, budget };
+    if let Ok(mut tree) = Tree::<16>::new(start) {
+        let mut rng = Rng::seed_from_u64(input.seed);
+        if let Ok(stats) = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut rng) {
+            // One database spends at most: counting 2^4 - 1, k <= 64 iterates, one check;
+            // BBHT at most 9 sqrt(64) + 1.
+            within(&stats, &budget, 15 + 64 + 1 + 73);
+            let checked = input.final_check || strategy == Strategy::Bbht;
+            check_tree(&lattice, &tree, checked);
+        }
+    }
+});
