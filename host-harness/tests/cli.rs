@@ -421,3 +421,18 @@ fn help_is_not_an_error_and_a_closed_pipe_is_not_a_crash() {
     assert!(out.status.success(), "{:?}", out.status);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
 }
+
+#[test]
+fn reach_reads_pairs_from_standard_input() {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_qrrt"))
+        .args(["reach", "--map", &fixture("corridor"), "--pairs", "-"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(b"2.5,2.5,10.5,2.5\n# c\n0.5,0.5,3.5,2.5\n").unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "1\n\n0\n");
+}
