@@ -56,7 +56,8 @@ fuzz_target!(|input: Input| {
     }
     let cell = |v: u8| f32::from(v % side as u8) + 0.5;
     let start = Point::new(cell(input.start.0), cell(input.start.1));
-    let goal = input.goal.map(|(x, y, r)| Goal { point: Point::new(cell(x), cell(y)), radius: f32::from(r % 4) });
+    let goal =
+        input.goal.map(|(x, y, r)| Goal { point: Point::new(cell(x), cell(y)), radius: f32::from(r % 4) });
     let sampling = match input.l1 {
         None => Sampling::Uniform,
         Some(d) if d % 2 == 0 => Sampling::L1Sphere { distance: f32::from(d % 7) },
