@@ -115,23 +115,37 @@ fn born_sampling_passes_chi_square() {
         *a = Amp::new((mag * phase.cos()) as f32, (mag * phase.sin()) as f32);
     }
     let norm: f64 = sv.amplitudes().iter().map(|a| f64::from(a.norm_sqr())).sum();
-    let mut rng = Rng::seed_from_u64(20_231_212);
     let shots = 1_000_000u32;
-    let mut counts = [0u32; 16];
+    let chi2 = |counts: &[u32; 16]| -> f64 {
+        counts
+            .iter()
+            .zip(sv.amplitudes())
+            .map(|(&c, a)| {
+                let e = f64::from(shots) * f64::from(a.norm_sqr()) / norm;
+                (f64::from(c) - e).powi(2) / e
+            })
+            .sum()
+    };
+    // The linear scan (`measure`) and the O(log N) sampler, each on its own seed.
+    let mut rng = Rng::seed_from_u64(20_231_212);
+    let mut linear = [0u32; 16];
     for _ in 0..shots {
-        counts[sv.measure(&mut rng).unwrap()] += 1;
+        linear[sv.measure(&mut rng).unwrap()] += 1;
     }
-    let chi2: f64 = counts
-        .iter()
-        .zip(sv.amplitudes())
-        .map(|(&c, a)| {
-            let e = f64::from(shots) * f64::from(a.norm_sqr()) / norm;
-            (f64::from(c) - e).powi(2) / e
-        })
-        .sum();
+    let mut cum = vec![0.0f64; 16];
+    let sampler = qrrt_kernel::quantum::BornSampler::new(&sv, &mut cum).unwrap();
+    let mut rng = Rng::seed_from_u64(77);
+    let mut searched = [0u32; 16];
+    for _ in 0..shots {
+        searched[sampler.sample(&mut rng)] += 1;
+    }
+    let (a, b) = (chi2(&linear), chi2(&searched));
     // 15 degrees of freedom: P(chi^2 > 37.697) = 0.001.
-    eprintln!("Born sampling: chi^2 = {chi2:.2} over 16 outcomes, 10^6 shots (critical 37.70 at p = 0.001)");
-    assert!(chi2 < 37.697, "chi^2 = {chi2}");
+    eprintln!(
+        "Born sampling over 16 outcomes, 10^6 shots each: chi^2 = {a:.2} (linear scan), {b:.2} (prefix sums + binary search); critical 37.70 at p = 0.001"
+    );
+    assert!(a < 37.697, "linear chi^2 = {a}");
+    assert!(b < 37.697, "binary-search chi^2 = {b}");
 }
 
 #[test]
