@@ -74,6 +74,19 @@ pub fn grover(
     shots: u64,
     seed: u64,
 ) -> Result<GroverReport, String> {
+    grover_with_progress(qubits, marked, iterations, shots, seed, &|_, _| ())
+}
+
+/// [`grover`], calling `progress(done, total)` as work proceeds: `total` counts the
+/// iterates plus one unit per 2^20 shots.
+pub fn grover_with_progress(
+    qubits: u32,
+    marked: u64,
+    iterations: Iterations,
+    shots: u64,
+    seed: u64,
+    progress: &dyn Fn(u64, u64),
+) -> Result<GroverReport, String> {
     if qubits > HOST_MAX_QUBITS.min(MAX_QUBITS) {
         return Err(format!("--qubits {qubits} is over this build's capacity of {HOST_MAX_QUBITS}"));
     }
@@ -100,15 +113,20 @@ pub fn grover(
     }
     let mut buf = vec![Amp::new(0.0, 0.0); n as usize];
     let mut state = StateVector::new(&mut buf, qubits).map_err(|e| e.to_string())?;
-    state.grover(&set, k).map_err(|e| e.to_string())?;
+    const SHOT_CHUNK: u64 = 1 << 20;
+    let total = u64::from(k) + shots.div_ceil(SHOT_CHUNK);
+    state.grover_observed(&set, k, |j| progress(u64::from(j), total)).map_err(|e| e.to_string())?;
     let p = state.probability(&set).map_err(|e| e.to_string())?;
     let norm = state.norm_sqr();
     let mut hits = 0u64;
     if shots > 0 {
         let mut cum = vec![0.0f64; n as usize];
         let sampler = BornSampler::new(&state, &mut cum).map_err(|e| e.to_string())?;
-        for _ in 0..shots {
+        for s in 0..shots {
             hits += u64::from(set.contains(sampler.sample(&mut rng)));
+            if (s + 1) % SHOT_CHUNK == 0 {
+                progress(u64::from(k) + (s + 1) / SHOT_CHUNK, total);
+            }
         }
     }
     Ok(GroverReport {

@@ -269,6 +269,17 @@ impl<'a> StateVector<'a> {
     /// Apply the Grover iterate `Q` `k` times (Alg. 2 lines 12-14; Alg. 1 lines 9-11).
     /// `k` iterates are `k` oracle calls in SPEC 3's accounting; the caller counts them.
     pub fn grover(&mut self, marked: &MarkedSet<'_>, k: u32) -> Result<(), QaaError> {
+        self.grover_observed(marked, k, |_| ())
+    }
+
+    /// [`StateVector::grover`], calling `after(j)` once iterate `j` (1-based) is done, for
+    /// progress reports on long runs. The arithmetic is the same as `grover`'s, bit for bit.
+    pub fn grover_observed<F: FnMut(u32)>(
+        &mut self,
+        marked: &MarkedSet<'_>,
+        k: u32,
+        mut after: F,
+    ) -> Result<(), QaaError> {
         self.check(marked)?;
         if k == 0 {
             return Ok(());
@@ -281,8 +292,9 @@ impl<'a> StateVector<'a> {
             self.signed_sum(marked)
         };
         self.is_uniform = false;
-        for _ in 0..k {
+        for j in 0..k {
             sum = self.fused_pass(marked, sum * scale);
+            after(j + 1);
         }
         Ok(())
     }
