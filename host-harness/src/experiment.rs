@@ -22,8 +22,8 @@ pub struct ExperimentConfig {
     pub nodes: usize,
     /// Database sizes to run q-RRT with (section V-C compares 8 and 9).
     pub qubits: Vec<u32>,
-    /// q-RRT iteration rule.
-    pub rule: QrrtRule,
+    /// q-RRT iteration rules, each run on the same cases and seeds.
+    pub rules: Vec<QrrtRule>,
     /// Concentrations.
     pub concentrations: Vec<f32>,
     /// Cases per concentration.
@@ -40,7 +40,7 @@ impl Default for ExperimentConfig {
             size: 72,
             nodes: 11,
             qubits: vec![9],
-            rule: QrrtRule::Reference,
+            rules: vec![QrrtRule::Reference],
             concentrations: vec![0.45, 0.5, 0.55, 0.6, 0.65, 0.7],
             cases: 50,
             seed: 2023,
@@ -60,6 +60,8 @@ pub struct CaseResult {
     pub algorithm: &'static str,
     /// Database qubits (q-RRT).
     pub qubits: Option<u32>,
+    /// Iteration rule (q-RRT; named in the series when several are compared).
+    pub rule: Option<&'static str>,
     /// Oracle calls.
     pub oracle_calls: u64,
     /// Databases (q-RRT).
@@ -119,14 +121,15 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
             let seed = case_seed(cfg.seed, ri, case);
             let (lattice, start) = make_case(cfg.size, r, seed)?;
             let mut out = Vec::new();
-            for &q in &cfg.qubits {
-                let req = PlanRequest::qrrt(cfg.nodes, q, cfg.rule);
+            for (&q, &rule) in cfg.qubits.iter().flat_map(|q| cfg.rules.iter().map(move |r| (q, r))) {
+                let req = PlanRequest::qrrt(cfg.nodes, q, rule);
                 let (rep, s) = run_planner(&lattice, start, r, &req, seed.wrapping_add(1 + u64::from(q)))?;
                 out.push(CaseResult {
                     r,
                     case,
                     algorithm: "qrrt",
                     qubits: Some(q),
+                    rule: (cfg.rules.len() > 1).then_some(rule.name()),
                     oracle_calls: rep.oracle_calls,
                     databases: rep.databases,
                     failed_final_checks: rep.failed_final_checks,
@@ -142,6 +145,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                     case,
                     algorithm: "rrt",
                     qubits: None,
+                    rule: None,
                     oracle_calls: rep.oracle_calls,
                     databases: 0,
                     failed_final_checks: 0,
@@ -169,6 +173,10 @@ pub struct SummaryRow {
     pub complete: usize,
     /// Mean oracle calls.
     pub mean_oracle_calls: f64,
+    /// Standard error of the mean oracle calls (sample standard deviation over sqrt(runs)).
+    pub se_oracle_calls: f64,
+    /// Final checks that failed, over databases built (q-RRT).
+    pub failed_check_share: f64,
     /// Median oracle calls.
     pub median_oracle_calls: f64,
     /// Mean planning time (ms).
@@ -191,12 +199,27 @@ pub fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Series label of a result.
+/// Series label of a result (`qrrt n=9`, `qrrt n=9 adaptive` when rules are compared, `rrt`).
 pub fn series(c: &CaseResult) -> String {
-    match c.qubits {
-        Some(q) => format!("qrrt n={q}"),
-        None => "rrt".to_string(),
+    match (c.qubits, c.rule) {
+        (Some(q), Some(rule)) => format!("qrrt n={q} {rule}"),
+        (Some(q), None) => format!("qrrt n={q}"),
+        (None, _) => "rrt".to_string(),
     }
+}
+
+/// Mean and standard error of the mean (`NaN` SE below two values).
+pub fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = v.iter().sum::<f64>() / n;
+    if v.len() < 2 {
+        return (mean, f64::NAN);
+    }
+    let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
 }
 
 /// Per (concentration, series) means and medians, plus an `all` row per series over the
@@ -209,11 +232,16 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
     let mut row = |r: f32, name: &str, sel: Vec<&CaseResult>| {
         let calls: Vec<f64> = sel.iter().map(|c| c.oracle_calls as f64).collect();
         let ms: Vec<f64> = sel.iter().map(|c| c.seconds * 1e3).collect();
+        let (_, se) = mean_se(&calls);
+        let databases: u64 = sel.iter().map(|c| c.databases).sum();
+        let failed: u64 = sel.iter().map(|c| c.failed_final_checks).sum();
         rows.push(SummaryRow {
             r,
             series: name.to_string(),
             runs: sel.len(),
             complete: sel.iter().filter(|c| c.status == Status::Complete).count(),
+            se_oracle_calls: se,
+            failed_check_share: if databases == 0 { 0.0 } else { failed as f64 / databases as f64 },
             mean_oracle_calls: calls.iter().sum::<f64>() / calls.len().max(1) as f64,
             median_oracle_calls: median(calls),
             mean_ms: ms.iter().sum::<f64>() / ms.len().max(1) as f64,
@@ -233,17 +261,22 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
 
 /// The summary as CSV: one row per (concentration, series), `all` for the sweep.
 pub fn csv(rows: &[SummaryRow]) -> String {
-    let mut csv =
-        String::from("r,series,runs,complete,mean_oracle_calls,median_oracle_calls,mean_ms,median_ms\n");
+    let mut csv = String::from(
+        "r,series,runs,complete,mean_oracle_calls,se_oracle_calls,ci95_low,ci95_high,median_oracle_calls,failed_check_share,mean_ms,median_ms\n",
+    );
     for r in rows {
         csv.push_str(&format!(
-            "{},{},{},{},{:.3},{:.3},{:.4},{:.4}\n",
+            "{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.4},{:.4}\n",
             if r.r.is_nan() { "all".to_string() } else { r.r.to_string() },
             r.series,
             r.runs,
             r.complete,
             r.mean_oracle_calls,
+            r.se_oracle_calls,
+            r.mean_oracle_calls - 1.96 * r.se_oracle_calls,
+            r.mean_oracle_calls + 1.96 * r.se_oracle_calls,
             r.median_oracle_calls,
+            r.failed_check_share,
             r.mean_ms,
             r.median_ms
         ));
@@ -253,13 +286,28 @@ pub fn csv(rows: &[SummaryRow]) -> String {
 
 /// The summary as an aligned text table.
 pub fn table(rows: &[SummaryRow]) -> String {
-    let mut s =
-        String::from("    r  series       runs  done  mean calls  median calls   mean ms  median ms\n");
+    let width = rows.iter().map(|r| r.series.len()).max().unwrap_or(6).max(11);
+    let mut s = format!(
+        "    r  {:<width$} runs  done  mean calls +- SE   median calls  failed checks   mean ms  median ms\n",
+        "series"
+    );
     for r in rows {
         let rl = if r.r.is_nan() { " all".to_string() } else { format!("{:.2}", r.r) };
+        let se = if r.se_oracle_calls.is_nan() {
+            "    -".to_string()
+        } else {
+            format!("{:5.1}", r.se_oracle_calls)
+        };
         s.push_str(&format!(
-            "{rl:>5}  {:<11} {:5} {:5} {:11.1} {:13.1} {:9.3} {:10.3}\n",
-            r.series, r.runs, r.complete, r.mean_oracle_calls, r.median_oracle_calls, r.mean_ms, r.median_ms
+            "{rl:>5}  {:<width$} {:5} {:5} {:10.1} +- {se} {:13.1} {:13.3} {:9.3} {:10.3}\n",
+            r.series,
+            r.runs,
+            r.complete,
+            r.mean_oracle_calls,
+            r.median_oracle_calls,
+            r.failed_check_share,
+            r.mean_ms,
+            r.median_ms
         ));
     }
     s

@@ -63,6 +63,8 @@ pub enum QrrtRule {
     Bbht,
     /// Section V-D's Eq. L1 (needs an L1 distance).
     L1,
+    /// The adaptive rule: learns k from the final checks, needs no r, L or m.
+    Adaptive,
 }
 
 impl QrrtRule {
@@ -76,6 +78,7 @@ impl QrrtRule {
             QrrtRule::Counting { .. } => "counting",
             QrrtRule::Bbht => "bbht",
             QrrtRule::L1 => "l1",
+            QrrtRule::Adaptive => "adaptive",
         }
     }
 
@@ -89,6 +92,7 @@ impl QrrtRule {
             QrrtRule::Counting { bits } => Strategy::Fixed(IterationRule::Counting { bits }),
             QrrtRule::Bbht => Strategy::Bbht,
             QrrtRule::L1 => Strategy::Fixed(IterationRule::L1 { concentration: env.concentration }),
+            QrrtRule::Adaptive => Strategy::Adaptive(Default::default()),
         }
     }
 }
@@ -391,6 +395,9 @@ pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<P
         PlanError::SamplingDistanceInvalid => "--l1-distance must be positive and finite".into(),
         PlanError::RuleNeedsL1Sampling => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
         PlanError::DeviationInvalid => "--deviation must be non-negative and finite".into(),
+        PlanError::StrategyNeedsFinalCheck => {
+            "--rule adaptive learns from the final checks: drop --no-final-check".into()
+        }
         PlanError::Theory(t) => format!("--concentration / map size outside the rule's equation: {t}"),
         other => other.to_string(),
     }

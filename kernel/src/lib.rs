@@ -127,6 +127,7 @@ pub mod prelude {
     pub use crate::grid::map::parse_map;
     pub use crate::grid::{BitGrid, Grid, Lattice, Lattice256, Lattice32, Lattice72};
     pub use crate::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
+    pub use crate::planner::adaptive::AdaptiveConfig;
     pub use crate::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
     pub use crate::planner::qrrt::{self, QrrtBuffers, QrrtConfig, QrrtWorkspace};
     pub use crate::planner::rrt::{self, RrtConfig};

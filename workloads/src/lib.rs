@@ -1,4 +1,6 @@
-//! The workloads that prove the kernel runs the same on a PC and on Cortex-M.
+//! The workloads that prove the kernel runs the same on a PC and on Cortex-M: a map parse, 64
+//! oracle queries, a Grover run, quantum counting, and q-RRT (`reference` and `adaptive`) and
+//! RRT plans.
 //!
 //! The firmware (`firmware/`, under QEMU) and the host (`qrrt digest`) run exactly these
 //! functions through the same kernel and print the same text digest: every float as its bit
@@ -102,12 +104,31 @@ pub struct Profile {
     pub nodes: usize,
     /// Start point (a free cell of the largest component).
     pub start: Point,
+    /// Which q-RRT rules to run.
+    pub rules: Rules,
+}
+
+/// The q-RRT rules a profile runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rules {
+    /// The authors' `reference` rule, then the `adaptive` one.
+    ReferenceAndAdaptive,
+    /// The `adaptive` rule alone (the M0: one q-RRT call keeps its strategy a constant, so
+    /// the other strategies' code is not linked into its 40 KiB).
+    Adaptive,
 }
 
 /// Cortex-M4F: L = 72 lattice, n = 9 database, M = 64 tree.
-pub const M4F: Profile = Profile { name: "m4f", map: MAP_72, nodes: 64, start: Point::new(48.5, 44.5) };
+pub const M4F: Profile = Profile {
+    name: "m4f",
+    map: MAP_72,
+    nodes: 64,
+    start: Point::new(48.5, 44.5),
+    rules: Rules::ReferenceAndAdaptive,
+};
 /// Cortex-M0: L = 32 lattice, n = 8 database, M = 32 tree.
-pub const M0: Profile = Profile { name: "m0", map: MAP_32, nodes: 32, start: Point::new(18.5, 25.5) };
+pub const M0: Profile =
+    Profile { name: "m0", map: MAP_32, nodes: 32, start: Point::new(18.5, 25.5), rules: Rules::Adaptive };
 
 /// Run the M4F profile: an L = 72 lattice, a 2^9 database, a 64-node tree (about 13 KiB of
 /// stack).
@@ -241,10 +262,18 @@ fn plans<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: 
         let env = Environment { concentration: r, length };
         let cfg = QrrtConfig { nodes: p.nodes, budget, ..QrrtConfig::paper(env) };
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
+        if p.rules == Rules::ReferenceAndAdaptive {
+            let mut tree = Tree::<M>::new(p.start)?;
+            let stats =
+                qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(303))?;
+            tree_digest(d, "qrrt", &tree, &stats);
+        }
+        // The adaptive rule: no r, no L, no m; it learns k from the final checks.
+        let cfg = QrrtConfig { strategy: Strategy::Adaptive(AdaptiveConfig::default()), ..cfg };
         let mut tree = Tree::<M>::new(p.start)?;
         let stats =
-            qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(303))?;
-        tree_digest(d, "qrrt", &tree, &stats);
+            qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(505))?;
+        tree_digest(d, "qrrt-adaptive", &tree, &stats);
     }
     let cfg = RrtConfig { nodes: p.nodes, budget, ..RrtConfig::paper() };
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;

@@ -28,9 +28,10 @@ pub struct ExperimentArgs {
     /// Database qubits, comma-separated (e.g. 8,9 for section V-C).
     #[arg(long, value_delimiter = ',', default_value = "9")]
     qubits: Vec<u32>,
-    /// q-RRT iteration rule: paper, reference, p2, exact, counting (7 bits) or bbht.
-    #[arg(long, default_value = "reference", value_parser = experiment_rule)]
-    rule: RuleArg,
+    /// q-RRT iteration rules, comma-separated, run on the same cases and seeds: paper,
+    /// reference, p2, exact, counting (7 bits), bbht, adaptive.
+    #[arg(long, value_delimiter = ',', default_value = "reference", value_parser = experiment_rule)]
+    rule: Vec<RuleArg>,
     /// Concentrations, comma-separated, each in [0, 1].
     #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = super::args::probability)]
     concentrations: Vec<f32>,
@@ -56,7 +57,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         size: a.size,
         nodes: a.nodes as usize,
         qubits: a.qubits.clone(),
-        rule: a.rule.rule(7),
+        rules: a.rule.iter().map(|r| r.rule(7)).collect(),
         concentrations: a.concentrations.clone(),
         cases: a.cases as usize,
         seed: a.seed,
@@ -81,7 +82,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         "q-RRT vs RRT, L = {}, M = {}, rule {}, {} cases per r, seed {} ({:.1} s on {} threads)",
         a.size,
         a.nodes,
-        cfg.rule.name(),
+        cfg.rules.iter().map(|r| r.name()).collect::<Vec<_>>().join(","),
         a.cases,
         a.seed,
         t.elapsed().as_secs_f64(),

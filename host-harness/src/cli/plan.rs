@@ -32,6 +32,8 @@ pub enum RuleArg {
     Bbht,
     /// Eq. L1 (needs r and an L1 distance).
     L1,
+    /// Learns k from the final checks (needs nothing).
+    Adaptive,
 }
 
 impl RuleArg {
@@ -45,6 +47,7 @@ impl RuleArg {
             RuleArg::Counting => QrrtRule::Counting { bits: counting_bits },
             RuleArg::Bbht => QrrtRule::Bbht,
             RuleArg::L1 => QrrtRule::L1,
+            RuleArg::Adaptive => QrrtRule::Adaptive,
         }
     }
 }

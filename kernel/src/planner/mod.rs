@@ -3,7 +3,8 @@
 //!
 //! * [`tree`]: the fixed-capacity tree and nearest-parent search (section IV-A);
 //! * [`candidate`]: how candidate points are drawn (Algorithm 2 lines 4-5, section V-D);
-//! * [`rules`]: fixed-`k` iteration rules (SPEC 3), kept apart from search strategies (BBHT);
+//! * [`rules`]: fixed-`k` iteration rules (SPEC 3), kept apart from search strategies (BBHT,
+//!   and [`adaptive`], which learns `k` from the final checks);
 //! * `round` (private): the quantum round both quantum planners share: database, phase
 //!   mask, amplification, measurement, final check;
 //! * [`rrt`], [`qrrt`], [`qfps`]: the planners.
@@ -14,6 +15,7 @@
 //! `2^t - 1` calls, one classical RRT sample = 1 call. The classical evaluations the simulator
 //! makes to build a phase mask are counted separately in [`PlanStats::oracle_evaluations`].
 
+pub mod adaptive;
 pub mod candidate;
 pub mod qfps;
 pub mod qrrt;
@@ -176,6 +178,8 @@ pub enum PlanError {
     },
     /// The `l1` iteration rule needs L1-sphere or L1-ball sampling (section V-D).
     RuleNeedsL1Sampling,
+    /// The adaptive strategy learns from the final check's outcomes: it needs the check on.
+    StrategyNeedsFinalCheck,
     /// An L1 sampling distance that is not positive and finite.
     SamplingDistanceInvalid,
     /// A q-FPS waypoint deviation that is negative or not finite.
@@ -224,6 +228,9 @@ impl fmt::Display for PlanError {
             }
             PlanError::RuleNeedsL1Sampling => {
                 f.write_str("the l1 iteration rule needs an L1 sampling distance (section V-D)")
+            }
+            PlanError::StrategyNeedsFinalCheck => {
+                f.write_str("the adaptive rule learns from the final checks: it cannot run without them")
             }
             PlanError::SamplingDistanceInvalid => {
                 f.write_str("the L1 sampling distance must be positive and finite")

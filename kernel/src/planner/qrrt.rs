@@ -3,6 +3,7 @@
 //! [`Strategy`] (lines 8-14), a Born-rule measurement (line 15) and, by default, a final
 //! classical check before the entry joins the tree (line 16).
 
+use super::adaptive::Posterior;
 use super::candidate::{candidate, Sampling};
 use super::round::Amplifier;
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
@@ -177,14 +178,21 @@ pub fn plan<O: Reachability + ?Sized, const M: usize>(
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, tree)?;
     let l1_distance = cfg.sampling.l1_distance();
-    if let Strategy::Fixed(rule) = cfg.strategy {
-        rule.check(l1_distance)?;
+    match cfg.strategy {
+        Strategy::Fixed(rule) => rule.check(l1_distance)?,
+        Strategy::Adaptive(_) if !cfg.final_check => return Err(PlanError::StrategyNeedsFinalCheck),
+        Strategy::Adaptive(_) | Strategy::Bbht => {}
     }
     let QrrtWorkspace { amps, entries, mask, qubits } = ws;
     let n = 1usize << qubits;
     let have = entries.len();
     let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
     let mut amp = Amplifier::new(amps, mask, qubits)?;
+    // Only the adaptive strategy uses it (about 4 KiB, filled once, in place).
+    let mut posterior = Posterior::EMPTY;
+    if let Strategy::Adaptive(_) = cfg.strategy {
+        posterior.init(n);
+    }
     let mut stats = PlanStats::new();
     if tree.len() >= cfg.nodes && cfg.goal.is_none() {
         stats.status = Status::Complete;
@@ -236,6 +244,17 @@ pub fn plan<O: Reachability + ?Sized, const M: usize>(
                     let (from, to) = entry(i)?;
                     oracle.check(from, to, rng)
                 })?;
+                ok.then_some(i)
+            }
+            Strategy::Adaptive(adaptive) => {
+                // Line 11 from what the run has seen: its own k and the check outcomes.
+                let k = posterior.choose();
+                let i = amp.amplify_and_measure(k, &mut stats, rng)?;
+                let ok = amp.check(i, true, &mut stats, || {
+                    let (from, to) = entry(i)?;
+                    oracle.check(from, to, rng)
+                })?;
+                posterior.update(k, ok, adaptive.drift);
                 ok.then_some(i)
             }
         };

@@ -72,6 +72,9 @@ pub enum Strategy {
     /// (one call each), so there is no separate final check; one database gets at most
     /// `9 sqrt(N)` calls before a fresh one is built.
     Bbht,
+    /// The adaptive rule: `k` from a posterior over the marked share, learnt from the final
+    /// checks ([`super::adaptive`]). Needs no knowledge of the map and the final check on.
+    Adaptive(super::adaptive::AdaptiveConfig),
 }
 
 /// What a rule may look at when it picks `k` for one database.
