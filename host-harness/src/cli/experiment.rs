@@ -44,9 +44,55 @@ pub struct ExperimentArgs {
     /// Skip classical RRT.
     #[arg(long)]
     no_rrt: bool,
+    /// Real maps instead of random lattices, comma-separated `.map` files (or `shared` for
+    /// every map in ../shared/maps): random starts in each map's largest component, --cases
+    /// per map. Not with --size or --concentrations.
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["size", "concentrations"])]
+    maps: Vec<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "out/experiment")]
     out: PathBuf,
+}
+
+/// `qrrt experiment --maps ...`: the rules compared on real maps.
+fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, String> {
+    let mut paths = Vec::new();
+    for p in &a.maps {
+        if p.as_os_str() == "shared" {
+            let shared = qrrt_harness::maps::shared_maps();
+            if shared.is_empty() {
+                return Err("--maps shared: ../shared/maps not found (set QRRT_SHARED_MAPS)".into());
+            }
+            paths.extend(shared);
+        } else {
+            paths.push(p.clone());
+        }
+    }
+    let mut maps = Vec::new();
+    for p in &paths {
+        let name = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+        maps.push((name, qrrt_harness::maps::load(p)?));
+    }
+    let out = &a.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let bar = super::args::progress(maps.len() as u64 * a.cases, "maps cases");
+    let t = std::time::Instant::now();
+    let results = experiment::run_maps(&maps, cfg, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    emitln(&format!(
+        "q-RRT rules on {} maps, M = {}, {} random starts per map, seed {} ({:.1} s on {} threads)",
+        maps.len(),
+        a.nodes,
+        a.cases,
+        a.seed,
+        t.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    ))?;
+    emit(&experiment::maps_table(&results))?;
+    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
+    write_file(&out.join("maps.json"), json.as_bytes())?;
+    emitln(&format!("wrote {}/maps.json", out.display()))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
@@ -63,6 +109,9 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         seed: a.seed,
         rrt: !a.no_rrt,
     };
+    if !a.maps.is_empty() {
+        return run_maps(&a, &cfg);
+    }
     let out = &a.out;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let total = a.cases * a.concentrations.len() as u64;
