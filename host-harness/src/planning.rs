@@ -349,6 +349,14 @@ pub struct PlanReport {
     /// Goal point.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal: Option<[f32; 2]>,
+    /// The realised reachable share: marked entries over all database entries, over all
+    /// databases (q-RRT and q-FPS; absent without a database).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reachable_share: Option<f64>,
+    /// Oracle calls per admitted node (`oracle_calls / (nodes - 1)`; absent with no node
+    /// admitted).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calls_per_node: Option<f64>,
     /// Tree edges (path legs for q-FPS) that the exact oracle rejects, checked after planning
     /// (outside `oracle_calls`). Always 0 with a perfect oracle; with an imperfect one, edges
     /// admitted without a final check can be infeasible.
@@ -451,6 +459,8 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         l1_distance: None,
         goal: None,
         infeasible_edges: 0,
+        reachable_share: None,
+        calls_per_node: None,
     };
     let imperfect = req.false_positive > 0.0 || req.false_negative > 0.0;
     let rates = |e: qrrt_kernel::oracle::OracleError| e.to_string();
@@ -521,6 +531,10 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     report.marked_total = stats.marked_total;
     report.status = stats.status;
     report.infeasible_edges = infeasible_edges(lattice, req, &report)?;
+    let entries = stats.databases * qubits.map_or(0, |q| 1u64 << q);
+    report.reachable_share = (entries > 0).then(|| stats.marked_total as f64 / entries as f64);
+    let admitted = report.nodes.len().saturating_sub(1);
+    report.calls_per_node = (admitted > 0).then(|| stats.oracle_calls as f64 / admitted as f64);
     Ok(report)
 }
 

@@ -96,7 +96,9 @@ pub struct PlanArgs {
     /// qrrt, qfps: database qubits n (2^n entries) [default: 9].
     #[arg(long)]
     qubits: Option<u32>,
-    /// qrrt: iteration rule (SPEC 3; `l1` is section V-D's Eq. L1) [default: reference].
+    /// qrrt: iteration rule (SPEC 3; `l1` is section V-D's Eq. L1) [default: `adaptive` on a
+    /// --map, which needs no knowledge of the map; `reference`, the authors' rule, on a
+    /// --random lattice, whose r and L it models].
     #[arg(long, value_enum)]
     rule: Option<RuleArg>,
     /// rrt, qrrt: nearest-parent metric [default: l2].
@@ -226,7 +228,11 @@ impl PlanArgs {
         let planner = match self.algo {
             Algo::Rrt => Planner::Rrt(tree()),
             Algo::Qrrt => {
-                let rule = self.rule.unwrap_or(RuleArg::Reference);
+                let rule = self.rule.unwrap_or(if self.map.is_some() {
+                    RuleArg::Adaptive
+                } else {
+                    RuleArg::Reference
+                });
                 if rule == RuleArg::L1 && self.l1_distance.is_none() && self.oracle_budget.is_none() {
                     return Err("--rule l1 needs --l1-distance D or --oracle-budget NX".into());
                 }
@@ -284,6 +290,17 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         (None, None) => return Err("give --map FILE or --random L".into()),
     };
     let req = args.request(concentration)?;
+    let models_the_map =
+        matches!(args.rule, Some(RuleArg::Paper | RuleArg::Reference | RuleArg::P2 | RuleArg::L1));
+    if args.map.is_some() && models_the_map && args.algo == Algo::Qrrt {
+        let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
+        let l = ((lattice.width() as f64) * (lattice.height() as f64)).sqrt();
+        eprintln!(
+            "qrrt: warning: this --rule assumes a random lattice of concentration r = {r} and length L = {l:.0} \
+             (Eq. pstar or Eq. L1); a real map is not one, and its reachable share can be far from the model's: \
+             --rule adaptive needs no such assumption"
+        );
+    }
     let report = planning::run(&lattice, &req, &mut rng)?;
     if report.infeasible_edges > 0 {
         eprintln!(
@@ -301,7 +318,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         emitln(&serde_json::to_string(&report).map_err(|e| e.to_string())?)?;
     } else {
         emitln(&format!(
-            "{} on {}x{}: {} nodes, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}",
+            "{} on {}x{}: {} nodes, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}",
             report.algorithm.name(),
             report.map.width,
             report.map.height,
@@ -311,7 +328,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
             report.databases,
             report.failed_final_checks,
             report.status.as_str(),
-            report.path.as_ref().map(|p| format!(", path of {} nodes", p.len())).unwrap_or_default()
+            report.path.as_ref().map(|p| format!(", path of {} nodes", p.len())).unwrap_or_default(),
+            report.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
         ))?;
     }
     Ok(if report.is_complete() { ExitCode::SUCCESS } else { ExitCode::from(3) })
