@@ -68,6 +68,9 @@ pub struct CaseResult {
     pub databases: u64,
     /// Failed final checks.
     pub failed_final_checks: u64,
+    /// Marked entries over all database entries: the realised reachable share (q-RRT; NaN,
+    /// written as null, for RRT).
+    pub reachable_share: f64,
     /// Planning wall time.
     pub seconds: f64,
     /// Status.
@@ -133,6 +136,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                     oracle_calls: rep.oracle_calls,
                     databases: rep.databases,
                     failed_final_checks: rep.failed_final_checks,
+                    reachable_share: rep.reachable_share.unwrap_or(f64::NAN),
                     seconds: s,
                     status: rep.status,
                 });
@@ -149,6 +153,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                     oracle_calls: rep.oracle_calls,
                     databases: 0,
                     failed_final_checks: 0,
+                    reachable_share: f64::NAN,
                     seconds: s,
                     status: rep.status,
                 });
@@ -679,7 +684,6 @@ pub fn run_maps(
             let mut out = Vec::new();
             for (series, req) in reqs {
                 let (rep, _) = run_planner(lattice, start, r, &req, seed.wrapping_add(1))?;
-                let entries = rep.databases * (1u64 << rep.qubits.unwrap_or(0));
                 out.push(MapCaseResult {
                     map: name.clone(),
                     case,
@@ -687,11 +691,7 @@ pub fn run_maps(
                     oracle_calls: rep.oracle_calls,
                     databases: rep.databases,
                     failed_final_checks: rep.failed_final_checks,
-                    reachable_share: if entries == 0 {
-                        f64::NAN
-                    } else {
-                        rep.marked_total as f64 / entries as f64
-                    },
+                    reachable_share: rep.reachable_share.unwrap_or(f64::NAN),
                     status: rep.status,
                 });
             }

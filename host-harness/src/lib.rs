@@ -4,6 +4,7 @@
 //! * [`maps`]: loading and saving map files with clear, one-line errors;
 //! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
 
+pub mod advantage;
 pub mod agreement;
 pub mod experiment;
 pub mod fixtures;

@@ -17,6 +17,35 @@ pub struct FigureArgs {
 
 #[derive(Subcommand)]
 enum FigureCommand {
+    /// When q-RRT pays: RRT's oracle calls over q-RRT's against the measured reachable share,
+    /// for the exact, bbht, adaptive and reference rules, on random lattices (r from 0.1 to
+    /// 0.7) and every map in ../shared/maps, with the ideal curve and its break-even share.
+    Advantage {
+        /// Lattice side L of the random lattices.
+        #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        size: u32,
+        /// Concentrations of the random lattices.
+        #[arg(long, value_delimiter = ',', default_value = "0.1,0.2,0.3,0.4,0.5,0.6,0.7", value_parser = probability)]
+        concentrations: Vec<f32>,
+        /// Cases per concentration (1 to 100000).
+        #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        cases: u64,
+        /// Random starts per shared map (0 to 100000; 0 leaves the maps out).
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(0..=100_000))]
+        map_cases: u64,
+        /// Tree size M (1 to 4096).
+        #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u64).range(1..=4096))]
+        nodes: u64,
+        /// Database qubits n (at most 20).
+        #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u32).range(1..=20))]
+        qubits: u32,
+        /// Seed.
+        #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
+        seed: u64,
+        /// Output folder.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+    },
     /// Fig. pstarest: share of reachable entries in a fresh 2^n database after an M-node tree,
     /// over random lattices, with p*(r, L) and p2*(r, L, M) marked.
     Pstar {
@@ -71,6 +100,46 @@ enum FigureCommand {
 
 pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
     match a.which {
+        FigureCommand::Advantage { size, concentrations, cases, map_cases, nodes, qubits, seed, out } => {
+            use qrrt_harness::advantage;
+            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            let cfg = experiment::ExperimentConfig {
+                size,
+                nodes: nodes as usize,
+                qubits: vec![qubits],
+                concentrations: concentrations.clone(),
+                cases: cases as usize,
+                seed,
+                ..Default::default()
+            };
+            let shared = if map_cases > 0 { qrrt_harness::maps::shared_maps() } else { Vec::new() };
+            if map_cases > 0 && shared.is_empty() {
+                eprintln!("qrrt figure advantage: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only");
+            }
+            let mut maps = Vec::new();
+            for p in &shared {
+                let name = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+                maps.push((name, qrrt_harness::maps::load(p)?));
+            }
+            let total = cases * concentrations.len() as u64 + map_cases * maps.len() as u64;
+            let bar = super::args::progress(total, "figure advantage cases");
+            let mut points = advantage::random_points(&cfg, &|| bar.inc(1))?;
+            if !maps.is_empty() {
+                let map_cfg = experiment::ExperimentConfig { cases: map_cases as usize, ..cfg.clone() };
+                points.extend(advantage::map_points(&maps, &map_cfg, &|| bar.inc(1))?);
+            }
+            bar.finish_and_clear();
+            emitln(&format!(
+                "RRT calls over q-RRT calls, M = {nodes}, n = {qubits}; ideal (1/p) / (pi/4 sqrt(1/p) + 1) crosses 1 at p = {:.3}",
+                advantage::breakeven()
+            ))?;
+            super::emit(&advantage::table(&points))?;
+            let json = serde_json::to_string_pretty(&points).map_err(|e| e.to_string())?;
+            super::write_file(&out.join("advantage.json"), json.as_bytes())?;
+            let path = out.join("advantage.svg");
+            advantage::plot(&points, &path)?;
+            emitln(&format!("wrote {} and advantage.json", path.display()))?;
+        }
         FigureCommand::Pstar { size, concentration, nodes, qubits, cases, seed, out } => {
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
             let bar = super::args::progress(cases, "figure pstar cases");
