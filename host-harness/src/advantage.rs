@@ -157,8 +157,8 @@ pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), Str
         root.fill(&WHITE).map_err(e)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                "When q-RRT pays: RRT's oracle calls over q-RRT's against the reachable share",
-                ("sans-serif", 16),
+                "RRT calls / q-RRT calls against the reachable share (circles: random lattices, triangles: maps)",
+                ("sans-serif", 15),
             )
             .margin(12)
             .x_label_area_size(40)
