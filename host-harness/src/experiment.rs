@@ -71,6 +71,8 @@ pub struct CaseResult {
     /// Marked entries over all database entries: the realised reachable share (q-RRT; NaN,
     /// written as null, for RRT).
     pub reachable_share: f64,
+    /// Nodes admitted (the tree's size less its root).
+    pub nodes: u64,
     /// Planning wall time.
     pub seconds: f64,
     /// Status.
@@ -137,6 +139,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                     databases: rep.databases,
                     failed_final_checks: rep.failed_final_checks,
                     reachable_share: rep.reachable_share.unwrap_or(f64::NAN),
+                    nodes: rep.nodes.len().saturating_sub(1) as u64,
                     seconds: s,
                     status: rep.status,
                 });
@@ -154,6 +157,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                     databases: 0,
                     failed_final_checks: 0,
                     reachable_share: f64::NAN,
+                    nodes: rep.nodes.len().saturating_sub(1) as u64,
                     seconds: s,
                     status: rep.status,
                 });
@@ -182,6 +186,10 @@ pub struct SummaryRow {
     pub se_oracle_calls: f64,
     /// Final checks that failed, over databases built (q-RRT).
     pub failed_check_share: f64,
+    /// Mean realised reachable share of the databases (q-RRT; NaN for RRT).
+    pub reachable_share: f64,
+    /// Mean oracle calls per admitted node.
+    pub calls_per_node: f64,
     /// Median oracle calls.
     pub median_oracle_calls: f64,
     /// Mean planning time (ms).
@@ -240,9 +248,13 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
         let (_, se) = mean_se(&calls);
         let databases: u64 = sel.iter().map(|c| c.databases).sum();
         let failed: u64 = sel.iter().map(|c| c.failed_final_checks).sum();
+        let shares: Vec<f64> = sel.iter().map(|c| c.reachable_share).filter(|v| v.is_finite()).collect();
+        let per_node: Vec<f64> = sel.iter().map(|c| c.oracle_calls as f64 / c.nodes.max(1) as f64).collect();
         rows.push(SummaryRow {
             r,
             series: name.to_string(),
+            reachable_share: if shares.is_empty() { f64::NAN } else { mean_se(&shares).0 },
+            calls_per_node: mean_se(&per_node).0,
             runs: sel.len(),
             complete: sel.iter().filter(|c| c.status == Status::Complete).count(),
             se_oracle_calls: se,
@@ -267,11 +279,11 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
 /// The summary as CSV: one row per (concentration, series), `all` for the sweep.
 pub fn csv(rows: &[SummaryRow]) -> String {
     let mut csv = String::from(
-        "r,series,runs,complete,mean_oracle_calls,se_oracle_calls,ci95_low,ci95_high,median_oracle_calls,failed_check_share,mean_ms,median_ms\n",
+        "r,series,runs,complete,mean_oracle_calls,se_oracle_calls,ci95_low,ci95_high,median_oracle_calls,failed_check_share,reachable_share,calls_per_node,mean_ms,median_ms\n",
     );
     for r in rows {
         csv.push_str(&format!(
-            "{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.4},{:.4}\n",
+            "{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.5},{:.3},{:.4},{:.4}\n",
             if r.r.is_nan() { "all".to_string() } else { r.r.to_string() },
             r.series,
             r.runs,
@@ -282,6 +294,8 @@ pub fn csv(rows: &[SummaryRow]) -> String {
             r.mean_oracle_calls + 1.96 * r.se_oracle_calls,
             r.median_oracle_calls,
             r.failed_check_share,
+            r.reachable_share,
+            r.calls_per_node,
             r.mean_ms,
             r.median_ms
         ));
@@ -368,8 +382,14 @@ pub fn plot(
         let mut names: Vec<&str> = pts.iter().map(|r| r.series.as_str()).collect();
         names.sort();
         names.dedup();
-        let palette =
-            [RGBColor(30, 136, 229), RGBColor(216, 27, 96), RGBColor(0, 137, 123), RGBColor(255, 143, 0)];
+        let palette = [
+            RGBColor(30, 136, 229),
+            RGBColor(216, 27, 96),
+            RGBColor(0, 137, 123),
+            RGBColor(255, 143, 0),
+            RGBColor(94, 53, 177),
+            RGBColor(109, 76, 65),
+        ];
         for (i, name) in names.iter().enumerate() {
             let color = palette[i % palette.len()];
             let line: Vec<(f64, f64)> = pts
@@ -383,6 +403,23 @@ pub fn plot(
                 .label(*name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
             chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(e)?;
+            // Error bars: mean +- SE, where the plotted value is the mean oracle calls.
+            let bars: Vec<(f64, f64, f64, f64)> = pts
+                .iter()
+                .filter(|r| {
+                    r.series == *name && value(r) == r.mean_oracle_calls && r.se_oracle_calls.is_finite()
+                })
+                .map(|r| {
+                    let (m, se) = (r.mean_oracle_calls, r.se_oracle_calls);
+                    (r.r as f64, (m - se).max(decade_below(lo)), m, m + se)
+                })
+                .collect();
+            chart
+                .draw_series(
+                    bars.iter()
+                        .map(|&(x, a, m, b)| ErrorBar::new_vertical(x, a, m, b, color.stroke_width(1), 6)),
+                )
+                .map_err(e)?;
         }
         chart
             .configure_series_labels()
