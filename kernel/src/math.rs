@@ -4,7 +4,7 @@
 //! (`x.sqrt()` silently becomes std's in host builds and may differ from the firmware's).
 //! With the optional `micromath` feature the `f32` functions below use micromath's fast,
 //! low-accuracy approximations instead; that backend is clearly labelled and is not what the
-//! golden fixtures pin.
+//! golden fixtures pin. The reachability decision never uses them: it calls [`exact`].
 
 #[cfg(not(feature = "micromath"))]
 mod backend {
@@ -76,6 +76,40 @@ mod backend {
 }
 
 pub use backend::{asin, cos, exp, ln, sin, sqrt};
+
+/// The functions that decide reachability (the oracle layer and the grid's cell walks): always
+/// libm, whatever the backend. An approximate `ln` in a crossing time or `exp` in the curve
+/// can put a crossing on the wrong side of a grid corner and accept an unreachable target,
+/// which for a robot is a collision. With `micromath`, only the uses where an error costs
+/// efficiency (iteration counts, `p*` rules, the adaptive posterior, the uniform amplitude)
+/// take the fast approximations.
+pub mod exact {
+    /// Square root (`f32`, libm).
+    #[inline]
+    pub fn sqrt(x: f32) -> f32 {
+        libm::sqrtf(x)
+    }
+    /// Natural logarithm (`f32`, libm).
+    #[inline]
+    pub fn ln(x: f32) -> f32 {
+        libm::logf(x)
+    }
+    /// Exponential (`f32`, libm).
+    #[inline]
+    pub fn exp(x: f32) -> f32 {
+        libm::expf(x)
+    }
+    /// Sine (`f32`, libm).
+    #[inline]
+    pub fn sin(x: f32) -> f32 {
+        libm::sinf(x)
+    }
+    /// Cosine (`f32`, libm).
+    #[inline]
+    pub fn cos(x: f32) -> f32 {
+        libm::cosf(x)
+    }
+}
 
 /// `floor` (always libm: it is exact in every backend).
 #[inline]

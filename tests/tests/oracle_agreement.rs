@@ -109,3 +109,72 @@ fn the_judge_notices_a_wrong_oracle() {
     eprintln!("swapped rates: {} real disagreements out of {} pairs", total.real.len(), total.pairs);
     assert!(total.real.len() > 50);
 }
+
+/// A held-out check of more than 10^6 pairs: random lattices, every shared map, and random
+/// stable systems. No wrong acceptance (the kernel says reachable, the reference not, and no
+/// near tie explains it), and at most 2 % of the reachable pairs lost. It runs on every
+/// backend; with `--features micromath` it shows that the micromath build decides reachability
+/// with libm (`math::exact`), so the approximations cannot reach it.
+#[test]
+#[cfg_attr(
+    not(feature = "micromath"),
+    ignore = "about 50 s: CI runs it in the micromath build (cargo test -p qrrt-tests --features micromath)"
+)]
+fn a_million_held_out_pairs_without_a_wrong_acceptance() {
+    use qrrt_harness::fixtures::{fixed_pairs, near_pairs};
+    use qrrt_harness::reference::RefGrid;
+    use rayon::prelude::*;
+    let mut lattices: Vec<maps::HostLattice> = random_lattices(424_242);
+    for p in maps::shared_maps() {
+        lattices.push(maps::load(&p).unwrap());
+    }
+    let mut rng = Rng::seed_from_u64(77);
+    let per_lattice = 1_000_000 / lattices.len() + 1;
+    let (mut pairs, mut wrong, mut reachable, mut lost, mut ties) = (0usize, 0usize, 0usize, 0usize, 0usize);
+    for (i, lattice) in lattices.iter().enumerate() {
+        // A random stable closed loop per lattice: the paper's half the time, else
+        // [[-a, b], [-c, -d]] with a, d > 0 and b c >= 0 (the conservative method).
+        let (m32, m64) = if i % 2 == 0 {
+            let m = qrrt_harness::reference::paper_closed_loop();
+            ([[m[0][0] as f32, 0.0], [0.0, m[1][1] as f32]], m)
+        } else {
+            let v = |lo: f32, hi: f32, rng: &mut Rng| lo + (hi - lo) * rng.unit_f32();
+            let (a, b, c, d) = (v(0.5, 5.0, &mut rng), v(0.0, 3.0, &mut rng), v(0.0, 3.0, &mut rng), v(0.5, 5.0, &mut rng));
+            ([[-a, b], [-c, -d]], [[-f64::from(a), f64::from(b)], [-f64::from(c), -f64::from(d)]])
+        };
+        let method = if m32[0][1] == 0.0 && m32[1][0] == 0.0 { Method::Exact } else { Method::Conservative };
+        let closed = ClosedLoop::from_matrix(m32, method).unwrap();
+        let grid: RefGrid = qrrt_harness::agreement::ref_grid(lattice);
+        let mut set = fixed_pairs(lattice, 9000 + i as u64, per_lattice / 2);
+        set.extend(near_pairs(lattice, 9500 + i as u64, per_lattice - per_lattice / 2, 8.0));
+        let counts = set
+            .par_iter()
+            .map(|&(p, t)| {
+                let k = closed.reachable(lattice, p, t).unwrap_or(false);
+                let r = grid.reach(m64, (p.x.into(), p.y.into()), (t.x.into(), t.y.into()));
+                let tie = r.corner_margin < qrrt_harness::agreement::NEAR_TIE;
+                (
+                    usize::from(k && !r.reachable && !tie),
+                    usize::from(r.reachable),
+                    usize::from(!k && r.reachable && !tie),
+                    usize::from(k != r.reachable && tie),
+                )
+            })
+            .reduce(|| (0, 0, 0, 0), |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3));
+        pairs += set.len();
+        wrong += counts.0;
+        reachable += counts.1;
+        lost += counts.2;
+        ties += counts.3;
+    }
+    eprintln!(
+        "held out (micromath build: {}): {pairs} pairs on {} lattices and maps, {reachable} reachable; \
+         {wrong} wrong acceptances, {lost} lost acceptances ({:.3} %), {ties} near ties",
+        cfg!(feature = "micromath"),
+        lattices.len(),
+        100.0 * lost as f64 / reachable.max(1) as f64
+    );
+    assert!(pairs >= 1_000_000);
+    assert_eq!(wrong, 0, "wrong acceptances");
+    assert!(lost * 50 <= reachable, "{lost} of {reachable} reachable pairs lost");
+}

@@ -61,7 +61,7 @@ impl Axis {
                     // The line is the target itself: reached only at s = inf.
                     return Some(f32::INFINITY);
                 }
-                Some(math::ln(ratio) / lambda)
+                Some(math::exact::ln(ratio) / lambda)
             }
             Clock::Linear => Some((k - self.from) / (self.to - self.from)),
         }

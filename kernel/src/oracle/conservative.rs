@@ -66,12 +66,12 @@ impl Lyapunov {
             return Err(SystemError::Unstable);
         }
         let half_tr = 0.5 * (p11 + p22);
-        let disc = math::sqrt(0.25 * (p11 - p22) * (p11 - p22) + p12 * p12);
+        let disc = math::exact::sqrt(0.25 * (p11 - p22) * (p11 - p22) + p12 * p12);
         let lmin = half_tr - disc;
         if lmin.is_nan() || lmin <= 0.0 {
             return Err(SystemError::Unstable);
         }
-        let norm = math::sqrt(a * a + b * b + c * c + d * d);
+        let norm = math::exact::sqrt(a * a + b * b + c * c + d * d);
         Ok(Lyapunov { original, m, pinv: [p22 / pdet, p11 / pdet], p, lmin, norm })
     }
 
@@ -130,17 +130,17 @@ pub(crate) fn reachable<G: Grid + ?Sized>(
     for _ in 0..MAX_STEPS {
         let v = p11 * e[0] * e[0] + 2.0 * p12 * e[0] * e[1] + p22 * e[1] * e[1];
         let v = if v > 0.0 { v } else { 0.0 };
-        let hx = math::sqrt(v * l.pinv[0]);
-        let hy = math::sqrt(v * l.pinv[1]);
+        let hx = math::exact::sqrt(v * l.pinv[0]);
+        let hy = math::exact::sqrt(v * l.pinv[1]);
         if hx <= TAIL_RADIUS && hy <= TAIL_RADIUS {
             return Ok(box_free(grid, t.x, t.y, hx, hy));
         }
-        let dist = math::sqrt(e[0] * e[0] + e[1] * e[1]);
+        let dist = math::exact::sqrt(e[0] * e[0] + e[1] * e[1]);
         let r = if dist * STEP_FRACTION < STEP_RADIUS { dist * STEP_FRACTION } else { STEP_RADIUS };
         if !box_free(grid, t.x + e[0], t.y + e[1], r, r) {
             return Ok(false);
         }
-        let speed = l.norm * math::sqrt(v / l.lmin);
+        let speed = l.norm * math::exact::sqrt(v / l.lmin);
         s += r / speed;
         e = mat_exp_apply(&l.m, s, e0);
     }

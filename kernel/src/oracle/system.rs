@@ -208,16 +208,16 @@ pub(crate) fn mat_exp_apply(m: &Mat2, s: f32, e: [f32; 2]) -> [f32; 2] {
     let q = 0.25 * (a - d) * (a - d) + b * c;
     // exp(Ms) = f0 I + f1 N with N = M - mu I.
     let (f0, f1) = if q > 0.0 {
-        let dl = math::sqrt(q);
-        let ep = math::exp((mu + dl) * s);
-        let em = math::exp((mu - dl) * s);
+        let dl = math::exact::sqrt(q);
+        let ep = math::exact::exp((mu + dl) * s);
+        let em = math::exact::exp((mu - dl) * s);
         (0.5 * (ep + em), 0.5 * (ep - em) / dl)
     } else if q < 0.0 {
-        let dl = math::sqrt(-q);
-        let g = math::exp(mu * s);
-        (g * math::cos(dl * s), g * math::sin(dl * s) / dl)
+        let dl = math::exact::sqrt(-q);
+        let g = math::exact::exp(mu * s);
+        (g * math::exact::cos(dl * s), g * math::exact::sin(dl * s) / dl)
     } else {
-        let g = math::exp(mu * s);
+        let g = math::exact::exp(mu * s);
         (g, g * s)
     };
     let n = [[a - mu, b], [c, d - mu]];
