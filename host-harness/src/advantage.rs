@@ -150,12 +150,9 @@ pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), Str
     let (pmin, pmax) = (1e-3f64, 1.0f64);
     let rmin = finite.iter().map(|p| p.ratio).fold(1.0f64, f64::min).min(0.1) * 0.8;
     let rmax = finite.iter().map(|p| p.ratio).fold(1.0f64, f64::max).max(ideal_ratio(pmin)) * 1.3;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (820, 520)).into_drawing_area();
+    crate::experiment::write_svg(path, (820, 520), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-        root.fill(&WHITE).map_err(e)?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(
                 "RRT calls / q-RRT calls against the reachable share (circles: random lattices, triangles: maps)",
                 ("sans-serif", 15),
@@ -225,7 +222,6 @@ pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), Str
             .background_style(WHITE.mix(0.85))
             .draw()
             .map_err(e)?;
-        root.present().map_err(e)?;
-    }
-    crate::output::write_atomic(path, svg.as_bytes())
+        Ok(())
+    })
 }

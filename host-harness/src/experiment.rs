@@ -340,6 +340,31 @@ fn decade_above(v: f64) -> f64 {
     10f64.powf(v.log10().ceil())
 }
 
+/// The series colours of every figure, in order.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(30, 136, 229),
+    RGBColor(216, 27, 96),
+    RGBColor(0, 137, 123),
+    RGBColor(255, 143, 0),
+    RGBColor(94, 53, 177),
+    RGBColor(109, 76, 65),
+];
+
+/// Draw on a white SVG canvas of `size` pixels and write it to `path` atomically.
+pub fn write_svg<F>(path: &std::path::Path, size: (u32, u32), draw: F) -> Result<(), String>
+where
+    F: FnOnce(&DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<(), String>,
+{
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    crate::output::write_atomic(path, svg.as_bytes())
+}
+
 /// Draw one figure (mean per concentration, one line per series) to an SVG file.
 pub fn plot(
     rows: &[SummaryRow],
@@ -363,12 +388,9 @@ pub fn plot(
     }
     let (rmin, rmax) =
         pts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), r| (a.min(r.r), b.max(r.r)));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();
+    crate::experiment::write_svg(path, (720, 440), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-        root.fill(&WHITE).map_err(e)?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 20))
             .margin(12)
             .x_label_area_size(36)
@@ -382,14 +404,7 @@ pub fn plot(
         let mut names: Vec<&str> = pts.iter().map(|r| r.series.as_str()).collect();
         names.sort();
         names.dedup();
-        let palette = [
-            RGBColor(30, 136, 229),
-            RGBColor(216, 27, 96),
-            RGBColor(0, 137, 123),
-            RGBColor(255, 143, 0),
-            RGBColor(94, 53, 177),
-            RGBColor(109, 76, 65),
-        ];
+        let palette = PALETTE;
         for (i, name) in names.iter().enumerate() {
             let color = palette[i % palette.len()];
             let line: Vec<(f64, f64)> = pts
@@ -428,9 +443,8 @@ pub fn plot(
             .border_style(BLACK)
             .draw()
             .map_err(e)?;
-        root.present().map_err(e)?;
-    }
-    crate::output::write_atomic(path, svg.as_bytes())
+        Ok(())
+    })
 }
 
 /// Section V-A (Fig. pstarest): the share of reachable entries in one fresh `2^n` database
@@ -555,12 +569,9 @@ pub fn plot_pstar(
         counts[b] += 1;
     }
     let top = counts.iter().copied().max().unwrap_or(1) as f64 * 1.15;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (720, 440)).into_drawing_area();
+    crate::experiment::write_svg(path, (720, 440), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-        root.fill(&WHITE).map_err(e)?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(36)
@@ -597,20 +608,16 @@ pub fn plot_pstar(
             .background_style(WHITE.mix(0.8))
             .draw()
             .map_err(e)?;
-        root.present().map_err(e)?;
-    }
-    crate::output::write_atomic(path, svg.as_bytes())
+        Ok(())
+    })
 }
 
 /// Measured L1 connectivity and reachability against Eq. (L1) (Fig. L1Connectivity).
 pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<(), String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (760, 480)).into_drawing_area();
+    crate::experiment::write_svg(path, (760, 480), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-        root.fill(&WHITE).map_err(e)?;
         let dmax = rows.iter().map(|r| r.1 as f64).fold(1.0, f64::max);
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
         .caption(
             "L1 distance vs connectivity (dashed: Eq. L1; circles: same component; squares: LTI reachable)",
             ("sans-serif", 14),
@@ -624,14 +631,7 @@ pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<
         let mut rs: Vec<f32> = rows.iter().map(|r| r.0).collect();
         rs.sort_by(f32::total_cmp);
         rs.dedup();
-        let palette = [
-            RGBColor(30, 136, 229),
-            RGBColor(216, 27, 96),
-            RGBColor(0, 137, 123),
-            RGBColor(255, 143, 0),
-            RGBColor(94, 53, 177),
-            RGBColor(109, 76, 65),
-        ];
+        let palette = PALETTE;
         for (i, &r) in rs.iter().enumerate() {
             let c = palette[i % palette.len()];
             let pts: Vec<&(f32, f32, f64, f64)> = rows.iter().filter(|x| x.0 == r).collect();
@@ -664,9 +664,8 @@ pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<
             .background_style(WHITE.mix(0.8))
             .draw()
             .map_err(e)?;
-        root.present().map_err(e)?;
-    }
-    crate::output::write_atomic(path, svg.as_bytes())
+        Ok(())
+    })
 }
 
 /// One planner run on a real map (`qrrt experiment --maps`).

@@ -8,36 +8,7 @@
 
 #[cfg(not(feature = "micromath"))]
 mod backend {
-    /// Square root (`f32`).
-    #[inline]
-    pub fn sqrt(x: f32) -> f32 {
-        libm::sqrtf(x)
-    }
-    /// Natural logarithm (`f32`).
-    #[inline]
-    pub fn ln(x: f32) -> f32 {
-        libm::logf(x)
-    }
-    /// Exponential (`f32`).
-    #[inline]
-    pub fn exp(x: f32) -> f32 {
-        libm::expf(x)
-    }
-    /// Sine (`f32`).
-    #[inline]
-    pub fn sin(x: f32) -> f32 {
-        libm::sinf(x)
-    }
-    /// Cosine (`f32`).
-    #[inline]
-    pub fn cos(x: f32) -> f32 {
-        libm::cosf(x)
-    }
-    /// Arcsine (`f32`).
-    #[inline]
-    pub fn asin(x: f32) -> f32 {
-        libm::asinf(x)
-    }
+    pub use super::exact::{asin, cos, exp, ln, sin, sqrt};
 }
 
 #[cfg(feature = "micromath")]
@@ -108,6 +79,11 @@ pub mod exact {
     #[inline]
     pub fn cos(x: f32) -> f32 {
         libm::cosf(x)
+    }
+    /// Arcsine (`f32`, libm).
+    #[inline]
+    pub fn asin(x: f32) -> f32 {
+        libm::asinf(x)
     }
 }
 

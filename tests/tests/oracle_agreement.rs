@@ -139,7 +139,8 @@ fn a_million_held_out_pairs_without_a_wrong_acceptance() {
             ([[m[0][0] as f32, 0.0], [0.0, m[1][1] as f32]], m)
         } else {
             let v = |lo: f32, hi: f32, rng: &mut Rng| lo + (hi - lo) * rng.unit_f32();
-            let (a, b, c, d) = (v(0.5, 5.0, &mut rng), v(0.0, 3.0, &mut rng), v(0.0, 3.0, &mut rng), v(0.5, 5.0, &mut rng));
+            let (a, b, c, d) =
+                (v(0.5, 5.0, &mut rng), v(0.0, 3.0, &mut rng), v(0.0, 3.0, &mut rng), v(0.5, 5.0, &mut rng));
             ([[-a, b], [-c, -d]], [[-f64::from(a), f64::from(b)], [-f64::from(c), -f64::from(d)]])
         };
         let method = if m32[0][1] == 0.0 && m32[1][0] == 0.0 { Method::Exact } else { Method::Conservative };
