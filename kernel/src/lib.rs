@@ -9,7 +9,7 @@
 //! ## Layers
 //!
 //! ```text
-//!   planner   rrt, qrrt (Algorithm 2), qfps (Algorithm 1), tree, rules, the shared round
+//!   planner   rrt, qrrt (Algorithm 2), qfps (Algorithm 1), tree, rules, adaptive, the shared round
 //!      |  uses  oracle (through Reachability / PathOracle), quantum, theory
 //!   oracle    LTI system, exact walk, conservative method, counted and imperfect oracles
 //!      |  uses  grid (through the Grid trait)
