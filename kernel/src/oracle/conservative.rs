@@ -9,6 +9,9 @@
 //! cell that box touches must be free. The whole remaining curve lies in the ellipse
 //! `e^T P e <= V_i`, whose bounding box has half-widths `sqrt(V_i (P^-1)_kk)`; once both are at
 //! most [`TAIL_RADIUS`] every cell of that box must be free and the answer is "reachable".
+//! The same test runs earlier too: every [`ELLIPSE_EVERY`] steps, once both half-widths are
+//! at most [`ELLIPSE_RADIUS`] cells, a free box (plus a margin for `f32` rounding) accepts at
+//! once.
 //! The check may reject a reachable target (boxes over-cover), never accepts an unreachable
 //! one except through `f32` rounding (about `1e-5` cells). The step count is capped at
 //! [`MAX_STEPS`]; a curve that needs more is [`OracleError::Undecided`], never a guess.
@@ -27,6 +30,13 @@ pub const TAIL_RADIUS: f32 = 1.0 / 1024.0;
 pub const STEP_FRACTION: f32 = 1.0 / 8.0;
 /// Step cap of the conservative method (reported as [`OracleError::Undecided`]).
 pub const MAX_STEPS: u32 = 1 << 20;
+/// Early acceptance: every [`ELLIPSE_EVERY`] steps, when the bounding box of the remaining
+/// curve's Lyapunov ellipse spans at most this many cells per half-width, check that box.
+pub const ELLIPSE_RADIUS: f32 = 8.0;
+/// How often (in steps) the early ellipse test runs.
+pub const ELLIPSE_EVERY: u32 = 16;
+/// Safety margin (cells) added to the ellipse box against `f32` rounding of `V`.
+const ELLIPSE_MARGIN: f32 = 1.0 / 1024.0;
 
 /// The Lyapunov certificate of one closed loop. Everything is computed for the closed loop
 /// scaled by a power of two, `M / sigma` with `sigma <= max |m_ij| < 2 sigma`: the curve is the
@@ -127,13 +137,23 @@ pub(crate) fn reachable<G: Grid + ?Sized>(
     let [p11, p12, p22] = l.p;
     let mut s = 0.0f32;
     let mut e = e0;
-    for _ in 0..MAX_STEPS {
+    for step in 0..MAX_STEPS {
         let v = p11 * e[0] * e[0] + 2.0 * p12 * e[0] * e[1] + p22 * e[1] * e[1];
         let v = if v > 0.0 { v } else { 0.0 };
         let hx = math::exact::sqrt(v * l.pinv[0]);
         let hy = math::exact::sqrt(v * l.pinv[1]);
         if hx <= TAIL_RADIUS && hy <= TAIL_RADIUS {
             return Ok(box_free(grid, t.x, t.y, hx, hy));
+        }
+        // The whole remaining curve lies in the ellipse e^T P e <= V: if every cell its
+        // bounding box touches is free, the target is reachable now (a long spiral in open
+        // space is decided here, not after millions of steps).
+        if step % ELLIPSE_EVERY == 0
+            && hx <= ELLIPSE_RADIUS
+            && hy <= ELLIPSE_RADIUS
+            && box_free(grid, t.x, t.y, hx + ELLIPSE_MARGIN, hy + ELLIPSE_MARGIN)
+        {
+            return Ok(true);
         }
         let dist = math::exact::sqrt(e[0] * e[0] + e[1] * e[1]);
         let r = if dist * STEP_FRACTION < STEP_RADIUS { dist * STEP_FRACTION } else { STEP_RADIUS };

@@ -176,11 +176,19 @@ mod tests {
     }
 
     #[test]
-    fn a_stiff_loop_is_undecided_not_a_guess() {
-        let l = Lattice32::new(32, 32).unwrap();
+    fn a_stiff_loop_is_decided_in_open_space_and_undecided_near_walls() {
         // Eigenvalues -1e-4 +- 100 i: the curve circles its target for ~1e4 time units.
         let stiff = ClosedLoop::from_matrix([[-1e-4, 100.0], [-100.0, -1e-4]], Method::Conservative).unwrap();
-        let (p, t) = (Point::new(16.5, 16.5), Point::new(16.6, 16.5));
+        let mut l = Lattice32::new(32, 32).unwrap();
+        // In open space the Lyapunov ellipse's box is free at once: reachable.
+        assert_eq!(stiff.reachable(&l, Point::new(16.5, 16.5), Point::new(16.6, 16.5)), Ok(true));
+        // A circle of radius 0.6 around a cell centre never enters the four diagonal cells,
+        // but the ellipse's box touches them: the stepping must follow the spiral, and the
+        // step cap ends it. That is the oracle's own limit, not a guess.
+        for (x, y) in [(15, 15), (17, 15), (15, 17), (17, 17)] {
+            l.set_blocked(x, y, true).unwrap();
+        }
+        let (p, t) = (Point::new(17.1, 16.5), Point::new(16.5, 16.5));
         assert_eq!(stiff.reachable(&l, p, t), Err(OracleError::Undecided));
     }
 
