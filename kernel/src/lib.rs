@@ -21,6 +21,7 @@
 //! ```
 //!
 //! Each layer has its own small `Copy` error enum ([`grid::GridError`], [`grid::map::MapError`],
+//! [`grid::scen::ScenError`],
 //! [`oracle::SystemError`], [`oracle::OracleError`], [`quantum::QaaError`],
 //! [`theory::TheoryError`], [`planner::PlanError`], [`rng::RngError`]), with `From` conversions
 //! upward. Nothing in the kernel panics, allocates, or loops without a budget. All float math
@@ -75,6 +76,8 @@ pub enum Error {
     Grid(grid::GridError),
     /// [`grid::map::MapError`].
     Map(grid::map::MapError),
+    /// [`grid::scen::ScenError`].
+    Scen(grid::scen::ScenError),
     /// [`oracle::SystemError`].
     System(oracle::SystemError),
     /// [`oracle::OracleError`].
@@ -100,7 +103,7 @@ macro_rules! wrap {
         }
     )*};
 }
-wrap!(grid::GridError => Grid, grid::map::MapError => Map, oracle::SystemError => System,
+wrap!(grid::GridError => Grid, grid::map::MapError => Map, grid::scen::ScenError => Scen, oracle::SystemError => System,
       oracle::OracleError => Oracle, quantum::QaaError => Qaa, theory::TheoryError => Theory,
       planner::PlanError => Plan, planner::TreeError => Tree, rng::RngError => Rng);
 
@@ -109,6 +112,7 @@ impl fmt::Display for Error {
         match self {
             Error::Grid(e) => fmt::Display::fmt(e, f),
             Error::Map(e) => fmt::Display::fmt(e, f),
+            Error::Scen(e) => fmt::Display::fmt(e, f),
             Error::System(e) => fmt::Display::fmt(e, f),
             Error::Oracle(e) => fmt::Display::fmt(e, f),
             Error::Qaa(e) => fmt::Display::fmt(e, f),

@@ -96,3 +96,26 @@ fn parser_errors_name_the_line() {
         assert!(err.contains(needle), "{text:?}: {err}");
     }
 }
+
+#[test]
+fn every_scenario_of_the_shared_scen_file_parses_and_fits_its_map() {
+    use qrrt_kernel::grid::scen::scenarios;
+    let Some(dir) = maps::shared_maps_dir() else {
+        skip_without_shared_maps("every_scenario_of_the_shared_scen_file_parses_and_fits_its_map");
+        return;
+    };
+    let bytes = std::fs::read(dir.join("ost003d-random-1.scen")).unwrap();
+    let lattice = maps::load(&dir.join("ost003d.map")).unwrap();
+    let (labels, _) = maps::components(&lattice);
+    let mut n = 0;
+    for s in scenarios(&bytes) {
+        let s = s.unwrap();
+        s.check_map(b"ost003d.map", lattice.width(), lattice.height()).unwrap();
+        // Start and goal are free cells of the same component (Moving AI scenarios are solvable).
+        let at = |(x, y): (u32, u32)| labels[(y * lattice.width() + x) as usize];
+        assert_ne!(at(s.start), NO_COMPONENT, "line {}: start blocked", s.line);
+        assert_eq!(at(s.start), at(s.goal), "line {}: goal in another component", s.line);
+        n += 1;
+    }
+    assert_eq!(n, 1000);
+}

@@ -1,4 +1,4 @@
-//! The grid layer (SPEC section 1): occupancy lattices, Moving AI maps, random lattices,
+//! The grid layer (SPEC section 1): occupancy lattices, Moving AI maps and scenarios, random lattices,
 //! 4-connected components, uniform sampling and exact cell walks.
 //!
 //! Everything above this layer sees a map only through the read-only [`Grid`] trait: width,
@@ -14,6 +14,7 @@ pub mod generate;
 pub mod lattice;
 pub mod map;
 pub mod sample;
+pub mod scen;
 pub mod walk;
 
 pub use lattice::{words_for, BitGrid, Lattice, Lattice256, Lattice32, Lattice72};
