@@ -41,12 +41,14 @@ enum Command {
     /// Plan with q-RRT, classical RRT or q-FPS and print the tree (SPEC 5 JSON with --json).
     /// Exit status: 0 complete, 3 budget exhausted (or tree full before the goal), 2 bad input.
     Plan(plan::PlanArgs),
-    /// The paper's experiment (sections V-B, V-C): q-RRT vs classical RRT building an
-    /// M-node tree in random L x L lattices over a sweep of r; prints a table and writes
-    /// results.json, summary.csv and two SVG figures. The main job: runs on defaults.
+    /// The paper's experiment (sections V-B, V-C): q-RRT (one or more rules) vs classical RRT
+    /// building an M-node tree in random L x L lattices over a sweep of r, or on real maps
+    /// (--maps); prints a table with standard errors and writes results.json, summary.csv and
+    /// two SVG figures. The main job: runs on defaults.
     Experiment(experiment::ExperimentArgs),
     /// The paper's other figures: `pstar` (section V-A, p* and p2* against measured
-    /// database shares) and `l1` (section V-D, connectivity against L1 distance).
+    /// database shares), `l1` (section V-D, connectivity against L1 distance), and
+    /// `advantage` (RRT's calls over q-RRT's against the reachable share).
     Figure(figure::FigureArgs),
     /// Print the firmware workloads' digest as the host computes it (firmware/check compares
     /// it byte for byte with the Cortex-M4F and Cortex-M0 runs under QEMU).
