@@ -126,7 +126,8 @@ fn lines(bytes: &[u8]) -> impl Iterator<Item = (u32, &[u8])> {
     })
 }
 
-fn trim(s: &[u8]) -> &[u8] {
+/// `s` without leading and trailing ASCII white space.
+pub(crate) fn trim(s: &[u8]) -> &[u8] {
     let start = s.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(s.len());
     let end = s.iter().rposition(|b| !b.is_ascii_whitespace()).map_or(start, |e| e + 1);
     s.get(start..end).unwrap_or(&[])

@@ -12,6 +12,7 @@
 //! map it is run on, or whose start or goal lies outside it. Line ends may be `\n` or `\r\n`;
 //! blank lines are skipped.
 
+use super::map::trim;
 use crate::point::Point;
 use core::fmt;
 
@@ -135,12 +136,6 @@ impl Scenario<'_> {
         }
         Ok(())
     }
-}
-
-fn trim(s: &[u8]) -> &[u8] {
-    let start = s.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(s.len());
-    let end = s.iter().rposition(|b| !b.is_ascii_whitespace()).map_or(start, |e| e + 1);
-    s.get(start..end).unwrap_or(&[])
 }
 
 fn integer(s: &[u8]) -> Option<u32> {
