@@ -167,18 +167,13 @@ impl Posterior {
         }
     }
 
-    /// The success probability of one round with candidate `j`, `s(k_j)`.
-    fn success_of(&self, j: usize) -> f32 {
-        self.weight
-            .iter()
-            .zip(&self.success)
-            .fold(0.0, |acc, (&w, row)| acc + w * row.get(j).copied().unwrap_or(0.0))
-    }
-
-    /// The success probability of one round with `k` iterates under the posterior (`k` must
-    /// be a candidate; another `k` is 0).
-    pub fn success(&self, k: u32) -> f32 {
-        self.ks.iter().take(self.count).position(|&c| c == k).map_or(0.0, |j| self.success_of(j))
+    /// The posterior mean and second moment of the success probability of candidate `j`:
+    /// `s(k_j)` and `E[S(k_j, p)^2]`.
+    fn success_moments(&self, j: usize) -> (f32, f32) {
+        self.weight.iter().zip(&self.success).fold((0.0, 0.0), |(s, s2), (&w, row)| {
+            let v = row.get(j).copied().unwrap_or(0.0);
+            (s + w * v, s2 + w * v * v)
+        })
     }
 
     /// The `k` that minimises the expected oracle calls per admitted node, `(k + 1) / s(k)`,
@@ -187,11 +182,7 @@ impl Posterior {
     pub fn choose(&self) -> u32 {
         let mut best = (0u32, f32::INFINITY);
         for (j, &k) in self.ks.iter().enumerate().take(self.count) {
-            let s = self.success_of(j);
-            let s2 = self.weight.iter().zip(&self.success).fold(0.0, |acc, (&w, row)| {
-                let v = row.get(j).copied().unwrap_or(0.0);
-                acc + w * v * v
-            });
+            let (s, s2) = self.success_moments(j);
             let sd = math::sqrt(if s2 > s * s { s2 - s * s } else { 0.0 });
             let s = s + OPTIMISM * sd;
             if s > 0.0 {

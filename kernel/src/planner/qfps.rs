@@ -10,14 +10,14 @@
 //! corner-conservative walk). Checking one path is one oracle evaluation (mask building) or
 //! one oracle call (final check).
 
-use super::qrrt::qubits_of;
+use super::qrrt::lent_database;
 use super::round::Amplifier;
 use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;
 use crate::oracle::{OracleError, PathOracle};
 use crate::point::Point;
-use crate::quantum::{counting, words_for, Amp, QaaError};
+use crate::quantum::{counting, Amp, QaaError};
 use crate::rng::Rng;
 use crate::theory;
 
@@ -81,11 +81,7 @@ impl<'a> QfpsWorkspace<'a> {
         waypoints: &'a mut [Point],
         mask: &'a mut [u32],
     ) -> Result<Self, PlanError> {
-        let qubits = qubits_of(amps.len())?;
-        let need = words_for(amps.len());
-        if mask.len() < need {
-            return Err(PlanError::WorkspaceTooSmall { need, have: mask.len() });
-        }
+        let qubits = lent_database(amps, mask)?;
         Ok(QfpsWorkspace { amps, waypoints, mask, qubits })
     }
 

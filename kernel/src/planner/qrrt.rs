@@ -91,13 +91,10 @@ impl<'a> QrrtWorkspace<'a> {
         entries: &'a mut [Entry],
         mask: &'a mut [u32],
     ) -> Result<Self, PlanError> {
-        let qubits = qubits_of(amps.len())?;
+        let qubits = lent_database(amps, mask)?;
         let n = amps.len();
         if entries.len() < n {
             return Err(PlanError::WorkspaceTooSmall { need: n, have: entries.len() });
-        }
-        if mask.len() < words_for(n) {
-            return Err(PlanError::WorkspaceTooSmall { need: words_for(n), have: mask.len() });
         }
         Ok(QrrtWorkspace { amps, entries, mask, qubits })
     }
@@ -108,14 +105,19 @@ impl<'a> QrrtWorkspace<'a> {
     }
 }
 
-/// The qubits of a database of `len` entries (a power of two up to `2^MAX_QUBITS`).
-pub(crate) fn qubits_of(len: usize) -> Result<u32, PlanError> {
+/// Check lent amplitudes and mask words for one database: `amps.len()` a power of two up to
+/// `2^MAX_QUBITS`, and [`words_for`] that many mask words. Returns the qubits.
+pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, PlanError> {
+    let len = amps.len();
     if !len.is_power_of_two() {
         return Err(PlanError::WorkspaceNotPowerOfTwo { len });
     }
     let qubits = len.trailing_zeros();
     if qubits > MAX_QUBITS {
         return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
+    }
+    if mask.len() < words_for(len) {
+        return Err(PlanError::WorkspaceTooSmall { need: words_for(len), have: mask.len() });
     }
     Ok(qubits)
 }
@@ -227,34 +229,34 @@ pub fn plan<O: Reachability + ?Sized, const M: usize>(
                 let per_db = (9.0 * math::sqrt(n as f32)) as u64 + 1;
                 amp.search(remaining.min(per_db), &mut stats, rng)?
             }
-            Strategy::Fixed(rule) => {
-                // Lines 11-15: choose k, apply Q^k to W|0>, measure.
-                let view = RoundView {
-                    databases: stats.databases,
-                    tree_len: tree.len(),
-                    entries: n,
-                    marked: m,
-                    l1_distance,
+            Strategy::Fixed(_) | Strategy::Adaptive(_) => {
+                // Line 11: k from the rule, or (adaptive) from what the run has seen: its own k
+                // and the check outcomes.
+                let k = match cfg.strategy {
+                    Strategy::Fixed(rule) => {
+                        let view = RoundView {
+                            databases: stats.databases,
+                            tree_len: tree.len(),
+                            entries: n,
+                            marked: m,
+                            l1_distance,
+                        };
+                        let (k, counting_calls) = rule.iterations(&view, rng)?;
+                        stats.oracle_calls += counting_calls;
+                        k
+                    }
+                    _ => posterior.choose(),
                 };
-                let (k, counting_calls) = rule.iterations(&view, rng)?;
-                stats.oracle_calls += counting_calls;
+                // Lines 12-15: apply Q^k to W|0>, measure; line 16's final check (always on
+                // for the adaptive rule, which learns from it).
                 let i = amp.amplify_and_measure(k, &mut stats, rng)?;
-                // Line 16's final check.
                 let ok = amp.check(i, cfg.final_check, &mut stats, || {
                     let (from, to) = entry(i)?;
                     oracle.check(from, to, rng)
                 })?;
-                ok.then_some(i)
-            }
-            Strategy::Adaptive(adaptive) => {
-                // Line 11 from what the run has seen: its own k and the check outcomes.
-                let k = posterior.choose();
-                let i = amp.amplify_and_measure(k, &mut stats, rng)?;
-                let ok = amp.check(i, true, &mut stats, || {
-                    let (from, to) = entry(i)?;
-                    oracle.check(from, to, rng)
-                })?;
-                posterior.update(k, ok, adaptive.drift);
+                if let Strategy::Adaptive(adaptive) = cfg.strategy {
+                    posterior.update(k, ok, adaptive.drift);
+                }
                 ok.then_some(i)
             }
         };
