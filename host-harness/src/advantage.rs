@@ -98,11 +98,11 @@ pub fn map_points(
     for (name, _) in maps {
         let rrt: Vec<f64> = results
             .iter()
-            .filter(|c| &c.map == name && c.series == "rrt")
+            .filter(|c| &c.map == name && c.series == experiment::series_label(None, None))
             .map(|c| c.oracle_calls as f64)
             .collect();
         for rule in RULES {
-            let series = format!("qrrt n={} {}", cfg.qubits.first().copied().unwrap_or(9), rule.name());
+            let series = experiment::series_label(cfg.qubits.first().copied(), Some(rule.name()));
             let sel: Vec<_> = results.iter().filter(|c| &c.map == name && c.series == series).collect();
             let calls: Vec<f64> = sel.iter().map(|c| c.oracle_calls as f64).collect();
             let shares: Vec<f64> = sel.iter().map(|c| c.reachable_share).collect();

@@ -76,12 +76,8 @@ pub struct CaseResult {
     /// Planning wall time.
     pub seconds: f64,
     /// Status.
-    #[serde(serialize_with = "status_name")]
+    #[serde(serialize_with = "planning::status_name")]
     pub status: Status,
-}
-
-fn status_name<S: serde::Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
-    ser.serialize_str(s.as_str())
 }
 
 /// The seed of case `case` at concentration index `ri` (SplitMix-style mixing).
@@ -212,13 +208,18 @@ pub fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Series label of a result (`qrrt n=9`, `qrrt n=9 adaptive` when rules are compared, `rrt`).
-pub fn series(c: &CaseResult) -> String {
-    match (c.qubits, c.rule) {
+/// A series label: `qrrt n=9`, `qrrt n=9 adaptive` when rules are compared, `rrt`.
+pub fn series_label(qubits: Option<u32>, rule: Option<&str>) -> String {
+    match (qubits, rule) {
         (Some(q), Some(rule)) => format!("qrrt n={q} {rule}"),
         (Some(q), None) => format!("qrrt n={q}"),
         (None, _) => "rrt".to_string(),
     }
+}
+
+/// Series label of a result ([`series_label`]).
+pub fn series(c: &CaseResult) -> String {
+    series_label(c.qubits, c.rule)
 }
 
 /// Mean and standard error of the mean (`NaN` SE below two values).
@@ -686,7 +687,7 @@ pub struct MapCaseResult {
     /// Marked entries over all database entries (the realised reachable share; q-RRT).
     pub reachable_share: f64,
     /// Status.
-    #[serde(serialize_with = "status_name")]
+    #[serde(serialize_with = "planning::status_name")]
     pub status: Status,
 }
 
@@ -711,11 +712,14 @@ pub fn run_maps(
             let mut reqs: Vec<(String, PlanRequest)> = Vec::new();
             for &q in &cfg.qubits {
                 for &rule in &cfg.rules {
-                    reqs.push((format!("qrrt n={q} {}", rule.name()), PlanRequest::qrrt(cfg.nodes, q, rule)));
+                    reqs.push((
+                        series_label(Some(q), Some(rule.name())),
+                        PlanRequest::qrrt(cfg.nodes, q, rule),
+                    ));
                 }
             }
             if cfg.rrt {
-                reqs.push(("rrt".into(), PlanRequest::rrt(cfg.nodes)));
+                reqs.push((series_label(None, None), PlanRequest::rrt(cfg.nodes)));
             }
             let mut out = Vec::new();
             for (series, req) in reqs {

@@ -294,7 +294,8 @@ pub struct MapSize {
     pub height: u32,
 }
 
-fn status_name<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
+/// Serialize a kernel [`Status`] as its SPEC 5 spelling (serde `serialize_with`).
+pub fn status_name<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
     ser.serialize_str(s.as_str())
 }
 

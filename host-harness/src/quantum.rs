@@ -67,19 +67,9 @@ pub struct GroverReport {
 /// iterates on the `f32` state vector, `shots` Born-rule measurements of that state (one
 /// `O(N)` preparation, then `O(log N)` per shot; the same shots as the kernel's linear
 /// `measure`). Runs over the limits of [`crate::limits`] are refused before any work.
+/// `progress(done, total)` is called as work proceeds: `total` counts the iterates plus one
+/// unit per 2^20 shots.
 pub fn grover(
-    qubits: u32,
-    marked: u64,
-    iterations: Iterations,
-    shots: u64,
-    seed: u64,
-) -> Result<GroverReport, String> {
-    grover_with_progress(qubits, marked, iterations, shots, seed, &|_, _| ())
-}
-
-/// [`grover`], calling `progress(done, total)` as work proceeds: `total` counts the
-/// iterates plus one unit per 2^20 shots.
-pub fn grover_with_progress(
     qubits: u32,
     marked: u64,
     iterations: Iterations,

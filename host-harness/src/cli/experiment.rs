@@ -115,14 +115,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
     let out = &a.out;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let total = a.cases * a.concentrations.len() as u64;
-    let bar = indicatif::ProgressBar::new(total);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} cases, {elapsed} elapsed, eta {eta}",
-        )
-        .map_err(|e| e.to_string())?,
-    );
-    bar.set_message(format!("L={} M={}", a.size, a.nodes));
+    let bar = super::args::progress(total, &format!("L={} M={} cases", a.size, a.nodes));
     let t = std::time::Instant::now();
     let results = experiment::run(&cfg, &|| bar.inc(1))?;
     bar.finish_and_clear();

@@ -29,11 +29,10 @@ pub struct GroverArgs {
 
 pub fn run(a: GroverArgs) -> Result<ExitCode, String> {
     let bar = super::args::progress(0, "grover (iterates, then shots in 2^20s)");
-    let r =
-        quantum::grover_with_progress(a.qubits, a.marked, a.iterations, a.shots, a.seed, &|done, total| {
-            bar.set_length(total);
-            bar.set_position(done);
-        })?;
+    let r = quantum::grover(a.qubits, a.marked, a.iterations, a.shots, a.seed, &|done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    })?;
     bar.finish_and_clear();
     if a.json {
         emitln(&serde_json::to_string(&r).map_err(|e| e.to_string())?)?;
