@@ -169,7 +169,7 @@ impl PlanArgs {
     /// Refuse every option given that `self.algo` does not use.
     fn refuse_foreign_options(&self) -> Result<(), String> {
         let algo = self.algo;
-        let given: [(&str, bool, &[Algo]); 16] = [
+        let given: [(&str, bool, &[Algo]); 15] = [
             ("--nodes", self.nodes.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--qubits", self.qubits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
             ("--rule", self.rule.is_some(), &[Algo::Qrrt]),
@@ -185,17 +185,9 @@ impl PlanArgs {
             ("--exact-count", self.exact_count, &[Algo::Qfps]),
             ("--counting-bits", self.counting_bits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
             ("--a/--b/--k", self.system.given(), &[Algo::Rrt, Algo::Qrrt]),
-            (
-                "--l1-ball without an L1 distance",
-                self.l1_ball && self.l1_distance.is_none() && self.oracle_budget.is_none(),
-                &[],
-            ),
         ];
         for (flag, is_given, applies) in given {
             if is_given && !applies.contains(&algo) {
-                if applies.is_empty() {
-                    return Err(format!("{flag} has no effect: give --l1-distance D or --oracle-budget NX"));
-                }
                 let names: Vec<&str> = applies.iter().map(|a| a.name()).collect();
                 return Err(format!(
                     "{flag} applies to --algo {} only, not {}",
@@ -203,6 +195,12 @@ impl PlanArgs {
                     algo.name()
                 ));
             }
+        }
+        if self.l1_ball && self.l1_distance.is_none() && self.oracle_budget.is_none() {
+            return Err(
+                "--l1-ball without an L1 distance has no effect: give --l1-distance D or --oracle-budget NX"
+                    .into(),
+            );
         }
         let counting =
             matches!(self.rule, Some(RuleArg::Counting)) || (algo == Algo::Qfps && !self.exact_count);
