@@ -66,9 +66,88 @@ fn stack_high_water() -> usize {
     top - a
 }
 
+/// The instruction clock (feature `icount`): SysTick on the processor clock, widened to 64 bits
+/// by counting its wraps.
+#[cfg(feature = "icount")]
+mod clock {
+    use core::sync::atomic::{AtomicU32, Ordering};
+    use cortex_m::peripheral::{syst::SystClkSource, SYST};
+    use cortex_m_rt::exception;
+
+    /// SysTick wraps so far (the 24-bit counter reloads every 2^24 ticks). Only the SysTick
+    /// handler writes it; load and store are single instructions on both boards.
+    static WRAPS: AtomicU32 = AtomicU32::new(0);
+
+    /// The SysTick reload: the full 24-bit range.
+    const RELOAD: u32 = 0x00FF_FFFF;
+
+    #[exception]
+    fn SysTick() {
+        WRAPS.store(WRAPS.load(Ordering::Relaxed).wrapping_add(1), Ordering::Relaxed);
+    }
+
+    /// Start SysTick on the processor clock, counting down over the full range, with the wrap
+    /// interrupt on. Under QEMU's `-icount shift=0` the virtual clock advances 1 ns per
+    /// instruction, so one tick is `1e9 / f_cpu` instructions (`firmware/check` calibrates it with
+    /// [`calibration_loop`] rather than trusting that).
+    pub fn start_clock(syst: &mut SYST) {
+        syst.set_clock_source(SystClkSource::Core);
+        syst.set_reload(RELOAD);
+        syst.clear_current();
+        syst.enable_interrupt();
+        syst.enable_counter();
+    }
+
+    /// Ticks since SysTick first loaded its reload value (within one tick): wraps x 2^24 plus
+    /// the counted-down part. Rereads when a wrap
+    /// lands between the two reads (at most 4 tries). Not inlined: the workloads read it 8 times.
+    #[inline(never)]
+    pub fn ticks() -> u64 {
+        let mut last = 0;
+        for _ in 0..4 {
+            let before = WRAPS.load(Ordering::Relaxed);
+            let current = SYST::get_current() & RELOAD;
+            let after = WRAPS.load(Ordering::Relaxed);
+            let periods = u64::from(after) * (u64::from(RELOAD) + 1);
+            // The counter runs RELOAD, ..., 1, 0 (the wrap interrupt fires here), RELOAD, ...; at 0
+            // the wrap is already counted. Before the first reload it also reads 0 (no wrap yet).
+            last = match current {
+                0 => periods.saturating_sub(1),
+                c => periods + u64::from(RELOAD - c),
+            };
+            if before == after {
+                break;
+            }
+        }
+        last
+    }
+
+    /// Iterations of the calibration loop: 2 instructions each (`subs`, `bne`).
+    pub const CALIBRATION_ITERATIONS: u32 = 1 << 20;
+
+    /// A loop of exactly `2 * CALIBRATION_ITERATIONS` instructions, to turn ticks into
+    /// instructions without assuming the board's clock frequency.
+    #[inline(never)]
+    pub fn calibration_loop() {
+        // SAFETY: only r0 is touched (declared clobbered); no memory, no stack.
+        unsafe {
+            core::arch::asm!(
+                "2:",
+                "subs r0, r0, #1",
+                "bne 2b",
+                inout("r0") CALIBRATION_ITERATIONS => _,
+                options(nomem, nostack),
+            );
+        }
+    }
+}
+
 /// Semihosting stdout, buffered by line.
 struct Semihosting {
     out: Option<hio::HostStream>,
+    /// Whether SysTick runs (the `icount` feature, and the core peripherals were taken).
+    #[cfg(feature = "icount")]
+    clock: bool,
     line: [u8; 128],
     len: usize,
 }
@@ -83,6 +162,11 @@ impl Semihosting {
 }
 
 impl Sink for Semihosting {
+    #[cfg(feature = "icount")]
+    fn ticks(&mut self) -> Option<u64> {
+        self.clock.then(clock::ticks)
+    }
+
     fn put(&mut self, bytes: &[u8]) {
         for &b in bytes {
             if self.len == self.line.len() {
@@ -120,7 +204,20 @@ fn main() -> ! {
     let stream = hio::hstdout().ok();
     #[cfg(feature = "defmt")]
     let stream = hio::hstderr().ok();
-    let mut out = Semihosting { out: stream, line: [0; 128], len: 0 };
+    #[cfg(feature = "icount")]
+    let (clock, calibration) = {
+        let clock = cortex_m::Peripherals::take().map(|mut p| clock::start_clock(&mut p.SYST)).is_some();
+        let t0 = clock::ticks();
+        clock::calibration_loop();
+        (clock, clock::ticks().saturating_sub(t0))
+    };
+    let mut out = Semihosting {
+        out: stream,
+        #[cfg(feature = "icount")]
+        clock,
+        line: [0; 128],
+        len: 0,
+    };
     #[cfg(feature = "defmt")]
     defmt::info!("qrrt firmware: starting workloads");
     let ok = workloads(&mut out);
@@ -130,6 +227,11 @@ fn main() -> ! {
     let (bottom, top) = stack_bounds();
     let mut d = Digest::new(&mut out);
     d.s("fw stack_high_water").dec(used as u64).s(" stack_capacity").dec((top - bottom) as u64).nl();
+    #[cfg(feature = "icount")]
+    if clock {
+        d.s("fw cost calibration instructions").dec(2 * u64::from(clock::CALIBRATION_ITERATIONS));
+        d.s(" ticks").dec(calibration).nl();
+    }
     out.flush();
     debug::exit(if ok { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
     loop {

@@ -14,10 +14,44 @@ use qrrt_kernel::prelude::*;
 use qrrt_kernel::quantum::{counting, Amp, MarkedSet, QaaError, StateVector};
 use qrrt_kernel::theory;
 
-/// Where digest bytes go (semihosting on the firmware, stdout on the host).
+/// Where digest bytes go (semihosting on the firmware, stdout on the host), and the board's
+/// clock.
 pub trait Sink {
     /// Write bytes.
     fn put(&mut self, bytes: &[u8]);
+
+    /// A monotone tick count, if the board has a clock to offer. The firmware returns its
+    /// SysTick count (under QEMU's `-icount`, ticks are a fixed number of instructions); the
+    /// host returns `None`. With a clock, [`run`] adds `fw cost` lines after the digest: lines
+    /// that start with `fw ` are board facts, never part of the compared digest.
+    fn ticks(&mut self) -> Option<u64> {
+        None
+    }
+}
+
+/// Ticks spent in the measured segments of a run: `(units, ticks)` per segment.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+struct Costs {
+    /// The 64 oracle queries: (queries, ticks).
+    oracle: (u64, u64),
+    /// The `reference` q-RRT plan: (databases built, that is rounds; ticks).
+    qrrt_reference: (u64, u64),
+    /// The `adaptive` q-RRT plan: (rounds, ticks).
+    qrrt_adaptive: (u64, u64),
+    /// The RRT plan: (oracle calls, ticks).
+    rrt: (u64, u64),
+}
+
+/// Ticks of `f`, measured through the sink's clock (0 without one).
+fn timed<S: Sink, T>(d: &mut Digest<'_, S>, f: impl FnOnce(&mut Digest<'_, S>) -> T) -> (T, u64) {
+    let t0 = d.sink.ticks();
+    let out = f(d);
+    let t1 = d.sink.ticks();
+    let ticks = match (t0, t1) {
+        (Some(a), Some(b)) => b.saturating_sub(a),
+        _ => 0,
+    };
+    (out, ticks)
 }
 
 /// A digest writer: strings, hex words, decimals, newlines.
@@ -156,14 +190,36 @@ pub fn run<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M
     parse_map(p.map, &mut lattice)?;
     d.s("map").dec(u64::from(lattice.width())).dec(u64::from(lattice.height()));
     d.dec(lattice.blocked_count() as u64).nl();
-    oracle_pairs(&lattice, &mut d)?;
+    let mut costs = Costs::default();
+    let (queries, ticks) = timed(&mut d, |d| oracle_pairs(&lattice, d));
+    costs.oracle = (queries?, ticks);
     grover::<S, N, MW>(&mut d)?;
-    plans::<S, WORDS, N, MW, M>(p, &lattice, &mut d)?;
+    plans::<S, WORDS, N, MW, M>(p, &lattice, &mut d, &mut costs)?;
     d.s("end").nl();
+    cost_lines(&mut d, &costs);
     Ok(())
 }
 
-fn oracle_pairs<S: Sink, G: Grid>(lattice: &G, d: &mut Digest<'_, S>) -> Result<(), Error> {
+/// The `fw cost` lines, when the sink has a clock. Not inlined, to keep it out of the
+/// workloads' single hot function on the firmware.
+#[inline(never)]
+fn cost_lines<S: Sink>(d: &mut Digest<'_, S>, costs: &Costs) {
+    if d.sink.ticks().is_some() {
+        for (name, unit, (units, ticks)) in [
+            ("oracle", "queries", costs.oracle),
+            ("qrrt-reference", "rounds", costs.qrrt_reference),
+            ("qrrt-adaptive", "rounds", costs.qrrt_adaptive),
+            ("rrt", "calls", costs.rrt),
+        ] {
+            if units > 0 {
+                d.s("fw cost ").s(name).s(" ").s(unit).dec(units).s(" ticks").dec(ticks).nl();
+            }
+        }
+    }
+}
+
+/// 64 oracle queries, half of them near the parent; returns the number of queries.
+fn oracle_pairs<S: Sink, G: Grid>(lattice: &G, d: &mut Digest<'_, S>) -> Result<u64, Error> {
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
     let mut rng = Rng::seed_from_u64(101);
     let (mut lo, mut hi, mut reachable) = (0u32, 0u32, 0u64);
@@ -201,7 +257,7 @@ fn oracle_pairs<S: Sink, G: Grid>(lattice: &G, d: &mut Digest<'_, S>) -> Result<
         }
     }
     d.s("oracle pairs 64 reachable").dec(reachable).s(" mask").hex(hi).hex(lo).nl();
-    Ok(())
+    Ok(64)
 }
 
 fn grover<S: Sink, const N: usize, const MW: usize>(d: &mut Digest<'_, S>) -> Result<(), Error> {
@@ -253,6 +309,7 @@ fn plans<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: 
     p: &Profile,
     lattice: &Lattice<WORDS>,
     d: &mut Digest<'_, S>,
+    costs: &mut Costs,
 ) -> Result<(), Error> {
     let r = lattice.blocked_count() as f32 / lattice.cells() as f32;
     let length = qrrt_kernel::math::sqrt(lattice.cells() as f32);
@@ -264,21 +321,29 @@ fn plans<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: 
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
         if p.rules == Rules::ReferenceAndAdaptive {
             let mut tree = Tree::<M>::new(p.start)?;
-            let stats =
-                qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(303))?;
+            let (stats, ticks) = timed(d, |_| {
+                qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(303))
+            });
+            let stats = stats?;
+            costs.qrrt_reference = (stats.databases, ticks);
             tree_digest(d, "qrrt", &tree, &stats);
         }
         // The adaptive rule: no r, no L, no m; it learns k from the final checks.
         let cfg = QrrtConfig { strategy: Strategy::Adaptive(AdaptiveConfig::default()), ..cfg };
         let mut tree = Tree::<M>::new(p.start)?;
-        let stats =
-            qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(505))?;
+        let (stats, ticks) = timed(d, |_| {
+            qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(505))
+        });
+        let stats = stats?;
+        costs.qrrt_adaptive = (stats.databases, ticks);
         tree_digest(d, "qrrt-adaptive", &tree, &stats);
     }
     let cfg = RrtConfig { nodes: p.nodes, budget, ..RrtConfig::paper() };
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
     let mut tree = Tree::<M>::new(p.start)?;
-    let stats = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(404))?;
+    let (stats, ticks) = timed(d, |_| rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(404)));
+    let stats = stats?;
+    costs.rrt = (stats.oracle_calls, ticks);
     tree_digest(d, "rrt", &tree, &stats);
     Ok(())
 }
