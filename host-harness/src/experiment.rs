@@ -460,7 +460,7 @@ pub fn pstar_shares(
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<f64>, String> {
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
-    use qrrt_kernel::planner::{candidate, Metric, Sampling, Tree};
+    use qrrt_kernel::planner::{candidate, Metric, Sampling, Tree, TreeStore};
     (0..cases)
         .into_par_iter()
         .map(|case| {

@@ -16,3 +16,4 @@ pub mod planning;
 pub mod quantum;
 pub mod reference;
 pub mod svg;
+pub mod trees;

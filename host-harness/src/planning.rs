@@ -8,14 +8,14 @@ use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
 use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
 use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
-use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Tree};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, TreeStore};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
 use qrrt_kernel::{Point, Rng};
 use serde::{Serialize, Serializer};
 
 /// Tree capacity of the host build (`--nodes` may not exceed it).
-pub const TREE_CAPACITY: usize = 4096;
+pub const TREE_CAPACITY: usize = crate::trees::MAX_NODES;
 /// Largest database of the host build.
 pub const MAX_PLAN_QUBITS: u32 = 20;
 
@@ -338,6 +338,9 @@ pub struct PlanReport {
     pub grover_iterations: u64,
     /// Admissions the oracle had tagged unreachable (only without the final check).
     pub unmarked_admissions: u64,
+    /// Attempts to join the goal point to a node within the goal radius (one oracle call
+    /// each, included in `oracle_calls`).
+    pub goal_attempts: u64,
     /// Sum of marked entries over databases.
     pub marked_total: u64,
     /// Concentration given to the rules that model the map (the blocked share unless given).
@@ -454,6 +457,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         samples: 0,
         grover_iterations: 0,
         unmarked_admissions: 0,
+        goal_attempts: 0,
         marked_total: 0,
         concentration,
         length,
@@ -529,6 +533,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     report.samples = stats.samples;
     report.grover_iterations = stats.grover_iterations;
     report.unmarked_admissions = stats.unmarked_admissions;
+    report.goal_attempts = stats.goal_attempts;
     report.marked_total = stats.marked_total;
     report.status = stats.status;
     report.infeasible_edges = infeasible_edges(lattice, req, &report)?;
@@ -606,7 +611,9 @@ fn grow_tree(
     report: &mut PlanReport,
     rng: &mut Rng,
 ) -> Result<PlanStats, PlanError> {
-    let mut tree: Box<Tree<TREE_CAPACITY>> = Box::new(Tree::new(start)?);
+    let (width, height) = (oracle.grid().width(), oracle.grid().height());
+    let mut buffers = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
+    let mut tree = buffers.tree(start)?;
     let stats = match planner {
         Planner::Qrrt(q) => {
             let cfg = QrrtConfig {

@@ -136,7 +136,9 @@ pub mod prelude {
     pub use crate::planner::qrrt::{self, QrrtBuffers, QrrtConfig, QrrtWorkspace};
     pub use crate::planner::rrt::{self, RrtConfig};
     pub use crate::planner::rules::{Environment, IterationRule, Strategy};
-    pub use crate::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Tree};
+    pub use crate::planner::{
+        Budget, Goal, LentTree, Metric, PlanError, PlanStats, Sampling, Status, Tree, TreeStore,
+    };
     pub use crate::quantum::words_for;
     pub use crate::{Error, Point, Rng};
 }

@@ -11,7 +11,7 @@ use qrrt_harness::planning::{
 use qrrt_harness::reference::{paper_closed_loop, RefGrid};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem, OracleError, Reachability};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
-use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, Sampling, Status, Tree};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, Sampling, Status, Tree, TreeStore};
 use qrrt_kernel::{Point, Rng};
 use qrrt_tests::{check_golden, fixtures_dir};
 
@@ -147,9 +147,38 @@ fn goal_runs_return_a_path_to_the_goal() {
         assert!(report.is_complete(), "{algo:?}: {:?}", report.status);
         let path = report.path.expect("path");
         assert_eq!(path.first(), Some(&[1.5, 1.5]));
-        let last = path.last().unwrap();
-        assert!(((last[0] - 14.5).powi(2) + (last[1] - 14.5).powi(2)).sqrt() <= 1.5);
+        // The path ends at the exact goal (SPEC 1), joined by the oracle to a node within
+        // the radius, after at least one goal attempt.
+        assert_eq!(path.last(), Some(&[14.5, 14.5]), "{algo:?}");
+        let before = path[path.len() - 2];
+        assert!(((before[0] - 14.5).powi(2) + (before[1] - 14.5).powi(2)).sqrt() <= 1.5);
+        assert!(report.goal_attempts >= 1, "{algo:?}");
     }
+}
+
+#[test]
+fn a_failed_goal_attempt_goes_on() {
+    // A wall with one gap between start and goal: nodes within the radius on the wrong side
+    // fail the attempt (counted), and the plan still ends at the goal.
+    let mut text = String::from("type octile\nheight 16\nwidth 16\nmap\n");
+    for y in 0..16 {
+        for x in 0..16 {
+            text.push(if x == 8 && y != 1 { '@' } else { '.' });
+        }
+        text.push('\n');
+    }
+    let mut lattice = qrrt_harness::maps::lattice(16, 16).unwrap();
+    qrrt_kernel::grid::map::parse_map(text.as_bytes(), &mut lattice).unwrap();
+    let mut attempts_over_one = 0;
+    for seed in 0..20 {
+        let req = PlanRequest::rrt(4000).with_tree(|t| t.goal = Some((Point::new(9.5, 8.5), 3.0)));
+        let req = PlanRequest { start: Some(Point::new(2.5, 8.5)), ..req };
+        let report = planning::run(&lattice, &req, &mut Rng::seed_from_u64(seed)).unwrap();
+        assert!(report.is_complete(), "seed {seed}: {:?}", report.status);
+        assert_eq!(report.path.as_ref().and_then(|p| p.last()), Some(&[9.5, 8.5]));
+        attempts_over_one += usize::from(report.goal_attempts > 1);
+    }
+    assert!(attempts_over_one > 0, "no run ever failed a goal attempt; the test shows nothing");
 }
 
 #[test]

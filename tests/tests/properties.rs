@@ -129,3 +129,63 @@ proptest! {
         }
     }
 }
+
+/// A point for the index test: on the map, on a cell edge (a whole number), or off the map.
+fn index_point(w: u32, h: u32) -> impl Strategy<Value = Point> {
+    let coord = |n: u32| {
+        prop_oneof![
+            4 => (0.0f32..1.0).prop_map(move |u| u * n as f32),
+            2 => (0..n).prop_map(|c| c as f32),
+            1 => -3.0f32..(n as f32 + 3.0),
+        ]
+    };
+    (coord(w), coord(h)).prop_map(|(x, y)| Point::new(x, y))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// The bucket index returns exactly the linear scan's nearest node (least key, then the
+    /// smallest index), for both metrics, any bucket side, ties, cell edges and points off the
+    /// map; and so does a `LentTree` with the index through every size of the tree.
+    #[test]
+    fn bucket_index_equals_the_linear_scan(
+        (w, h, nodes, queries) in (1u32..200, 1u32..200).prop_flat_map(|(w, h)| (
+            Just(w), Just(h),
+            proptest::collection::vec(index_point(w, h), 1..300),
+            proptest::collection::vec(index_point(w, h), 1..40),
+        )),
+        side in 1u32..24,
+        dup in 0usize..4,
+    ) {
+        use qrrt_kernel::planner::tree::linear_nearest;
+        use qrrt_kernel::planner::{BucketIndex, LentTree, Metric, TreeStore};
+        // Duplicates force exact ties between indices.
+        let mut nodes = nodes;
+        for i in 0..dup.min(nodes.len()) {
+            let p = nodes[i];
+            nodes.push(p);
+        }
+        let mut heads = vec![0u32; BucketIndex::buckets_for(w, h, side)];
+        let mut next = vec![0u32; nodes.len()];
+        let mut index = BucketIndex::new(w, h, side, &mut heads, &mut next).unwrap();
+        for (i, &n) in nodes.iter().enumerate() {
+            index.insert(i as u16, n).unwrap();
+        }
+        for &q in &queries {
+            for metric in [Metric::L2, Metric::L1] {
+                prop_assert_eq!(index.nearest(&nodes, q, metric), linear_nearest(&nodes, q, metric));
+            }
+        }
+        let (mut tn, mut tp) = (vec![Point::default(); nodes.len()], vec![0u16; nodes.len()]);
+        let (mut th, mut tx) = (vec![0u32; BucketIndex::buckets_for(w, h, side)], vec![0u32; nodes.len()]);
+        let index = BucketIndex::new(w, h, side, &mut th, &mut tx).unwrap();
+        let mut tree = LentTree::new(nodes[0], &mut tn, &mut tp, Some(index)).unwrap();
+        for (i, &n) in nodes.iter().enumerate().skip(1) {
+            let q = queries[i % queries.len()];
+            prop_assert_eq!(tree.nearest(q, Metric::L2), linear_nearest(&nodes[..i], q, Metric::L2));
+            tree.push(n, (i / 2) as u16).unwrap();
+        }
+        prop_assert!(tree.is_full());
+    }
+}

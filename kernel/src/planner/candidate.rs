@@ -1,6 +1,6 @@
 //! Candidate points (Algorithm 2 lines 4-5, and section V-D's L1 variants).
 
-use super::tree::{Metric, Tree};
+use super::tree::{Metric, TreeStore};
 use super::PlanError;
 use crate::grid::sample::{clamp_half_open, uniform_point};
 use crate::point::Point;
@@ -49,8 +49,8 @@ impl Sampling {
 
 /// Draw one candidate `(t, parent)` in a `width x height` map (Algorithm 2 lines 4-5, or
 /// section V-D).
-pub fn candidate<const M: usize>(
-    tree: &Tree<M>,
+pub fn candidate<T: TreeStore + ?Sized>(
+    tree: &T,
     metric: Metric,
     sampling: Sampling,
     width: u32,

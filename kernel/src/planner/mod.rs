@@ -1,7 +1,8 @@
 //! The planner layer: classical RRT (the paper's baseline, section V-B), q-RRT (Algorithm 2)
 //! and q-FPS (Algorithm 1), over the oracle layer's traits.
 //!
-//! * [`tree`]: the fixed-capacity tree and nearest-parent search (section IV-A);
+//! * [`tree`]: the tree (inline or lent) and nearest-parent search (section IV-A);
+//! * [`spatial`]: the bucket index that makes the search near-constant for large trees;
 //! * [`candidate`]: how candidate points are drawn (Algorithm 2 lines 4-5, section V-D);
 //! * [`rules`]: fixed-`k` iteration rules (SPEC 3), kept apart from search strategies (BBHT,
 //!   and [`adaptive`], which learns `k` from the final checks);
@@ -22,26 +23,30 @@ pub mod qrrt;
 mod round;
 pub mod rrt;
 pub mod rules;
+pub mod spatial;
 pub mod tree;
 
 pub use candidate::{candidate, Sampling};
-pub use tree::{Metric, Tree, TreeError};
+pub use spatial::BucketIndex;
+pub use tree::{LentTree, Metric, Tree, TreeError, TreeStore};
 
 use crate::grid::Grid;
-use crate::oracle::OracleError;
+use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
 use crate::quantum::QaaError;
-use crate::rng::RngError;
+use crate::rng::{Rng, RngError};
 use crate::theory::TheoryError;
 use core::fmt;
 
-/// Stop when a node lands within `radius` of `point` (classic RRT use).
+/// Plan to `point`: once a node lands within `radius` of it, the planner tries to join the
+/// goal point itself to that node through the oracle (see `admit`); the plan is complete
+/// when the goal is a node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Goal {
     /// The goal.
     pub point: Point,
-    /// Euclidean radius.
+    /// Euclidean radius within which the goal connection is tried.
     pub radius: f32,
 }
 
@@ -68,7 +73,7 @@ impl Default for Budget {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Status {
-    /// The tree reached its target size, or (with a goal) the goal was reached.
+    /// The tree reached its target size, or (with a goal) the goal point joined the tree.
     Complete,
     /// A goal was given, and the tree reached its target size first.
     TreeFull,
@@ -114,7 +119,9 @@ pub struct PlanStats {
     pub marked_total: u64,
     /// Grover iterates applied.
     pub grover_iterations: u64,
-    /// The tree node within the goal radius, if one was reached.
+    /// Attempts to join the goal to a node within the goal radius (one oracle call each).
+    pub goal_attempts: u64,
+    /// The tree node that is the goal point, once it was joined.
     pub goal_node: Option<u16>,
     /// How the plan ended.
     pub status: Status,
@@ -131,6 +138,7 @@ impl PlanStats {
             unmarked_admissions: 0,
             marked_total: 0,
             grover_iterations: 0,
+            goal_attempts: 0,
             goal_node: None,
             status: Status::BudgetExhausted,
         }
@@ -272,15 +280,15 @@ pub fn check_goal<G: Grid + ?Sized>(grid: &G, goal: &Goal) -> Result<(), PlanErr
 
 /// The checks every tree planner makes before any work: target size, a fresh tree whose
 /// root is a valid start, a valid goal, a valid sampling distance.
-pub(crate) fn check_tree_plan<G: Grid + ?Sized, const M: usize>(
+pub(crate) fn check_tree_plan<G: Grid + ?Sized, T: TreeStore + ?Sized>(
     grid: &G,
     nodes: usize,
     goal: Option<&Goal>,
     sampling: Sampling,
-    tree: &Tree<M>,
+    tree: &T,
 ) -> Result<(), PlanError> {
-    if nodes == 0 || nodes > M {
-        return Err(PlanError::NodesOutOfRange { nodes, capacity: M });
+    if nodes == 0 || nodes > tree.capacity() {
+        return Err(PlanError::NodesOutOfRange { nodes, capacity: tree.capacity() });
     }
     if tree.len() != 1 {
         return Err(PlanError::TreeNotFresh);
@@ -292,21 +300,39 @@ pub(crate) fn check_tree_plan<G: Grid + ?Sized, const M: usize>(
     sampling.check()
 }
 
-/// Record an admitted node; returns whether the plan is now complete.
-pub(crate) fn admit<const M: usize>(
-    tree: &mut Tree<M>,
-    node: Point,
-    parent: u16,
+/// Record an admitted `(node, parent)`; returns whether the plan is now complete.
+///
+/// With a goal (SPEC 1: a problem is solved when the tree holds the exact goal point, joined
+/// to its parent by the oracle): once a node lands within the goal radius, the planner tries
+/// the goal itself from that node, one classical oracle call (counted in `oracle_calls` and
+/// `goal_attempts`, through the oracle's truthful [`Reachability::check`]). If it is
+/// reachable, the goal becomes a node under it and the plan is complete; if not, the plan goes
+/// on. The goal node counts toward `target`, so the attempt needs room for it; a node that is
+/// the goal point itself needs no attempt.
+pub(crate) fn admit<T: TreeStore + ?Sized, O: Reachability + ?Sized>(
+    tree: &mut T,
+    (node, parent): (Point, u16),
     target: usize,
     goal: Option<&Goal>,
     stats: &mut PlanStats,
+    oracle: &mut O,
+    rng: &mut Rng,
 ) -> Result<bool, PlanError> {
     let index = tree.push(node, parent)?;
     if let Some(g) = goal {
-        if node.dist2(g.point) <= g.radius * g.radius {
+        if node == g.point {
             stats.goal_node = Some(index);
             stats.status = Status::Complete;
             return Ok(true);
+        }
+        if node.dist2(g.point) <= g.radius * g.radius && tree.len() < target {
+            stats.oracle_calls += 1;
+            stats.goal_attempts += 1;
+            if oracle.check(node, g.point, rng)? {
+                stats.goal_node = Some(tree.push(g.point, index)?);
+                stats.status = Status::Complete;
+                return Ok(true);
+            }
         }
         if tree.len() >= target {
             stats.status = Status::TreeFull;

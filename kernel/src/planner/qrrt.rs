@@ -7,7 +7,7 @@ use super::adaptive::Posterior;
 use super::candidate::{candidate, Sampling};
 use super::round::Amplifier;
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
-use super::tree::{Metric, Tree};
+use super::tree::{Metric, TreeStore};
 use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
 use crate::grid::Grid;
 use crate::math;
@@ -170,11 +170,11 @@ impl<const N: usize, const MW: usize> Default for QrrtBuffers<N, MW> {
 /// Grow `tree` (holding only the root) with q-RRT on `oracle`'s grid. Input errors are
 /// reported before any work; running out of budget is [`Status::BudgetExhausted`] with the
 /// partial tree.
-pub fn plan<O: Reachability + ?Sized, const M: usize>(
+pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     oracle: &mut O,
     cfg: &QrrtConfig,
     ws: QrrtWorkspace<'_>,
-    tree: &mut Tree<M>,
+    tree: &mut T,
     rng: &mut Rng,
 ) -> Result<PlanStats, PlanError> {
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
@@ -263,7 +263,7 @@ pub fn plan<O: Reachability + ?Sized, const M: usize>(
         // Line 16: add to the tree.
         if let Some(i) = measured {
             let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
-            if admit(tree, e.point, e.parent, cfg.nodes, cfg.goal.as_ref(), &mut stats)? {
+            if admit(tree, (e.point, e.parent), cfg.nodes, cfg.goal.as_ref(), &mut stats, oracle, rng)? {
                 return Ok(stats);
             }
         }

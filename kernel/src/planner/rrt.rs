@@ -2,7 +2,7 @@
 //! one oracle call, admit the point if reachable.
 
 use super::candidate::{candidate, Sampling};
-use super::tree::{Metric, Tree};
+use super::tree::{Metric, TreeStore};
 use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -47,10 +47,10 @@ impl Default for RrtConfig {
 /// Grow `tree` (holding only the root) with classical RRT on `oracle`'s grid. Input errors
 /// (root outside or blocked, target over capacity, bad goal) are reported before any work;
 /// running out of budget is [`Status::BudgetExhausted`] with the partial tree.
-pub fn plan<O: Reachability + ?Sized, const M: usize>(
+pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     oracle: &mut O,
     cfg: &RrtConfig,
-    tree: &mut Tree<M>,
+    tree: &mut T,
     rng: &mut Rng,
 ) -> Result<PlanStats, PlanError> {
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
@@ -69,7 +69,7 @@ pub fn plan<O: Reachability + ?Sized, const M: usize>(
         stats.oracle_calls += 1;
         let from = tree.node(parent)?;
         if oracle.reachable(from, t, rng)?
-            && admit(tree, t, parent, cfg.nodes, cfg.goal.as_ref(), &mut stats)?
+            && admit(tree, (t, parent), cfg.nodes, cfg.goal.as_ref(), &mut stats, oracle, rng)?
         {
             return Ok(stats);
         }

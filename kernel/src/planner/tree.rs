@@ -1,8 +1,10 @@
-//! The planner's tree (paper section IV-A): at most `M` nodes (a compile-time capacity) with parent indices.
+//! The planner's tree (paper section IV-A): nodes with parent indices, inline ([`Tree`], a
+//! compile-time capacity `M`) or in lent slices ([`LentTree`], optionally indexed).
 //!
 //! Node 0 is the root and its own parent; every other node's parent has a smaller index
 //! (nodes are only ever appended), so `parents[i] < i` for `i > 0` (SPEC section 5).
 
+use super::spatial::BucketIndex;
 use crate::point::Point;
 use core::fmt;
 use heapless::Vec;
@@ -64,7 +66,99 @@ impl Metric {
     }
 }
 
-/// A tree of at most `M` nodes.
+/// The nearest node to `p` by a linear scan: the smallest index among the nodes with the least
+/// key, 0 when no key is finite (paper section IV-A's nearest parent).
+pub fn linear_nearest(nodes: &[Point], p: Point, metric: Metric) -> u16 {
+    let mut best = 0u16;
+    let mut best_key = f32::INFINITY;
+    for (i, &n) in nodes.iter().enumerate() {
+        let k = metric.key(n, p);
+        if k < best_key {
+            best_key = k;
+            best = i as u16;
+        }
+    }
+    best
+}
+
+/// What a planner needs of its tree: append-only nodes with parent indices, and the nearest
+/// parent. [`Tree`] holds its nodes inline (firmware); [`LentTree`] in caller-lent slices, with
+/// an optional [`BucketIndex`] for large trees (host). Both give the same nearest parent.
+pub trait TreeStore {
+    /// The nodes, root first.
+    fn nodes(&self) -> &[Point];
+
+    /// Parent index of each node (`parents[0] = 0`).
+    fn parents(&self) -> &[u16];
+
+    /// Most nodes the tree can hold.
+    fn capacity(&self) -> usize;
+
+    /// Append `node` under `parent` ([`TreeError::UnknownNode`] for an unknown parent,
+    /// [`TreeError::Full`] when full). Returns the new node's index.
+    fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError>;
+
+    /// Index of the node nearest to `p` under `metric` (ties go to the smaller index); the
+    /// same answer as [`linear_nearest`].
+    fn nearest(&self, p: Point, metric: Metric) -> u16 {
+        linear_nearest(self.nodes(), p, metric)
+    }
+
+    /// The root (node 0).
+    fn root(&self) -> Point {
+        self.nodes().first().copied().unwrap_or_default()
+    }
+
+    /// Node `i`.
+    fn node(&self, i: u16) -> Result<Point, TreeError> {
+        self.nodes().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    }
+
+    /// Number of nodes.
+    fn len(&self) -> usize {
+        self.nodes().len()
+    }
+
+    /// Always false: a tree has its root.
+    fn is_empty(&self) -> bool {
+        self.nodes().is_empty()
+    }
+
+    /// Whether no more nodes fit.
+    fn is_full(&self) -> bool {
+        self.len() >= self.capacity()
+    }
+
+    /// Write the path root -> `node` into `out`; returns its length.
+    /// [`TreeError::UnknownNode`] for an unknown node, [`TreeError::OutputTooShort`] if `out`
+    /// is too short.
+    fn path(&self, node: u16, out: &mut [Point]) -> Result<usize, TreeError> {
+        let (nodes, parents) = (self.nodes(), self.parents());
+        if usize::from(node) >= nodes.len() {
+            return Err(TreeError::UnknownNode);
+        }
+        // Count the depth first (parents strictly decrease, so at most len steps).
+        let mut depth = 1usize;
+        let mut i = node;
+        for _ in 0..nodes.len() {
+            if i == 0 {
+                break;
+            }
+            i = parents.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
+            depth += 1;
+        }
+        let have = out.len();
+        let out = out.get_mut(..depth).ok_or(TreeError::OutputTooShort { need: depth, have })?;
+        let mut i = node;
+        for slot in out.iter_mut().rev() {
+            *slot = nodes.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
+            i = parents.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
+        }
+        Ok(depth)
+    }
+}
+
+/// A tree of at most `M` nodes, held inline.
 #[derive(Debug, Clone)]
 pub struct Tree<const M: usize> {
     nodes: Vec<Point, M>,
@@ -82,45 +176,22 @@ impl<const M: usize> Tree<M> {
         t.parents.push(0).map_err(|_| TreeError::BadCapacity)?;
         Ok(t)
     }
+}
 
-    /// The root (node 0).
-    pub fn root(&self) -> Point {
-        self.nodes.first().copied().unwrap_or_default()
-    }
-
-    /// Node `i`.
-    pub fn node(&self, i: u16) -> Result<Point, TreeError> {
-        self.nodes.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
-    }
-
-    /// Number of nodes.
-    pub fn len(&self) -> usize {
-        self.nodes.len()
-    }
-
-    /// Always false: a tree has its root.
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
-    }
-
-    /// Whether no more nodes fit.
-    pub fn is_full(&self) -> bool {
-        self.nodes.len() == M
-    }
-
-    /// The nodes, root first.
-    pub fn nodes(&self) -> &[Point] {
+impl<const M: usize> TreeStore for Tree<M> {
+    fn nodes(&self) -> &[Point] {
         &self.nodes
     }
 
-    /// Parent index of each node (`parents[0] = 0`).
-    pub fn parents(&self) -> &[u16] {
+    fn parents(&self) -> &[u16] {
         &self.parents
     }
 
-    /// Append `node` under `parent` ([`TreeError::UnknownNode`] for an unknown parent,
-    /// [`TreeError::Full`] when full). Returns the new node's index.
-    pub fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError> {
+    fn capacity(&self) -> usize {
+        M
+    }
+
+    fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError> {
         if usize::from(parent) >= self.nodes.len() {
             return Err(TreeError::UnknownNode);
         }
@@ -129,46 +200,89 @@ impl<const M: usize> Tree<M> {
         self.parents.push(parent).map_err(|_| TreeError::Full)?;
         Ok(index)
     }
+}
 
-    /// Index of the node nearest to `p` under `metric` (ties go to the smaller index).
-    pub fn nearest(&self, p: Point, metric: Metric) -> u16 {
-        let mut best = 0u16;
-        let mut best_key = f32::INFINITY;
-        for (i, &n) in self.nodes.iter().enumerate() {
-            let k = metric.key(n, p);
-            if k < best_key {
-                best_key = k;
-                best = i as u16;
-            }
+/// Trees smaller than this use the linear scan even with an index (a few nodes in many empty
+/// buckets are faster to scan than to find).
+pub const INDEX_FROM: usize = 64;
+
+/// A tree in caller-lent slices (up to 65,536 nodes), with an optional [`BucketIndex`].
+#[derive(Debug)]
+pub struct LentTree<'a> {
+    nodes: &'a mut [Point],
+    parents: &'a mut [u16],
+    len: usize,
+    index: Option<BucketIndex<'a>>,
+}
+
+impl<'a> LentTree<'a> {
+    /// A tree holding only `root`, in `nodes` and `parents` (capacity: the shorter, at most
+    /// 65,536; 0 is [`TreeError::BadCapacity`]). With `index`, whose links must cover the
+    /// capacity, nearest-parent queries go through it once the tree has [`INDEX_FROM`] nodes.
+    pub fn new(
+        root: Point,
+        nodes: &'a mut [Point],
+        parents: &'a mut [u16],
+        mut index: Option<BucketIndex<'a>>,
+    ) -> Result<Self, TreeError> {
+        let cap = nodes.len().min(parents.len());
+        if cap == 0 || cap > 1 << 16 {
+            return Err(TreeError::BadCapacity);
         }
-        best
+        if let Some(ix) = index.as_mut() {
+            if ix.capacity() < cap {
+                return Err(TreeError::OutputTooShort { need: cap, have: ix.capacity() });
+            }
+            ix.clear();
+            ix.insert(0, root)?;
+        }
+        let (Some(n0), Some(p0)) = (nodes.first_mut(), parents.first_mut()) else {
+            return Err(TreeError::BadCapacity);
+        };
+        *n0 = root;
+        *p0 = 0;
+        Ok(LentTree { nodes, parents, len: 1, index })
+    }
+}
+
+impl TreeStore for LentTree<'_> {
+    fn nodes(&self) -> &[Point] {
+        self.nodes.get(..self.len).unwrap_or(&[])
     }
 
-    /// Write the path root -> `node` into `out`; returns its length.
-    /// [`TreeError::UnknownNode`] for an unknown node, [`TreeError::OutputTooShort`] if `out`
-    /// is too short.
-    pub fn path(&self, node: u16, out: &mut [Point]) -> Result<usize, TreeError> {
-        if usize::from(node) >= self.nodes.len() {
+    fn parents(&self) -> &[u16] {
+        self.parents.get(..self.len).unwrap_or(&[])
+    }
+
+    fn capacity(&self) -> usize {
+        self.nodes.len().min(self.parents.len()).min(1 << 16)
+    }
+
+    fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError> {
+        if usize::from(parent) >= self.len {
             return Err(TreeError::UnknownNode);
         }
-        // Count the depth first (parents strictly decrease, so at most len steps).
-        let mut depth = 1usize;
-        let mut i = node;
-        for _ in 0..self.nodes.len() {
-            if i == 0 {
-                break;
-            }
-            i = self.parents.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
-            depth += 1;
+        if self.len >= self.capacity() {
+            return Err(TreeError::Full);
         }
-        let have = out.len();
-        let out = out.get_mut(..depth).ok_or(TreeError::OutputTooShort { need: depth, have })?;
-        let mut i = node;
-        for slot in out.iter_mut().rev() {
-            *slot = self.nodes.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
-            i = self.parents.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
+        let index = self.len as u16;
+        let (Some(n), Some(p)) = (self.nodes.get_mut(self.len), self.parents.get_mut(self.len)) else {
+            return Err(TreeError::Full);
+        };
+        *n = node;
+        *p = parent;
+        if let Some(ix) = self.index.as_mut() {
+            ix.insert(index, node)?;
         }
-        Ok(depth)
+        self.len += 1;
+        Ok(index)
+    }
+
+    fn nearest(&self, p: Point, metric: Metric) -> u16 {
+        match &self.index {
+            Some(ix) if self.len >= INDEX_FROM => ix.nearest(self.nodes(), p, metric),
+            _ => linear_nearest(self.nodes(), p, metric),
+        }
     }
 }
 

@@ -1,0 +1,43 @@
+//! Host storage for planner trees of up to 65,536 nodes: the kernel's [`LentTree`] over
+//! `Vec`s, with a [`BucketIndex`] sized to the map and the capacity.
+
+use qrrt_kernel::planner::{BucketIndex, LentTree, TreeError};
+use qrrt_kernel::Point;
+
+/// Most nodes a host tree holds (parent indices are `u16`).
+pub const MAX_NODES: usize = 1 << 16;
+
+/// The buffers of one host tree: nodes, parents, bucket heads and links.
+#[derive(Debug)]
+pub struct TreeBuffers {
+    nodes: Vec<Point>,
+    parents: Vec<u16>,
+    heads: Vec<u32>,
+    next: Vec<u32>,
+    size: (u32, u32),
+    side: u32,
+}
+
+impl TreeBuffers {
+    /// Buffers for a tree of `capacity` nodes (at most [`MAX_NODES`]) on a `width x height`
+    /// map; the index is sized so that a full tree puts about two nodes in a bucket.
+    pub fn new(capacity: usize, width: u32, height: u32) -> Self {
+        let capacity = capacity.clamp(1, MAX_NODES);
+        let side = BucketIndex::side_for(width, height, capacity);
+        TreeBuffers {
+            nodes: vec![Point::default(); capacity],
+            parents: vec![0; capacity],
+            heads: vec![0; BucketIndex::buckets_for(width, height, side)],
+            next: vec![0; capacity],
+            size: (width, height),
+            side,
+        }
+    }
+
+    /// Lend them to a tree holding only `root`.
+    pub fn tree(&mut self, root: Point) -> Result<LentTree<'_>, TreeError> {
+        let (w, h) = self.size;
+        let index = BucketIndex::new(w, h, self.side, &mut self.heads, &mut self.next)?;
+        LentTree::new(root, &mut self.nodes, &mut self.parents, Some(index))
+    }
+}
