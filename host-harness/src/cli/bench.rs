@@ -1,5 +1,5 @@
-//! `qrrt bench plan` and `qrrt bench grover`: real work timed against a baseline measured in
-//! the same run.
+//! `qrrt bench plan`, `qrrt bench grover` and `qrrt bench nearest`: real work timed against a
+//! baseline measured in the same run.
 
 use super::emitln;
 use clap::{Args, Subcommand};
@@ -40,6 +40,87 @@ enum BenchCommand {
         #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
         batch: u32,
     },
+    /// Nearest-parent query time against tree size: the bucket index versus the linear scan
+    /// (the baseline), on a square map, trees of uniform random nodes growing in buffers for
+    /// 65,536 nodes.
+    Nearest {
+        /// Map side in cells.
+        #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        side: u32,
+        /// Queries per tree size (1 to 10^6).
+        #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        queries: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 7, value_parser = super::args::seed, allow_hyphen_values = true)]
+        seed: u64,
+    },
+}
+
+/// Tree sizes of `bench nearest`: 16, 64, ..., 65,536.
+const NEAREST_SIZES: [usize; 7] = [16, 64, 256, 1024, 4096, 16384, 65536];
+
+fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
+    use qrrt_kernel::grid::sample::uniform_point;
+    use qrrt_kernel::planner::tree::linear_nearest;
+    use qrrt_kernel::planner::{Metric, TreeStore};
+    use qrrt_kernel::Rng;
+    use std::hint::black_box;
+    use std::time::Instant;
+    emitln(&format!(
+        "nearest parent (Euclidean) on a {side} x {side} map, {queries} uniform queries per size, one thread"
+    ))?;
+    emitln(&format!(
+        "  {:>7} {:>14} {:>14} {:>9} {:>8}",
+        "nodes M", "scan ns/query", "index ns/query", "speed-up", "agree"
+    ))?;
+    let mut rows = Vec::new();
+    for &m in &NEAREST_SIZES {
+        let mut rng = Rng::seed_from_u64(seed);
+        // Buffers for the largest tree, as in a run that grows a tree toward 65,536 nodes: the
+        // index is sized for the capacity, not for the M nodes it holds now.
+        let mut buffers = qrrt_harness::trees::TreeBuffers::new(NEAREST_SIZES[6], side, side);
+        let mut tree = buffers.tree(uniform_point(side, side, &mut rng)).map_err(|e| e.to_string())?;
+        for i in 1..m {
+            let parent = (i / 2) as u16;
+            tree.push(uniform_point(side, side, &mut rng), parent).map_err(|e| e.to_string())?;
+        }
+        let qs: Vec<_> = (0..queries).map(|_| uniform_point(side, side, &mut rng)).collect();
+        // Interleave the two, three rounds each, and keep the fastest round of each.
+        let (mut scan, mut index, mut agree) = (f64::INFINITY, f64::INFINITY, true);
+        for _ in 0..3 {
+            let t = Instant::now();
+            let a: Vec<u16> =
+                qs.iter().map(|&q| black_box(linear_nearest(tree.nodes(), q, Metric::L2))).collect();
+            scan = scan.min(t.elapsed().as_secs_f64());
+            let t = Instant::now();
+            let b: Vec<u16> = qs.iter().map(|&q| black_box(tree.nearest(q, Metric::L2))).collect();
+            index = index.min(t.elapsed().as_secs_f64());
+            agree &= a == b;
+        }
+        let (ns_scan, ns_index) = (scan * 1e9 / queries as f64, index * 1e9 / queries as f64);
+        emitln(&format!(
+            "  {m:>7} {ns_scan:>14.1} {ns_index:>14.1} {:>8.1}x {:>8}",
+            ns_scan / ns_index,
+            if agree { "yes" } else { "NO" }
+        ))?;
+        rows.push((m as f64, ns_scan, ns_index));
+        if !agree {
+            return Err(format!("the index and the scan disagree at M = {m}"));
+        }
+    }
+    let fit = |pick: fn(&(f64, f64, f64)) -> f64| {
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.0.ln(), pick(r).ln())).collect();
+        let n = pts.len() as f64;
+        let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        sxy / sxx
+    };
+    emitln(&format!(
+        "  growth exponent (log-log fit of time per query against M): scan {:.2}, index {:.2}",
+        fit(|r| r.1),
+        fit(|r| r.2)
+    ))
 }
 
 fn bench_plan(cases: usize, r: f32, seed: u64) -> Result<(), String> {
@@ -111,6 +192,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
     match a.command {
         BenchCommand::Plan { cases, r, seed } => bench_plan(cases as usize, r, seed)?,
         BenchCommand::Grover { qubits, reps, batch } => bench_grover(qubits, reps as usize, batch)?,
+        BenchCommand::Nearest { side, queries, seed } => bench_nearest(side, queries as usize, seed)?,
     }
     Ok(ExitCode::SUCCESS)
 }

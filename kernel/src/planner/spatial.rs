@@ -66,6 +66,11 @@ impl<'a> BucketIndex<'a> {
         Ok(BucketIndex { heads, next, side, cols, rows })
     }
 
+    /// Buckets in the grid.
+    pub fn buckets(&self) -> usize {
+        self.heads.len()
+    }
+
     /// Node capacity (links lent).
     pub fn capacity(&self) -> usize {
         self.next.len()

@@ -203,8 +203,8 @@ impl<const M: usize> TreeStore for Tree<M> {
 }
 
 /// Trees smaller than this use the linear scan even with an index (a few nodes in many empty
-/// buckets are faster to scan than to find).
-pub const INDEX_FROM: usize = 64;
+/// buckets are faster to scan than to find). See [`LentTree::index_from`].
+pub const INDEX_FROM: usize = 128;
 
 /// A tree in caller-lent slices (up to 65,536 nodes), with an optional [`BucketIndex`].
 #[derive(Debug)]
@@ -213,12 +213,14 @@ pub struct LentTree<'a> {
     parents: &'a mut [u16],
     len: usize,
     index: Option<BucketIndex<'a>>,
+    index_from: usize,
 }
 
 impl<'a> LentTree<'a> {
     /// A tree holding only `root`, in `nodes` and `parents` (capacity: the shorter, at most
     /// 65,536; 0 is [`TreeError::BadCapacity`]). With `index`, whose links must cover the
-    /// capacity, nearest-parent queries go through it once the tree has [`INDEX_FROM`] nodes.
+    /// capacity, nearest-parent queries go through it once the tree has
+    /// [`LentTree::index_from`] nodes.
     pub fn new(
         root: Point,
         nodes: &'a mut [Point],
@@ -241,7 +243,21 @@ impl<'a> LentTree<'a> {
         };
         *n0 = root;
         *p0 = 0;
-        Ok(LentTree { nodes, parents, len: 1, index })
+        let index_from = index.as_ref().map_or(usize::MAX, |ix| Self::crossover(ix.buckets()));
+        Ok(LentTree { nodes, parents, len: 1, index, index_from })
+    }
+
+    /// The tree size from which the index answers nearest-parent queries: [`INDEX_FROM`], or
+    /// `sqrt(8 B)` for an index of `B` buckets if larger. A query in a tree of `len` nodes
+    /// visits about `B / len` buckets, a scan `len` nodes; `qrrt bench nearest` measured the
+    /// crossover between 256 and 1,024 nodes for `B = 32,768`, where `sqrt(8 B) = 512`.
+    pub fn index_from(&self) -> usize {
+        self.index_from
+    }
+
+    fn crossover(buckets: usize) -> usize {
+        let root = crate::math::exact::sqrt(8.0 * buckets as f32) as usize;
+        root.max(INDEX_FROM)
     }
 }
 
@@ -280,7 +296,7 @@ impl TreeStore for LentTree<'_> {
 
     fn nearest(&self, p: Point, metric: Metric) -> u16 {
         match &self.index {
-            Some(ix) if self.len >= INDEX_FROM => ix.nearest(self.nodes(), p, metric),
+            Some(ix) if self.len >= self.index_from => ix.nearest(self.nodes(), p, metric),
             _ => linear_nearest(self.nodes(), p, metric),
         }
     }
