@@ -15,5 +15,7 @@ pub mod pairs;
 pub mod planning;
 pub mod quantum;
 pub mod reference;
+pub mod scen;
+pub mod scengen;
 pub mod svg;
 pub mod trees;

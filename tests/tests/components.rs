@@ -115,7 +115,42 @@ fn every_scenario_of_the_shared_scen_file_parses_and_fits_its_map() {
         let at = |(x, y): (u32, u32)| labels[(y * lattice.width() + x) as usize];
         assert_ne!(at(s.start), NO_COMPONENT, "line {}: start blocked", s.line);
         assert_eq!(at(s.start), at(s.goal), "line {}: goal in another component", s.line);
+        // The generator's octile Dijkstra agrees with Moving AI's optimal length (the file
+        // prints 8 decimals).
+        if n % 10 == 0 {
+            let d = qrrt_harness::scengen::octile_distances(&lattice, s.start);
+            let ours = d[(s.goal.1 * lattice.width() + s.goal.0) as usize];
+            assert!((ours - s.optimal).abs() < 1e-6, "line {}: ours {ours}, file {}", s.line, s.optimal);
+        }
         n += 1;
     }
     assert_eq!(n, 1000);
+}
+
+/// `qrrt map scen`'s generator: the file parses, fits its map, quotas hold, buckets follow
+/// the octile lengths, and the same seed gives the same file.
+#[test]
+fn generated_scenarios_are_valid_and_deterministic() {
+    use qrrt_kernel::grid::scen::scenarios;
+    let lattice = maps::load(&qrrt_tests::fixtures_dir().join("lattices/gen-72-r55-s7.map")).unwrap();
+    let gen = |seed| {
+        qrrt_harness::scengen::generate(&lattice, "gen-72-r55-s7.map", 400, 3, &mut Rng::seed_from_u64(seed))
+            .unwrap()
+    };
+    let text = gen(5);
+    assert_eq!(text, gen(5));
+    assert_ne!(text, gen(6));
+    let mut per = std::collections::BTreeMap::new();
+    let mut last = 0;
+    for s in scenarios(text.as_bytes()) {
+        let s = s.unwrap();
+        s.check_map(b"gen-72-r55-s7.map", 72, 72).unwrap();
+        assert_eq!(s.bucket, (s.optimal / 4.0).floor() as u32);
+        assert!(s.bucket >= last, "sorted by bucket");
+        last = s.bucket;
+        *per.entry(s.bucket).or_insert(0) += 1;
+        let d = qrrt_harness::scengen::octile_distances(&lattice, s.start);
+        assert!((d[(s.goal.1 * 72 + s.goal.0) as usize] - s.optimal).abs() < 1e-7);
+    }
+    assert!(per.values().all(|&n| n <= 3) && per.len() > 5, "{per:?}");
 }

@@ -1,4 +1,4 @@
-//! `qrrt map stats FILE` and `qrrt map random ...`.
+//! `qrrt map stats FILE`, `qrrt map random ...` and `qrrt map scen FILE ...`.
 
 use super::args::{probability, GeneratorArg};
 use super::{emitln, write_file};
@@ -40,6 +40,24 @@ enum MapCommand {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Write a Moving AI scenario file (version 1) for a map: random start/goal pairs in its
+    /// largest component with their optimal octile lengths, at most --per-bucket per bucket.
+    Scen {
+        /// The map file (the scenario names it by its file name).
+        file: PathBuf,
+        /// Random pairs to draw.
+        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        pairs: u64,
+        /// Most problems per bucket (Moving AI's files keep 10).
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        per_bucket: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 1, value_parser = super::args::seed, allow_hyphen_values = true)]
+        seed: u64,
+        /// Output file.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 pub fn run(args: MapArgs) -> Result<ExitCode, String> {
@@ -54,6 +72,20 @@ pub fn run(args: MapArgs) -> Result<ExitCode, String> {
             random_lattice(&mut lattice, size, size, concentration, generator.into(), &mut rng)
                 .map_err(|e| format!("cannot make a {size} x {size} lattice: {e}"))?;
             write_file(&out, maps::to_text(&lattice).as_bytes())?;
+        }
+        MapCommand::Scen { file, pairs, per_bucket, seed, out } => {
+            let lattice = maps::load(&file)?;
+            let name = file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+            let mut rng = Rng::seed_from_u64(seed);
+            let text = qrrt_harness::scengen::generate(
+                &lattice,
+                &name,
+                pairs as usize,
+                per_bucket as usize,
+                &mut rng,
+            )?;
+            write_file(&out, text.as_bytes())?;
+            emitln(&format!("wrote {} problems to {}", text.lines().count() - 1, out.display()))?;
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -10,6 +10,7 @@ mod grover;
 mod map;
 mod plan;
 mod reach;
+mod scen;
 mod theory;
 mod validate;
 
@@ -55,6 +56,10 @@ enum Command {
     Digest(digest::DigestArgs),
     /// Benchmarks (real work, timed in this run against a baseline measured in the same run).
     Bench(bench::BenchArgs),
+    /// Run every problem of a Moving AI scenario file with each planner (solved = the tree
+    /// holds the exact goal); prints a summary by bucket and writes results.json,
+    /// results.csv, summary.txt, two SVG plots and, with --ompl-log, OMPL's benchmark log.
+    Scen(scen::ScenArgs),
 }
 
 /// Parse, run, and turn every failure into one line on stderr.
@@ -74,6 +79,7 @@ pub fn main() -> ExitCode {
         Command::Figure(a) => figure::run(a),
         Command::Digest(a) => digest::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Scen(a) => scen::run(a),
     };
     match result {
         Ok(code) => code,

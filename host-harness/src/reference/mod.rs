@@ -217,6 +217,29 @@ fn point_segment_distance(q: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
     ((q.0 - px).powi(2) + (q.1 - py).powi(2)).sqrt()
 }
 
+/// Arc length of the closed-loop curve `x(s) = t + exp(M s)(p - t)` from `p` (`s = 0`) to `t`
+/// (`s -> inf`): the sum of chords between samples at most [`SAMPLE_STEP`] cells apart, the
+/// same sampling as [`RefGrid::reach`], closed with the last chord to `t`.
+pub fn curve_length(m: [[f64; 2]; 2], p: (f64, f64), t: (f64, f64)) -> f64 {
+    let e0 = (p.0 - t.0, p.1 - t.1);
+    let (mut prev, mut s, mut length) = (p, 0.0f64, 0.0f64);
+    // Each step moves about SAMPLE_STEP along the curve, and a stable curve is finite, so the
+    // number of steps is about length / SAMPLE_STEP; the cap only guards a bad matrix.
+    for _ in 0..100_000_000u64 {
+        let e = expm_apply(m, s, e0);
+        if (e.0 * e.0 + e.1 * e.1).sqrt() < 1e-9 {
+            break;
+        }
+        let v = (m[0][0] * e.0 + m[0][1] * e.1, m[1][0] * e.0 + m[1][1] * e.1);
+        s += SAMPLE_STEP / (v.0 * v.0 + v.1 * v.1).sqrt().max(1e-12);
+        let e = expm_apply(m, s, e0);
+        let next = (t.0 + e.0, t.1 + e.1);
+        length += ((next.0 - prev.0).powi(2) + (next.1 - prev.1).powi(2)).sqrt();
+        prev = next;
+    }
+    length + ((t.0 - prev.0).powi(2) + (t.1 - prev.1).powi(2)).sqrt()
+}
+
 /// `exp(M s) e`: exactly for a diagonal `M` (`e^{m_kk s}` per axis), otherwise by a Taylor
 /// series with scaling and squaring.
 pub fn expm_apply(m: [[f64; 2]; 2], s: f64, e: (f64, f64)) -> (f64, f64) {

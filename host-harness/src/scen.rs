@@ -1,0 +1,597 @@
+//! Moving AI scenario runs (`qrrt scen`): every problem of a `.scen` file with each planner,
+//! results by problem and by bucket, plots, and OMPL's benchmark log.
+//!
+//! A problem (SPEC 1) is solved when the tree holds the exact goal point, joined to its parent
+//! by the oracle: the planners try the goal from every node that lands within the goal
+//! radius (`qrrt_kernel::planner::Goal`). Path length is measured along the real closed-loop
+//! curves of the tree edges (the `f64` reference's arc length), and compared with the
+//! scenario's optimal 8-connected octile length.
+
+use crate::experiment::{case_seed, mean_se, write_svg, PALETTE};
+use crate::maps::{self, HostLattice};
+use crate::planning::{self, PlanRequest, Planner, QfpsRequest, QrrtRule};
+use crate::reference::{closed_loop_f64, curve_length};
+use plotters::prelude::*;
+use qrrt_kernel::grid::scen::{scenarios, Scenario};
+use qrrt_kernel::grid::Grid;
+use qrrt_kernel::planner::{Budget, Status};
+use qrrt_kernel::{Point, Rng};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One planner of a scenario run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScenAlgo {
+    /// Classical RRT.
+    Rrt,
+    /// q-RRT with the run's rule.
+    Qrrt,
+    /// q-FPS.
+    Qfps,
+}
+
+/// What a scenario run does.
+#[derive(Debug, Clone)]
+pub struct ScenConfig {
+    /// Planners, in report order.
+    pub algos: Vec<ScenAlgo>,
+    /// q-RRT's iteration rule.
+    pub rule: QrrtRule,
+    /// Database qubits of q-RRT and q-FPS.
+    pub qubits: u32,
+    /// Tree cap (a problem not solved by then is a failure, status `tree_full`).
+    pub max_nodes: usize,
+    /// Oracle-call budget per run (SPEC 3 accounting).
+    pub max_oracle_calls: u64,
+    /// Radius around the goal within which the planners try the goal itself.
+    pub goal_radius: f32,
+    /// Master seed; each run's seed derives from it, the planner and the problem's index.
+    pub seed: u64,
+    /// Run only the problems with `index % n == k - 1` (`(k, n)`, 1-based `k`).
+    pub shard: (usize, usize),
+}
+
+impl ScenConfig {
+    /// The planner's name in results and logs (`rrt`, `qrrt_adaptive`, `qfps`).
+    pub fn planner_name(&self, algo: ScenAlgo) -> String {
+        match algo {
+            ScenAlgo::Rrt => "rrt".into(),
+            ScenAlgo::Qrrt => format!("qrrt_{}", self.rule.name()),
+            ScenAlgo::Qfps => "qfps".into(),
+        }
+    }
+
+    fn request(&self, algo: ScenAlgo, p: &Problem, seed: u64) -> PlanRequest {
+        let goal = Some((p.goal, self.goal_radius));
+        let mut req = match algo {
+            ScenAlgo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
+            ScenAlgo::Qrrt => {
+                PlanRequest::qrrt(self.max_nodes, self.qubits, self.rule).with_tree(|t| t.goal = goal)
+            }
+            ScenAlgo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
+                goal: (p.goal, self.goal_radius),
+                qubits: self.qubits,
+                ..QfpsRequest::to(p.goal)
+            })),
+        };
+        req.start = Some(p.start);
+        req.seed = seed;
+        req.budget = Budget { oracle_calls: self.max_oracle_calls, ..Budget::default() };
+        req
+    }
+}
+
+/// One problem of a scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Problem {
+    /// 0-based index among the file's problems.
+    pub index: usize,
+    /// 1-based line in the file.
+    pub line: u32,
+    /// Moving AI bucket.
+    pub bucket: u32,
+    /// Map file name.
+    pub map: String,
+    /// Start point (the start cell's centre).
+    #[serde(serialize_with = "point")]
+    pub start: Point,
+    /// Goal point (the goal cell's centre).
+    #[serde(serialize_with = "point")]
+    pub goal: Point,
+    /// Optimal octile length.
+    pub optimal: f64,
+}
+
+fn point<S: serde::Serializer>(p: &Point, s: S) -> Result<S::Ok, S::Error> {
+    [p.x, p.y].serialize(s)
+}
+
+/// The problems of `scen` and their maps, loaded from `map_dir`. Every map is read once; a
+/// problem whose map name or size does not match its map, or whose start or goal cell is
+/// blocked, is an error naming the line.
+pub fn load(scen: &Path, map_dir: &Path) -> Result<(Vec<Problem>, BTreeMap<String, HostLattice>), String> {
+    let bytes = std::fs::read(scen).map_err(|e| format!("cannot read {}: {e}", scen.display()))?;
+    let mut problems = Vec::new();
+    let mut lattices: BTreeMap<String, HostLattice> = BTreeMap::new();
+    for (index, s) in scenarios(&bytes).enumerate() {
+        let s: Scenario<'_> = s.map_err(|e| format!("{}: {e}", scen.display()))?;
+        let name = String::from_utf8_lossy(s.map_name()).into_owned();
+        if !lattices.contains_key(&name) {
+            let path: PathBuf = map_dir.join(&name);
+            let lattice = maps::load(&path).map_err(|e| {
+                format!(
+                    "{}: line {}: map {name}: {e} (give the maps' folder with --map-dir)",
+                    scen.display(),
+                    s.line
+                )
+            })?;
+            lattices.insert(name.clone(), lattice);
+        }
+        let lattice = lattices.get(&name).ok_or("map cache")?;
+        s.check_map(name.as_bytes(), lattice.width(), lattice.height()).map_err(|e| {
+            format!("{}: {e} (map {name} is {} x {})", scen.display(), lattice.width(), lattice.height())
+        })?;
+        for (what, (x, y)) in [("start", s.start), ("goal", s.goal)] {
+            if !lattice.is_free(i64::from(x), i64::from(y)) {
+                return Err(format!(
+                    "{}: line {}: the {what} cell ({x}, {y}) is blocked on {name}",
+                    scen.display(),
+                    s.line
+                ));
+            }
+        }
+        problems.push(Problem {
+            index,
+            line: s.line,
+            bucket: s.bucket,
+            map: name,
+            start: s.start_point(),
+            goal: s.goal_point(),
+            optimal: s.optimal,
+        });
+    }
+    if problems.is_empty() {
+        return Err(format!("{}: no scenarios after the version line", scen.display()));
+    }
+    Ok((problems, lattices))
+}
+
+/// One planner on one problem.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScenResult {
+    /// The problem.
+    #[serde(flatten)]
+    pub problem: Problem,
+    /// Planner name ([`ScenConfig::planner_name`]).
+    pub planner: String,
+    /// The run's seed.
+    pub seed: u64,
+    /// Whether the tree holds the exact goal, joined by the oracle.
+    pub solved: bool,
+    /// How the plan ended (SPEC 5 spelling).
+    #[serde(serialize_with = "planning::status_name")]
+    pub status: Status,
+    /// Oracle calls (SPEC 3).
+    pub oracle_calls: u64,
+    /// Classical evaluations for phase masks.
+    pub oracle_evaluations: u64,
+    /// Tree nodes (path waypoints for q-FPS).
+    pub nodes: usize,
+    /// Goal attempts (one oracle call each).
+    pub goal_attempts: u64,
+    /// Path length along the closed-loop curves (solved runs).
+    pub path_length: Option<f64>,
+    /// `path_length / optimal` (solved runs with a positive optimal length).
+    pub length_ratio: Option<f64>,
+    /// Edges the exact reference rejects (always 0 with the perfect oracle).
+    pub infeasible_edges: u64,
+    /// Planning time in seconds (the only field that differs between runs of the same seed).
+    pub time_s: f64,
+}
+
+/// The problems of this shard.
+pub fn shard(problems: &[Problem], (k, n): (usize, usize)) -> Vec<Problem> {
+    problems.iter().filter(|p| n > 0 && p.index % n == k.saturating_sub(1)).cloned().collect()
+}
+
+/// Run every planner on every problem, in parallel (rayon's current pool); `tick` is called
+/// once per finished run. Results are in (problem, planner) order whatever the thread count.
+pub fn run(
+    cfg: &ScenConfig,
+    problems: &[Problem],
+    lattices: &BTreeMap<String, HostLattice>,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<ScenResult>, String> {
+    let jobs: Vec<(usize, usize)> =
+        (0..problems.len()).flat_map(|p| (0..cfg.algos.len()).map(move |a| (p, a))).collect();
+    let closed_loop = closed_loop_f64(&qrrt_kernel::oracle::LtiSystem::PAPER);
+    jobs.par_iter()
+        .map(|&(pi, ai)| {
+            let (p, algo) = (&problems[pi], cfg.algos[ai]);
+            let lattice = lattices.get(&p.map).ok_or_else(|| format!("map {} not loaded", p.map))?;
+            let seed = case_seed(cfg.seed, ai, p.index);
+            let req = cfg.request(algo, p, seed);
+            let mut rng = Rng::seed_from_u64(seed);
+            let t = Instant::now();
+            let report = planning::run(lattice, &req, &mut rng)
+                .map_err(|e| format!("line {} ({}): {e}", p.line, cfg.planner_name(algo)))?;
+            let time_s = t.elapsed().as_secs_f64();
+            let solved = report.is_complete()
+                && report.path.as_ref().and_then(|path| path.last()) == Some(&[p.goal.x, p.goal.y]);
+            let path_length = report.path.as_ref().filter(|_| solved).map(|path| {
+                path.windows(2)
+                    .map(|w| {
+                        let (a, b) = (
+                            (f64::from(w[0][0]), f64::from(w[0][1])),
+                            (f64::from(w[1][0]), f64::from(w[1][1])),
+                        );
+                        match algo {
+                            // q-FPS legs are straight segments (SegmentPaths).
+                            ScenAlgo::Qfps => ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt(),
+                            _ => curve_length(closed_loop, a, b),
+                        }
+                    })
+                    .sum::<f64>()
+            });
+            tick();
+            Ok(ScenResult {
+                problem: p.clone(),
+                planner: cfg.planner_name(algo),
+                seed,
+                solved,
+                status: report.status,
+                oracle_calls: report.oracle_calls,
+                oracle_evaluations: report.oracle_evaluations,
+                nodes: report.nodes.len(),
+                goal_attempts: report.goal_attempts,
+                path_length,
+                length_ratio: path_length.filter(|_| p.optimal > 0.0).map(|l| l / p.optimal),
+                infeasible_edges: report.infeasible_edges,
+                time_s,
+            })
+        })
+        .collect()
+}
+
+/// One planner on one bucket.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BucketRow {
+    /// Planner name.
+    pub planner: String,
+    /// First bucket of the group (`u32::MAX` for the row over all buckets).
+    pub bucket: u32,
+    /// Last bucket of the group.
+    pub bucket_end: u32,
+    /// Runs.
+    pub runs: usize,
+    /// Solved runs.
+    pub solved: usize,
+    /// Mean oracle calls over all runs, and its standard error.
+    pub mean_oracle_calls: f64,
+    /// Standard error of `mean_oracle_calls`.
+    pub se_oracle_calls: f64,
+    /// Mean oracle calls over the solved runs.
+    pub mean_oracle_calls_solved: f64,
+    /// Mean path length over optimal (solved runs).
+    pub mean_length_ratio: f64,
+    /// Mean planning time in seconds.
+    pub mean_time_s: f64,
+}
+
+/// Rows by planner and group of `width` buckets (`width = 1`: by bucket), plus one
+/// `bucket = u32::MAX` row per planner over all buckets.
+pub fn summarize(results: &[ScenResult], width: u32) -> Vec<BucketRow> {
+    let width = width.max(1);
+    let mut groups: BTreeMap<(String, u32), Vec<&ScenResult>> = BTreeMap::new();
+    for r in results {
+        groups.entry((r.planner.clone(), r.problem.bucket / width * width)).or_default().push(r);
+        groups.entry((r.planner.clone(), u32::MAX)).or_default().push(r);
+    }
+    groups
+        .into_iter()
+        .map(|((planner, bucket), rs)| {
+            let calls: Vec<f64> = rs.iter().map(|r| r.oracle_calls as f64).collect();
+            let solved: Vec<&&ScenResult> = rs.iter().filter(|r| r.solved).collect();
+            let (mean, se) = mean_se(&calls);
+            let mean_of =
+                |v: Vec<f64>| if v.is_empty() { f64::NAN } else { v.iter().sum::<f64>() / v.len() as f64 };
+            BucketRow {
+                planner,
+                bucket,
+                bucket_end: if bucket == u32::MAX { u32::MAX } else { bucket + width - 1 },
+                runs: rs.len(),
+                solved: solved.len(),
+                mean_oracle_calls: mean,
+                se_oracle_calls: se,
+                mean_oracle_calls_solved: mean_of(solved.iter().map(|r| r.oracle_calls as f64).collect()),
+                mean_length_ratio: mean_of(solved.iter().filter_map(|r| r.length_ratio).collect()),
+                mean_time_s: mean_of(rs.iter().map(|r| r.time_s).collect()),
+            }
+        })
+        .collect()
+}
+
+/// The summary as a text table: one block per planner, one line per bucket, then all.
+pub fn table(rows: &[BucketRow]) -> String {
+    let mut out = format!(
+        "{:<18} {:>6} {:>5} {:>8} {:>20} {:>14} {:>11} {:>9}\n",
+        "planner", "bucket", "runs", "solved", "oracle calls (SE)", "calls, solved", "len/optimal", "time ms"
+    );
+    for r in rows {
+        let bucket = match (r.bucket, r.bucket_end) {
+            (u32::MAX, _) => "all".to_string(),
+            (a, b) if a == b => a.to_string(),
+            (a, b) => format!("{a}-{b}"),
+        };
+        let se = if r.se_oracle_calls.is_finite() { format!("{:.0}", r.se_oracle_calls) } else { "-".into() };
+        out += &format!(
+            "{:<18} {:>6} {:>5} {:>7.1}% {:>11.0} ({:>6}) {:>14.0} {:>11.3} {:>9.1}\n",
+            r.planner,
+            bucket,
+            r.runs,
+            100.0 * r.solved as f64 / r.runs.max(1) as f64,
+            r.mean_oracle_calls,
+            se,
+            r.mean_oracle_calls_solved,
+            r.mean_length_ratio,
+            r.mean_time_s * 1e3
+        );
+    }
+    out
+}
+
+/// Every result as CSV, one line per (problem, planner).
+pub fn csv(results: &[ScenResult]) -> String {
+    let mut out = String::from(
+        "index,line,bucket,map,start_x,start_y,goal_x,goal_y,optimal,planner,seed,solved,status,oracle_calls,\
+         oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges,time_s\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+    for r in results {
+        let p = &r.problem;
+        out += &format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6}\n",
+            p.index,
+            p.line,
+            p.bucket,
+            p.map,
+            p.start.x,
+            p.start.y,
+            p.goal.x,
+            p.goal.y,
+            p.optimal,
+            r.planner,
+            r.seed,
+            r.solved,
+            r.status.as_str(),
+            r.oracle_calls,
+            r.oracle_evaluations,
+            r.nodes,
+            r.goal_attempts,
+            opt(r.path_length),
+            opt(r.length_ratio),
+            r.infeasible_edges,
+            r.time_s
+        );
+    }
+    out
+}
+
+/// Draw one per-bucket figure: one line per planner.
+pub fn plot(
+    rows: &[BucketRow],
+    path: &Path,
+    title: &str,
+    y_desc: &str,
+    log: bool,
+    value: fn(&BucketRow) -> f64,
+) -> Result<(), String> {
+    let pts: Vec<&BucketRow> = rows.iter().filter(|r| r.bucket != u32::MAX).collect();
+    let (bmin, bmax) = pts.iter().fold((u32::MAX, 0), |(a, b), r| (a.min(r.bucket), b.max(r.bucket)));
+    let x_range = f64::from(bmin.min(bmax)) - 0.5..f64::from(bmax) + 0.5;
+    let values: Vec<f64> = pts.iter().map(|r| value(r)).filter(|v| v.is_finite() && *v > 0.0).collect();
+    let hi = values.iter().cloned().fold(1.0f64, f64::max);
+    let lo = values.iter().cloned().fold(hi, f64::min);
+    let mut names: Vec<&str> = pts.iter().map(|r| r.planner.as_str()).collect();
+    names.sort();
+    names.dedup();
+    write_svg(path, (760, 440), |root| {
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let mut builder = ChartBuilder::on(root);
+        builder.caption(title, ("sans-serif", 20)).margin(12).x_label_area_size(36).y_label_area_size(64);
+        if log {
+            let lo = 10f64.powf(lo.log10().floor());
+            let hi = 10f64.powf(hi.log10().ceil()).max(lo * 10.0);
+            let mut chart = builder.build_cartesian_2d(x_range.clone(), (lo..hi).log_scale()).map_err(e)?;
+            chart.configure_mesh().x_desc("bucket (optimal length / 4)").y_desc(y_desc).draw().map_err(e)?;
+            draw_lines(&mut chart, &pts, &names, log, value)
+        } else {
+            let mut chart = builder.build_cartesian_2d(x_range.clone(), 0.0..(hi * 1.05)).map_err(e)?;
+            chart.configure_mesh().x_desc("bucket (optimal length / 4)").y_desc(y_desc).draw().map_err(e)?;
+            draw_lines(&mut chart, &pts, &names, log, value)
+        }
+    })
+}
+
+/// One line per planner, with its points and the legend.
+fn draw_lines<'a, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    pts: &[&BucketRow],
+    names: &[&str],
+    log: bool,
+    value: fn(&BucketRow) -> f64,
+) -> Result<(), String>
+where
+    Y: Ranged<ValueType = f64>,
+{
+    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+    for (i, name) in names.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let line: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|r| r.planner == *name)
+            .map(|r| (f64::from(r.bucket), value(r)))
+            .filter(|p| p.1.is_finite() && (!log || p.1 > 0.0))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
+            .map_err(e)?
+            .label(*name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(e)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
+
+/// The experiment-level facts of an OMPL log.
+#[derive(Debug, Clone)]
+pub struct LogHeader {
+    /// Experiment name (one token: OMPL's parser keeps only the last word).
+    pub name: String,
+    /// Host name.
+    pub host: String,
+    /// Start of the run, as text.
+    pub date: String,
+    /// Seconds the whole run took.
+    pub total_time: f64,
+    /// The scenario file.
+    pub scen: String,
+}
+
+/// OMPL's benchmark log (the text format of `Benchmark::saveResultsToStream`, as
+/// `ompl_benchmark_statistics` reads it): the header, one enum (`status`), and per planner
+/// its common settings, the per-run properties and one line per run (values separated by
+/// `"; "`, with a trailing separator). Planner Arena reads the database the script makes.
+pub fn ompl_log(cfg: &ScenConfig, results: &[ScenResult], h: &LogHeader) -> String {
+    const STATUSES: [Status; 3] = [Status::Complete, Status::TreeFull, Status::BudgetExhausted];
+    let token = |s: &str| s.split_whitespace().collect::<Vec<_>>().join("_");
+    let mut out = String::new();
+    out += &format!("qrrt version {}\n", env!("CARGO_PKG_VERSION"));
+    out += &format!("Experiment {}\n", token(&h.name));
+    out += "5 experiment properties\n";
+    out += &format!("scenario_file TEXT = {}\n", token(&h.scen));
+    out += &format!("max_nodes INTEGER = {}\n", cfg.max_nodes);
+    out += &format!("max_oracle_calls INTEGER = {}\n", cfg.max_oracle_calls);
+    out += &format!("goal_radius REAL = {}\n", cfg.goal_radius);
+    out += &format!("shard TEXT = {}/{}\n", cfg.shard.0, cfg.shard.1);
+    out += &format!("Running on {}\n", token(&h.host));
+    out += &format!("Starting at {}\n", h.date);
+    out += "<<<|\n";
+    out += "qrrt scen: Moving AI scenarios, the LTI reachability oracle of the paper (SPEC 2).\n";
+    out += "A run is solved when the tree holds the exact goal point, joined by the oracle.\n";
+    out += "Limits are tree nodes and oracle calls, not time or memory (hence 0 below).\n";
+    out += "|>>>\n";
+    out += "<<<|\n";
+    out += &format!("{} threads\n", rayon::current_num_threads());
+    out += "|>>>\n";
+    out += &format!("{} is the random seed\n", cfg.seed);
+    out += "0 seconds per run\n";
+    out += "0 MB per run\n";
+    let runs = results
+        .iter()
+        .filter(|r| cfg.algos.first().is_some_and(|&a| r.planner == cfg.planner_name(a)))
+        .count();
+    out += &format!("{runs} runs per planner\n");
+    out += &format!("{} seconds spent to collect the data\n", h.total_time);
+    out += "1 enum type\n";
+    out += "status";
+    for s in STATUSES {
+        out += "|";
+        out += s.as_str();
+    }
+    out += "\n";
+    out += &format!("{} planners\n", cfg.algos.len());
+    for &algo in &cfg.algos {
+        let name = cfg.planner_name(algo);
+        out += &format!("{name}\n");
+        let common: Vec<String> = match algo {
+            ScenAlgo::Rrt => vec![],
+            ScenAlgo::Qrrt => {
+                vec![format!("qubits INTEGER = {}", cfg.qubits), format!("rule TEXT = {}", cfg.rule.name())]
+            }
+            ScenAlgo::Qfps => vec![format!("qubits INTEGER = {}", cfg.qubits)],
+        };
+        out += &format!("{} common properties\n", common.len());
+        for c in &common {
+            out += c;
+            out += "\n";
+        }
+        let props = [
+            "time REAL",
+            "solved BOOLEAN",
+            "oracle_calls INTEGER",
+            "oracle_evaluations INTEGER",
+            "nodes INTEGER",
+            "path_length REAL",
+            "status ENUM",
+            "bucket INTEGER",
+            "optimal_length REAL",
+            "length_ratio REAL",
+            "goal_attempts INTEGER",
+        ];
+        out += &format!("{} properties for each run\n", props.len());
+        for p in props {
+            out += p;
+            out += "\n";
+        }
+        let mine: Vec<&ScenResult> = results.iter().filter(|r| r.planner == name).collect();
+        out += &format!("{} runs\n", mine.len());
+        for r in mine {
+            let status = STATUSES.iter().position(|&s| s == r.status).unwrap_or(0);
+            let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+            out += &format!(
+                "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n",
+                r.time_s,
+                u8::from(r.solved),
+                r.oracle_calls,
+                r.oracle_evaluations,
+                r.nodes,
+                opt(r.path_length),
+                status,
+                r.problem.bucket,
+                r.problem.optimal,
+                opt(r.length_ratio),
+                r.goal_attempts
+            );
+        }
+        out += ".\n";
+    }
+    out
+}
+
+/// `YYYY-MM-DD HH:MM:SS UTC` of a Unix time in seconds (civil-from-days, proleptic Gregorian).
+pub fn utc_date(unix: u64) -> String {
+    let (days, secs) = ((unix / 86_400) as i64, unix % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC", secs / 3600, secs / 60 % 60, secs % 60)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates() {
+        assert_eq!(utc_date(0), "1970-01-01 00:00:00 UTC");
+        assert_eq!(utc_date(951_782_400), "2000-02-29 00:00:00 UTC");
+        assert_eq!(utc_date(1_797_278_027), "2026-12-14 19:53:47 UTC");
+    }
+}
