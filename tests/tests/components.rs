@@ -153,4 +153,12 @@ fn generated_scenarios_are_valid_and_deterministic() {
         assert!((d[(s.goal.1 * 72 + s.goal.0) as usize] - s.optimal).abs() < 1e-7);
     }
     assert!(per.values().all(|&n| n <= 3) && per.len() > 5, "{per:?}");
+    // The committed fixture is what `qrrt map scen fixtures/lattices/gen-72-r55-s7.map
+    // --pairs 400 --per-bucket 2 --seed 1` writes.
+    let fixture =
+        std::fs::read_to_string(qrrt_tests::fixtures_dir().join("scen/gen-72-r55-s7.scen")).unwrap();
+    let again =
+        qrrt_harness::scengen::generate(&lattice, "gen-72-r55-s7.map", 400, 2, &mut Rng::seed_from_u64(1))
+            .unwrap();
+    assert_eq!(fixture, again, "fixtures/scen/gen-72-r55-s7.scen drifted from its generator");
 }

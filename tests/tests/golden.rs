@@ -93,3 +93,29 @@ fn lattice_type_sizes() {
     assert_eq!(small, 8 + 32 * 32 / 8);
     assert_eq!(host, 8 + (256 * 257usize).div_ceil(32) * 4);
 }
+
+/// A scenario run on the fixture scenarios (rrt and adaptive q-RRT), every field but the time:
+/// pins the goal connection, the index-backed trees and the curve lengths.
+#[test]
+fn scenario_run_golden() {
+    use qrrt_harness::planning::QrrtRule;
+    use qrrt_harness::scen::{self, ScenAlgo, ScenConfig};
+    let dir = fixtures_dir();
+    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
+    let cfg = ScenConfig {
+        algos: vec![ScenAlgo::Rrt, ScenAlgo::Qrrt],
+        rule: QrrtRule::Adaptive,
+        qubits: 8,
+        max_nodes: 1024,
+        max_oracle_calls: 100_000,
+        goal_radius: 4.0,
+        seed: 3,
+        shard: (1, 1),
+    };
+    let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
+    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    let csv = scen::csv(&results);
+    let no_time: String =
+        csv.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string() + "\n").collect();
+    check_golden(&dir.join("golden/scen-gen-72-r55-s7.csv"), &no_time);
+}

@@ -53,7 +53,7 @@ pub struct ScenArgs {
     #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u32).range(1..=16))]
     qubits: u32,
     /// Tree cap: a problem not solved with this many nodes fails (tree_full).
-    #[arg(long, default_value_t = 4096, value_parser = clap::value_parser!(u64).range(2..=65_536))]
+    #[arg(long, default_value_t = 16_384, value_parser = clap::value_parser!(u64).range(2..=65_536))]
     max_nodes: u64,
     /// Oracle-call budget of each run (SPEC 3 accounting).
     #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]

@@ -146,8 +146,8 @@ fn integer(s: &[u8]) -> Option<u32> {
     Some(s.iter().fold(0u32, |v, &b| v * 10 + u32::from(b - b'0')))
 }
 
-/// A non-negative decimal `digits[.digits]` (the optimal lengths of Moving AI files), exact to
-/// within the rounding of one `f64` division.
+/// A non-negative decimal `digits[.digits]` (the optimal lengths of Moving AI files): the
+/// nearest `f64` when all digits together are below 2^53, else within two roundings.
 fn decimal(s: &[u8]) -> Option<f64> {
     let s = trim(s);
     let (int, frac) = match s.iter().position(|&b| b == b'.') {
@@ -163,7 +163,12 @@ fn decimal(s: &[u8]) -> Option<f64> {
     let whole = int.iter().fold(0u64, |v, &b| v * 10 + u64::from(b - b'0'));
     let part = frac.iter().fold(0u64, |v, &b| v * 10 + u64::from(b - b'0'));
     let scale = frac.iter().fold(1u64, |v, _| v * 10);
-    Some(whole as f64 + part as f64 / scale as f64)
+    // digits / 10^frac in one correctly rounded division when the digits are exact in an f64
+    // (every Moving AI length: 8 decimals, under 10^7); otherwise the two parts.
+    match whole.checked_mul(scale).and_then(|w| w.checked_add(part)) {
+        Some(digits) if digits < 1 << 53 && scale < 1 << 53 => Some(digits as f64 / scale as f64),
+        _ => Some(whole as f64 + part as f64 / scale as f64),
+    }
 }
 
 /// The scenarios of a `.scen` file, one per non-blank line after the version line. The first
@@ -232,7 +237,9 @@ mod tests {
         };
         let a = v[0].unwrap();
         assert_eq!((a.line, a.bucket, a.width, a.start, a.goal), (2, 75, 194, (131, 50), (129, 95)));
-        assert!((a.optimal - 301.63455963).abs() < 1e-9);
+        // The nearest f64 to the printed decimal, as Rust parses it.
+        assert_eq!(a.optimal, 301.63455963);
+        assert_eq!(v[1].unwrap().optimal, 56.45584412);
         assert_eq!(a.start_point(), Point::new(131.5, 50.5));
         let b = v[1].unwrap();
         assert_eq!((b.line, b.map_name()), (4, &b"ost003d.map"[..]));

@@ -1,0 +1,208 @@
+//! `qrrt scen` end to end: outputs, thread-count independence, shards, errors, and the OMPL
+//! round trip through `ompl_benchmark_statistics` (skipped when the wheel cannot install).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn scen_file() -> String {
+    root().join("fixtures/scen/gen-72-r55-s7.scen").display().to_string()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("qrrt-scen-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn qrrt(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_qrrt")).args(args).output().expect("run qrrt");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Run the fixture scenarios into `out` with extra arguments.
+fn run(out: &Path, extra: &[&str]) -> (i32, String, String) {
+    let map_dir = root().join("fixtures/lattices");
+    let scen = scen_file();
+    let mut args = vec![
+        "scen",
+        scen.as_str(),
+        "--map-dir",
+        map_dir.to_str().unwrap(),
+        "--max-nodes",
+        "1024",
+        "--qubits",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    qrrt(&args)
+}
+
+/// results.csv without its last column (the time).
+fn csv_without_time(dir: &Path) -> String {
+    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    text.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string() + "\n").collect()
+}
+
+#[test]
+fn scen_writes_every_output_and_does_not_depend_on_threads() {
+    let (a, b) = (tmp("jobs1"), tmp("jobs2"));
+    let (code, out, err) = run(&a, &["--jobs", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("30 of 30 problems") && out.contains("qrrt_adaptive") && out.contains("rrt"),
+        "{out}"
+    );
+    assert!(out.contains("0 infeasible edges"), "{out}");
+    for f in ["summary.txt", "results.json", "results.csv", "success.svg", "oracle_calls.svg"] {
+        assert!(a.join(f).is_file(), "{f} missing");
+    }
+    let (code, _, err) = run(&b, &["--jobs", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(csv_without_time(&a), csv_without_time(&b));
+    // Every run is reported; solved runs end at the goal with a length ratio.
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("results.json")).unwrap()).unwrap();
+    let runs = v.as_array().unwrap();
+    assert_eq!(runs.len(), 60);
+    let solved = runs.iter().filter(|r| r["solved"] == true).count();
+    // Measured: 49 of 60 (the run is deterministic; a lattice at r = 0.55 with 1,024 nodes).
+    assert!(solved >= 45, "only {solved} of 60 solved");
+    for r in runs.iter().filter(|r| r["solved"] == true) {
+        assert!(r["path_length"].as_f64().unwrap() > 0.0);
+        assert!(r["goal_attempts"].as_u64().unwrap() >= 1);
+    }
+}
+
+#[test]
+fn shards_partition_the_problems() {
+    let whole = tmp("whole");
+    assert_eq!(run(&whole, &["--algo", "rrt"]).0, 0);
+    let mut lines: Vec<String> = Vec::new();
+    for k in 1..=3 {
+        let dir = tmp(&format!("shard{k}"));
+        let shard = format!("{k}/3");
+        let (code, out, err) = run(&dir, &["--algo", "rrt", "--shard", &shard]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("10 of 30 problems"), "{out}");
+        lines.extend(csv_without_time(&dir).lines().skip(1).map(String::from));
+    }
+    let mut all: Vec<String> = csv_without_time(&whole).lines().skip(1).map(String::from).collect();
+    lines.sort();
+    all.sort();
+    assert_eq!(lines, all, "the shards' runs are the whole run's, seeds included");
+}
+
+#[test]
+fn scen_errors_are_one_line() {
+    let out = tmp("errors");
+    let dir = out.to_str().unwrap();
+    let bad = out.join("bad.scen");
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["--shard".into(), "4/3".into()], "shard"),
+        (vec!["--shard".into(), "0/3".into()], "shard"),
+        (vec!["--algo".into(), "astar".into()], "astar"),
+        (vec!["--max-nodes".into(), "70000".into()], "max-nodes"),
+        (vec!["--goal-radius".into(), "0".into()], "goal-radius"),
+    ];
+    for (extra, needle) in cases {
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        let (code, _, err) = run(&out, &extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+    }
+    // A map of another size, a missing map, a blocked start: named with the line.
+    let map_dir = root().join("fixtures/lattices");
+    for (text, needle) in [
+        ("version 1\n0\tgen-72-r55-s7.map\t70\t72\t1\t1\t2\t2\t1.0\n", "line 2"),
+        ("version 1\n0\tnowhere.map\t72\t72\t1\t1\t2\t2\t1.0\n", "nowhere.map"),
+        ("version 1\n0\tblocked.map\t8\t8\t1\t1\t2\t2\t1.0\n", "blocked"),
+        ("version 2\n", "version"),
+    ] {
+        std::fs::write(&bad, text).unwrap();
+        let (code, _, err) =
+            qrrt(&["scen", bad.to_str().unwrap(), "--map-dir", map_dir.to_str().unwrap(), "--out", dir]);
+        assert_eq!(code, 2, "{text:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{text:?}: {err}");
+    }
+}
+
+/// The log the project writes goes through OMPL's own `ompl_benchmark_statistics` (the
+/// `ompl` wheel from PyPI, in a virtual environment `tools/python-venv` makes) into the SQLite
+/// database Planner Arena opens; the runs read back match results.json.
+#[test]
+fn ompl_benchmark_statistics_reads_the_log() {
+    let venv = root().join("target/venv/ompl");
+    let made = Command::new(root().join("tools/python-venv")).arg(&venv).arg("ompl==2.0.1").output();
+    let python = match made {
+        Ok(o) if o.status.success() => String::from_utf8_lossy(&o.stdout).trim().to_string(),
+        Ok(o) => {
+            eprintln!(
+                "SKIP ompl_benchmark_statistics_reads_the_log: cannot install the ompl wheel: {}",
+                String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("")
+            );
+            return;
+        }
+        Err(e) => {
+            eprintln!("SKIP ompl_benchmark_statistics_reads_the_log: cannot run tools/python-venv: {e}");
+            return;
+        }
+    };
+    let dir = tmp("ompl");
+    let log = dir.join("qrrt.log");
+    let (code, out, err) = run(&dir, &["--ompl-log", log.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote OMPL benchmark log"), "{out}");
+    let db = dir.join("benchmark.db");
+    let _ = std::fs::remove_file(&db);
+    let script = Path::new(&python).with_file_name("ompl_benchmark_statistics");
+    let st =
+        Command::new(&script).arg("-d").arg(&db).arg(&log).output().expect("run ompl_benchmark_statistics");
+    assert!(
+        st.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&st.stdout),
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let query = "import sqlite3, json, sys\n\
+        c = sqlite3.connect(sys.argv[1])\n\
+        e = c.execute('select name, runcount, max_nodes, goal_radius from experiments').fetchall()\n\
+        r = c.execute('select p.name, count(*), sum(r.solved), sum(r.oracle_calls), sum(r.nodes), \
+        sum(r.status = 0) from runs r join plannerConfigs p on p.id = r.plannerid group by p.name order by p.name').fetchall()\n\
+        best = c.execute('select count(*) from bestPlannerConfigs').fetchone()[0]\n\
+        print(json.dumps({'experiments': e, 'runs': r, 'best': best}))\n";
+    let q = Command::new(&python).arg("-c").arg(query).arg(&db).output().unwrap();
+    assert!(q.status.success(), "{}", String::from_utf8_lossy(&q.stderr));
+    let got: serde_json::Value = serde_json::from_slice(&q.stdout).unwrap();
+    assert_eq!(got["experiments"][0][0], "qrrt-scen-gen-72-r55-s7");
+    assert_eq!(got["experiments"][0][1], 30);
+    assert_eq!(got["experiments"][0][2], 1024);
+    assert_eq!(got["best"], 2);
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
+    for row in got["runs"].as_array().unwrap() {
+        let name = row[0].as_str().unwrap();
+        let mine: Vec<&serde_json::Value> =
+            results.as_array().unwrap().iter().filter(|r| r["planner"] == name).collect();
+        let sum = |k: &str| mine.iter().map(|r| r[k].as_u64().unwrap()).sum::<u64>();
+        assert_eq!(row[1].as_u64().unwrap(), mine.len() as u64, "{name} runs");
+        assert_eq!(row[2].as_u64().unwrap(), mine.iter().filter(|r| r["solved"] == true).count() as u64);
+        assert_eq!(row[3].as_u64().unwrap(), sum("oracle_calls"), "{name} oracle calls");
+        assert_eq!(row[4].as_u64().unwrap(), sum("nodes"), "{name} nodes");
+        assert_eq!(
+            row[5].as_u64().unwrap(),
+            mine.iter().filter(|r| r["status"] == "complete").count() as u64
+        );
+    }
+}
