@@ -108,18 +108,22 @@ fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
             return Err(format!("the index and the scan disagree at M = {m}"));
         }
     }
-    let fit = |pick: fn(&(f64, f64, f64)) -> f64| {
-        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.0.ln(), pick(r).ln())).collect();
+    let fit = |pick: fn(&(f64, f64, f64)) -> f64, from: f64| {
+        let pts: Vec<(f64, f64)> =
+            rows.iter().filter(|r| r.0 >= from).map(|r| (r.0.ln(), pick(r).ln())).collect();
         let n = pts.len() as f64;
         let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
         let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
         let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
         sxy / sxx
     };
+    let from = qrrt_kernel::planner::tree::INDEX_FROM as f64;
     emitln(&format!(
-        "  growth exponent (log-log fit of time per query against M): scan {:.2}, index {:.2}",
-        fit(|r| r.1),
-        fit(|r| r.2)
+        "  growth exponent (log-log fit of time per query against M): scan {:.2}, index {:.2} \
+         (index from M = {from}, where it takes over from the scan: {:.2})",
+        fit(|r| r.1, 0.0),
+        fit(|r| r.2, 0.0),
+        fit(|r| r.2, from)
     ))
 }
 

@@ -21,8 +21,11 @@ const NONE: u32 = u32::MAX;
 /// (one per node).
 #[derive(Debug)]
 pub struct BucketIndex<'a> {
+    /// Bucket heads; the first `cols * rows` are in use.
     heads: &'a mut [u32],
     next: &'a mut [u32],
+    width: u32,
+    height: u32,
     side: u32,
     cols: u32,
     rows: u32,
@@ -45,9 +48,9 @@ impl<'a> BucketIndex<'a> {
     }
 
     /// An empty index over a `width x height` lattice with `side`-cell buckets. `heads` needs
-    /// [`BucketIndex::buckets_for`] entries; `next` one per node the tree can hold (both are
-    /// checked: [`TreeError::OutputTooShort`] when too short, [`TreeError::BadCapacity`] for a
-    /// zero size).
+    /// [`BucketIndex::buckets_for`] entries (more let [`BucketIndex::rebuild`] use finer
+    /// buckets later); `next` one per node the tree can hold. Too short is
+    /// [`TreeError::OutputTooShort`], a zero size [`TreeError::BadCapacity`].
     pub fn new(
         width: u32,
         height: u32,
@@ -58,17 +61,57 @@ impl<'a> BucketIndex<'a> {
         if width == 0 || height == 0 || side == 0 {
             return Err(TreeError::BadCapacity);
         }
-        let (cols, rows) = (width.div_ceil(side), height.div_ceil(side));
         let need = Self::buckets_for(width, height, side);
-        let have = heads.len();
-        let heads = heads.get_mut(..need).ok_or(TreeError::OutputTooShort { need, have })?;
-        heads.fill(NONE);
-        Ok(BucketIndex { heads, next, side, cols, rows })
+        if heads.len() < need {
+            return Err(TreeError::OutputTooShort { need, have: heads.len() });
+        }
+        let mut ix = BucketIndex { heads, next, width, height, side, cols: 1, rows: 1 };
+        ix.regrid(side);
+        Ok(ix)
     }
 
-    /// Buckets in the grid.
+    /// Use `side`-cell buckets (or the finest coarser side the lent heads hold) and empty
+    /// them.
+    fn regrid(&mut self, side: u32) {
+        let mut side = side.max(1);
+        // A side of max(W, H) needs 1 bucket, which `new` checked the heads hold, so this
+        // stops within max(W, H) steps.
+        let top = self.width.max(self.height);
+        while side < top && Self::buckets_for(self.width, self.height, side) > self.heads.len() {
+            side += 1;
+        }
+        self.side = side;
+        self.cols = self.width.div_ceil(side);
+        self.rows = self.height.div_ceil(side);
+        let used = self.buckets();
+        if let Some(h) = self.heads.get_mut(..used) {
+            h.fill(NONE);
+        }
+    }
+
+    /// Re-bucket `nodes` (node `i` at index `i`) into `side`-cell buckets, for a tree that has
+    /// grown: [`BucketIndex::side_for`] its current size keeps about two nodes per bucket.
+    pub fn rebuild(&mut self, side: u32, nodes: &[Point]) -> Result<(), TreeError> {
+        self.regrid(side);
+        for (i, &n) in nodes.iter().enumerate() {
+            self.insert(i as u16, n)?;
+        }
+        Ok(())
+    }
+
+    /// The lattice size `(W, H)` the index covers.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// The bucket side in cells.
+    pub fn side(&self) -> u32 {
+        self.side
+    }
+
+    /// Buckets in use.
     pub fn buckets(&self) -> usize {
-        self.heads.len()
+        self.cols as usize * self.rows as usize
     }
 
     /// Node capacity (links lent).
@@ -91,7 +134,10 @@ impl<'a> BucketIndex<'a> {
 
     /// Remove every node (the buckets stay).
     pub fn clear(&mut self) {
-        self.heads.fill(NONE);
+        let used = self.buckets();
+        if let Some(h) = self.heads.get_mut(..used) {
+            h.fill(NONE);
+        }
     }
 
     /// Record node `index` at `p`. [`TreeError::Full`] when `index` is over the links lent.

@@ -202,62 +202,57 @@ impl<const M: usize> TreeStore for Tree<M> {
     }
 }
 
-/// Trees smaller than this use the linear scan even with an index (a few nodes in many empty
-/// buckets are faster to scan than to find). See [`LentTree::index_from`].
+/// Trees smaller than this use the linear scan even with an index (a scan of a few nodes is
+/// faster than a bucket search; `qrrt bench nearest` measured the crossover between 64 and
+/// 256 nodes at two nodes per bucket).
 pub const INDEX_FROM: usize = 128;
 
 /// A tree in caller-lent slices (up to 65,536 nodes), with an optional [`BucketIndex`].
+///
+/// The index is built when the tree reaches [`INDEX_FROM`] nodes and rebuilt each time the
+/// tree doubles, with buckets sized for about two nodes each ([`BucketIndex::side_for`]), so a
+/// query visits a few buckets whatever the tree's capacity; the rebuilds cost `O(1)` per node
+/// amortised.
 #[derive(Debug)]
 pub struct LentTree<'a> {
     nodes: &'a mut [Point],
     parents: &'a mut [u16],
     len: usize,
     index: Option<BucketIndex<'a>>,
-    index_from: usize,
+    /// The tree size at which the index is (re)built next.
+    rebuild_at: usize,
 }
 
 impl<'a> LentTree<'a> {
     /// A tree holding only `root`, in `nodes` and `parents` (capacity: the shorter, at most
     /// 65,536; 0 is [`TreeError::BadCapacity`]). With `index`, whose links must cover the
-    /// capacity, nearest-parent queries go through it once the tree has
-    /// [`LentTree::index_from`] nodes.
+    /// capacity, nearest-parent queries go through it from [`INDEX_FROM`] nodes on.
     pub fn new(
         root: Point,
         nodes: &'a mut [Point],
         parents: &'a mut [u16],
-        mut index: Option<BucketIndex<'a>>,
+        index: Option<BucketIndex<'a>>,
     ) -> Result<Self, TreeError> {
         let cap = nodes.len().min(parents.len());
         if cap == 0 || cap > 1 << 16 {
             return Err(TreeError::BadCapacity);
         }
-        if let Some(ix) = index.as_mut() {
+        if let Some(ix) = index.as_ref() {
             if ix.capacity() < cap {
                 return Err(TreeError::OutputTooShort { need: cap, have: ix.capacity() });
             }
-            ix.clear();
-            ix.insert(0, root)?;
         }
         let (Some(n0), Some(p0)) = (nodes.first_mut(), parents.first_mut()) else {
             return Err(TreeError::BadCapacity);
         };
         *n0 = root;
         *p0 = 0;
-        let index_from = index.as_ref().map_or(usize::MAX, |ix| Self::crossover(ix.buckets()));
-        Ok(LentTree { nodes, parents, len: 1, index, index_from })
+        Ok(LentTree { nodes, parents, len: 1, index, rebuild_at: INDEX_FROM })
     }
 
-    /// The tree size from which the index answers nearest-parent queries: [`INDEX_FROM`], or
-    /// `sqrt(8 B)` for an index of `B` buckets if larger. A query in a tree of `len` nodes
-    /// visits about `B / len` buckets, a scan `len` nodes; `qrrt bench nearest` measured the
-    /// crossover between 256 and 1,024 nodes for `B = 32,768`, where `sqrt(8 B) = 512`.
-    pub fn index_from(&self) -> usize {
-        self.index_from
-    }
-
-    fn crossover(buckets: usize) -> usize {
-        let root = crate::math::exact::sqrt(8.0 * buckets as f32) as usize;
-        root.max(INDEX_FROM)
+    /// Whether nearest-parent queries go through the index now.
+    pub fn indexed(&self) -> bool {
+        self.index.is_some() && self.len >= INDEX_FROM
     }
 }
 
@@ -287,16 +282,23 @@ impl TreeStore for LentTree<'_> {
         };
         *n = node;
         *p = parent;
-        if let Some(ix) = self.index.as_mut() {
-            ix.insert(index, node)?;
-        }
         self.len += 1;
+        if let Some(ix) = self.index.as_mut() {
+            let nodes = self.nodes.get(..self.len).unwrap_or(&[]);
+            if self.len >= self.rebuild_at {
+                let (w, h) = ix.size();
+                ix.rebuild(BucketIndex::side_for(w, h, self.len), nodes)?;
+                self.rebuild_at = self.len.saturating_mul(2);
+            } else if self.len > INDEX_FROM {
+                ix.insert(index, node)?;
+            }
+        }
         Ok(index)
     }
 
     fn nearest(&self, p: Point, metric: Metric) -> u16 {
         match &self.index {
-            Some(ix) if self.len >= self.index_from => ix.nearest(self.nodes(), p, metric),
+            Some(ix) if self.len >= INDEX_FROM => ix.nearest(self.nodes(), p, metric),
             _ => linear_nearest(self.nodes(), p, metric),
         }
     }
