@@ -406,12 +406,24 @@ pub fn plot(
             let lo = 10f64.powf(lo.log10().floor());
             let hi = 10f64.powf(hi.log10().ceil()).max(lo * 10.0);
             let mut chart = builder.build_cartesian_2d(x_range.clone(), (lo..hi).log_scale()).map_err(e)?;
-            chart.configure_mesh().x_desc("bucket (optimal length / 4)").y_desc(y_desc).draw().map_err(e)?;
-            draw_lines(&mut chart, &pts, &names, log, value)
+            chart
+                .configure_mesh()
+                .x_desc("bucket (optimal length / 4)")
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_desc(y_desc)
+                .draw()
+                .map_err(e)?;
+            draw_lines(&mut chart, &pts, &names, log, value, SeriesLabelPosition::UpperLeft)
         } else {
             let mut chart = builder.build_cartesian_2d(x_range.clone(), 0.0..(hi * 1.05)).map_err(e)?;
-            chart.configure_mesh().x_desc("bucket (optimal length / 4)").y_desc(y_desc).draw().map_err(e)?;
-            draw_lines(&mut chart, &pts, &names, log, value)
+            chart
+                .configure_mesh()
+                .x_desc("bucket (optimal length / 4)")
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_desc(y_desc)
+                .draw()
+                .map_err(e)?;
+            draw_lines(&mut chart, &pts, &names, log, value, SeriesLabelPosition::LowerLeft)
         }
     })
 }
@@ -423,6 +435,7 @@ fn draw_lines<'a, Y>(
     names: &[&str],
     log: bool,
     value: fn(&BucketRow) -> f64,
+    legend: SeriesLabelPosition,
 ) -> Result<(), String>
 where
     Y: Ranged<ValueType = f64>,
@@ -445,7 +458,7 @@ where
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
