@@ -124,7 +124,7 @@ pub fn grover(
         marked,
         iterations: k,
         p_theory: if marked == 0 { 0.0 } else { refq::grover_probability(n as f64, marked as f64, k) },
-        p_statevector: (f64::from(p) / f64::from(norm)).min(1.0),
+        p_statevector: f64::from(p),
         norm,
         success_frequency: if shots == 0 { 0.0 } else { hits as f64 / shots as f64 },
         shots,

@@ -70,6 +70,32 @@ fn state_vector_matches_closed_form_and_two_amplitude_model() {
     assert!(worst_two <= 1e-9);
 }
 
+/// The long run: n = 20, m = 1, the optimal k = 804 iterates. The f32 norm drifts over so many
+/// iterates; `probability` divides it out, so P stays within 1e-5 of sin^2((2k+1)theta) and
+/// never exceeds 1 (README: n = 24 measured with `qrrt grover`).
+#[test]
+fn long_runs_keep_p_within_1e_5_and_at_most_1() {
+    let n = 20u32;
+    let big = 1usize << n;
+    for m in [1usize, 3] {
+        let mut words = vec![0u32; words_for(big)];
+        let set = mark(&mut words, big, m);
+        let mut buf = vec![Amp::new(0.0, 0.0); big];
+        let mut sv = StateVector::new(&mut buf, n).unwrap();
+        let k = theory::i_max(big as f32, m as f32).unwrap();
+        sv.grover(&set, k).unwrap();
+        let p = sv.probability(&set).unwrap();
+        let exact = refq::grover_probability(big as f64, m as f64, k);
+        eprintln!(
+            "n={n} m={m} k={k}: P = {p}, exact {exact}, |dP| = {:.2e}, norm {}",
+            (f64::from(p) - exact).abs(),
+            sv.norm_sqr()
+        );
+        assert!(p <= 1.0, "P = {p} > 1");
+        assert!((f64::from(p) - exact).abs() <= 1e-5, "n={n} m={m} k={k}: {p} vs {exact}");
+    }
+}
+
 #[test]
 fn state_vector_matches_naive_f64_state_vector() {
     let n = 9u32;

@@ -299,22 +299,35 @@ impl<'a> StateVector<'a> {
         Ok(())
     }
 
-    /// Probability of measuring a marked entry, `sum_{i marked} |a_i|^2`.
+    /// Probability of measuring a marked entry under the Born rule:
+    /// `sum_{i marked} |a_i|^2 / sum_i |a_i|^2`, the distribution [`StateVector::measure`]
+    /// samples. Dividing by the norm removes the `f32` iterate's drift of the norm (1.0000517
+    /// after the optimal 3216 iterates at n = 24), and the result is never above 1: the
+    /// marked and unmarked sums are both non-negative and the division rounds monotonically.
+    /// A zero state is [`QaaError::ZeroState`].
     pub fn probability(&self, marked: &MarkedSet<'_>) -> Result<f32, QaaError> {
         self.check(marked)?;
-        let mut c = Cascade::new();
+        let (mut hit, mut miss) = (Cascade::new(), Cascade::new());
         for (block, words) in self.amps.chunks(BLOCK).zip(marked.words().chunks(BLOCK / 32)) {
-            let mut s = 0.0f32;
+            let (mut h, mut m) = (0.0f32, 0.0f32);
             for (chunk, &w) in block.chunks(32).zip(words) {
                 for (j, a) in chunk.iter().enumerate() {
                     if (w >> j) & 1 == 1 {
-                        s += a.norm_sqr();
+                        h += a.norm_sqr();
+                    } else {
+                        m += a.norm_sqr();
                     }
                 }
             }
-            c.push(Amp::new(s, 0.0));
+            hit.push(Amp::new(h, 0.0));
+            miss.push(Amp::new(m, 0.0));
         }
-        Ok(c.total().re)
+        let (h, m) = (hit.total().re, miss.total().re);
+        let total = h + m;
+        if total.is_nan() || total <= 0.0 {
+            return Err(QaaError::ZeroState);
+        }
+        Ok(h / total)
     }
 
     /// Total probability `sum_i |a_i|^2` (1 up to rounding).
