@@ -10,7 +10,7 @@ use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
 use qrrt_kernel::planner::qrrt::{self, QrrtBuffers, QrrtConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
 use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
-use qrrt_kernel::planner::{Budget, Goal, Metric, PlanStats, Sampling, Tree};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanStats, Sampling, Tree, TreeStore};
 use qrrt_kernel::quantum::words_for;
 use qrrt_kernel::{Point, Rng};
 

@@ -40,6 +40,13 @@ enum BenchCommand {
         #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
         batch: u32,
     },
+    /// Run one fixed workload once and print its result (for `bench/instructions/run`, which
+    /// counts its instructions under valgrind's callgrind: only the `instr_*` function).
+    Workload {
+        /// Which workload.
+        #[arg(value_enum)]
+        name: WorkloadArg,
+    },
     /// Nearest-parent query time against tree size: the bucket index versus the linear scan
     /// (the baseline), on a square map, trees of uniform random nodes growing in buffers for
     /// 65,536 nodes.
@@ -56,8 +63,147 @@ enum BenchCommand {
     },
 }
 
+/// The fixed workloads `bench/instructions/run` counts under callgrind.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum WorkloadArg {
+    /// One q-RRT case at the paper's configuration (L = 72, r = 0.55, M = 11, n = 9,
+    /// `reference` rule).
+    QrrtPaper,
+    /// One classical RRT case on the same lattice (M = 11).
+    Rrt,
+    /// 1,000 oracle queries on the same lattice (half of them near their parent).
+    #[value(name = "oracle-1000")]
+    Oracle1000,
+    /// Four Grover iterates at n = 16, m = 5, from W|0>.
+    #[value(name = "grover-16")]
+    Grover16,
+}
+
 /// Tree sizes of `bench nearest`: 16, 64, ..., 65,536.
 const NEAREST_SIZES: [usize; 7] = [16, 64, 256, 1024, 4096, 16384, 65536];
+
+mod instr {
+    //! The counted workloads: each `instr_*` function is the whole measured work (setup is
+    //! outside it), not inlined, so callgrind's `--toggle-collect=*instr_*` counts it alone.
+    use qrrt_harness::experiment::make_case;
+    use qrrt_harness::maps::HostLattice;
+    use qrrt_kernel::grid::sample::uniform_point;
+    use qrrt_kernel::grid::Grid;
+    use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
+    use qrrt_kernel::planner::qrrt::{self, QrrtBuffers, QrrtConfig};
+    use qrrt_kernel::planner::rrt::{self, RrtConfig};
+    use qrrt_kernel::planner::rules::Environment;
+    use qrrt_kernel::planner::{PlanStats, Tree};
+    use qrrt_kernel::quantum::{words_for, Amp, MarkedSet, StateVector};
+    use qrrt_kernel::{Point, Rng};
+
+    /// The paper's lattice and start (seed 7).
+    pub fn case() -> Result<(HostLattice, Point), String> {
+        make_case(72, 0.55, 7)
+    }
+
+    #[inline(never)]
+    pub fn instr_qrrt_paper(lattice: &HostLattice, start: Point) -> Result<PlanStats, String> {
+        let env = Environment { concentration: 0.55, length: 72.0 };
+        let cfg = QrrtConfig::paper(env);
+        let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
+        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+        let mut tree = Tree::<11>::new(start).map_err(|e| e.to_string())?;
+        qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(8))
+            .map_err(|e| e.to_string())
+    }
+
+    #[inline(never)]
+    pub fn instr_rrt(lattice: &HostLattice, start: Point) -> Result<PlanStats, String> {
+        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+        let mut tree = Tree::<11>::new(start).map_err(|e| e.to_string())?;
+        rrt::plan(&mut oracle, &RrtConfig::paper(), &mut tree, &mut Rng::seed_from_u64(9))
+            .map_err(|e| e.to_string())
+    }
+
+    /// 1,000 (parent, target) pairs: parents at free-cell centres, targets uniform or within
+    /// 3 cells.
+    pub fn pairs(lattice: &HostLattice) -> Vec<(Point, Point)> {
+        let mut rng = Rng::seed_from_u64(10);
+        let (w, h) = (lattice.width(), lattice.height());
+        let mut out = Vec::with_capacity(1000);
+        for i in 0..100_000u32 {
+            if out.len() == 1000 {
+                break;
+            }
+            let p = uniform_point(w, h, &mut rng);
+            let (cx, cy) = (p.x as i64, p.y as i64);
+            if !lattice.is_free(cx, cy) {
+                continue;
+            }
+            let t = if i % 2 == 0 {
+                uniform_point(w, h, &mut rng)
+            } else {
+                let d = uniform_point(6, 6, &mut rng);
+                Point::new(
+                    (p.x + d.x - 3.0).clamp(0.0, w as f32 - 0.01),
+                    (p.y + d.y - 3.0).clamp(0.0, h as f32 - 0.01),
+                )
+            };
+            out.push((p, t));
+        }
+        out
+    }
+
+    #[inline(never)]
+    pub fn instr_oracle_1000(lattice: &HostLattice, pairs: &[(Point, Point)]) -> Result<usize, String> {
+        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+        let mut rng = Rng::seed_from_u64(11);
+        let mut yes = 0;
+        for &(p, t) in pairs {
+            yes += usize::from(oracle.reachable(p, t, &mut rng).map_err(|e| e.to_string())?);
+        }
+        Ok(yes)
+    }
+
+    #[inline(never)]
+    pub fn instr_grover_16(buf: &mut [Amp], words: &mut [u32]) -> Result<f32, String> {
+        let n = 1usize << 16;
+        let mut set = MarkedSet::new(words, n).map_err(|e| e.to_string())?;
+        for i in 0..5 {
+            set.insert((i * 9973) % n).map_err(|e| e.to_string())?;
+        }
+        let mut sv = StateVector::new(buf, 16).map_err(|e| e.to_string())?;
+        sv.grover(&set, 4).map_err(|e| e.to_string())?;
+        sv.probability(&set).map_err(|e| e.to_string())
+    }
+}
+
+fn bench_workload(name: WorkloadArg) -> Result<(), String> {
+    let (lattice, start) = instr::case()?;
+    let line = match name {
+        WorkloadArg::QrrtPaper => {
+            let s = instr::instr_qrrt_paper(&lattice, start)?;
+            format!(
+                "qrrt-paper oracle_calls {} evaluations {} databases {}",
+                s.oracle_calls, s.oracle_evaluations, s.databases
+            )
+        }
+        WorkloadArg::Rrt => {
+            let s = instr::instr_rrt(&lattice, start)?;
+            format!("rrt oracle_calls {} samples {}", s.oracle_calls, s.samples)
+        }
+        WorkloadArg::Oracle1000 => {
+            let pairs = instr::pairs(&lattice);
+            format!(
+                "oracle-1000 pairs {} reachable {}",
+                pairs.len(),
+                instr::instr_oracle_1000(&lattice, &pairs)?
+            )
+        }
+        WorkloadArg::Grover16 => {
+            let mut buf = vec![qrrt_kernel::quantum::Amp::new(0.0, 0.0); 1 << 16];
+            let mut words = vec![0u32; qrrt_kernel::quantum::words_for(1 << 16)];
+            format!("grover-16 iterates 4 p {}", instr::instr_grover_16(&mut buf, &mut words)?)
+        }
+    };
+    emitln(&line)
+}
 
 fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
     use qrrt_kernel::grid::sample::uniform_point;
@@ -197,6 +343,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         BenchCommand::Plan { cases, r, seed } => bench_plan(cases as usize, r, seed)?,
         BenchCommand::Grover { qubits, reps, batch } => bench_grover(qubits, reps as usize, batch)?,
         BenchCommand::Nearest { side, queries, seed } => bench_nearest(side, queries as usize, seed)?,
+        BenchCommand::Workload { name } => bench_workload(name)?,
     }
     Ok(ExitCode::SUCCESS)
 }

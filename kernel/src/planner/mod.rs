@@ -58,7 +58,9 @@ pub struct Budget {
     pub databases: u64,
     /// Samples (classical RRT).
     pub samples: u64,
-    /// Oracle calls (all planners; SPEC 3 accounting).
+    /// Oracle calls (all planners; SPEC 3 accounting). Checked before each unit of work, so
+    /// a run can end one unit over it: one database's calls, or one sample plus the goal
+    /// attempt it triggers.
     pub oracle_calls: u64,
 }
 
