@@ -8,6 +8,7 @@ pub mod advantage;
 pub mod agreement;
 pub mod experiment;
 pub mod fixtures;
+pub mod growth;
 pub mod limits;
 pub mod maps;
 pub mod output;

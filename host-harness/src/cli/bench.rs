@@ -40,6 +40,16 @@ enum BenchCommand {
         #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
         batch: u32,
     },
+    /// Cost against each dimension of the work (n, L, M, and Grover's N) with fitted
+    /// exponents and R², and log-log plots in --out.
+    Growth {
+        /// Small ranges and one case per point (a check of the machinery, about 10 s).
+        #[arg(long)]
+        quick: bool,
+        /// Output folder for growth.json, growth.txt and the plots.
+        #[arg(long, default_value = "out/growth")]
+        out: std::path::PathBuf,
+    },
     /// Run one fixed workload once and print its result (for `bench/instructions/run`, which
     /// counts its instructions under valgrind's callgrind: only the `instr_*` function).
     Workload {
@@ -172,6 +182,34 @@ mod instr {
         sv.grover(&set, 4).map_err(|e| e.to_string())?;
         sv.probability(&set).map_err(|e| e.to_string())
     }
+}
+
+fn bench_growth(quick: bool, out: &std::path::Path) -> Result<(), String> {
+    use qrrt_harness::growth;
+    let cfg = if quick { growth::GrowthConfig::quick() } else { growth::GrowthConfig::full() };
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let points = cfg.qubits.len() + cfg.sides.len() + cfg.nodes.len() + cfg.grover_qubits.len();
+    let bar = super::args::progress(points as u64, "growth");
+    let t = std::time::Instant::now();
+    let series = growth::run(&cfg, &|label| {
+        bar.set_message(format!("growth: {label}"));
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    let series = series?;
+    let table = growth::table(&series);
+    let head = format!(
+        "cost growth, one thread ({:.1} s): L = 72, r = 0.55, M = 11, n = 9, reference rule unless varied; \
+         medians of {} cases (2 at n >= 18 and M > 1000)\n",
+        t.elapsed().as_secs_f64(),
+        cfg.cases
+    );
+    emitln(&format!("{head}{table}"))?;
+    super::write_file(&out.join("growth.txt"), format!("{head}{table}").as_bytes())?;
+    let json = serde_json::to_string_pretty(&series).map_err(|e| e.to_string())?;
+    super::write_file(&out.join("growth.json"), json.as_bytes())?;
+    let files = growth::plot(&series, out)?;
+    emitln(&format!("wrote {}/growth.txt, growth.json, {}", out.display(), files.join(", ")))
 }
 
 fn bench_workload(name: WorkloadArg) -> Result<(), String> {
@@ -344,6 +382,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
         BenchCommand::Grover { qubits, reps, batch } => bench_grover(qubits, reps as usize, batch)?,
         BenchCommand::Nearest { side, queries, seed } => bench_nearest(side, queries as usize, seed)?,
         BenchCommand::Workload { name } => bench_workload(name)?,
+        BenchCommand::Growth { quick, out } => bench_growth(quick, &out)?,
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,170 @@
+//! criterion benches of the kernel's hot paths (`cargo bench -p qrrt-harness --bench kernel`).
+//! End-to-end runs stay in `qrrt bench`; these time one operation each.
+
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
+use qrrt_harness::experiment::make_case;
+use qrrt_harness::maps;
+use qrrt_harness::trees::TreeBuffers;
+use qrrt_kernel::grid::sample::uniform_point;
+use qrrt_kernel::grid::Grid;
+use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
+use qrrt_kernel::planner::qrrt::{self, QrrtBuffers, QrrtConfig};
+use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::rules::Environment;
+use qrrt_kernel::planner::{candidate, Metric, Sampling, Tree, TreeStore};
+use qrrt_kernel::quantum::{words_for, Amp, BornSampler, MarkedSet, StateVector};
+use qrrt_kernel::{Point, Rng};
+
+fn oracle(c: &mut Criterion) {
+    let (lattice, _) = make_case(72, 0.55, 7).unwrap();
+    let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+    let mut rng = Rng::seed_from_u64(1);
+    // A free cell and targets 0.4 and 30 cells away (short and long curves).
+    let p = (0..lattice.cells())
+        .find(|&i| lattice.is_free_index(i))
+        .map(|i| Point::new((i % 72) as f32 + 0.5, (i / 72) as f32 + 0.5))
+        .unwrap();
+    let short = Point::new((p.x + 0.4).min(71.9), p.y);
+    let long = Point::new((p.x + 30.0).min(71.9), (p.y + 30.0).min(71.9));
+    c.bench_function("oracle query, short (0.4 cells)", |b| {
+        b.iter(|| o.reachable(black_box(p), short, &mut rng))
+    });
+    c.bench_function("oracle query, long (30 cells diagonal)", |b| {
+        b.iter(|| o.reachable(black_box(p), long, &mut rng))
+    });
+}
+
+fn nearest(c: &mut Criterion) {
+    for m in [11usize, 1024, 65_536] {
+        let mut rng = Rng::seed_from_u64(2);
+        let mut buffers = TreeBuffers::new(m, 1024, 1024);
+        let mut tree = buffers.tree(uniform_point(1024, 1024, &mut rng)).unwrap();
+        for i in 1..m {
+            tree.push(uniform_point(1024, 1024, &mut rng), (i / 2) as u16).unwrap();
+        }
+        let qs: Vec<Point> = (0..1024).map(|_| uniform_point(1024, 1024, &mut rng)).collect();
+        let mut i = 0;
+        c.bench_function(&format!("nearest parent, M = {m} (1024 x 1024 map)"), |b| {
+            b.iter(|| {
+                i = (i + 1) & 1023;
+                tree.nearest(black_box(qs[i]), Metric::L2)
+            })
+        });
+    }
+}
+
+fn database_fill(c: &mut Criterion) {
+    // The paper's configuration: a 2^9 database of (candidate, nearest node) on L = 72,
+    // r = 0.55, from an 11-node tree, each entry evaluated once (Algorithm 2 lines 3-8).
+    let (lattice, start) = make_case(72, 0.55, 7).unwrap();
+    let mut tree = Tree::<11>::new(start).unwrap();
+    let mut rng = Rng::seed_from_u64(3);
+    while tree.len() < 11 {
+        let p = uniform_point(72, 72, &mut rng);
+        if lattice.is_free(p.x as i64, p.y as i64) {
+            tree.push(p, 0).unwrap();
+        }
+    }
+    let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+    c.bench_function("database fill, n = 9 (512 candidates + evaluations)", |b| {
+        b.iter(|| {
+            let mut marked = 0;
+            for _ in 0..512 {
+                let (t, parent) = candidate(&tree, Metric::L2, Sampling::Uniform, 72, 72, &mut rng);
+                let from = tree.nodes()[usize::from(parent)];
+                marked += usize::from(o.reachable(from, t, &mut rng).unwrap());
+            }
+            marked
+        })
+    });
+}
+
+fn grover(c: &mut Criterion) {
+    for n in [10u32, 16, 20] {
+        let big = 1usize << n;
+        let mut words = vec![0u32; words_for(big)];
+        let mut set = MarkedSet::new(&mut words, big).unwrap();
+        for i in 0..5 {
+            set.insert((i * 7919) % big).unwrap();
+        }
+        let mut buf = vec![Amp::new(0.0, 0.0); big];
+        let mut sv = StateVector::new(&mut buf, n).unwrap();
+        sv.grover(&set, 1).unwrap();
+        // An iterate on an arbitrary (non-uniform) state: the signed sum is one extra pass.
+        c.bench_function(&format!("grover iterate, n = {n}"), |b| b.iter(|| sv.grover(&set, 1).unwrap()));
+    }
+}
+
+fn born(c: &mut Criterion) {
+    let n = 16u32;
+    let big = 1usize << n;
+    let mut words = vec![0u32; words_for(big)];
+    let mut set = MarkedSet::new(&mut words, big).unwrap();
+    set.insert(123).unwrap();
+    let mut buf = vec![Amp::new(0.0, 0.0); big];
+    let mut sv = StateVector::new(&mut buf, n).unwrap();
+    sv.grover(&set, 50).unwrap();
+    let mut cum = vec![0.0f64; big];
+    let sampler = BornSampler::new(&sv, &mut cum).unwrap();
+    let mut rng = Rng::seed_from_u64(4);
+    c.bench_function("born sampling, one shot (n = 16, prepared)", |b| b.iter(|| sampler.sample(&mut rng)));
+    c.bench_function("born sampling, one measure() (n = 16, O(N))", |b| {
+        b.iter(|| sv.measure(&mut rng).unwrap())
+    });
+}
+
+fn parse(c: &mut Criterion) {
+    // den520d (256 x 257) from ../shared/maps, or the largest fixture when it is absent.
+    let path =
+        maps::shared_maps_dir().map(|d| d.join("den520d.map")).filter(|p| p.is_file()).unwrap_or_else(|| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/lattices/gen-72-r55-s7.map")
+        });
+    let bytes = std::fs::read(&path).unwrap();
+    let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    c.bench_function(&format!("parse {name}"), |b| b.iter(|| maps::parse(black_box(&bytes)).unwrap()));
+}
+
+fn planners(c: &mut Criterion) {
+    let (lattice, start) = make_case(72, 0.55, 7).unwrap();
+    let env = Environment { concentration: 0.55, length: 72.0 };
+    let mut seed = 0u64;
+    c.bench_function("q-RRT paper case (L = 72, r = 0.55, M = 11, n = 9, reference)", |b| {
+        b.iter_batched(
+            || {
+                seed += 1;
+                seed
+            },
+            |s| {
+                let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
+                let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+                let mut tree = Tree::<11>::new(start).unwrap();
+                qrrt::plan(
+                    &mut o,
+                    &QrrtConfig::paper(env),
+                    buffers.workspace(),
+                    &mut tree,
+                    &mut Rng::seed_from_u64(s),
+                )
+                .unwrap()
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    c.bench_function("RRT case (L = 72, r = 0.55, M = 11)", |b| {
+        b.iter_batched(
+            || {
+                seed += 1;
+                seed
+            },
+            |s| {
+                let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+                let mut tree = Tree::<11>::new(start).unwrap();
+                rrt::plan(&mut o, &RrtConfig::paper(), &mut tree, &mut Rng::seed_from_u64(s)).unwrap()
+            },
+            BatchSize::SmallInput,
+        )
+    });
+}
+
+criterion_group!(benches, oracle, nearest, database_fill, grover, born, parse, planners);
+criterion_main!(benches);
