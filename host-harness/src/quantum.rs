@@ -44,8 +44,8 @@ pub struct GroverReport {
     pub iterations: u32,
     /// Closed form `sin^2((2k+1) theta)` in `f64`.
     pub p_theory: f64,
-    /// The kernel's `f32` state vector: the marked probability over the state's norm (the
-    /// `f32` iterate drifts the norm by up to ~1e-4 at n = 24), at most 1.
+    /// The kernel's `f32` state vector: the Born probability of a marked entry (the marked
+    /// sum over the total, so the `f32` norm drift cancels), at most 1.
     pub p_statevector: f64,
     /// The state's total probability `sum |a_i|^2` as the `f32` state vector holds it.
     pub norm: f32,
@@ -61,6 +61,9 @@ pub struct GroverReport {
     pub oracle_evaluations: u64,
     /// Seed.
     pub seed: u64,
+    /// Wall time of the `k` iterates alone (from `W|0>`, without marking, allocation or
+    /// shots), in seconds: what `bench/aer` compares with Qiskit Aer. Differs between runs.
+    pub iterate_seconds: f64,
 }
 
 /// Run `qrrt grover`: `m` distinct marked entries drawn with the seed (Floyd sampling), `k`
@@ -105,7 +108,9 @@ pub fn grover(
     let mut state = StateVector::new(&mut buf, qubits).map_err(|e| e.to_string())?;
     const SHOT_CHUNK: u64 = 1 << 20;
     let total = u64::from(k) + shots.div_ceil(SHOT_CHUNK);
+    let t = std::time::Instant::now();
     state.grover_observed(&set, k, |j| progress(u64::from(j), total)).map_err(|e| e.to_string())?;
+    let iterate_seconds = t.elapsed().as_secs_f64();
     let p = state.probability(&set).map_err(|e| e.to_string())?;
     let norm = state.norm_sqr();
     let mut hits = 0u64;
@@ -125,6 +130,7 @@ pub fn grover(
         iterations: k,
         p_theory: if marked == 0 { 0.0 } else { refq::grover_probability(n as f64, marked as f64, k) },
         p_statevector: f64::from(p),
+        iterate_seconds,
         norm,
         success_frequency: if shots == 0 { 0.0 } else { hits as f64 / shots as f64 },
         shots,
