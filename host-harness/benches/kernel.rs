@@ -19,18 +19,22 @@ fn oracle(c: &mut Criterion) {
     let (lattice, _) = make_case(72, 0.55, 7).unwrap();
     let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
     let mut rng = Rng::seed_from_u64(1);
-    // A free cell and targets 0.4 and 30 cells away (short and long curves).
+    // A free cell and a target 0.4 cells away (a short curve).
     let p = (0..lattice.cells())
         .find(|&i| lattice.is_free_index(i))
         .map(|i| Point::new((i % 72) as f32 + 0.5, (i / 72) as f32 + 0.5))
         .unwrap();
     let short = Point::new((p.x + 0.4).min(71.9), p.y);
-    let long = Point::new((p.x + 30.0).min(71.9), (p.y + 30.0).min(71.9));
-    c.bench_function("oracle query, short (0.4 cells)", |b| {
+    c.bench_function("oracle query, short (0.4 cells, r = 0.55 lattice)", |b| {
         b.iter(|| o.reachable(black_box(p), short, &mut rng))
     });
-    c.bench_function("oracle query, long (30 cells diagonal)", |b| {
-        b.iter(|| o.reachable(black_box(p), long, &mut rng))
+    // A long reachable curve: corner to corner of an empty 72 x 72 map.
+    let empty = maps::lattice(72, 72).unwrap();
+    let mut o2 = LtiOracle::new(&empty, &LtiSystem::PAPER).unwrap();
+    let (a, z) = (Point::new(0.5, 0.5), Point::new(71.5, 71.5));
+    assert!(o2.reachable(a, z, &mut rng).unwrap());
+    c.bench_function("oracle query, long (corner to corner, empty 72 x 72)", |b| {
+        b.iter(|| o2.reachable(black_box(a), z, &mut rng))
     });
 }
 

@@ -255,14 +255,16 @@ pub fn run(cfg: &GrowthConfig, tick: &dyn Fn(&str)) -> Result<Vec<Series>, Strin
     out.push(series("RRT time per case vs L", "L", "seconds", "calls x query cost", tr));
     out.push(series("RRT oracle calls per case vs L", "L", "calls", "1/p, 0 if p does not depend on L", cr));
     // M: L = 72, n = 9.
-    let (mut tqm, mut trm) = (Vec::new(), Vec::new());
+    let (mut tqm, mut trm, mut cqm, mut crm) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for &m in &cfg.nodes {
         tick(&format!("M = {m}"));
-        let (t, _, _) =
+        let (t, _, c) =
             cases(72, r, m, Some(9), cfg.cases.min(if m > 1000 { 2 } else { cfg.cases }), cfg.seed)?;
-        let (t2, _, _) = cases(72, r, m, None, cfg.cases, cfg.seed)?;
+        let (t2, _, c2) = cases(72, r, m, None, cfg.cases, cfg.seed)?;
         tqm.push(GrowthPoint { x: m as f64, y: t });
         trm.push(GrowthPoint { x: m as f64, y: t2 });
+        cqm.push(GrowthPoint { x: m as f64, y: c });
+        crm.push(GrowthPoint { x: m as f64, y: c2 });
     }
     out.push(series(
         "q-RRT time per case vs M",
@@ -272,6 +274,20 @@ pub fn run(cfg: &GrowthConfig, tick: &dyn Fn(&str)) -> Result<Vec<Series>, Strin
         tqm,
     ));
     out.push(series("RRT time per case vs M", "M", "seconds", "1", trm));
+    out.push(series(
+        "q-RRT oracle calls per case vs M",
+        "M",
+        "calls",
+        "1 if the reachable share stays put",
+        cqm,
+    ));
+    out.push(series(
+        "RRT oracle calls per case vs M",
+        "M",
+        "calls",
+        "1 if the reachable share stays put",
+        crm,
+    ));
     // Grover.
     let mut tg = Vec::new();
     for &q in &cfg.grover_qubits {
