@@ -351,6 +351,45 @@ pub const PALETTE: [RGBColor; 6] = [
     RGBColor(109, 76, 65),
 ];
 
+/// One series: a line through `line` with a dot of `radius` at each point, labelled in the
+/// legend.
+pub fn draw_series<'a, CT>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    line: &[(f64, f64)],
+    label: &str,
+    color: RGBColor,
+    radius: i32,
+) -> Result<(), String>
+where
+    CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
+{
+    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+    chart
+        .draw_series(LineSeries::new(line.to_vec(), color.stroke_width(2)))
+        .map_err(e)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    chart.draw_series(line.iter().map(|&p| Circle::new(p, radius, color.filled()))).map_err(e)?;
+    Ok(())
+}
+
+/// The legend box every figure uses, at `position`.
+pub fn draw_legend<'a, CT>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// Draw on a white SVG canvas of `size` pixels and write it to `path` atomically.
 pub fn write_svg<F>(path: &std::path::Path, size: (u32, u32), draw: F) -> Result<(), String>
 where
@@ -413,12 +452,7 @@ pub fn plot(
                 .filter(|r| r.series == *name)
                 .map(|r| (r.r as f64, value(r).max(decade_below(lo))))
                 .collect();
-            chart
-                .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
-                .map_err(e)?
-                .label(*name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(e)?;
+            draw_series(&mut chart, &line, name, color, 4)?;
             // Error bars: mean +- SE, where the plotted value is the mean oracle calls.
             let bars: Vec<(f64, f64, f64, f64)> = pts
                 .iter()
@@ -437,14 +471,7 @@ pub fn plot(
                 )
                 .map_err(e)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(e)?;
-        Ok(())
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
     })
 }
 

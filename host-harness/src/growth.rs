@@ -8,7 +8,7 @@
 //!
 //! The planners run straight on the kernel (no reference check), timed around the plan alone.
 
-use crate::experiment::{case_seed, make_case, median, write_svg, PALETTE};
+use crate::experiment::{case_seed, draw_legend, draw_series, make_case, median, write_svg, PALETTE};
 use crate::trees::TreeBuffers;
 use plotters::prelude::*;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
@@ -355,21 +355,10 @@ pub fn plot(series: &[Series], dir: &std::path::Path) -> Result<Vec<String>, Str
                 let color = PALETTE[i % PALETTE.len()];
                 let line: Vec<(f64, f64)> =
                     s.points.iter().filter(|p| p.y > 0.0).map(|p| (p.x, p.y)).collect();
-                chart
-                    .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
-                    .map_err(e)?
-                    .label(format!("{} (exponent {:.2}, R² {:.3})", s.name, s.exponent, s.r2))
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-                chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(e)?;
+                let label = format!("{} (exponent {:.2}, R² {:.3})", s.name, s.exponent, s.r2);
+                draw_series(&mut chart, &line, &label, color, 3)?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(e)?;
-            Ok(())
+            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
         })?;
         written.push(file);
     }

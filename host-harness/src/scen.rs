@@ -7,7 +7,7 @@
 //! curves of the tree edges (the `f64` reference's arc length), and compared with the
 //! scenario's optimal 8-connected octile length.
 
-use crate::experiment::{case_seed, mean_se, write_svg, PALETTE};
+use crate::experiment::{case_seed, draw_legend, draw_series, mean_se, write_svg, PALETTE};
 use crate::maps::{self, HostLattice};
 use crate::planning::{self, PlanRequest, Planner, QfpsRequest, QrrtRule};
 use crate::reference::{closed_loop_f64, curve_length};
@@ -406,31 +406,19 @@ pub fn plot(
             let lo = 10f64.powf(lo.log10().floor());
             let hi = 10f64.powf(hi.log10().ceil()).max(lo * 10.0);
             let mut chart = builder.build_cartesian_2d(x_range.clone(), (lo..hi).log_scale()).map_err(e)?;
-            chart
-                .configure_mesh()
-                .x_desc("bucket (optimal length / 4)")
-                .x_label_formatter(&|x| format!("{x:.0}"))
-                .y_desc(y_desc)
-                .draw()
-                .map_err(e)?;
-            draw_lines(&mut chart, &pts, &names, log, value, SeriesLabelPosition::UpperLeft)
+            draw_lines(&mut chart, y_desc, &pts, &names, log, value, SeriesLabelPosition::UpperLeft)
         } else {
             let mut chart = builder.build_cartesian_2d(x_range.clone(), 0.0..(hi * 1.05)).map_err(e)?;
-            chart
-                .configure_mesh()
-                .x_desc("bucket (optimal length / 4)")
-                .x_label_formatter(&|x| format!("{x:.0}"))
-                .y_desc(y_desc)
-                .draw()
-                .map_err(e)?;
-            draw_lines(&mut chart, &pts, &names, log, value, SeriesLabelPosition::LowerLeft)
+            draw_lines(&mut chart, y_desc, &pts, &names, log, value, SeriesLabelPosition::LowerLeft)
         }
     })
 }
 
-/// One line per planner, with its points and the legend.
+/// The bucket axis and grid, one line per planner with its points, and the legend.
+#[allow(clippy::too_many_arguments)]
 fn draw_lines<'a, Y>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    y_desc: &str,
     pts: &[&BucketRow],
     names: &[&str],
     log: bool,
@@ -438,9 +426,15 @@ fn draw_lines<'a, Y>(
     legend: SeriesLabelPosition,
 ) -> Result<(), String>
 where
-    Y: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
 {
-    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+    chart
+        .configure_mesh()
+        .x_desc("bucket (optimal length / 4)")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_desc(y_desc)
+        .draw()
+        .map_err(|e| e.to_string())?;
     for (i, name) in names.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let line: Vec<(f64, f64)> = pts
@@ -449,21 +443,9 @@ where
             .map(|r| (f64::from(r.bucket), value(r)))
             .filter(|p| p.1.is_finite() && (!log || p.1 > 0.0))
             .collect();
-        chart
-            .draw_series(LineSeries::new(line.clone(), color.stroke_width(2)))
-            .map_err(e)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-        chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(e)?;
+        draw_series(chart, &line, name, color, 3)?;
     }
-    chart
-        .configure_series_labels()
-        .position(legend)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(e)?;
-    Ok(())
+    draw_legend(chart, legend)
 }
 
 /// The experiment-level facts of an OMPL log.
