@@ -32,6 +32,9 @@ pub struct ExperimentConfig {
     pub seed: u64,
     /// Also run classical RRT.
     pub rrt: bool,
+    /// Nearest-parent metric of both planners: the paper states Euclidean (`L2`, the
+    /// default), the authors' code used `L1`.
+    pub metric: qrrt_kernel::planner::Metric,
 }
 
 impl Default for ExperimentConfig {
@@ -45,6 +48,7 @@ impl Default for ExperimentConfig {
             cases: 50,
             seed: 2023,
             rrt: true,
+            metric: qrrt_kernel::planner::Metric::L2,
         }
     }
 }
@@ -123,7 +127,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
             let (lattice, start) = make_case(cfg.size, r, seed)?;
             let mut out = Vec::new();
             for (&q, &rule) in cfg.qubits.iter().flat_map(|q| cfg.rules.iter().map(move |r| (q, r))) {
-                let req = PlanRequest::qrrt(cfg.nodes, q, rule);
+                let req = PlanRequest::qrrt(cfg.nodes, q, rule).with_tree(|t| t.metric = cfg.metric);
                 let (rep, s) = run_planner(&lattice, start, r, &req, seed.wrapping_add(1 + u64::from(q)))?;
                 out.push(CaseResult {
                     r,
@@ -141,7 +145,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                 });
             }
             if cfg.rrt {
-                let req = PlanRequest::rrt(cfg.nodes);
+                let req = PlanRequest::rrt(cfg.nodes).with_tree(|t| t.metric = cfg.metric);
                 let (rep, s) = run_planner(&lattice, start, r, &req, seed.wrapping_add(100))?;
                 out.push(CaseResult {
                     r,
@@ -741,12 +745,15 @@ pub fn run_maps(
                 for &rule in &cfg.rules {
                     reqs.push((
                         series_label(Some(q), Some(rule.name())),
-                        PlanRequest::qrrt(cfg.nodes, q, rule),
+                        PlanRequest::qrrt(cfg.nodes, q, rule).with_tree(|t| t.metric = cfg.metric),
                     ));
                 }
             }
             if cfg.rrt {
-                reqs.push((series_label(None, None), PlanRequest::rrt(cfg.nodes)));
+                reqs.push((
+                    series_label(None, None),
+                    PlanRequest::rrt(cfg.nodes).with_tree(|t| t.metric = cfg.metric),
+                ));
             }
             let mut out = Vec::new();
             for (series, req) in reqs {

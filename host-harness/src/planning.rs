@@ -50,6 +50,8 @@ pub enum QrrtRule {
     Paper,
     /// The authors' code.
     Reference,
+    /// Algorithm 2 line 10 as printed (size(T) where the code has the databases built).
+    PrintedLine10,
     /// Theorem 2.
     P2,
     /// The true `m` (simulator only).
@@ -73,6 +75,7 @@ impl QrrtRule {
         match self {
             QrrtRule::Paper => "paper",
             QrrtRule::Reference => "reference",
+            QrrtRule::PrintedLine10 => "line10",
             QrrtRule::P2 => "p2",
             QrrtRule::Exact => "exact",
             QrrtRule::Counting { .. } => "counting",
@@ -87,6 +90,7 @@ impl QrrtRule {
         match self {
             QrrtRule::Paper => Strategy::Fixed(IterationRule::Paper(env)),
             QrrtRule::Reference => Strategy::Fixed(IterationRule::Reference(env)),
+            QrrtRule::PrintedLine10 => Strategy::Fixed(IterationRule::PrintedLine10(env)),
             QrrtRule::P2 => Strategy::Fixed(IterationRule::P2(env)),
             QrrtRule::Exact => Strategy::Fixed(IterationRule::Exact),
             QrrtRule::Counting { bits } => Strategy::Fixed(IterationRule::Counting { bits }),

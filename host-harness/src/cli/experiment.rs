@@ -1,6 +1,6 @@
 //! `qrrt experiment`: the paper's sections V-B and V-C (the main job).
 
-use super::plan::RuleArg;
+use super::plan::{MetricArg, RuleArg};
 use super::{emit, emitln, write_file};
 use clap::{Args, ValueEnum};
 use qrrt_harness::experiment::{self, ExperimentConfig};
@@ -29,7 +29,7 @@ pub struct ExperimentArgs {
     #[arg(long, value_delimiter = ',', default_value = "9")]
     qubits: Vec<u32>,
     /// q-RRT iteration rules, comma-separated, run on the same cases and seeds: paper,
-    /// reference, p2, exact, counting (7 bits), bbht, adaptive.
+    /// reference, line10, p2, exact, counting (7 bits), bbht, adaptive.
     #[arg(long, value_delimiter = ',', default_value = "reference", value_parser = experiment_rule)]
     rule: Vec<RuleArg>,
     /// Concentrations, comma-separated, each in [0, 1].
@@ -49,6 +49,10 @@ pub struct ExperimentArgs {
     /// per map. Not with --size or --concentrations.
     #[arg(long, value_delimiter = ',', conflicts_with_all = ["size", "concentrations"])]
     maps: Vec<PathBuf>,
+    /// Nearest-parent metric of both planners: l2 (Euclidean, as the paper states) or l1 (what
+    /// the authors' code ran).
+    #[arg(long, value_enum, default_value_t = MetricArg::L2)]
+    metric: MetricArg,
     /// Output folder.
     #[arg(long, default_value = "out/experiment")]
     out: PathBuf,
@@ -108,6 +112,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         cases: a.cases as usize,
         seed: a.seed,
         rrt: !a.no_rrt,
+        metric: a.metric.into(),
     };
     if !a.maps.is_empty() {
         return run_maps(&a, &cfg);
@@ -121,9 +126,13 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
     bar.finish_and_clear();
     let rows = experiment::summarize(&results, &a.concentrations);
     emitln(&format!(
-        "q-RRT vs RRT, L = {}, M = {}, rule {}, {} cases per r, seed {} ({:.1} s on {} threads)",
+        "q-RRT vs RRT, L = {}, M = {}, {} parent, rule {}, {} cases per r, seed {} ({:.1} s on {} threads)",
         a.size,
         a.nodes,
+        match cfg.metric {
+            qrrt_kernel::planner::Metric::L1 => "L1",
+            _ => "Euclidean",
+        },
         cfg.rules.iter().map(|r| r.name()).collect::<Vec<_>>().join(","),
         a.cases,
         a.seed,

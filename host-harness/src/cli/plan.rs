@@ -18,10 +18,14 @@ use std::process::ExitCode;
 /// q-RRT iteration rules and strategies (SPEC 3; `l1` is section V-D's Eq. L1).
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RuleArg {
-    /// Eq. pstar as printed (needs r, L).
+    /// Eq. pstar as printed, k = floor(pi/4 sqrt(1/p*)), no averaging (needs r, L; about 530
+    /// calls at the paper's configuration against the paper's 308).
     Paper,
-    /// The authors' code (needs r, L).
+    /// The authors' code: k averaged with p* at L/sqrt(databases built) (needs r, L).
     Reference,
+    /// Algorithm 2 line 10 as printed: the code's averaging with p* at L/sqrt(size(T)), the
+    /// tree size (needs r, L).
+    Line10,
     /// Theorem 2 (needs r, L, M).
     P2,
     /// The true m (simulator only).
@@ -42,6 +46,7 @@ impl RuleArg {
         match self {
             RuleArg::Paper => QrrtRule::Paper,
             RuleArg::Reference => QrrtRule::Reference,
+            RuleArg::Line10 => QrrtRule::PrintedLine10,
             RuleArg::P2 => QrrtRule::P2,
             RuleArg::Exact => QrrtRule::Exact,
             RuleArg::Counting => QrrtRule::Counting { bits: counting_bits },
@@ -288,8 +293,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         (None, None) => return Err("give --map FILE or --random L".into()),
     };
     let req = args.request(concentration)?;
-    let models_the_map =
-        matches!(args.rule, Some(RuleArg::Paper | RuleArg::Reference | RuleArg::P2 | RuleArg::L1));
+    let models_the_map = matches!(
+        args.rule,
+        Some(RuleArg::Paper | RuleArg::Reference | RuleArg::Line10 | RuleArg::P2 | RuleArg::L1)
+    );
     if args.map.is_some() && models_the_map && args.algo == Algo::Qrrt {
         let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
         let l = ((lattice.width() as f64) * (lattice.height() as f64)).sqrt();

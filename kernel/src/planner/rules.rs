@@ -43,6 +43,10 @@ pub enum IterationRule {
     /// `k2 = pi/4 sqrt(1/p*(r, L/sqrt(c)))`, `c` = databases built so far (from 1), with the
     /// code's coefficients.
     Reference(Environment),
+    /// Algorithm 2 line 10 as printed: the code's averaging, `floor((k1 + k2) / 2)`, but with
+    /// `k2 = pi/4 sqrt(1/p*(r, L/sqrt(size(T))))`, `size(T)` the current tree size (the code
+    /// divides by the databases built instead), with the code's coefficients.
+    PrintedLine10(Environment),
     /// Theorem 2: `p*` at `L* = 3 L / sqrt(M)`, `M` the current tree size.
     P2(Environment),
     /// Section V-D: `floor(pi/4 sqrt(1/p))` with `p` from Eq. (L1) at concentration `r` and
@@ -92,12 +96,26 @@ pub(crate) struct RoundView {
     pub l1_distance: Option<f32>,
 }
 
+/// The authors' averaging: `floor((k1 + k2) / 2)` with `k1` from `p*(r, L)` and `k2` from
+/// `p*(r, L / sqrt(divisor))`, the code's coefficients.
+fn averaged_k(env: Environment, divisor: f32) -> Result<u32, PlanError> {
+    let c = PStarCoefficients::REFERENCE;
+    let p1 = theory::p_star(env.concentration, env.length, c)?;
+    let p2 = theory::p_star(env.concentration, env.length / math::sqrt(divisor), c)?;
+    let k1 = PI_4 * math::sqrt(1.0 / p1);
+    let k2 = PI_4 * math::sqrt(1.0 / p2);
+    Ok(math::to_u32_sat(math::floor((k1 + k2) / 2.0)))
+}
+
 impl IterationRule {
     /// Check the rule's parameters before any work: `r` and `L` in their domains, the L1
     /// rule with L1 sampling, a counting precision the simulator accepts.
     pub(crate) fn check(&self, l1_distance: Option<f32>) -> Result<(), PlanError> {
         match *self {
-            IterationRule::Paper(env) | IterationRule::Reference(env) | IterationRule::P2(env) => {
+            IterationRule::Paper(env)
+            | IterationRule::Reference(env)
+            | IterationRule::PrintedLine10(env)
+            | IterationRule::P2(env) => {
                 theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?;
             }
             IterationRule::L1 { concentration } => {
@@ -126,15 +144,8 @@ impl IterationRule {
             IterationRule::Paper(env) => {
                 iterations_for_share(theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?)
             }
-            IterationRule::Reference(env) => {
-                let c = PStarCoefficients::REFERENCE;
-                let p1 = theory::p_star(env.concentration, env.length, c)?;
-                let l2 = env.length / math::sqrt(view.databases as f32);
-                let p2 = theory::p_star(env.concentration, l2, c)?;
-                let k1 = PI_4 * math::sqrt(1.0 / p1);
-                let k2 = PI_4 * math::sqrt(1.0 / p2);
-                math::to_u32_sat(math::floor((k1 + k2) / 2.0))
-            }
+            IterationRule::Reference(env) => averaged_k(env, view.databases as f32)?,
+            IterationRule::PrintedLine10(env) => averaged_k(env, view.tree_len as f32)?,
             IterationRule::P2(env) => iterations_for_share(theory::p2_star(
                 env.concentration,
                 env.length,
@@ -159,5 +170,29 @@ impl IterationRule {
             )?),
         };
         Ok((k, 0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn k(rule: IterationRule, databases: u64, tree_len: usize) -> u32 {
+        let view = RoundView { databases, tree_len, entries: 512, marked: 0, l1_distance: None };
+        rule.iterations(&view, &mut Rng::seed_from_u64(1)).unwrap().0
+    }
+
+    /// `line10` divides by the tree size where `reference` divides by the databases built:
+    /// equal when the two counts are equal, different when they part.
+    #[test]
+    fn line10_reads_size_t_where_the_code_reads_databases() {
+        let env = Environment::paper(0.55);
+        let (reference, line10) = (IterationRule::Reference(env), IterationRule::PrintedLine10(env));
+        for c in [1u64, 2, 5, 11] {
+            assert_eq!(k(reference, c, c as usize), k(line10, c, c as usize));
+        }
+        // After 40 databases and 5 nodes the code's L/sqrt(40) is far shorter than L/sqrt(5).
+        assert_ne!(k(reference, 40, 5), k(line10, 40, 5));
+        assert_eq!(k(line10, 40, 5), k(line10, 1, 5));
     }
 }
