@@ -186,13 +186,14 @@ mod tests {
     /// equal when the two counts are equal, different when they part.
     #[test]
     fn line10_reads_size_t_where_the_code_reads_databases() {
-        let env = Environment::paper(0.55);
+        let env = Environment::paper(0.7);
         let (reference, line10) = (IterationRule::Reference(env), IterationRule::PrintedLine10(env));
         for c in [1u64, 2, 5, 11] {
             assert_eq!(k(reference, c, c as usize), k(line10, c, c as usize));
         }
-        // After 40 databases and 5 nodes the code's L/sqrt(40) is far shorter than L/sqrt(5).
-        assert_ne!(k(reference, 40, 5), k(line10, 40, 5));
+        // After 40 databases and 5 nodes the code's L/sqrt(40) is far shorter than L/sqrt(5)
+        // (at r = 0.7: k = 16 against 19).
+        assert_eq!((k(reference, 40, 5), k(line10, 40, 5)), (16, 19));
         assert_eq!(k(line10, 40, 5), k(line10, 1, 5));
     }
 }
