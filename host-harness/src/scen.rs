@@ -9,7 +9,7 @@
 
 use crate::experiment::{case_seed, draw_legend, draw_series, mean_se, write_svg, PALETTE};
 use crate::maps::{self, HostLattice};
-use crate::planning::{self, PlanRequest, Planner, QfpsRequest, QrrtRule};
+use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule};
 use crate::reference::{closed_loop_f64, curve_length};
 use plotters::prelude::*;
 use qrrt_kernel::grid::scen::{scenarios, Scenario};
@@ -22,22 +22,11 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// One planner of a scenario run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ScenAlgo {
-    /// Classical RRT.
-    Rrt,
-    /// q-RRT with the run's rule.
-    Qrrt,
-    /// q-FPS.
-    Qfps,
-}
-
 /// What a scenario run does.
 #[derive(Debug, Clone)]
 pub struct ScenConfig {
     /// Planners, in report order.
-    pub algos: Vec<ScenAlgo>,
+    pub algos: Vec<Algo>,
     /// q-RRT's iteration rule.
     pub rule: QrrtRule,
     /// Database qubits of q-RRT and q-FPS.
@@ -56,22 +45,21 @@ pub struct ScenConfig {
 
 impl ScenConfig {
     /// The planner's name in results and logs (`rrt`, `qrrt_adaptive`, `qfps`).
-    pub fn planner_name(&self, algo: ScenAlgo) -> String {
+    pub fn planner_name(&self, algo: Algo) -> String {
         match algo {
-            ScenAlgo::Rrt => "rrt".into(),
-            ScenAlgo::Qrrt => format!("qrrt_{}", self.rule.name()),
-            ScenAlgo::Qfps => "qfps".into(),
+            Algo::Qrrt => format!("qrrt_{}", self.rule.name()),
+            other => other.name().into(),
         }
     }
 
-    fn request(&self, algo: ScenAlgo, p: &Problem, seed: u64) -> PlanRequest {
+    fn request(&self, algo: Algo, p: &Problem, seed: u64) -> PlanRequest {
         let goal = Some((p.goal, self.goal_radius));
         let mut req = match algo {
-            ScenAlgo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
-            ScenAlgo::Qrrt => {
+            Algo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
+            Algo::Qrrt => {
                 PlanRequest::qrrt(self.max_nodes, self.qubits, self.rule).with_tree(|t| t.goal = goal)
             }
-            ScenAlgo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
+            Algo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
                 goal: (p.goal, self.goal_radius),
                 qubits: self.qubits,
                 ..QfpsRequest::to(p.goal)
@@ -230,7 +218,7 @@ pub fn run(
                         );
                         match algo {
                             // q-FPS legs are straight segments (SegmentPaths).
-                            ScenAlgo::Qfps => ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt(),
+                            Algo::Qfps => ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt(),
                             _ => curve_length(closed_loop, a, b),
                         }
                     })
@@ -510,11 +498,11 @@ pub fn ompl_log(cfg: &ScenConfig, results: &[ScenResult], h: &LogHeader) -> Stri
         let name = cfg.planner_name(algo);
         out += &format!("{name}\n");
         let common: Vec<String> = match algo {
-            ScenAlgo::Rrt => vec![],
-            ScenAlgo::Qrrt => {
+            Algo::Rrt => vec![],
+            Algo::Qrrt => {
                 vec![format!("qubits INTEGER = {}", cfg.qubits), format!("rule TEXT = {}", cfg.rule.name())]
             }
-            ScenAlgo::Qfps => vec![format!("qubits INTEGER = {}", cfg.qubits)],
+            Algo::Qfps => vec![format!("qubits INTEGER = {}", cfg.qubits)],
         };
         out += &format!("{} common properties\n", common.len());
         for c in &common {

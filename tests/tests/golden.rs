@@ -98,12 +98,13 @@ fn lattice_type_sizes() {
 /// pins the goal connection, the index-backed trees and the curve lengths.
 #[test]
 fn scenario_run_golden() {
+    use qrrt_harness::planning::Algo;
     use qrrt_harness::planning::QrrtRule;
-    use qrrt_harness::scen::{self, ScenAlgo, ScenConfig};
+    use qrrt_harness::scen::{self, ScenConfig};
     let dir = fixtures_dir();
     let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
     let cfg = ScenConfig {
-        algos: vec![ScenAlgo::Rrt, ScenAlgo::Qrrt],
+        algos: vec![Algo::Rrt, Algo::Qrrt],
         rule: QrrtRule::Adaptive,
         qubits: 8,
         max_nodes: 1024,

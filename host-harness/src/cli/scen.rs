@@ -3,22 +3,12 @@
 
 use super::plan::RuleArg;
 use super::{emit, emitln, write_file};
-use clap::{Args, ValueEnum};
-use qrrt_harness::scen::{self, LogHeader, ScenAlgo, ScenConfig};
+use clap::Args;
+use qrrt_harness::planning::Algo;
+use qrrt_harness::scen::{self, LogHeader, ScenConfig};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
-
-/// Planners of a scenario run.
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum AlgoArg {
-    /// Classical RRT.
-    Rrt,
-    /// q-RRT (with --rule).
-    Qrrt,
-    /// q-FPS (straight-leg paths through waypoints).
-    Qfps,
-}
 
 /// `K/N` with 1 <= K <= N.
 fn shard(s: &str) -> Result<(usize, usize), String> {
@@ -42,7 +32,7 @@ pub struct ScenArgs {
     map_dir: Option<PathBuf>,
     /// Planners, comma-separated.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "rrt,qrrt")]
-    algo: Vec<AlgoArg>,
+    algo: Vec<Algo>,
     /// q-RRT iteration rule (`adaptive` needs no knowledge of the map).
     #[arg(long, value_enum, default_value_t = RuleArg::Adaptive)]
     rule: RuleArg,
@@ -86,12 +76,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
     };
     let (problems, lattices) = scen::load(&a.file, &map_dir)?;
     let mut algos = Vec::new();
-    for &x in &a.algo {
-        let algo = match x {
-            AlgoArg::Rrt => ScenAlgo::Rrt,
-            AlgoArg::Qrrt => ScenAlgo::Qrrt,
-            AlgoArg::Qfps => ScenAlgo::Qfps,
-        };
+    for &algo in &a.algo {
         if !algos.contains(&algo) {
             algos.push(algo);
         }

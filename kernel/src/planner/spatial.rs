@@ -83,10 +83,7 @@ impl<'a> BucketIndex<'a> {
         self.side = side;
         self.cols = self.width.div_ceil(side);
         self.rows = self.height.div_ceil(side);
-        let used = self.buckets();
-        if let Some(h) = self.heads.get_mut(..used) {
-            h.fill(NONE);
-        }
+        self.clear();
     }
 
     /// Re-bucket `nodes` (node `i` at index `i`) into `side`-cell buckets, for a tree that has
