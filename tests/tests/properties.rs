@@ -187,5 +187,7 @@ proptest! {
             tree.push(n, (i / 2) as u16).unwrap();
         }
         prop_assert!(tree.is_full());
+        // Trees past the threshold answered through the index, not the scan.
+        prop_assert_eq!(tree.indexed(), nodes.len() >= qrrt_kernel::planner::tree::INDEX_FROM);
     }
 }
