@@ -292,14 +292,14 @@ fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
             return Err(format!("the index and the scan disagree at M = {m}"));
         }
     }
+    // The exponent of the least-squares power law over the sizes from `from` on.
     let fit = |pick: fn(&(f64, f64, f64)) -> f64, from: f64| {
-        let pts: Vec<(f64, f64)> =
-            rows.iter().filter(|r| r.0 >= from).map(|r| (r.0.ln(), pick(r).ln())).collect();
-        let n = pts.len() as f64;
-        let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
-        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-        sxy / sxx
+        let pts: Vec<qrrt_harness::growth::GrowthPoint> = rows
+            .iter()
+            .filter(|r| r.0 >= from)
+            .map(|r| qrrt_harness::growth::GrowthPoint { x: r.0, y: pick(r) })
+            .collect();
+        qrrt_harness::growth::fit(&pts).0
     };
     let from = qrrt_kernel::planner::tree::INDEX_FROM as f64;
     emitln(&format!(
