@@ -284,8 +284,8 @@ pub fn summarize(results: &[ScenResult], width: u32) -> Vec<BucketRow> {
             let calls: Vec<f64> = rs.iter().map(|r| r.oracle_calls as f64).collect();
             let solved: Vec<&&ScenResult> = rs.iter().filter(|r| r.solved).collect();
             let (mean, se) = mean_se(&calls);
-            let mean_of =
-                |v: Vec<f64>| if v.is_empty() { f64::NAN } else { v.iter().sum::<f64>() / v.len() as f64 };
+            // The mean alone (NaN when empty), as `mean_se` computes it.
+            let mean_of = |v: Vec<f64>| mean_se(&v).0;
             BucketRow {
                 planner,
                 bucket,
