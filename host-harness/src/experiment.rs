@@ -35,6 +35,8 @@ pub struct ExperimentConfig {
     /// Nearest-parent metric of both planners: the paper states Euclidean (`L2`, the
     /// default), the authors' code used `L1`.
     pub metric: qrrt_kernel::planner::Metric,
+    /// Random-lattice model (SPEC 1): `exact` by default, `authors` for the authors' code.
+    pub generator: Generator,
 }
 
 impl Default for ExperimentConfig {
@@ -49,6 +51,7 @@ impl Default for ExperimentConfig {
             seed: 2023,
             rrt: true,
             metric: qrrt_kernel::planner::Metric::L2,
+            generator: Generator::Exact,
         }
     }
 }
@@ -92,10 +95,20 @@ pub fn case_seed(master: u64, ri: usize, case: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The lattice and start of one case.
+/// The lattice (SPEC 1 `exact` model) and start of one case.
 pub fn make_case(size: u32, r: f32, seed: u64) -> Result<(HostLattice, Point), String> {
+    make_case_with(size, r, Generator::Exact, seed)
+}
+
+/// The lattice and start of one case, from the given random-lattice model.
+pub fn make_case_with(
+    size: u32,
+    r: f32,
+    generator: Generator,
+    seed: u64,
+) -> Result<(HostLattice, Point), String> {
     let mut rng = Rng::seed_from_u64(seed);
-    let lattice = planning::random_lattice(size, r, Generator::Exact, &mut rng)?;
+    let lattice = planning::random_lattice(size, r, generator, &mut rng)?;
     let start = planning::default_start(&lattice, &mut rng)?;
     Ok((lattice, start))
 }
@@ -124,7 +137,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
         .map(|&(ri, case)| {
             let r = cfg.concentrations[ri];
             let seed = case_seed(cfg.seed, ri, case);
-            let (lattice, start) = make_case(cfg.size, r, seed)?;
+            let (lattice, start) = make_case_with(cfg.size, r, cfg.generator, seed)?;
             let mut out = Vec::new();
             for (&q, &rule) in cfg.qubits.iter().flat_map(|q| cfg.rules.iter().map(move |r| (q, r))) {
                 let req = PlanRequest::qrrt(cfg.nodes, q, rule).with_tree(|t| t.metric = cfg.metric);
@@ -516,7 +529,8 @@ pub fn pstar_shares(
                     lattice.width(),
                     lattice.height(),
                     &mut rng,
-                );
+                )
+                .map_err(|e| e.to_string())?;
                 let from = tree.nodes()[parent as usize];
                 good += usize::from(oracle.reachable(from, t, &mut rng).map_err(|e| e.to_string())?);
             }

@@ -123,14 +123,33 @@ pub struct TreeRequest {
     pub goal: Option<(Point, f32)>,
     /// L1-distance sampling (section V-D).
     pub l1: L1Request,
-    /// Sample in the L1 ball instead of on the sphere.
-    pub l1_ball: bool,
+    /// Where an L1 candidate goes: on the sphere (pushing near draws out, or redrawing them
+    /// as the authors' code did) or in the ball.
+    pub l1_shape: L1Shape,
+}
+
+/// Where section V-D's L1 candidates go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum L1Shape {
+    /// On the sphere; near draws pushed out, then clamped into the map (`--l1-near push`).
+    #[default]
+    Push,
+    /// On the sphere; near draws redrawn, never clamped: the authors' code (`--l1-near redraw`).
+    Redraw,
+    /// Uniform in the ball (`--l1-ball`).
+    Ball,
 }
 
 impl Default for TreeRequest {
     /// The paper's 11-node tree, Euclidean parent, uniform sampling, no goal.
     fn default() -> Self {
-        TreeRequest { nodes: 11, metric: Metric::L2, goal: None, l1: L1Request::None, l1_ball: false }
+        TreeRequest {
+            nodes: 11,
+            metric: Metric::L2,
+            goal: None,
+            l1: L1Request::None,
+            l1_shape: L1Shape::Push,
+        }
     }
 }
 
@@ -409,6 +428,10 @@ pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<P
             format!("--nodes must be in [1, {capacity}], got {nodes}")
         }
         PlanError::SamplingDistanceInvalid => "--l1-distance must be positive and finite".into(),
+        PlanError::SamplingBudgetExhausted => format!(
+            "--l1-near redraw: {} draws in a row fell nearer than D to the tree; D is too large for this map",
+            qrrt_kernel::planner::candidate::REDRAW_BUDGET
+        ),
         PlanError::RuleNeedsL1Sampling => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
         PlanError::DeviationInvalid => "--deviation must be non-negative and finite".into(),
         PlanError::StrategyNeedsFinalCheck => {
@@ -505,10 +528,11 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
                 }
             };
             report.l1_distance = l1_distance;
-            let sampling = match (l1_distance, tree.l1_ball) {
+            let sampling = match (l1_distance, tree.l1_shape) {
                 (None, _) => Sampling::Uniform,
-                (Some(distance), false) => Sampling::L1Sphere { distance },
-                (Some(distance), true) => Sampling::L1Ball { distance },
+                (Some(distance), L1Shape::Push) => Sampling::L1Sphere { distance },
+                (Some(distance), L1Shape::Redraw) => Sampling::L1SphereRedraw { distance },
+                (Some(distance), L1Shape::Ball) => Sampling::L1Ball { distance },
             };
             let goal = tree.goal.map(|(point, radius)| Goal { point, radius });
             report.goal = goal.map(|g| pt(g.point));

@@ -64,7 +64,7 @@ fn requests() -> Vec<(String, PlanRequest)> {
         "qrrt-l1-ball".into(),
         q(QrrtRule::L1).with_tree(|t| {
             t.l1 = L1Request::Distance(2.5);
-            t.l1_ball = true;
+            t.l1_shape = qrrt_harness::planning::L1Shape::Ball;
         }),
     ));
     v.push(("rrt".into(), PlanRequest::rrt(12)));
@@ -435,7 +435,7 @@ fn imperfect_oracle_admissions_match_proposition_1() {
         let mut rng = Rng::seed_from_u64(seed);
         let one: Tree<2> = Tree::new(root).unwrap();
         let points: Vec<Point> =
-            (0..n).map(|_| candidate(&one, Metric::L2, Sampling::Uniform, 16, 16, &mut rng).0).collect();
+            (0..n).map(|_| candidate(&one, Metric::L2, Sampling::Uniform, 16, 16, &mut rng).unwrap().0).collect();
         let (mut m, mut fp, mut tn, mut fnn) = (0usize, 0usize, 0usize, 0usize);
         for &t in &points {
             let good = truth(t);

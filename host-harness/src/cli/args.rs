@@ -113,6 +113,9 @@ pub enum GeneratorArg {
     Exact,
     /// Each cell blocked with probability r.
     Bernoulli,
+    /// What the authors' code ran: floor(r W H) blocked cells, never the corners (0, 0) and
+    /// (W-1, H-1).
+    Authors,
 }
 
 impl From<GeneratorArg> for Generator {
@@ -120,6 +123,7 @@ impl From<GeneratorArg> for Generator {
         match g {
             GeneratorArg::Exact => Generator::Exact,
             GeneratorArg::Bernoulli => Generator::Bernoulli,
+            GeneratorArg::Authors => Generator::Authors,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! `qrrt experiment`: the paper's sections V-B and V-C (the main job).
 
+use super::args::GeneratorArg;
 use super::plan::{MetricArg, RuleArg};
 use super::{emit, emitln, write_file};
 use clap::{Args, ValueEnum};
@@ -53,6 +54,10 @@ pub struct ExperimentArgs {
     /// the authors' code ran).
     #[arg(long, value_enum, default_value_t = MetricArg::L2)]
     metric: MetricArg,
+    /// Random-lattice model: exact (round(r L^2) blocked cells, the default), bernoulli, or
+    /// authors (floor(r L^2), never the corners: what the authors' code ran).
+    #[arg(long, value_enum, default_value_t = GeneratorArg::Exact)]
+    generator: GeneratorArg,
     /// Output folder.
     #[arg(long, default_value = "out/experiment")]
     out: PathBuf,
@@ -113,6 +118,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         seed: a.seed,
         rrt: !a.no_rrt,
         metric: a.metric.into(),
+        generator: a.generator.into(),
     };
     if !a.maps.is_empty() {
         return run_maps(&a, &cfg);

@@ -6,7 +6,7 @@ use super::{emitln, write_file};
 use clap::{ArgGroup, Args, ValueEnum};
 use qrrt_harness::maps;
 use qrrt_harness::planning::{
-    self, Algo, L1Request, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule, TreeRequest,
+    self, Algo, L1Request, L1Shape, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule, TreeRequest,
 };
 use qrrt_harness::svg::{self, Edges};
 use qrrt_kernel::planner::qfps::PathCount;
@@ -75,6 +75,15 @@ impl From<MetricArg> for Metric {
     }
 }
 
+/// `--l1-near`: what the L1 sphere does with a draw nearer than D (section V-D).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum L1NearArg {
+    /// Push it out to D along its direction, then clamp into the map.
+    Push,
+    /// Draw again, and never clamp (the authors' code).
+    Redraw,
+}
+
 #[derive(Args)]
 #[command(group(ArgGroup::new("lattice").required(true).args(["map", "random"])))]
 pub struct PlanArgs {
@@ -125,8 +134,13 @@ pub struct PlanArgs {
     #[arg(long, value_parser = positive)]
     oracle_budget: Option<f32>,
     /// rrt, qrrt: with an L1 distance, sample uniformly in the L1 ball instead of on its sphere.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "l1_near")]
     l1_ball: bool,
+    /// rrt, qrrt: on the L1 sphere, what happens to a draw nearer than D to its parent: push
+    /// (moved out to D, then clamped into the map) or redraw (drawn again, never clamped: the
+    /// authors' code).
+    #[arg(long, value_enum)]
+    l1_near: Option<L1NearArg>,
     /// qrrt, qfps: admit the measured entry without the final check (Theorem 1 experiments).
     #[arg(long)]
     no_final_check: bool,
@@ -174,7 +188,7 @@ impl PlanArgs {
     /// Refuse every option given that `self.algo` does not use.
     fn refuse_foreign_options(&self) -> Result<(), String> {
         let algo = self.algo;
-        let given: [(&str, bool, &[Algo]); 15] = [
+        let given: [(&str, bool, &[Algo]); 16] = [
             ("--nodes", self.nodes.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--qubits", self.qubits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
             ("--rule", self.rule.is_some(), &[Algo::Qrrt]),
@@ -182,6 +196,7 @@ impl PlanArgs {
             ("--l1-distance", self.l1_distance.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--oracle-budget", self.oracle_budget.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--l1-ball", self.l1_ball, &[Algo::Rrt, Algo::Qrrt]),
+            ("--l1-near", self.l1_near.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--no-final-check", self.no_final_check, &[Algo::Qrrt, Algo::Qfps]),
             ("--max-databases", self.max_databases.is_some(), &[Algo::Qrrt, Algo::Qfps]),
             ("--max-samples", self.max_samples.is_some(), &[Algo::Rrt]),
@@ -201,11 +216,12 @@ impl PlanArgs {
                 ));
             }
         }
-        if self.l1_ball && self.l1_distance.is_none() && self.oracle_budget.is_none() {
-            return Err(
-                "--l1-ball without an L1 distance has no effect: give --l1-distance D or --oracle-budget NX"
-                    .into(),
-            );
+        for (flag, is_given) in [("--l1-ball", self.l1_ball), ("--l1-near", self.l1_near.is_some())] {
+            if is_given && self.l1_distance.is_none() && self.oracle_budget.is_none() {
+                return Err(format!(
+                    "{flag} without an L1 distance has no effect: give --l1-distance D or --oracle-budget NX"
+                ));
+            }
         }
         let counting =
             matches!(self.rule, Some(RuleArg::Counting)) || (algo == Algo::Qfps && !self.exact_count);
@@ -226,7 +242,11 @@ impl PlanArgs {
                 (None, Some(nx)) => L1Request::OracleBudget(nx),
                 (None, None) => L1Request::None,
             },
-            l1_ball: self.l1_ball,
+            l1_shape: match (self.l1_ball, self.l1_near) {
+                (true, _) => L1Shape::Ball,
+                (false, Some(L1NearArg::Redraw)) => L1Shape::Redraw,
+                (false, _) => L1Shape::Push,
+            },
         };
         let planner = match self.algo {
             Algo::Rrt => Planner::Rrt(tree()),

@@ -1,13 +1,16 @@
 //! Random lattices from `(W, H, r, seed)` (SPEC section 1).
 //!
 //! * [`Generator::Exact`] (default): exactly `round(r W H)` distinct cells blocked, uniformly
-//!   without replacement. (The authors' code places `floor(r W H)` and never blocks the two
-//!   corner cells; SPEC 1 names that variant `authors`.) Robert Floyd's sampling algorithm
+//!   without replacement. Robert Floyd's sampling algorithm
 //!   uses the lattice's own bits as the "already chosen" set, so it needs no extra memory and
 //!   draws exactly `round(r W H)` integers. `round` is computed in `f64`
 //!   (half away from zero).
 //! * [`Generator::Bernoulli`]: every cell blocked independently with probability `r` (the
 //!   paper's text), one [`Rng::chance`] per cell in row-major order.
+//! * [`Generator::Authors`]: what the authors' code ran (SPEC 1 `authors`): `floor(r W H)`
+//!   distinct cells blocked, uniformly without replacement among all cells except the two
+//!   corners `(0, 0)` and `(W-1, H-1)`, which stay free (at most `W H - 2` blocked). Floyd's
+//!   algorithm again, over the cells between the corners in row-major order.
 
 use super::{BitGrid, GridError};
 use crate::rng::Rng;
@@ -21,6 +24,9 @@ pub enum Generator {
     Exact,
     /// Each cell blocked with probability `r`.
     Bernoulli,
+    /// The authors' code: `floor(r W H)` blocked cells, never the corners `(0, 0)` and
+    /// `(W-1, H-1)`.
+    Authors,
 }
 
 /// Number of cells [`Generator::Exact`] blocks: `round(r * cells)`.
@@ -28,6 +34,14 @@ pub fn exact_blocked_count(r: f32, cells: usize) -> Result<usize, GridError> {
     check_concentration(r)?;
     let k = crate::math::f64m::round(f64::from(r) * cells as f64);
     Ok((k as usize).min(cells))
+}
+
+/// Number of cells [`Generator::Authors`] blocks: `floor(r * cells)`, at most the cells
+/// other than the two corners.
+pub fn authors_blocked_count(r: f32, cells: usize) -> Result<usize, GridError> {
+    check_concentration(r)?;
+    let k = crate::math::f64m::floor(f64::from(r) * cells as f64);
+    Ok((k as usize).min(cells.saturating_sub(2)))
 }
 
 fn check_concentration(r: f32) -> Result<(), GridError> {
@@ -59,6 +73,17 @@ pub fn random_lattice<S: AsRef<[u32]> + AsMut<[u32]>>(
                 let t = rng.below(j as u64 + 1)? as usize;
                 let pick = if lattice.is_blocked_index(t) { j } else { t };
                 lattice.set_blocked_index(pick, true)?;
+            }
+        }
+        Generator::Authors => {
+            // Floyd over the n - 2 cells 1..=n-2 (row-major index 0 is (0, 0) and n - 1 is
+            // (W-1, H-1)); a 1 x 1 lattice has no cell between them.
+            let k = authors_blocked_count(r, n)?;
+            let between = n.saturating_sub(2);
+            for j in (between - k)..between {
+                let t = rng.below(j as u64 + 1)? as usize;
+                let pick = if lattice.is_blocked_index(t + 1) { j } else { t };
+                lattice.set_blocked_index(pick + 1, true)?;
             }
         }
         Generator::Bernoulli => {
@@ -93,6 +118,32 @@ mod tests {
             random_lattice(&mut l, 73, 72, 0.5, Generator::Exact, &mut rng),
             Err(GridError::TooLarge { .. })
         ));
+    }
+
+    #[test]
+    fn authors_floor_and_free_corners() {
+        let mut l = Lattice72::new(1, 1).unwrap();
+        let mut rng = Rng::seed_from_u64(5);
+        // floor(0.55 * 5184) = 2851 (2851.2), floor(0.5 * 5184) = 2592; r = 1 leaves the corners.
+        for &(r, want) in &[(0.0f32, 0usize), (0.55, 2851), (0.45, 2332), (1.0, 5182), (0.999, 5178)] {
+            random_lattice(&mut l, 72, 72, r, Generator::Authors, &mut rng).unwrap();
+            assert_eq!(l.blocked_count(), want, "r = {r}");
+            assert!(!l.is_blocked(0, 0) && !l.is_blocked(71, 71), "r = {r}");
+        }
+        // Every other cell can be blocked: over many lattices at r = 0.5 each of the cells next
+        // to the corners is blocked about half the time.
+        let mut hits = [0u32; 4];
+        for _ in 0..400 {
+            random_lattice(&mut l, 72, 72, 0.5, Generator::Authors, &mut rng).unwrap();
+            for (h, (x, y)) in hits.iter_mut().zip([(1, 0), (0, 1), (70, 71), (71, 70)]) {
+                *h += u32::from(l.is_blocked(x, y));
+            }
+        }
+        assert!(hits.iter().all(|&h| (150..250).contains(&h)), "{hits:?}");
+        for (w, h) in [(1, 1), (2, 1), (1, 3)] {
+            random_lattice(&mut l, w, h, 1.0, Generator::Authors, &mut rng).unwrap();
+            assert_eq!(l.blocked_count(), (w * h) as usize - (w * h).min(2) as usize);
+        }
     }
 
     #[test]

@@ -15,9 +15,18 @@ pub enum Sampling {
     Uniform,
     /// Section V-D: a uniform draw `t` with nearest node `P` is moved along its direction
     /// from `P` to L1 distance `D` (pulled in when farther, pushed out when nearer), then
-    /// clamped into the map. (The authors' code redraws near draws instead of pushing them
-    /// out, and does not clamp.)
+    /// clamped into the map. (`--l1-near push`; the authors' code is [`Sampling::L1SphereRedraw`].)
     L1Sphere {
+        /// `D`.
+        distance: f32,
+    },
+    /// Section V-D as the authors' code ran it (`--l1-near redraw`): a uniform draw nearer
+    /// than `D` (L1) to its nearest node is drawn again; a farther one is pulled in along its
+    /// direction to L1 distance `D`. It is never clamped, and needs no clamp: it lies on the
+    /// segment between two points of the map. At most [`REDRAW_BUDGET`] draws per candidate,
+    /// then [`PlanError::SamplingBudgetExhausted`]. The candidates differ from the push-out's:
+    /// they point away from the tree, never back into it.
+    L1SphereRedraw {
         /// `D`.
         distance: f32,
     },
@@ -33,7 +42,9 @@ impl Sampling {
     /// The L1 distance `D`, for the L1 variants.
     pub fn l1_distance(self) -> Option<f32> {
         match self {
-            Sampling::L1Sphere { distance } | Sampling::L1Ball { distance } => Some(distance),
+            Sampling::L1Sphere { distance }
+            | Sampling::L1SphereRedraw { distance }
+            | Sampling::L1Ball { distance } => Some(distance),
             Sampling::Uniform => None,
         }
     }
@@ -47,8 +58,12 @@ impl Sampling {
     }
 }
 
+/// Draws [`Sampling::L1SphereRedraw`] makes for one candidate before it gives up.
+pub const REDRAW_BUDGET: u32 = 1024;
+
 /// Draw one candidate `(t, parent)` in a `width x height` map (Algorithm 2 lines 4-5, or
-/// section V-D).
+/// section V-D). Only [`Sampling::L1SphereRedraw`] can fail
+/// ([`PlanError::SamplingBudgetExhausted`]).
 pub fn candidate<T: TreeStore + ?Sized>(
     tree: &T,
     metric: Metric,
@@ -56,13 +71,28 @@ pub fn candidate<T: TreeStore + ?Sized>(
     width: u32,
     height: u32,
     rng: &mut Rng,
-) -> (Point, u16) {
+) -> Result<(Point, u16), PlanError> {
     let t = uniform_point(width, height, rng);
     let parent = tree.nearest(t, metric);
     let p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
     let (w, h) = (width as f32, height as f32);
     let moved = match sampling {
-        Sampling::Uniform => return (t, parent),
+        Sampling::Uniform => return Ok((t, parent)),
+        Sampling::L1SphereRedraw { distance } => {
+            let (mut t, mut parent, mut p) = (t, parent, p);
+            let mut draws = 1;
+            while p.dist_l1(t) < distance {
+                if draws >= REDRAW_BUDGET {
+                    return Err(PlanError::SamplingBudgetExhausted);
+                }
+                draws += 1;
+                t = uniform_point(width, height, rng);
+                parent = tree.nearest(t, metric);
+                p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
+            }
+            let s = distance / p.dist_l1(t);
+            return Ok((Point::new(p.x + (t.x - p.x) * s, p.y + (t.y - p.y) * s), parent));
+        }
         Sampling::L1Sphere { distance } => {
             let d = p.dist_l1(t);
             if d > 0.0 {
@@ -79,5 +109,52 @@ pub fn candidate<T: TreeStore + ?Sized>(
             Point::new(p.x + 0.5 * (a + b), p.y + 0.5 * (a - b))
         }
     };
-    (Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent)
+    Ok((Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::Tree;
+
+    #[test]
+    fn redraw_lands_on_the_sphere_far_from_the_tree() {
+        let mut tree: Tree<4> = Tree::new(Point::new(1.5, 1.5)).unwrap();
+        tree.push(Point::new(8.5, 8.5), 0).unwrap();
+        let mut rng = Rng::seed_from_u64(4);
+        let d = 3.0f32;
+        let mut redrawn = 0;
+        for _ in 0..2000 {
+            // The same draws by hand: uniform points until one lies D or more from its nearest
+            // node, then pulled in to D.
+            let mut copy = rng.clone();
+            let (want, want_parent) = loop {
+                let t = uniform_point(10, 10, &mut copy);
+                let parent = tree.nearest(t, Metric::L2);
+                let p = tree.nodes()[usize::from(parent)];
+                if p.dist_l1(t) >= d {
+                    let s = d / p.dist_l1(t);
+                    break (Point::new(p.x + (t.x - p.x) * s, p.y + (t.y - p.y) * s), parent);
+                }
+                redrawn += 1;
+            };
+            let (t, parent) =
+                candidate(&tree, Metric::L2, Sampling::L1SphereRedraw { distance: d }, 10, 10, &mut rng).unwrap();
+            assert_eq!((t, parent), (want, want_parent));
+            let p = tree.nodes()[usize::from(parent)];
+            assert!((p.dist_l1(t) - d).abs() < 1e-4, "{p:?} {t:?}");
+            assert!(t.x >= 0.0 && t.y >= 0.0 && t.x < 10.0 && t.y < 10.0, "{t:?}");
+        }
+        // About a third of the map lies within L1 distance 3 of a node: many draws were redrawn.
+        assert!(redrawn > 400, "{redrawn}");
+    }
+
+    #[test]
+    fn redraw_reports_an_exhausted_budget() {
+        // Every point of a 4 x 4 map is within L1 distance 8 of (2, 2).
+        let tree: Tree<2> = Tree::new(Point::new(2.0, 2.0)).unwrap();
+        let mut rng = Rng::seed_from_u64(1);
+        let got = candidate(&tree, Metric::L1, Sampling::L1SphereRedraw { distance: 8.0 }, 4, 4, &mut rng);
+        assert_eq!(got, Err(PlanError::SamplingBudgetExhausted));
+    }
 }

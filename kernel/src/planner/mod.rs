@@ -192,6 +192,9 @@ pub enum PlanError {
     StrategyNeedsFinalCheck,
     /// An L1 sampling distance that is not positive and finite.
     SamplingDistanceInvalid,
+    /// The authors' L1 sphere (`Sampling::L1SphereRedraw`) drew `candidate::REDRAW_BUDGET`
+    /// points in a row nearer than `D` to the tree.
+    SamplingBudgetExhausted,
     /// A q-FPS waypoint deviation that is negative or not finite.
     DeviationInvalid,
     /// A rule's parameters (`r`, `L`, `D`) are outside its equation's domain.
@@ -226,6 +229,9 @@ impl fmt::Display for PlanError {
             PlanError::GoalBlocked => f.write_str("the goal lies in a blocked cell"),
             PlanError::GoalRadiusInvalid => f.write_str("the goal radius must be positive and finite"),
             PlanError::GoalMissing => f.write_str("q-FPS plans from a start to a goal: give a goal"),
+            PlanError::SamplingBudgetExhausted => f.write_str(
+                "the redrawing L1 sphere drew 1024 points in a row nearer than D to the tree (D too large for the map?)",
+            ),
             PlanError::NodesOutOfRange { nodes, capacity } => {
                 write!(f, "a tree of {nodes} nodes: must be between 1 and the capacity {capacity}")
             }

@@ -207,7 +207,7 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
         stats.databases += 1;
         // Algorithm 2 lines 3-7: the database.
         for e in entries.iter_mut() {
-            let (point, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng);
+            let (point, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng)?;
             *e = Entry { point, parent };
         }
         stats.samples += n as u64;

@@ -64,7 +64,7 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
         if stats.oracle_calls >= cfg.budget.oracle_calls {
             break;
         }
-        let (t, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng);
+        let (t, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng)?;
         stats.samples += 1;
         stats.oracle_calls += 1;
         let from = tree.node(parent)?;
