@@ -72,44 +72,34 @@ pub fn candidate<T: TreeStore + ?Sized>(
     height: u32,
     rng: &mut Rng,
 ) -> Result<(Point, u16), PlanError> {
-    let t = uniform_point(width, height, rng);
-    let parent = tree.nearest(t, metric);
-    let p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
     let (w, h) = (width as f32, height as f32);
-    let moved = match sampling {
-        Sampling::Uniform => return Ok((t, parent)),
-        Sampling::L1SphereRedraw { distance } => {
-            let (mut t, mut parent, mut p) = (t, parent, p);
-            let mut draws = 1;
-            while p.dist_l1(t) < distance {
-                if draws >= REDRAW_BUDGET {
-                    return Err(PlanError::SamplingBudgetExhausted);
-                }
-                draws += 1;
-                t = uniform_point(width, height, rng);
-                parent = tree.nearest(t, metric);
-                p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
-            }
-            let s = distance / p.dist_l1(t);
-            return Ok((Point::new(p.x + (t.x - p.x) * s, p.y + (t.y - p.y) * s), parent));
-        }
-        Sampling::L1Sphere { distance } => {
-            let d = p.dist_l1(t);
-            if d > 0.0 {
+    // One loop, one nearest-node search in the code: only the redraw goes round more than once.
+    for _ in 0..REDRAW_BUDGET {
+        let t = uniform_point(width, height, rng);
+        let parent = tree.nearest(t, metric);
+        let p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
+        let d = p.dist_l1(t);
+        let moved = match sampling {
+            Sampling::Uniform => return Ok((t, parent)),
+            Sampling::L1SphereRedraw { distance } if d < distance => continue,
+            Sampling::L1SphereRedraw { distance } | Sampling::L1Sphere { distance } if d > 0.0 => {
                 let s = distance / d;
                 Point::new(p.x + (t.x - p.x) * s, p.y + (t.y - p.y) * s)
-            } else {
+            }
+            Sampling::L1SphereRedraw { distance } | Sampling::L1Sphere { distance } => {
                 Point::new(p.x + distance, p.y)
             }
-        }
-        Sampling::L1Ball { distance } => {
-            // (a, b) uniform in [-D, D]^2 maps linearly onto the L1 ball |x| + |y| <= D.
-            let a = (rng.unit_f32() * 2.0 - 1.0) * distance;
-            let b = (rng.unit_f32() * 2.0 - 1.0) * distance;
-            Point::new(p.x + 0.5 * (a + b), p.y + 0.5 * (a - b))
-        }
-    };
-    Ok((Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent))
+            Sampling::L1Ball { distance } => {
+                // (a, b) uniform in [-D, D]^2 maps linearly onto the L1 ball |x| + |y| <= D.
+                let a = (rng.unit_f32() * 2.0 - 1.0) * distance;
+                let b = (rng.unit_f32() * 2.0 - 1.0) * distance;
+                Point::new(p.x + 0.5 * (a + b), p.y + 0.5 * (a - b))
+            }
+        };
+        // The redraw's point lies between p and t, in the map: the clamp leaves it as it is.
+        return Ok((Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent));
+    }
+    Err(PlanError::SamplingBudgetExhausted)
 }
 
 #[cfg(test)]
@@ -139,7 +129,8 @@ mod tests {
                 redrawn += 1;
             };
             let (t, parent) =
-                candidate(&tree, Metric::L2, Sampling::L1SphereRedraw { distance: d }, 10, 10, &mut rng).unwrap();
+                candidate(&tree, Metric::L2, Sampling::L1SphereRedraw { distance: d }, 10, 10, &mut rng)
+                    .unwrap();
             assert_eq!((t, parent), (want, want_parent));
             let p = tree.nodes()[usize::from(parent)];
             assert!((p.dist_l1(t) - d).abs() < 1e-4, "{p:?} {t:?}");
