@@ -74,7 +74,7 @@ fn database_fill(c: &mut Criterion) {
         b.iter(|| {
             let mut marked = 0;
             for _ in 0..512 {
-                let (t, parent) = candidate(&tree, Metric::L2, Sampling::Uniform, 72, 72, &mut rng);
+                let (t, parent) = candidate(&tree, Metric::L2, Sampling::Uniform, 72, 72, &mut rng).unwrap();
                 let from = tree.nodes()[usize::from(parent)];
                 marked += usize::from(o.reachable(from, t, &mut rng).unwrap());
             }

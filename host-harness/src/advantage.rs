@@ -77,7 +77,8 @@ pub fn random_points(
             .map(|c| c.oracle_calls as f64)
             .collect();
         for rule in RULES {
-            let sel: Vec<_> = results.iter().filter(|c| c.r == r && c.rule == Some(rule.name())).collect();
+            let sel: Vec<_> =
+                results.iter().filter(|c| c.r == r && c.rule.as_deref() == Some(rule.name())).collect();
             let calls: Vec<f64> = sel.iter().map(|c| c.oracle_calls as f64).collect();
             let shares: Vec<f64> = sel.iter().map(|c| c.reachable_share).collect();
             out.push(point(format!("r = {r}"), true, rule.name(), &calls, &shares, &rrt));

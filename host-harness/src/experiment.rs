@@ -10,7 +10,7 @@ use qrrt_kernel::planner::Status;
 use qrrt_kernel::theory::{L1_A, L1_B, L1_C};
 use qrrt_kernel::{Point, Rng};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// Experiment settings (defaults: the paper's configuration).
@@ -37,6 +37,10 @@ pub struct ExperimentConfig {
     pub metric: qrrt_kernel::planner::Metric,
     /// Random-lattice model (SPEC 1): `exact` by default, `authors` for the authors' code.
     pub generator: Generator,
+    /// Run only the cases with `job % n == k - 1` (`(k, n)`, 1-based `k`), where `job` counts
+    /// the (concentration, case) pairs in order; `(1, 1)` runs them all. Seeds depend on the
+    /// master seed and the case alone, so the shards together are the whole run.
+    pub shard: (usize, usize),
 }
 
 impl Default for ExperimentConfig {
@@ -52,23 +56,25 @@ impl Default for ExperimentConfig {
             rrt: true,
             metric: qrrt_kernel::planner::Metric::L2,
             generator: Generator::Exact,
+            shard: (1, 1),
         }
     }
 }
 
-/// One planner run on one case.
-#[derive(Debug, Clone, Serialize)]
+/// One planner run on one case. Serialised without its wall time, so that `results.json`
+/// depends on the inputs and seed alone (the times go to `timings.json`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CaseResult {
     /// Concentration.
     pub r: f32,
     /// Case index.
     pub case: usize,
     /// `qrrt` or `rrt`.
-    pub algorithm: &'static str,
+    pub algorithm: String,
     /// Database qubits (q-RRT).
     pub qubits: Option<u32>,
     /// Iteration rule (q-RRT; named in the series when several are compared).
-    pub rule: Option<&'static str>,
+    pub rule: Option<String>,
     /// Oracle calls.
     pub oracle_calls: u64,
     /// Databases (q-RRT).
@@ -77,14 +83,21 @@ pub struct CaseResult {
     pub failed_final_checks: u64,
     /// Marked entries over all database entries: the realised reachable share (q-RRT; NaN,
     /// written as null, for RRT).
+    #[serde(deserialize_with = "null_is_nan")]
     pub reachable_share: f64,
     /// Nodes admitted (the tree's size less its root).
     pub nodes: u64,
-    /// Planning wall time.
+    /// Planning wall time (not serialised).
+    #[serde(skip)]
     pub seconds: f64,
     /// Status.
-    #[serde(serialize_with = "planning::status_name")]
+    #[serde(serialize_with = "planning::status_name", deserialize_with = "planning::status_from_name")]
     pub status: Status,
+}
+
+/// serde_json writes NaN as null: read null back as NaN.
+fn null_is_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// The seed of case `case` at concentration index `ri` (SplitMix-style mixing).
@@ -128,10 +141,21 @@ pub fn run_planner(
     Ok((report, t.elapsed().as_secs_f64()))
 }
 
-/// All runs of the experiment, in parallel over cases; `tick` is called once per case.
+/// The (concentration index, case) pairs of `cfg`'s shard, in order.
+pub fn shard_jobs(cfg: &ExperimentConfig) -> Vec<(usize, usize)> {
+    let (k, n) = cfg.shard;
+    (0..cfg.concentrations.len())
+        .flat_map(|ri| (0..cfg.cases).map(move |c| (ri, c)))
+        .enumerate()
+        .filter(|(job, _)| n > 0 && job % n == k.wrapping_sub(1))
+        .map(|(_, jc)| jc)
+        .collect()
+}
+
+/// All runs of the experiment (of its shard), in parallel over cases; `tick` is called once
+/// per case.
 pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseResult>, String> {
-    let jobs: Vec<(usize, usize)> =
-        (0..cfg.concentrations.len()).flat_map(|ri| (0..cfg.cases).map(move |c| (ri, c))).collect();
+    let jobs = shard_jobs(cfg);
     let results: Result<Vec<Vec<CaseResult>>, String> = jobs
         .par_iter()
         .map(|&(ri, case)| {
@@ -145,9 +169,9 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                 out.push(CaseResult {
                     r,
                     case,
-                    algorithm: "qrrt",
+                    algorithm: "qrrt".into(),
                     qubits: Some(q),
-                    rule: (cfg.rules.len() > 1).then_some(rule.name()),
+                    rule: (cfg.rules.len() > 1).then(|| rule.name().to_string()),
                     oracle_calls: rep.oracle_calls,
                     databases: rep.databases,
                     failed_final_checks: rep.failed_final_checks,
@@ -163,7 +187,7 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
                 out.push(CaseResult {
                     r,
                     case,
-                    algorithm: "rrt",
+                    algorithm: "rrt".into(),
                     qubits: None,
                     rule: None,
                     oracle_calls: rep.oracle_calls,
@@ -201,12 +225,18 @@ pub struct SummaryRow {
     pub failed_check_share: f64,
     /// Mean realised reachable share of the databases (q-RRT; NaN for RRT).
     pub reachable_share: f64,
+    /// Its standard error.
+    pub se_reachable_share: f64,
     /// Mean oracle calls per admitted node.
     pub calls_per_node: f64,
+    /// Its standard error.
+    pub se_calls_per_node: f64,
     /// Median oracle calls.
     pub median_oracle_calls: f64,
     /// Mean planning time (ms).
     pub mean_ms: f64,
+    /// Standard error of the mean planning time (ms).
+    pub se_ms: f64,
     /// Median planning time (ms).
     pub median_ms: f64,
 }
@@ -236,7 +266,7 @@ pub fn series_label(qubits: Option<u32>, rule: Option<&str>) -> String {
 
 /// Series label of a result ([`series_label`]).
 pub fn series(c: &CaseResult) -> String {
-    series_label(c.qubits, c.rule)
+    series_label(c.qubits, c.rule.as_deref())
 }
 
 /// Mean and standard error of the mean (`NaN` SE below two values).
@@ -271,8 +301,10 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
         rows.push(SummaryRow {
             r,
             series: name.to_string(),
-            reachable_share: if shares.is_empty() { f64::NAN } else { mean_se(&shares).0 },
+            reachable_share: mean_se(&shares).0,
+            se_reachable_share: mean_se(&shares).1,
             calls_per_node: mean_se(&per_node).0,
+            se_calls_per_node: mean_se(&per_node).1,
             runs: sel.len(),
             complete: sel.iter().filter(|c| c.status == Status::Complete).count(),
             se_oracle_calls: se,
@@ -280,6 +312,7 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
             mean_oracle_calls: calls.iter().sum::<f64>() / calls.len().max(1) as f64,
             median_oracle_calls: median(calls),
             mean_ms: ms.iter().sum::<f64>() / ms.len().max(1) as f64,
+            se_ms: mean_se(&ms).1,
             median_ms: median(ms),
         });
     };
@@ -294,15 +327,16 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
     rows
 }
 
-/// The summary as CSV: one row per (concentration, series), `all` for the sweep.
+/// The summary as CSV: one row per (concentration, series), `all` for the sweep. It holds no
+/// wall times (those are in [`timing_csv`]), so it depends on the inputs and seed alone.
 pub fn csv(rows: &[SummaryRow]) -> String {
     let mut csv = String::from(
-        "r,series,runs,complete,mean_oracle_calls,se_oracle_calls,ci95_low,ci95_high,median_oracle_calls,failed_check_share,reachable_share,calls_per_node,mean_ms,median_ms\n",
+        "r,series,runs,complete,mean_oracle_calls,se_oracle_calls,ci95_low,ci95_high,median_oracle_calls,failed_check_share,reachable_share,se_reachable_share,calls_per_node,se_calls_per_node\n",
     );
     for r in rows {
         csv.push_str(&format!(
-            "{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.5},{:.3},{:.4},{:.4}\n",
-            if r.r.is_nan() { "all".to_string() } else { r.r.to_string() },
+            "{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.5},{:.5},{:.3},{:.3}\n",
+            r_label(r.r),
             r.series,
             r.runs,
             r.complete,
@@ -313,30 +347,60 @@ pub fn csv(rows: &[SummaryRow]) -> String {
             r.median_oracle_calls,
             r.failed_check_share,
             r.reachable_share,
+            r.se_reachable_share,
             r.calls_per_node,
+            r.se_calls_per_node,
+        ));
+    }
+    csv
+}
+
+fn r_label(r: f32) -> String {
+    if r.is_nan() {
+        "all".to_string()
+    } else {
+        r.to_string()
+    }
+}
+
+/// The planning times of the summary as CSV (`timing.csv`): mean with SE and 95 % CI, and
+/// median, in milliseconds.
+pub fn timing_csv(rows: &[SummaryRow]) -> String {
+    let mut csv = String::from("r,series,runs,mean_ms,se_ms,ci95_low_ms,ci95_high_ms,median_ms\n");
+    for r in rows {
+        csv.push_str(&format!(
+            "{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4}\n",
+            r_label(r.r),
+            r.series,
+            r.runs,
             r.mean_ms,
+            r.se_ms,
+            r.mean_ms - 1.96 * r.se_ms,
+            r.mean_ms + 1.96 * r.se_ms,
             r.median_ms
         ));
     }
     csv
 }
 
-/// The summary as an aligned text table.
+/// The summary as an aligned text table: mean oracle calls with SE and 95 % CI
+/// (mean +- 1.96 SE).
 pub fn table(rows: &[SummaryRow]) -> String {
     let width = rows.iter().map(|r| r.series.len()).max().unwrap_or(6).max(11);
     let mut s = format!(
-        "    r  {:<width$} runs  done  mean calls +- SE   median calls  failed checks   mean ms  median ms\n",
+        "    r  {:<width$} runs  done  mean calls +- SE      95 % CI         median calls  failed checks   mean ms  median ms\n",
         "series"
     );
     for r in rows {
         let rl = if r.r.is_nan() { " all".to_string() } else { format!("{:.2}", r.r) };
-        let se = if r.se_oracle_calls.is_nan() {
-            "    -".to_string()
+        let (se, ci) = if r.se_oracle_calls.is_nan() {
+            ("    -".to_string(), format!("{:>19}", "-"))
         } else {
-            format!("{:5.1}", r.se_oracle_calls)
+            let (m, e) = (r.mean_oracle_calls, 1.96 * r.se_oracle_calls);
+            (format!("{:5.1}", r.se_oracle_calls), format!("[{:>8.1}, {:>8.1}]", m - e, m + e))
         };
         s.push_str(&format!(
-            "{rl:>5}  {:<width$} {:5} {:5} {:10.1} +- {se} {:13.1} {:13.3} {:9.3} {:10.3}\n",
+            "{rl:>5}  {:<width$} {:5} {:5} {:10.1} +- {se}  {ci} {:12.1} {:14.3} {:9.3} {:10.3}\n",
             r.series,
             r.runs,
             r.complete,

@@ -18,5 +18,6 @@ pub mod quantum;
 pub mod reference;
 pub mod scen;
 pub mod scengen;
+pub mod shard;
 pub mod svg;
 pub mod trees;

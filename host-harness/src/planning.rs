@@ -322,6 +322,15 @@ pub fn status_name<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error>
     ser.serialize_str(s.as_str())
 }
 
+/// Read a status back from its SPEC 5 spelling.
+pub fn status_from_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Status, D::Error> {
+    let name = <String as serde::Deserialize>::deserialize(d)?;
+    [Status::Complete, Status::TreeFull, Status::BudgetExhausted]
+        .into_iter()
+        .find(|s| s.as_str() == name)
+        .ok_or_else(|| serde::de::Error::custom(format!("unknown status {name:?}")))
+}
+
 /// SPEC 5's object plus extras.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct PlanReport {

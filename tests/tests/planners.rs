@@ -315,7 +315,7 @@ fn experiment_is_deterministic_across_threads() {
     };
     let key = |v: &[qrrt_harness::experiment::CaseResult]| {
         v.iter()
-            .map(|c| (c.r.to_bits(), c.case, c.algorithm, c.oracle_calls, c.databases, c.status))
+            .map(|c| (c.r.to_bits(), c.case, c.algorithm.clone(), c.oracle_calls, c.databases, c.status))
             .collect::<Vec<_>>()
     };
     let on = |threads: usize| {
@@ -434,8 +434,9 @@ fn imperfect_oracle_admissions_match_proposition_1() {
         // Replay: the same draws in the same order (candidates, then one flip per entry).
         let mut rng = Rng::seed_from_u64(seed);
         let one: Tree<2> = Tree::new(root).unwrap();
-        let points: Vec<Point> =
-            (0..n).map(|_| candidate(&one, Metric::L2, Sampling::Uniform, 16, 16, &mut rng).unwrap().0).collect();
+        let points: Vec<Point> = (0..n)
+            .map(|_| candidate(&one, Metric::L2, Sampling::Uniform, 16, 16, &mut rng).unwrap().0)
+            .collect();
         let (mut m, mut fp, mut tn, mut fnn) = (0usize, 0usize, 0usize, 0usize);
         for &t in &points {
             let good = truth(t);

@@ -127,3 +127,14 @@ impl From<GeneratorArg> for Generator {
         }
     }
 }
+
+/// `K/N` with 1 <= K <= N.
+pub fn shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("a shard is K/N with 1 <= K <= N (for example 3/8), got {s:?}");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}

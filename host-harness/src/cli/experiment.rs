@@ -4,9 +4,10 @@ use super::args::GeneratorArg;
 use super::plan::{MetricArg, RuleArg};
 use super::{emit, emitln, write_file};
 use clap::{Args, ValueEnum};
-use qrrt_harness::experiment::{self, ExperimentConfig};
+use qrrt_harness::experiment::{self, CaseResult, ExperimentConfig};
 use qrrt_harness::planning::MAX_PLAN_QUBITS;
-use std::path::PathBuf;
+use qrrt_harness::shard::Manifest;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// A q-RRT rule for the experiment: any of `qrrt plan`'s except `l1`, which needs an L1
@@ -58,6 +59,10 @@ pub struct ExperimentArgs {
     /// authors (floor(r L^2), never the corners: what the authors' code ran).
     #[arg(long, value_enum, default_value_t = GeneratorArg::Exact)]
     generator: GeneratorArg,
+    /// Run shard K of N (1 <= K <= N): every N-th (r, case) pair from the K-th. Merge the
+    /// shards' folders with `qrrt merge`; the result equals the unsharded run byte for byte.
+    #[arg(long, value_parser = super::args::shard, default_value = "1/1", conflicts_with = "maps")]
+    shard: (usize, usize),
     /// Output folder.
     #[arg(long, default_value = "out/experiment")]
     out: PathBuf,
@@ -119,20 +124,20 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         rrt: !a.no_rrt,
         metric: a.metric.into(),
         generator: a.generator.into(),
+        shard: a.shard,
     };
     if !a.maps.is_empty() {
         return run_maps(&a, &cfg);
     }
-    let out = &a.out;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let total = a.cases * a.concentrations.len() as u64;
-    let bar = super::args::progress(total, &format!("L={} M={} cases", a.size, a.nodes));
+    let jobs = experiment::shard_jobs(&cfg).len() as u64;
+    let bar = super::args::progress(jobs, &format!("L={} M={} cases", a.size, a.nodes));
     let t = std::time::Instant::now();
     let results = experiment::run(&cfg, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let rows = experiment::summarize(&results, &a.concentrations);
+    let shard =
+        if cfg.shard == (1, 1) { String::new() } else { format!(", shard {}/{}", cfg.shard.0, cfg.shard.1) };
     emitln(&format!(
-        "q-RRT vs RRT, L = {}, M = {}, {} parent, rule {}, {} cases per r, seed {} ({:.1} s on {} threads)",
+        "q-RRT vs RRT, L = {}, M = {}, {} parent, rule {}, {} cases per r{shard}, seed {} ({:.1} s on {} threads)",
         a.size,
         a.nodes,
         match cfg.metric {
@@ -145,10 +150,24 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
         t.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     ))?;
+    write_outputs(&a.out, &Manifest::of(&cfg), &results)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Print the table and write a run's folder: `run.json`, `results.json`, `timings.json`,
+/// `summary.csv`, `timing.csv` and (when cases ran) the two figures. `qrrt experiment` and
+/// `qrrt merge` both end here, so a merged run's files are the unsharded run's.
+pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let rows = experiment::summarize(results, &manifest.concentrations);
     emit(&experiment::table(&rows))?;
-    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
-    write_file(&out.join("results.json"), json.as_bytes())?;
+    write_file(&out.join("run.json"), pretty(manifest)?.as_bytes())?;
+    write_file(&out.join("results.json"), pretty(results)?.as_bytes())?;
+    let seconds: Vec<f64> = results.iter().map(|c| c.seconds).collect();
+    write_file(&out.join("timings.json"), pretty(&seconds)?.as_bytes())?;
     write_file(&out.join("summary.csv"), experiment::csv(&rows).as_bytes())?;
+    write_file(&out.join("timing.csv"), experiment::timing_csv(&rows).as_bytes())?;
+    let files = "run.json, results.json, timings.json, summary.csv, timing.csv";
     if rows.iter().any(|r| !r.r.is_nan() && r.runs > 0) {
         experiment::plot(
             &rows,
@@ -164,15 +183,13 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
             "ms",
             |r| r.mean_ms,
         )?;
-        emitln(&format!(
-            "wrote {}/{{results.json, summary.csv, oracle_calls.svg, run_time.svg}}",
-            out.display()
-        ))?;
+        emitln(&format!("wrote {}/{{{files}, oracle_calls.svg, run_time.svg}}", out.display()))
     } else {
-        emitln(&format!(
-            "no cases ran: wrote {}/{{results.json, summary.csv}} and no figures",
-            out.display()
-        ))?;
+        emitln(&format!("no cases ran: wrote {}/{{{files}}} and no figures", out.display()))
     }
-    Ok(ExitCode::SUCCESS)
+}
+
+/// Pretty JSON.
+fn pretty<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, String> {
+    serde_json::to_string_pretty(v).map_err(|e| e.to_string())
 }

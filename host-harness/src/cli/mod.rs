@@ -8,6 +8,7 @@ mod experiment;
 mod figure;
 mod grover;
 mod map;
+mod merge;
 mod plan;
 mod reach;
 mod scen;
@@ -60,6 +61,9 @@ enum Command {
     /// holds the exact goal); prints a summary by bucket and writes results.json,
     /// results.csv, summary.txt, two SVG plots and, with --ompl-log, OMPL's benchmark log.
     Scen(scen::ScenArgs),
+    /// Merge the folders of `qrrt experiment --shard K/N` runs into the whole run's folder
+    /// (the same results.json and summary.csv, byte for byte, as the unsharded run).
+    Merge(merge::MergeArgs),
 }
 
 /// Parse, run, and turn every failure into one line on stderr.
@@ -80,6 +84,7 @@ pub fn main() -> ExitCode {
         Command::Digest(a) => digest::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Scen(a) => scen::run(a),
+        Command::Merge(a) => merge::run(a),
     };
     match result {
         Ok(code) => code,

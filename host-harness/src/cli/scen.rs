@@ -10,17 +10,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
-/// `K/N` with 1 <= K <= N.
-fn shard(s: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("a shard is K/N with 1 <= K <= N (for example 3/8), got {s:?}");
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
-    if k == 0 || n == 0 || k > n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
 /// The defaults are measured: with them the whole ost003d-random-1.scen (1,000 problems,
 /// rrt and qrrt) finishes in under 10 minutes on 2 cores (README, "Scenarios").
 #[derive(Args)]
@@ -55,7 +44,7 @@ pub struct ScenArgs {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
     jobs: Option<u64>,
     /// Run only problem indices i with i mod N = K - 1 (for job arrays; 1-based K).
-    #[arg(long, value_parser = shard, default_value = "1/1")]
+    #[arg(long, value_parser = super::args::shard, default_value = "1/1")]
     shard: (usize, usize),
     /// Master seed.
     #[arg(long, default_value_t = 1, value_parser = super::args::seed, allow_hyphen_values = true)]
