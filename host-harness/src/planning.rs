@@ -11,6 +11,7 @@ use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
 use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, TreeStore};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
+use qrrt_kernel::theory::PStarCoefficients;
 use qrrt_kernel::{Point, Rng};
 use serde::{Serialize, Serializer};
 
@@ -44,7 +45,7 @@ impl Algo {
 
 /// A q-RRT iteration rule or search strategy, as the user names it (SPEC 3). The rules that
 /// model the environment get `r` and `L` from the request, and only they do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum QrrtRule {
     /// Eq. pstar as printed.
     Paper,
@@ -54,6 +55,9 @@ pub enum QrrtRule {
     PrintedLine10,
     /// Theorem 2.
     P2,
+    /// The code's averaging with Eq. pstar refitted to LTI reachability: the built-in fit
+    /// (`None`) or the caller's coefficients.
+    Fitted(Option<PStarCoefficients>),
     /// The true `m` (simulator only).
     Exact,
     /// Quantum counting with `bits` precision bits.
@@ -77,6 +81,7 @@ impl QrrtRule {
             QrrtRule::Reference => "reference",
             QrrtRule::PrintedLine10 => "line10",
             QrrtRule::P2 => "p2",
+            QrrtRule::Fitted(_) => "fitted",
             QrrtRule::Exact => "exact",
             QrrtRule::Counting { .. } => "counting",
             QrrtRule::Bbht => "bbht",
@@ -92,6 +97,9 @@ impl QrrtRule {
             QrrtRule::Reference => Strategy::Fixed(IterationRule::Reference(env)),
             QrrtRule::PrintedLine10 => Strategy::Fixed(IterationRule::PrintedLine10(env)),
             QrrtRule::P2 => Strategy::Fixed(IterationRule::P2(env)),
+            QrrtRule::Fitted(c) => {
+                Strategy::Fixed(IterationRule::Fitted(env, c.unwrap_or(PStarCoefficients::LTI_FIT)))
+            }
             QrrtRule::Exact => Strategy::Fixed(IterationRule::Exact),
             QrrtRule::Counting { bits } => Strategy::Fixed(IterationRule::Counting { bits }),
             QrrtRule::Bbht => Strategy::Bbht,

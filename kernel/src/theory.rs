@@ -168,6 +168,11 @@ impl PStarCoefficients {
     /// The authors' code (SPEC 3 rule `reference`).
     pub const REFERENCE: PStarCoefficients =
         PStarCoefficients { a: -0.156, b: -64.9, c: 0.3407, d: 1.808, f: 0.931 };
+    /// Eq. (pstar) fitted to the share the LTI oracle reaches (not connectivity), 209 (r, L)
+    /// points x 25 lattices x 1,000 pairs, by `qrrt report` (Fig. infillsigmoid, full scale,
+    /// seed 2023; R² = 0.9923): the rule `fitted`.
+    pub const LTI_FIT: PStarCoefficients =
+        PStarCoefficients { a: -0.671_904_3, b: -4.575_661, c: 0.002_389_965, d: 3.608_228, f: 1.871_649 };
 }
 
 /// Eq. (pstar): `p*(r, L) = f / (1 + e^{-a (L - b)(r - c)}) + d L^{-2}`.

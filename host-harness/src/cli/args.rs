@@ -138,3 +138,48 @@ pub fn shard(s: &str) -> Result<(usize, usize), String> {
     }
     Ok((k, n))
 }
+
+/// Eq. (pstar) coefficients from a JSON file `{"a": .., "b": .., "c": .., "d": .., "f": ..}`
+/// (what `qrrt report` writes to `lti_coefficients.json`), for `--rule fitted`.
+pub fn load_coefficients(path: &std::path::Path) -> Result<qrrt_kernel::theory::PStarCoefficients, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let get = |k: &str| -> Result<f32, String> {
+        let x = v.get(k).and_then(serde_json::Value::as_f64).ok_or_else(|| {
+            format!(
+                "{}: needs a number \"{k}\" (the file holds a, b, c, d and f of Eq. pstar)",
+                path.display()
+            )
+        })?;
+        if x.is_finite() {
+            Ok(x as f32)
+        } else {
+            Err(format!("{}: \"{k}\" is not finite", path.display()))
+        }
+    };
+    Ok(qrrt_kernel::theory::PStarCoefficients {
+        a: get("a")?,
+        b: get("b")?,
+        c: get("c")?,
+        d: get("d")?,
+        f: get("f")?,
+    })
+}
+
+/// Put the coefficients of `--coefficients FILE` into every `fitted` rule; refuse the file
+/// when no rule is `fitted`.
+pub fn with_coefficients(
+    rules: &mut [qrrt_harness::planning::QrrtRule],
+    file: Option<&std::path::Path>,
+) -> Result<(), String> {
+    use qrrt_harness::planning::QrrtRule;
+    let Some(path) = file else { return Ok(()) };
+    if !rules.iter().any(|r| matches!(r, QrrtRule::Fitted(_))) {
+        return Err("--coefficients applies to --rule fitted only".into());
+    }
+    let c = load_coefficients(path)?;
+    for r in rules.iter_mut().filter(|r| matches!(r, QrrtRule::Fitted(_))) {
+        *r = QrrtRule::Fitted(Some(c));
+    }
+    Ok(())
+}

@@ -31,14 +31,15 @@ pub struct ExperimentArgs {
     #[arg(long, value_delimiter = ',', default_value = "9")]
     qubits: Vec<u32>,
     /// q-RRT iteration rules, comma-separated, run on the same cases and seeds: paper,
-    /// reference, line10, p2, exact, counting (7 bits), bbht, adaptive.
+    /// reference, line10, p2, fitted, exact, counting (7 bits), bbht, adaptive.
     #[arg(long, value_delimiter = ',', default_value = "reference", value_parser = experiment_rule)]
     rule: Vec<RuleArg>,
     /// Concentrations, comma-separated, each in [0, 1].
     #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = super::args::probability)]
     concentrations: Vec<f32>,
-    /// Cases per concentration (1 to 100000).
-    #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    /// Cases per concentration (1 to 100000). The default, 2000, brings the SE of the q-RRT
+    /// mean to about 0.5 % over the sweep and 1.6 % at each r (the paper ran 50).
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     cases: u64,
     /// Master seed.
     #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
@@ -55,6 +56,10 @@ pub struct ExperimentArgs {
     /// the authors' code ran).
     #[arg(long, value_enum, default_value_t = MetricArg::L2)]
     metric: MetricArg,
+    /// --rule fitted: Eq. pstar coefficients from a JSON file {a, b, c, d, f} (what
+    /// `qrrt report` writes to lti_coefficients.json) instead of the built-in fit.
+    #[arg(long)]
+    coefficients: Option<PathBuf>,
     /// Random-lattice model: exact (round(r L^2) blocked cells, the default), bernoulli, or
     /// authors (floor(r L^2), never the corners: what the authors' code ran).
     #[arg(long, value_enum, default_value_t = GeneratorArg::Exact)]
@@ -113,11 +118,13 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
     if let Some(q) = a.qubits.iter().find(|&&q| q > MAX_PLAN_QUBITS) {
         return Err(format!("--qubits {q} is over {MAX_PLAN_QUBITS}"));
     }
+    let mut rules: Vec<_> = a.rule.iter().map(|r| r.rule(7)).collect();
+    super::args::with_coefficients(&mut rules, a.coefficients.as_deref())?;
     let cfg = ExperimentConfig {
         size: a.size,
         nodes: a.nodes as usize,
         qubits: a.qubits.clone(),
-        rules: a.rule.iter().map(|r| r.rule(7)).collect(),
+        rules,
         concentrations: a.concentrations.clone(),
         cases: a.cases as usize,
         seed: a.seed,
@@ -174,14 +181,14 @@ pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) ->
             &out.join("oracle_calls.svg"),
             "Mean oracle calls to build the tree",
             "oracle calls",
-            |r| r.mean_oracle_calls,
+            experiment::calls_of,
         )?;
         experiment::plot(
             &rows,
             &out.join("run_time.svg"),
             "Mean planning time per case (simulated QAA)",
             "ms",
-            |r| r.mean_ms,
+            experiment::ms_of,
         )?;
         emitln(&format!("wrote {}/{{{files}, oracle_calls.svg, run_time.svg}}", out.display()))
     } else {

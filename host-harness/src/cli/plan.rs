@@ -28,6 +28,9 @@ pub enum RuleArg {
     Line10,
     /// Theorem 2 (needs r, L, M).
     P2,
+    /// The code's averaging with Eq. pstar refitted to LTI reachability by `qrrt report`
+    /// (needs r, L; --coefficients FILE for your own fit).
+    Fitted,
     /// The true m (simulator only).
     Exact,
     /// Quantum counting (--counting-bits).
@@ -48,6 +51,7 @@ impl RuleArg {
             RuleArg::Reference => QrrtRule::Reference,
             RuleArg::Line10 => QrrtRule::PrintedLine10,
             RuleArg::P2 => QrrtRule::P2,
+            RuleArg::Fitted => QrrtRule::Fitted(None),
             RuleArg::Exact => QrrtRule::Exact,
             RuleArg::Counting => QrrtRule::Counting { bits: counting_bits },
             RuleArg::Bbht => QrrtRule::Bbht,
@@ -141,6 +145,10 @@ pub struct PlanArgs {
     /// authors' code).
     #[arg(long, value_enum)]
     l1_near: Option<L1NearArg>,
+    /// qrrt --rule fitted: Eq. pstar coefficients from a JSON file {a, b, c, d, f} (what
+    /// `qrrt report` writes to lti_coefficients.json) instead of the built-in fit.
+    #[arg(long)]
+    coefficients: Option<PathBuf>,
     /// qrrt, qfps: admit the measured entry without the final check (Theorem 1 experiments).
     #[arg(long)]
     no_final_check: bool,
@@ -259,10 +267,12 @@ impl PlanArgs {
                 if rule == RuleArg::L1 && self.l1_distance.is_none() && self.oracle_budget.is_none() {
                     return Err("--rule l1 needs --l1-distance D or --oracle-budget NX".into());
                 }
+                let mut rules = [rule.rule(bits)];
+                super::args::with_coefficients(&mut rules, self.coefficients.as_deref())?;
                 Planner::Qrrt(QrrtRequest {
                     tree: tree(),
                     qubits: self.qubits.unwrap_or(9),
-                    rule: rule.rule(bits),
+                    rule: rules[0],
                     final_check: !self.no_final_check,
                 })
             }
@@ -315,7 +325,14 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
     let req = args.request(concentration)?;
     let models_the_map = matches!(
         args.rule,
-        Some(RuleArg::Paper | RuleArg::Reference | RuleArg::Line10 | RuleArg::P2 | RuleArg::L1)
+        Some(
+            RuleArg::Paper
+                | RuleArg::Reference
+                | RuleArg::Line10
+                | RuleArg::P2
+                | RuleArg::Fitted
+                | RuleArg::L1
+        )
     );
     if args.map.is_some() && models_the_map && args.algo == Algo::Qrrt {
         let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);

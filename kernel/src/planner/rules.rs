@@ -49,6 +49,11 @@ pub enum IterationRule {
     PrintedLine10(Environment),
     /// Theorem 2: `p*` at `L* = 3 L / sqrt(M)`, `M` the current tree size.
     P2(Environment),
+    /// The code's averaging of [`IterationRule::Reference`] (`p*` at `L` and at
+    /// `L/sqrt(c)`), with Eq. (pstar) refitted to what the LTI oracle reaches instead of
+    /// connectivity (`qrrt report`, Fig. infillsigmoid): the built-in
+    /// [`PStarCoefficients::LTI_FIT`] or coefficients of the caller's own fit.
+    Fitted(Environment, PStarCoefficients),
     /// Section V-D: `floor(pi/4 sqrt(1/p))` with `p` from Eq. (L1) at concentration `r` and
     /// the L1 sampling distance (needs L1 sampling).
     L1 {
@@ -97,9 +102,8 @@ pub(crate) struct RoundView {
 }
 
 /// The authors' averaging: `floor((k1 + k2) / 2)` with `k1` from `p*(r, L)` and `k2` from
-/// `p*(r, L / sqrt(divisor))`, the code's coefficients.
-fn averaged_k(env: Environment, divisor: f32) -> Result<u32, PlanError> {
-    let c = PStarCoefficients::REFERENCE;
+/// `p*(r, L / sqrt(divisor))`, Eq. (pstar) with coefficients `c`.
+fn averaged_k(env: Environment, divisor: f32, c: PStarCoefficients) -> Result<u32, PlanError> {
     let p1 = theory::p_star(env.concentration, env.length, c)?;
     let p2 = theory::p_star(env.concentration, env.length / math::sqrt(divisor), c)?;
     let k1 = PI_4 * math::sqrt(1.0 / p1);
@@ -117,6 +121,9 @@ impl IterationRule {
             | IterationRule::PrintedLine10(env)
             | IterationRule::P2(env) => {
                 theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?;
+            }
+            IterationRule::Fitted(env, c) => {
+                theory::p_star(env.concentration, env.length, c)?;
             }
             IterationRule::L1 { concentration } => {
                 let d = l1_distance.ok_or(PlanError::RuleNeedsL1Sampling)?;
@@ -144,8 +151,13 @@ impl IterationRule {
             IterationRule::Paper(env) => {
                 iterations_for_share(theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?)
             }
-            IterationRule::Reference(env) => averaged_k(env, view.databases as f32)?,
-            IterationRule::PrintedLine10(env) => averaged_k(env, view.tree_len as f32)?,
+            IterationRule::Reference(env) => {
+                averaged_k(env, view.databases as f32, PStarCoefficients::REFERENCE)?
+            }
+            IterationRule::PrintedLine10(env) => {
+                averaged_k(env, view.tree_len as f32, PStarCoefficients::REFERENCE)?
+            }
+            IterationRule::Fitted(env, c) => averaged_k(env, view.databases as f32, c)?,
             IterationRule::P2(env) => iterations_for_share(theory::p2_star(
                 env.concentration,
                 env.length,
@@ -195,5 +207,22 @@ mod tests {
         // (at r = 0.7: k = 16 against 19).
         assert_eq!((k(reference, 40, 5), k(line10, 40, 5)), (16, 19));
         assert_eq!(k(line10, 40, 5), k(line10, 1, 5));
+    }
+
+    /// `fitted` is the code's averaging with other coefficients: with the code's own it is
+    /// `reference`, with the LTI fit it asks for more iterates (the LTI-reachable share from
+    /// one point is below the connected share).
+    #[test]
+    fn fitted_is_reference_with_its_own_coefficients() {
+        let env = Environment::paper(0.6);
+        for c in [1u64, 3, 11, 40] {
+            let same = IterationRule::Fitted(env, PStarCoefficients::REFERENCE);
+            assert_eq!(k(same, c, 5), k(IterationRule::Reference(env), c, 5));
+            assert!(k(IterationRule::Fitted(env, PStarCoefficients::LTI_FIT), c, 5) > k(same, c, 5));
+        }
+        let bad = PStarCoefficients { a: f32::NAN, ..PStarCoefficients::LTI_FIT };
+        assert!(IterationRule::Fitted(Environment { concentration: 0.6, length: -1.0 }, bad)
+            .check(None)
+            .is_err());
     }
 }
