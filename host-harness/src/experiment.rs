@@ -486,18 +486,29 @@ where
     crate::output::write_atomic(path, svg.as_bytes())
 }
 
-/// Draw one figure (mean per concentration, one line per series) to an SVG file.
+/// Oracle calls of a row: mean and SE.
+pub fn calls_of(r: &SummaryRow) -> (f64, f64) {
+    (r.mean_oracle_calls, r.se_oracle_calls)
+}
+
+/// Planning time of a row (ms): mean and SE.
+pub fn ms_of(r: &SummaryRow) -> (f64, f64) {
+    (r.mean_ms, r.se_ms)
+}
+
+/// Draw one figure (mean per concentration, one line per series, error bars of the 95 % CI,
+/// mean +- 1.96 SE) to an SVG file. `value` gives a row's mean and SE.
 pub fn plot(
     rows: &[SummaryRow],
     path: &std::path::Path,
     title: &str,
     y_desc: &str,
-    value: fn(&SummaryRow) -> f64,
+    value: fn(&SummaryRow) -> (f64, f64),
 ) -> Result<(), String> {
     let pts: Vec<&SummaryRow> = rows.iter().filter(|r| !r.r.is_nan()).collect();
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for r in &pts {
-        let v = value(r);
+        let v = value(r).0;
         if v > 0.0 {
             lo = lo.min(v);
             hi = hi.max(v);
@@ -512,7 +523,7 @@ pub fn plot(
     crate::experiment::write_svg(path, (720, 440), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
         let mut chart = ChartBuilder::on(root)
-            .caption(title, ("sans-serif", 20))
+            .caption(format!("{title} (bars: 95 % CI)"), ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(36)
             .y_label_area_size(64)
@@ -531,18 +542,16 @@ pub fn plot(
             let line: Vec<(f64, f64)> = pts
                 .iter()
                 .filter(|r| r.series == *name)
-                .map(|r| (r.r as f64, value(r).max(decade_below(lo))))
+                .map(|r| (r.r as f64, value(r).0.max(decade_below(lo))))
                 .collect();
             draw_series(&mut chart, &line, name, color, 4)?;
-            // Error bars: mean +- SE, where the plotted value is the mean oracle calls.
             let bars: Vec<(f64, f64, f64, f64)> = pts
                 .iter()
-                .filter(|r| {
-                    r.series == *name && value(r) == r.mean_oracle_calls && r.se_oracle_calls.is_finite()
-                })
+                .filter(|r| r.series == *name && value(r).1.is_finite())
                 .map(|r| {
-                    let (m, se) = (r.mean_oracle_calls, r.se_oracle_calls);
-                    (r.r as f64, (m - se).max(decade_below(lo)), m, m + se)
+                    let (m, se) = value(r);
+                    let h = 1.96 * se;
+                    (r.r as f64, (m - h).max(decade_below(lo)), m, m + h)
                 })
                 .collect();
             chart
@@ -605,14 +614,18 @@ pub fn pstar_shares(
 }
 
 /// Section V-D (Fig. L1Connectivity): for each concentration, the share of targets at L1
-/// distance `D` from a random free point of the largest component that the LTI oracle
-/// reaches, and the share that lies in the same component (the paper's "connectivity").
+/// distance `D` from a random free point that the LTI oracle reaches, and the share that
+/// lies in the same component (the paper's "connectivity"). The point is uniform in the
+/// largest component, or with `any_free` uniform over all free cells (the paper's
+/// "free-random point"). Rows are `(r, D, reachable, connected)`.
+#[allow(clippy::too_many_arguments)]
 pub fn l1_connectivity(
     size: u32,
     concentrations: &[f32],
     distances: &[f32],
     lattices: usize,
     pairs: usize,
+    any_free: bool,
     seed: u64,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<(f32, f32, f64, f64)>, String> {
@@ -630,13 +643,30 @@ pub fn l1_connectivity(
                 let mut labels = vec![0u32; lattice.cells()];
                 let mut sizes = vec![0u32; max_components(lattice.cells())];
                 let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
-                let (id, _) = comps.largest().ok_or("no free cell")?;
+                let (largest, _) = comps.largest().ok_or("no free cell")?;
+                let free: Vec<(u32, u32)> = if any_free {
+                    let (w, h) = (lattice.width(), lattice.height());
+                    (0..h)
+                        .flat_map(|y| (0..w).map(move |x| (x, y)))
+                        .filter(|&(x, y)| comps.label(x, y).is_some())
+                        .collect()
+                } else {
+                    Vec::new()
+                };
                 let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
                 let mut rng = Rng::seed_from_u64(s ^ (di as u64) << 40);
                 let (w, h) = (lattice.width() as f32, lattice.height() as f32);
                 for _ in 0..pairs {
-                    let Point { x: px, y: py } =
-                        comps.random_point(id, &mut rng).map_err(|e| e.to_string())?;
+                    let (Point { x: px, y: py }, id) = if any_free {
+                        let i = rng.below(free.len() as u64).map_err(|e| e.to_string())? as usize;
+                        let cell = free.get(i).copied().ok_or("free cell index out of range")?;
+                        (
+                            qrrt_kernel::grid::sample::point_in_cell(cell, &mut rng),
+                            comps.label(cell.0, cell.1).unwrap_or(largest),
+                        )
+                    } else {
+                        (comps.random_point(largest, &mut rng).map_err(|e| e.to_string())?, largest)
+                    };
                     // Uniform on the L1 sphere: a uniform point of the diamond's perimeter.
                     let u = rng.unit_f32() * 4.0;
                     let (side, f) = (u as u32, u.fract());

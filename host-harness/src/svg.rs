@@ -39,6 +39,12 @@ fn curve(from: [f32; 2], to: [f32; 2], edges: Edges) -> Vec<(f64, f64)> {
 /// `edges`, or straight legs for q-FPS) grey, nodes dark blue, the path orange, root green,
 /// goal red.
 pub fn render(lattice: &HostLattice, report: &PlanReport, edges: Edges) -> String {
+    render_shaded(lattice, report, edges, &[])
+}
+
+/// [`render`], with the free cells whose row-major index is `true` in `shade` (for example
+/// the largest component) shaded light blue.
+pub fn render_shaded(lattice: &HostLattice, report: &PlanReport, edges: Edges, shade: &[bool]) -> String {
     let (w, h) = (lattice.width(), lattice.height());
     let scale = (900.0 / w.max(h) as f64).clamp(3.0, 40.0);
     let mut s = String::new();
@@ -67,6 +73,14 @@ pub fn render(lattice: &HostLattice, report: &PlanReport, edges: Edges) -> Strin
         }
     }
     s.push_str("</g>");
+    if shade.iter().any(|&b| b) {
+        s.push_str(r##"<g fill="#bbdefb" shape-rendering="crispEdges">"##);
+        for (i, _) in shade.iter().enumerate().filter(|(_, &b)| b) {
+            let (x, y) = (i % w as usize, i / w as usize);
+            let _ = write!(s, r#"<rect x="{x}" y="{y}" width="1" height="1"/>"#);
+        }
+        s.push_str("</g>");
+    }
     let edges = if report.algorithm == crate::planning::Algo::Qfps { Edges::Straight } else { edges };
     let line =
         |pts: &[(f64, f64)]| pts.iter().map(|(x, y)| format!("{x:.3},{y:.3}")).collect::<Vec<_>>().join(" ");

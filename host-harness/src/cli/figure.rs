@@ -89,6 +89,10 @@ enum FigureCommand {
         /// Pairs per lattice and distance (1 to 10000000).
         #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
         pairs: u64,
+        /// Start from a uniform free point of any component (the paper's "free-random point")
+        /// instead of one of the largest component.
+        #[arg(long)]
+        any_free: bool,
         /// Seed.
         #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
         seed: u64,
@@ -175,7 +179,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
             )?;
             emitln(&format!("wrote {}", path.display()))?;
         }
-        FigureCommand::L1 { size, concentrations, distances, lattices, pairs, seed, out } => {
+        FigureCommand::L1 { size, concentrations, distances, lattices, pairs, any_free, seed, out } => {
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
             let bar = super::args::progress(
                 (concentrations.len() * distances.len()) as u64,
@@ -187,6 +191,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
                 &distances,
                 lattices as usize,
                 pairs as usize,
+                any_free,
                 seed,
                 &|| bar.inc(1),
             )?;
