@@ -16,6 +16,7 @@ pub mod pairs;
 pub mod planning;
 pub mod quantum;
 pub mod reference;
+pub mod report;
 pub mod scen;
 pub mod scengen;
 pub mod shard;

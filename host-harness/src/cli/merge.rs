@@ -1,9 +1,12 @@
 //! `qrrt merge DIR...`: the shards of one `qrrt experiment --shard K/N` run, merged into the
 //! whole run's folder (byte for byte the unsharded run's `run.json`, `results.json`,
-//! `summary.csv` and `oracle_calls.svg`; the wall times are the shards' own).
+//! `summary.csv` and `oracle_calls.svg`; the wall times are the shards' own), or the shards
+//! of one `qrrt report --shard K/N` (the figures copied, `report.json` and `README.md` byte
+//! for byte the unsharded report's).
 
 use super::emitln;
 use clap::Args;
+use qrrt_harness::report::{self, ReportManifest};
 use qrrt_harness::shard;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -13,12 +16,49 @@ pub struct MergeArgs {
     /// The shards' output folders (all N of them, in any order).
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
-    /// Output folder of the merged run.
-    #[arg(long, default_value = "out/experiment")]
-    out: PathBuf,
+    /// Output folder of the merged run [default: out/experiment, or out/report for reports].
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Merge report shards: check their manifests, copy every file but the manifest and README,
+/// and write the whole report's.
+fn run_report(a: &MergeArgs) -> Result<ExitCode, String> {
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/report"));
+    let mut parts = Vec::new();
+    for d in &a.dirs {
+        let path = d.join("report.json");
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let m: ReportManifest =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        parts.push((d.display().to_string(), m));
+    }
+    let merged = report::merge(parts)?;
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    for d in &a.dirs {
+        let entries = std::fs::read_dir(d).map_err(|e| format!("cannot read {}: {e}", d.display()))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| format!("cannot read {}: {e}", d.display()))?;
+            let name = entry.file_name();
+            let is_file = entry.file_type().map(|t| t.is_file()).unwrap_or(false);
+            if !is_file || name == "report.json" || name == "README.md" {
+                continue;
+            }
+            let bytes = std::fs::read(entry.path())
+                .map_err(|e| format!("cannot read {}: {e}", entry.path().display()))?;
+            super::write_file(&out.join(&name), &bytes)?;
+        }
+    }
+    emitln(&format!("merged {} report shards into {}", a.dirs.len(), out.display()))?;
+    super::report::finish(&out, &merged)
 }
 
 pub fn run(a: MergeArgs) -> Result<ExitCode, String> {
+    if a.dirs.first().is_some_and(|d| d.join("report.json").is_file()) {
+        return run_report(&a);
+    }
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/experiment"));
     let parts = a.dirs.iter().map(|d| shard::read_part(d)).collect::<Result<Vec<_>, _>>()?;
     let n = parts.len();
     let (manifest, results) = shard::merge(parts)?;
@@ -30,6 +70,6 @@ pub fn run(a: MergeArgs) -> Result<ExitCode, String> {
         manifest.cases,
         manifest.seed
     ))?;
-    super::experiment::write_outputs(&a.out, &manifest, &results)?;
+    super::experiment::write_outputs(&out, &manifest, &results)?;
     Ok(ExitCode::SUCCESS)
 }

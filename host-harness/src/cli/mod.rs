@@ -11,6 +11,7 @@ mod map;
 mod merge;
 mod plan;
 mod reach;
+mod report;
 mod scen;
 mod theory;
 mod validate;
@@ -61,6 +62,10 @@ enum Command {
     /// holds the exact goal); prints a summary by bucket and writes results.json,
     /// results.csv, summary.txt, two SVG plots and, with --ompl-log, OMPL's benchmark log.
     Scen(scen::ScenArgs),
+    /// Every figure of the paper in its own settings (SVG) and DIR/README.md comparing the
+    /// paper's numbers with ours within stated tolerances. Exit status 4 when a comparison
+    /// fails.
+    Report(report::ReportArgs),
     /// Merge the folders of `qrrt experiment --shard K/N` runs into the whole run's folder
     /// (the same results.json and summary.csv, byte for byte, as the unsharded run).
     Merge(merge::MergeArgs),
@@ -84,6 +89,7 @@ pub fn main() -> ExitCode {
         Command::Digest(a) => digest::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Scen(a) => scen::run(a),
+        Command::Report(a) => report::run(a),
         Command::Merge(a) => merge::run(a),
     };
     match result {

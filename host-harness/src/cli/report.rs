@@ -1,0 +1,119 @@
+//! `qrrt report`: every figure of the paper into one folder with a README.md comparing the
+//! paper's numbers with ours. Exit status 4 when one of those comparisons fails.
+
+use super::{emitln, write_file};
+use clap::Args;
+use qrrt_harness::report::{self, ReportConfig, ReportManifest, Scale, FIGURES};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct ReportArgs {
+    /// Small samples (about a minute on 2 cores; CI runs this); the tolerances of the checks
+    /// widen with the standard errors.
+    #[arg(long)]
+    quick: bool,
+    /// Output folder.
+    #[arg(long, default_value = "out/report")]
+    out: PathBuf,
+    /// Worker threads [default: one per core].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    jobs: Option<u32>,
+    /// Make figure groups K, K+N, K+2N, ... only (1 <= K <= N); `qrrt merge` puts the
+    /// shards' folders together.
+    #[arg(long, value_parser = super::args::shard, default_value = "1/1")]
+    shard: (usize, usize),
+    /// Only these figure groups, comma-separated: amplitudes, falseposfalseneg, environment,
+    /// infillsigmoid, pstarest, results, l1connectivity, l1proof.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+    /// Master seed.
+    #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
+    seed: u64,
+}
+
+/// Write `report.json` and `README.md` of a (whole or shard) report, print the checks, and
+/// give exit status 4 when one fails.
+pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, String> {
+    let cfg = ReportConfig { scale: manifest.scale, seed: manifest.seed };
+    let json = serde_json::to_string_pretty(manifest).map_err(|e| e.to_string())?;
+    write_file(&out.join("report.json"), json.as_bytes())?;
+    write_file(&out.join("README.md"), report::readme(&cfg, &manifest.entries).as_bytes())?;
+    let checks: Vec<_> = manifest.entries.iter().flat_map(|e| &e.checks).collect();
+    for c in &checks {
+        emitln(&format!(
+            "{} {}: paper {}, ours {:.4}, tolerance {:.4}",
+            if c.pass { "pass" } else { "FAIL" },
+            c.what,
+            c.paper,
+            c.ours,
+            c.tolerance
+        ))?;
+    }
+    let failed = checks.iter().filter(|c| !c.pass).count();
+    emitln(&format!(
+        "wrote {}/README.md and report.json; {failed} of {} checks failed",
+        out.display(),
+        checks.len()
+    ))?;
+    Ok(if failed > 0 { ExitCode::from(4) } else { ExitCode::SUCCESS })
+}
+
+pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
+    let figures: Vec<String> = if a.only.is_empty() {
+        FIGURES.iter().map(|s| s.to_string()).collect()
+    } else {
+        for f in &a.only {
+            if !FIGURES.contains(&f.as_str()) {
+                return Err(format!(
+                    "--only {f}: no such figure group (figure groups: {})",
+                    FIGURES.join(", ")
+                ));
+            }
+        }
+        FIGURES.iter().filter(|f| a.only.iter().any(|o| o == *f)).map(|s| s.to_string()).collect()
+    };
+    let mine = report::shard_figures(&figures, a.shard);
+    if mine.is_empty() {
+        return Err(format!(
+            "--shard {}/{}: no figure group in this shard ({} in all)",
+            a.shard.0,
+            a.shard.1,
+            figures.len()
+        ));
+    }
+    let cfg = ReportConfig { scale: if a.quick { Scale::Quick } else { Scale::Full }, seed: a.seed };
+    std::fs::create_dir_all(&a.out).map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs.unwrap_or(0) as usize)
+        .build()
+        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let start = Instant::now();
+    let mut entries = Vec::new();
+    for id in &mine {
+        let bar = super::args::progress(report::work_units(id, &cfg), id);
+        let t = Instant::now();
+        let entry = pool.install(|| report::run_figure(id, &cfg, &a.out, &|| bar.inc(1)));
+        bar.finish_and_clear();
+        let entry = entry?;
+        emitln(&format!("{id}: {} ({:.1} s)", entry.files.join(", "), t.elapsed().as_secs_f64()))?;
+        entries.push(entry);
+    }
+    emitln(&format!(
+        "qrrt report ({}): {} figure groups in {:.1} s on {} threads",
+        cfg.scale.name(),
+        mine.len(),
+        start.elapsed().as_secs_f64(),
+        pool.current_num_threads()
+    ))?;
+    let manifest = ReportManifest {
+        kind: "report".into(),
+        scale: cfg.scale,
+        seed: cfg.seed,
+        shard: a.shard,
+        figures,
+        entries,
+    };
+    finish(&a.out, &manifest)
+}

@@ -1,0 +1,62 @@
+//! Fig. environment (section IV): a random lattice with its largest component shaded and a
+//! q-RRT tree grown from a random start in it, drawn with the real LTI curves.
+
+use crate::experiment::{case_seed, make_case};
+use crate::planning::{self, PlanRequest, QrrtRule};
+use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::Rng;
+
+/// Lattice side, concentration and tree size of the picture.
+pub const SIZE: u32 = 72;
+/// Concentration.
+pub const R: f32 = 0.5;
+/// Tree nodes (the paper's caption: a 20-node tree).
+pub const NODES: usize = 20;
+
+/// The figure group.
+pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::Entry, String> {
+    let seed = case_seed(cfg.seed, 0, 0);
+    let (lattice, start) = make_case(SIZE, R, seed)?;
+    let mut labels = vec![0u32; lattice.cells()];
+    let mut sizes = vec![0u32; max_components(lattice.cells())];
+    let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+    let (id, size) = comps.largest().ok_or("no free cell")?;
+    let shade: Vec<bool> = comps.labels().iter().map(|&l| l == id).collect();
+    let req = PlanRequest {
+        start: Some(start),
+        concentration: Some(R),
+        seed: seed.wrapping_add(1),
+        ..PlanRequest::qrrt(NODES, 9, QrrtRule::Reference)
+    };
+    let report = planning::run(&lattice, &req, &mut Rng::seed_from_u64(seed.wrapping_add(1)))?;
+    let edges = crate::svg::Edges::Lti(crate::reference::closed_loop_f64(&req.system));
+    crate::output::write_atomic(
+        &out.join("environment.svg"),
+        crate::svg::render_shaded(&lattice, &report, edges, &shade).as_bytes(),
+    )?;
+    let free = lattice.cells() - lattice.blocked_count();
+    Ok(super::Entry {
+        figure: "fig:environment".into(),
+        title: "A random lattice, its largest component, and a q-RRT tree".into(),
+        files: vec!["environment.svg".into()],
+        settings: format!(
+            "L = {SIZE}, r = {R} (SPEC 1 exact: {} blocked cells), the largest component shaded blue; q-RRT (rule \
+             reference, n = 9) grows a {NODES}-node tree from a random cell centre of that component (green); edges are \
+             the closed-loop LTI curves.",
+            lattice.blocked_count()
+        ),
+        paper: "A picture (its caption: L = 32, r = 0.5, a 20-node tree); no numbers.".into(),
+        ours: format!(
+            "{} components; the largest holds {size} of the {free} free cells ({:.1} %). The tree: {} nodes, {} oracle \
+             calls, status {}, {} infeasible edges.",
+            comps.count(),
+            100.0 * f64::from(size) / free.max(1) as f64,
+            report.nodes.len(),
+            report.oracle_calls,
+            report.status,
+            report.infeasible_edges
+        ),
+        difference: "L = 72 (the experiments' side) instead of the caption's 32.".into(),
+        checks: vec![],
+    })
+}

@@ -1,0 +1,302 @@
+//! Fig. infillsigmoid (section IV-C): measure `p*(r, L)`, the chance that a uniform free
+//! point and a uniform point of the map are connected, on a grid of `(r, L)`, and refit
+//! Eq. (pstar) by nonlinear least squares ([`super::fit`]). The same pairs also give the
+//! share the LTI oracle reaches, and the same model is fitted to it (the paper calls that
+//! parameter space unmanageable); that fit is the built-in model of `--rule fitted`.
+
+use super::fit::{self, Fit};
+use crate::experiment::{case_seed, write_svg, PALETTE};
+use crate::maps::HostLattice;
+use plotters::prelude::*;
+use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::grid::generate::Generator;
+use qrrt_kernel::grid::sample::{point_in_cell, uniform_point};
+use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
+use qrrt_kernel::Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The concentrations of the grid: 0 to 0.9 in steps of 0.05 (19 values).
+pub fn grid_r() -> Vec<f64> {
+    (0..19).map(|i| i as f64 * 0.05).collect()
+}
+
+/// The lattice sides of the grid (11 values): 19 x 11 = 209 points, the paper's count.
+pub const GRID_L: [u32; 11] = [8, 12, 16, 20, 24, 32, 40, 48, 64, 72, 96];
+
+/// One measured grid point.
+#[derive(Debug, Clone, Serialize)]
+pub struct Point {
+    /// Concentration.
+    pub r: f64,
+    /// Lattice side.
+    pub l: u32,
+    /// Pairs tested.
+    pub tests: u64,
+    /// Share of pairs in the same component (the paper's `p*`).
+    pub connected: f64,
+    /// Share of pairs the LTI oracle reaches.
+    pub reachable: f64,
+}
+
+/// Connectivity and reachability of `pairs` pairs in each of `lattices` random lattices
+/// (SPEC 1 `exact`) at every grid point; `tick` once per grid point.
+pub fn measure(
+    lattices: usize,
+    pairs: usize,
+    seed: u64,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Point>, String> {
+    let grid: Vec<(f64, u32)> = grid_r().into_iter().flat_map(|r| GRID_L.map(|l| (r, l))).collect();
+    grid.par_iter()
+        .enumerate()
+        .map(|(gi, &(r, l))| {
+            let (mut conn, mut reach, mut tests) = (0u64, 0u64, 0u64);
+            for li in 0..lattices {
+                let mut rng = Rng::seed_from_u64(case_seed(seed, gi, li));
+                let lattice = crate::planning::random_lattice(l, r as f32, Generator::Exact, &mut rng)?;
+                let (c, h, t) = one_lattice(&lattice, pairs, &mut rng)?;
+                conn += c;
+                reach += h;
+                tests += t;
+            }
+            tick();
+            let share = |k: u64| if tests == 0 { f64::NAN } else { k as f64 / tests as f64 };
+            Ok(Point { r, l, tests, connected: share(conn), reachable: share(reach) })
+        })
+        .collect()
+}
+
+/// `(connected, reachable, tests)` of `pairs` pairs in one lattice (none when it has no free
+/// cell).
+fn one_lattice(lattice: &HostLattice, pairs: usize, rng: &mut Rng) -> Result<(u64, u64, u64), String> {
+    let mut labels = vec![0u32; lattice.cells()];
+    let mut sizes = vec![0u32; max_components(lattice.cells())];
+    let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+    let (w, h) = (lattice.width(), lattice.height());
+    let free: Vec<(u32, u32)> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| comps.label(x, y).is_some())
+        .collect();
+    if free.is_empty() {
+        return Ok((0, 0, 0));
+    }
+    let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+    let (mut conn, mut reach) = (0u64, 0u64);
+    for _ in 0..pairs {
+        let i = rng.below(free.len() as u64).map_err(|e| e.to_string())? as usize;
+        let cell = free.get(i).copied().ok_or("free cell index out of range")?;
+        let x1 = point_in_cell(cell, rng);
+        let x2 = uniform_point(w, h, rng);
+        let same = comps.label(x2.x as u32, x2.y as u32).is_some()
+            && comps.label(x2.x as u32, x2.y as u32) == comps.label(cell.0, cell.1);
+        conn += u64::from(same);
+        reach += u64::from(oracle.query(x1, x2).map_err(|e| e.to_string())?);
+    }
+    Ok((conn, reach, pairs as u64))
+}
+
+/// The paper's coefficients `[a, b, c, d, f]` (Eq. pstar).
+pub const PAPER: [f64; 5] = [-0.1597, -54.59, 0.3212, 1.195, 0.9542];
+/// The authors' code's coefficients.
+pub const CODE: [f64; 5] = [-0.156, -64.9, 0.3407, 1.808, 0.931];
+
+/// Fit Eq. (pstar) to the connectivity (`reachable = false`) or reachability shares by
+/// ordinary least squares, as the paper did, from the paper's coefficients.
+pub fn fit_points(points: &[Point], reachable: bool) -> Result<Fit, String> {
+    let sel: Vec<&Point> = points.iter().filter(|p| p.tests > 0).collect();
+    let xs: Vec<Vec<f64>> = sel.iter().map(|p| vec![p.r, f64::from(p.l)]).collect();
+    let ys: Vec<f64> = sel.iter().map(|p| if reachable { p.reachable } else { p.connected }).collect();
+    fit::fit(fit::pstar_model, &xs, &ys, &PAPER)
+}
+
+/// R² of the given coefficients on the measured shares.
+pub fn r2_of(points: &[Point], reachable: bool, coefficients: &[f64]) -> f64 {
+    let sel: Vec<&Point> = points.iter().filter(|p| p.tests > 0).collect();
+    let xs: Vec<Vec<f64>> = sel.iter().map(|p| vec![p.r, f64::from(p.l)]).collect();
+    let ys: Vec<f64> = sel.iter().map(|p| if reachable { p.reachable } else { p.connected }).collect();
+    fit::goodness(fit::pstar_model, coefficients, &xs, &ys).0
+}
+
+/// The figure: measured shares (dots) against `r`, one colour per `L` (a subset of the grid
+/// for legibility). Left, connectivity with our fit (solid) and the paper's Eq. (pstar)
+/// (dashed); right, on a log scale (the small shares set k), LTI reachability with the fit
+/// of `--rule fitted`.
+pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -> Result<(), String> {
+    let shown = [8u32, 16, 32, 72, 96];
+    let curve = |theta: &[f64], l: u32, floor: f64| -> Vec<(f64, f64)> {
+        (0..=90)
+            .map(|k| k as f64 * 0.01)
+            .map(|r| (r, fit::pstar_model(theta, &[r, f64::from(l)]).0.max(floor)))
+            .collect()
+    };
+    write_svg(path, (1200, 480), |root| {
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let halves = root.split_evenly((1, 2));
+        let mut left = ChartBuilder::on(&halves[0])
+            .caption(
+                "connectivity p*: measured (dots), our fit (solid), paper's Eq. pstar (dashed)",
+                ("sans-serif", 13),
+            )
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(48)
+            .build_cartesian_2d(0.0..0.9, 0.0..1.02)
+            .map_err(e)?;
+        left.configure_mesh().x_desc("concentration r").y_desc("share").draw().map_err(e)?;
+        for (i, &l) in shown.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            left.draw_series(LineSeries::new(curve(&conn.params, l, 0.0), c.stroke_width(2)))
+                .map_err(e)?
+                .label(format!("L = {l}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            left.draw_series(DashedLineSeries::new(curve(&PAPER, l, 0.0), 5, 4, c.stroke_width(1)))
+                .map_err(e)?;
+            left.draw_series(
+                points
+                    .iter()
+                    .filter(|p| p.l == l && p.tests > 0)
+                    .map(|p| Circle::new((p.r, p.connected), 3, c.filled())),
+            )
+            .map_err(e)?;
+        }
+        crate::experiment::draw_legend(&mut left, SeriesLabelPosition::UpperRight)?;
+        let floor = 1e-5;
+        let mut right = ChartBuilder::on(&halves[1])
+            .caption(
+                "LTI reachability (log scale): measured (dots), Eq. pstar refitted (solid)",
+                ("sans-serif", 13),
+            )
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0.0..0.9, (floor..1.1).log_scale())
+            .map_err(e)?;
+        right.configure_mesh().x_desc("concentration r").y_desc("share").draw().map_err(e)?;
+        for (i, &l) in shown.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            right
+                .draw_series(LineSeries::new(curve(&reach.params, l, floor), c.stroke_width(2)))
+                .map_err(e)?
+                .label(format!("L = {l}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            right
+                .draw_series(
+                    points
+                        .iter()
+                        .filter(|p| p.l == l && p.tests > 0 && p.reachable > 0.0)
+                        .map(|p| Circle::new((p.r, p.reachable), 3, c.filled())),
+                )
+                .map_err(e)?;
+        }
+        crate::experiment::draw_legend(&mut right, SeriesLabelPosition::LowerLeft)
+    })
+}
+
+/// Whether `theta` is the kernel's built-in `LTI_FIT` (to its f32 digits).
+fn builtin_note(theta: &[f64]) -> String {
+    let k = qrrt_kernel::theory::PStarCoefficients::LTI_FIT;
+    let builtin = [k.a, k.b, k.c, k.d, k.f];
+    let same = theta.iter().zip(builtin).all(|(t, b)| ((*t as f32) - b).abs() <= 1e-6 * b.abs().max(1.0));
+    if same {
+        " (the kernel's built-in `LTI_FIT`, to its f32 digits)".into()
+    } else {
+        format!(
+            "; the kernel's built-in `LTI_FIT` (from the full report at seed 2023) is a = {}, b = {}, c = {}, d = {}, f = {}",
+            k.a, k.b, k.c, k.d, k.f
+        )
+    }
+}
+
+/// Coefficients as a JSON object `{a, b, c, d, f}` (the `--coefficients` file format).
+pub fn coefficients_json(theta: &[f64]) -> String {
+    let names = ["a", "b", "c", "d", "f"];
+    let body: Vec<String> = names.iter().zip(theta).map(|(n, v)| format!("  \"{n}\": {v}")).collect();
+    format!("{{\n{}\n}}\n", body.join(",\n"))
+}
+
+fn coef_text(theta: &[f64]) -> String {
+    format!(
+        "a = {:.4}, b = {:.2}, c = {:.4}, d = {:.3}, f = {:.4}",
+        theta[0], theta[1], theta[2], theta[3], theta[4]
+    )
+}
+
+/// The figure group: measure, fit both models, plot, and write the LTI coefficients.
+pub fn run(
+    cfg: &super::ReportConfig,
+    out: &std::path::Path,
+    tick: &(dyn Fn() + Sync),
+) -> Result<super::Entry, String> {
+    let (lattices, pairs) = cfg.scale.pick((25, 1000), (3, 150));
+    let points = measure(lattices, pairs, cfg.seed, tick)?;
+    let conn = fit_points(&points, false)?;
+    let reach = fit_points(&points, true)?;
+    plot(&points, &conn, &reach, &out.join("infillsigmoid.svg"))?;
+    let mut csv = String::from("r,L,tests,connected,reachable\n");
+    for p in &points {
+        csv += &format!("{},{},{},{:.5},{:.5}\n", p.r, p.l, p.tests, p.connected, p.reachable);
+    }
+    crate::output::write_atomic(&out.join("infill_points.csv"), csv.as_bytes())?;
+    crate::output::write_atomic(
+        &out.join("lti_coefficients.json"),
+        coefficients_json(&reach.params).as_bytes(),
+    )?;
+    let paper_r2 = r2_of(&points, false, &PAPER);
+    let code_r2 = r2_of(&points, false, &CODE);
+    let tests: u64 = points.iter().map(|p| p.tests).sum();
+    // The largest gap between our connectivity surface and the paper's over the grid.
+    let gap = points
+        .iter()
+        .map(|p| {
+            let x = [p.r, f64::from(p.l)];
+            (fit::pstar_model(&conn.params, &x).0 - fit::pstar_model(&PAPER, &x).0).abs()
+        })
+        .fold(0.0f64, f64::max);
+    Ok(super::Entry {
+        figure: "fig:infillsigmoid".into(),
+        title: "Connectivity p*(r, L) and its logistic model, refitted; the same model fitted to LTI reachability".into(),
+        files: vec!["infillsigmoid.svg".into()],
+        settings: format!(
+            "{} (r, L) points: r = 0, 0.05, ..., 0.9 and L = {:?}; {lattices} random lattices (SPEC 1 exact) x {pairs} pairs \
+             (a uniform free point, a uniform point of the map) per point, {tests} tests in all (the paper: 209 points x 25 x 1,000 \
+             = 5.225 M; its grid is not printed). Fitted by Levenberg-Marquardt (`levenberg-marquardt` crate) from the paper's \
+             coefficients, by ordinary least squares as the paper did. Data in `infill_points.csv`; the LTI fit in \
+             `lti_coefficients.json` (the file `--coefficients` reads).",
+            points.len(),
+            GRID_L
+        ),
+        paper: format!(
+            "{} with R² = 0.9957; the authors' code uses {}.",
+            coef_text(&PAPER),
+            coef_text(&CODE)
+        ),
+        ours: format!(
+            "connectivity: {} with R² = {:.4} (RMS residual {:.4}); on our data the paper's coefficients give R² = {paper_r2:.4} \
+             and the code's {code_r2:.4}. LTI reachability: {} with R² = {:.4} (RMS {:.4}){}.",
+            coef_text(&conn.params),
+            conn.r2,
+            conn.rmse,
+            coef_text(&reach.params),
+            reach.r2,
+            reach.rmse,
+            builtin_note(&reach.params)
+        ),
+        difference: format!(
+            "The coefficients differ more than the surfaces: the largest gap between our fitted connectivity surface and the \
+             paper's on the grid is {gap:.3}. b and a trade off (only a (L - b) is well determined), so the coefficients are \
+             not comparable one by one. Reachability is much lower than connectivity at long range (the LTI curve must stay \
+             free, not just the component), and above r = 0.45 at L = 72 the fitted logistic has fallen to its d/L² \
+             tail. The fit is of the share from one free point; a tree's nearest node is nearer, and the tree lives in the \
+             largest component, so the shares q-RRT meets are higher and `--rule fitted` over-rotates (the results \
+             section gives its calls)."
+        ),
+        checks: vec![super::Check::new(
+            "R² of Eq. pstar fitted to connectivity",
+            0.9957,
+            conn.r2,
+            0.01,
+            "the paper's fit quality; ours on our own grid",
+        )],
+    })
+}

@@ -1,0 +1,270 @@
+//! Fig. L1Connectivity (section V-D): connectivity and LTI reachability at L1 distance `D`,
+//! with Eq. (L1) refitted; Fig. L1proof: the `p` that Eq. (L1inverse) selects for an
+//! oracle-call budget `N_X`, against the share measured at that distance, and the oracle
+//! calls per node q-RRT then spends.
+
+use super::fit;
+use super::{Entry, ReportConfig};
+use crate::experiment::{self, case_seed, draw_legend, draw_series, make_case, mean_se, write_svg, PALETTE};
+use crate::planning::{self, L1Request, PlanRequest, QrrtRule};
+use plotters::prelude::*;
+use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
+use qrrt_kernel::planner::{candidate, Budget, Metric, Sampling, Tree};
+use qrrt_kernel::theory::{self, L1_A, L1_B, L1_C};
+use qrrt_kernel::Rng;
+use rayon::prelude::*;
+
+const R: [f32; 6] = [0.45, 0.5, 0.55, 0.6, 0.65, 0.7];
+const D: [f32; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0];
+
+/// Progress units of Fig. L1Connectivity: (r, D) points.
+pub fn connectivity_units() -> u64 {
+    (R.len() * D.len()) as u64
+}
+
+/// Fig. L1Connectivity, with Eq. (L1) refitted to our connectivity shares.
+pub fn connectivity(
+    cfg: &ReportConfig,
+    out: &std::path::Path,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Entry, String> {
+    let (lattices, pairs) = cfg.scale.pick((25, 1000), (3, 150));
+    let rows = experiment::l1_connectivity(72, &R, &D, lattices, pairs, true, cfg.seed, tick)?;
+    experiment::plot_l1(&rows, &out.join("L1Connectivity.svg"))?;
+    let xs: Vec<Vec<f64>> = rows.iter().map(|r| vec![f64::from(r.0), f64::from(r.1)]).collect();
+    let conn: Vec<f64> = rows.iter().map(|r| r.3).collect();
+    let reach: Vec<f64> = rows.iter().map(|r| r.2).collect();
+    let init = [f64::from(L1_A), f64::from(L1_B), f64::from(L1_C)];
+    let fc = fit::fit(fit::l1_model, &xs, &conn, &init)?;
+    let fr = fit::fit(fit::l1_model, &xs, &reach, &init)?;
+    let (paper_r2, _) = fit::goodness(fit::l1_model, &init, &xs, &conn);
+    let mut csv = String::from("r,D,same_component,lti_reachable\n");
+    for r in &rows {
+        csv += &format!("{},{},{:.5},{:.5}\n", r.0, r.1, r.3, r.2);
+    }
+    crate::output::write_atomic(&out.join("L1Connectivity.csv"), csv.as_bytes())?;
+    let abc = |p: &[f64]| format!("a = {:.3}, b = {:.3}, c = {:.3}", p[0], p[1], p[2]);
+    Ok(Entry {
+        figure: "fig:L1Connectivity".into(),
+        title: "Connectivity against L1 distance, and Eq. L1".into(),
+        files: vec!["L1Connectivity.svg".into()],
+        settings: format!(
+            "L = 72, r = {R:?}, D = {D:?}; {lattices} lattices x {pairs} pairs per (r, D): a uniform free point (the paper's \
+             free-random point, any component) and a uniform point of the L1 sphere of radius D around it (off the map \
+             counts as not connected). \
+             {} points; Eq. L1 refitted by Levenberg-Marquardt. Data in `L1Connectivity.csv`.",
+            rows.len()
+        ),
+        paper: "Eq. L1, p = a e^{(b r + c) D} with a = 0.479, b = -1.72, c = 0.674 and R² = 0.981 (336 data points).".into(),
+        ours: format!(
+            "same component: {} with R² = {:.3}; the paper's coefficients give R² = {paper_r2:.3} on our points. LTI \
+             reachable: {} with R² = {:.3}.",
+            abc(&fc.params),
+            fc.r2,
+            abc(&fr.params),
+            fr.r2
+        ),
+        difference: "Eq. L1 describes connectivity; the LTI oracle reaches a smaller share at every D, and the gap grows \
+                     with D, so `--rule l1` with Eq. L1's coefficients over-estimates p for the LTI oracle. Eq. L1 also \
+                     grows with D for r < 0.392 (b r + c > 0), where it is no model of connectivity at all."
+            .into(),
+        checks: vec![],
+    })
+}
+
+/// Oracle-call budgets of Fig. L1proof (Eq. L1inverse has no positive D at r = 0.5 for N_X = 1).
+pub const NX: [f32; 5] = [2.0, 3.0, 4.0, 6.0, 8.0];
+/// Database qubits of Fig. L1proof.
+pub const QUBITS: u32 = 14;
+
+fn proof_sizes(cfg: &ReportConfig) -> (usize, usize) {
+    // (lattices for the share, q-RRT runs for the calls per node)
+    cfg.scale.pick((40, 20), (3, 1))
+}
+
+/// Progress units of Fig. L1proof: lattices plus runs, per N_X.
+pub fn proof_units(cfg: &ReportConfig) -> u64 {
+    let (l, q) = proof_sizes(cfg);
+    (NX.len() * (l + q)) as u64
+}
+
+/// One lattice: the shares of a 2^14 database of L1-sphere candidates around a random start
+/// in the largest component that the LTI oracle reaches and that share its component.
+fn database_share(seed: u64, d: f32) -> Result<(f64, f64), String> {
+    let (lattice, start) = make_case(72, 0.5, seed)?;
+    let mut labels = vec![0u32; lattice.cells()];
+    let mut sizes = vec![0u32; max_components(lattice.cells())];
+    let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+    let own = comps.label(start.x as u32, start.y as u32);
+    let tree: Tree<2> = Tree::new(start).map_err(|e| e.to_string())?;
+    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+    let mut rng = Rng::seed_from_u64(seed.wrapping_add(1));
+    let n = 1usize << QUBITS;
+    let (mut reach, mut conn) = (0usize, 0usize);
+    for _ in 0..n {
+        let (t, _) = candidate(&tree, Metric::L2, Sampling::L1Sphere { distance: d }, 72, 72, &mut rng)
+            .map_err(|e| e.to_string())?;
+        reach += usize::from(oracle.query(start, t).map_err(|e| e.to_string())?);
+        conn += usize::from(comps.label(t.x as u32, t.y as u32) == own);
+    }
+    Ok((reach as f64 / n as f64, conn as f64 / n as f64))
+}
+
+/// One point of Fig. L1proof.
+#[derive(Debug, Clone)]
+struct ProofPoint {
+    nx: f32,
+    d: f32,
+    p_selected: f64,
+    reach: (f64, f64),
+    conn: (f64, f64),
+    calls_per_node: (f64, f64),
+    runs_with_nodes: usize,
+    runs: usize,
+}
+
+/// Fig. L1proof.
+pub fn proof(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) -> Result<Entry, String> {
+    let (lattices, runs) = proof_sizes(cfg);
+    let r = 0.5f32;
+    let mut points = Vec::new();
+    for (ni, &nx) in NX.iter().enumerate() {
+        let d = theory::l1_distance(r, nx).map_err(|e| format!("Eq. L1inverse at N_X = {nx}: {e}"))?;
+        // Eq. imax: N_X = pi/4 sqrt(1/p), so p = pi^2 / (16 N_X^2).
+        let p_selected = std::f64::consts::PI.powi(2) / (16.0 * f64::from(nx).powi(2));
+        let shares: Vec<(f64, f64)> = (0..lattices)
+            .into_par_iter()
+            .map(|li| {
+                let s = database_share(case_seed(cfg.seed, ni, li), d);
+                tick();
+                s
+            })
+            .collect::<Result<_, _>>()?;
+        let per_node: Vec<Option<f64>> = (0..runs)
+            .into_par_iter()
+            .map(|ri| {
+                let seed = case_seed(cfg.seed ^ 0x5eed, ni, ri);
+                let (lattice, start) = make_case(72, r, seed)?;
+                let mut req = PlanRequest::qrrt(6, QUBITS, QrrtRule::L1)
+                    .with_tree(|t| t.l1 = L1Request::OracleBudget(nx));
+                req.start = Some(start);
+                req.concentration = Some(r);
+                req.seed = seed.wrapping_add(1);
+                req.budget = Budget { databases: 60, ..Budget::default() };
+                let rep = planning::run(&lattice, &req, &mut Rng::seed_from_u64(seed.wrapping_add(1)))?;
+                tick();
+                let admitted = rep.nodes.len().saturating_sub(1);
+                Ok::<_, String>((admitted > 0).then(|| rep.oracle_calls as f64 / admitted as f64))
+            })
+            .collect::<Result<_, _>>()?;
+        let got: Vec<f64> = per_node.iter().flatten().copied().collect();
+        let ms = |v: Vec<f64>| mean_se(&v);
+        points.push(ProofPoint {
+            nx,
+            d,
+            p_selected,
+            reach: ms(shares.iter().map(|s| s.0).collect()),
+            conn: ms(shares.iter().map(|s| s.1).collect()),
+            calls_per_node: ms(got.clone()),
+            runs_with_nodes: got.len(),
+            runs,
+        });
+    }
+    write_svg(&out.join("L1proof.svg"), (1200, 460), |root| {
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let halves = root.split_evenly((1, 2));
+        let mut left = ChartBuilder::on(&halves[0])
+            .caption(
+                "L = 72, r = 0.5, 2^14 entries: p selected by Eq. L1inverse vs measured",
+                ("sans-serif", 13),
+            )
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(56)
+            .build_cartesian_2d(1.5..8.5, (1e-4f64..1.0).log_scale())
+            .map_err(e)?;
+        left.configure_mesh().x_desc("oracle-call budget N_X").y_desc("share").draw().map_err(e)?;
+        let line = |f: &dyn Fn(&ProofPoint) -> f64| -> Vec<(f64, f64)> {
+            points.iter().map(|p| (f64::from(p.nx), f(p).max(1e-4))).collect()
+        };
+        draw_series(&mut left, &line(&|p| p.p_selected), "p = pi^2/(16 N_X^2) (selected)", PALETTE[0], 4)?;
+        draw_series(&mut left, &line(&|p| p.conn.0), "same component at D_L1 (measured)", PALETTE[1], 4)?;
+        draw_series(&mut left, &line(&|p| p.reach.0), "LTI reachable at D_L1 (measured)", PALETTE[2], 4)?;
+        draw_legend(&mut left, SeriesLabelPosition::UpperRight)?;
+        let top =
+            points.iter().map(|p| p.calls_per_node.0).filter(|v| v.is_finite()).fold(10.0f64, f64::max) * 4.0;
+        let mut right = ChartBuilder::on(&halves[1])
+            .caption(
+                "oracle calls per node q-RRT spends (rule l1, 6-node trees, bars 95 % CI)",
+                ("sans-serif", 13),
+            )
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(56)
+            .build_cartesian_2d(1.5..8.5, (1.0f64..top).log_scale())
+            .map_err(e)?;
+        right.configure_mesh().x_desc("oracle-call budget N_X").y_desc("calls per node").draw().map_err(e)?;
+        draw_series(&mut right, &[(1.5, 1.5), (8.5, 8.5)], "N_X (the budget)", PALETTE[0], 0)?;
+        let spent: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.calls_per_node.0.is_finite())
+            .map(|p| (f64::from(p.nx), p.calls_per_node.0))
+            .collect();
+        draw_series(&mut right, &spent, "spent (runs that admitted nodes)", PALETTE[3], 4)?;
+        right
+            .draw_series(points.iter().filter(|p| p.calls_per_node.1.is_finite()).map(|p| {
+                let (m, h) = (p.calls_per_node.0, 1.96 * p.calls_per_node.1);
+                ErrorBar::new_vertical(
+                    f64::from(p.nx),
+                    (m - h).max(1.0),
+                    m,
+                    m + h,
+                    PALETTE[3].stroke_width(1),
+                    6,
+                )
+            }))
+            .map_err(e)?;
+        draw_legend(&mut right, SeriesLabelPosition::UpperLeft)
+    })?;
+    let table: Vec<String> = points
+        .iter()
+        .map(|p| {
+            let calls = if p.calls_per_node.0.is_finite() {
+                format!("{:.1} +- {:.1} calls per node ({} of {} runs admitted nodes)", p.calls_per_node.0, p.calls_per_node.1.max(0.0), p.runs_with_nodes, p.runs)
+            } else {
+                format!("no node admitted in {} runs of 60 databases", p.runs)
+            };
+            format!(
+                "N_X = {}: D_L1 = {:.2}, p selected {:.4}, measured same-component {:.4} +- {:.4}, LTI-reachable {:.5} +- {:.5}; {calls}",
+                p.nx, p.d, p.p_selected, p.conn.0, p.conn.1, p.reach.0, p.reach.1
+            )
+        })
+        .collect();
+    Ok(Entry {
+        figure: "fig:L1proof".into(),
+        title: "Selecting p from an oracle-call budget (Eq. L1inverse)".into(),
+        files: vec!["L1proof.svg".into()],
+        settings: format!(
+            "L = 72, r = 0.5, databases of 2^14 L1-sphere candidates (push-out) around a random start in the largest \
+             component; N_X = {NX:?}; {lattices} lattices per N_X for the shares; {runs} q-RRT runs per N_X (rule l1 with \
+             --oracle-budget N_X, n = 14, a 6-node tree, at most 60 databases) for the calls per node."
+        ),
+        paper: "As N_X increases, the measured p comes closer to the selected one (a plot, no numbers).".into(),
+        ours: table.join("; "),
+        difference: {
+            let ratio = |f: fn(&ProofPoint) -> f64| {
+                let v: Vec<f64> = points.iter().map(|p| f(p) / p.p_selected).collect();
+                (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(0.0f64, f64::max))
+            };
+            let (c_lo, c_hi) = ratio(|p| p.conn.0);
+            let (r_lo, r_hi) = ratio(|p| p.reach.0);
+            format!(
+                "Eq. L1inverse selects p from a fit to connectivity. Measured at D_L1, the same-component share is {c_lo:.2} \
+                 to {c_hi:.2} times the selected p and the LTI-reachable share {r_lo:.3} to {r_hi:.3} times it, so with the \
+                 LTI oracle q-RRT spends more calls per node than N_X, or admits nothing within its 60 databases."
+            )
+        },
+        checks: vec![],
+    })
+}

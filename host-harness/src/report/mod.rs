@@ -1,0 +1,262 @@
+//! `qrrt report`: every figure of the paper, in the paper's settings, as SVG, with the
+//! paper's numbers beside ours (mean with SE and 95 % CI) and stated tolerances.
+//!
+//! One module per figure group; each returns an [`Entry`] for `README.md` and `report.json`.
+//! Nothing in an entry depends on the wall clock except the run-time figures' pictures, so
+//! the report's text is the same on every run with the same settings, sharded or not.
+
+pub mod amplitudes;
+pub mod environment;
+pub mod fit;
+pub mod fpfn;
+pub mod infill;
+pub mod l1;
+pub mod results;
+
+use serde::{Deserialize, Serialize};
+
+/// How much work the report does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Scale {
+    /// The paper's sample sizes or more (about 10 minutes on 2 cores).
+    Full,
+    /// Small samples for CI (under a minute); the tolerances widen with the SE.
+    Quick,
+}
+
+impl Scale {
+    /// `full` or `quick`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scale::Full => "full",
+            Scale::Quick => "quick",
+        }
+    }
+
+    /// `full` when `Full`, else `quick`.
+    pub fn pick<T>(self, full: T, quick: T) -> T {
+        match self {
+            Scale::Full => full,
+            Scale::Quick => quick,
+        }
+    }
+}
+
+/// What the whole report was asked to do.
+#[derive(Debug, Clone, Copy)]
+pub struct ReportConfig {
+    /// Sample sizes.
+    pub scale: Scale,
+    /// Master seed.
+    pub seed: u64,
+}
+
+/// A number the paper prints, compared with ours.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Check {
+    /// What is compared.
+    pub what: String,
+    /// The paper's value.
+    pub paper: f64,
+    /// Ours.
+    pub ours: f64,
+    /// Largest accepted `|ours - paper|`.
+    pub tolerance: f64,
+    /// Where the tolerance comes from.
+    pub basis: String,
+    /// `|ours - paper| <= tolerance`.
+    pub pass: bool,
+}
+
+impl Check {
+    /// A check of `ours` against `paper` within `tolerance`.
+    pub fn new(what: &str, paper: f64, ours: f64, tolerance: f64, basis: &str) -> Check {
+        Check {
+            what: what.into(),
+            paper,
+            ours,
+            tolerance,
+            basis: basis.into(),
+            pass: (ours - paper).abs() <= tolerance,
+        }
+    }
+}
+
+/// One figure group of the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Entry {
+    /// The paper's figure label(s), e.g. `fig:amplitudes`.
+    pub figure: String,
+    /// Section heading.
+    pub title: String,
+    /// SVG files written, relative to the report folder.
+    pub files: Vec<String>,
+    /// Settings and sample sizes used.
+    pub settings: String,
+    /// What the paper reports.
+    pub paper: String,
+    /// What we measured (with SE or 95 % CI).
+    pub ours: String,
+    /// Where and why we differ.
+    pub difference: String,
+    /// The paper's numbers checked against ours.
+    pub checks: Vec<Check>,
+}
+
+/// The figure groups, in report order.
+pub const FIGURES: [&str; 8] = [
+    "amplitudes",
+    "falseposfalseneg",
+    "environment",
+    "infillsigmoid",
+    "pstarest",
+    "results",
+    "l1connectivity",
+    "l1proof",
+];
+
+/// Make one figure group into `out`; `tick` reports progress in the group's own units.
+pub fn run_figure(
+    id: &str,
+    cfg: &ReportConfig,
+    out: &std::path::Path,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Entry, String> {
+    match id {
+        "amplitudes" => amplitudes::run(cfg, out),
+        "falseposfalseneg" => fpfn::run(cfg, out, tick),
+        "environment" => environment::run(cfg, out),
+        "infillsigmoid" => infill::run(cfg, out, tick),
+        "pstarest" => results::pstar(cfg, out, tick),
+        "results" => results::run(cfg, out, tick),
+        "l1connectivity" => l1::connectivity(cfg, out, tick),
+        "l1proof" => l1::proof(cfg, out, tick),
+        other => Err(format!("no figure {other:?} (figures: {})", FIGURES.join(", "))),
+    }
+}
+
+/// Progress units of each figure group (for the progress bar).
+pub fn work_units(id: &str, cfg: &ReportConfig) -> u64 {
+    match id {
+        "falseposfalseneg" => fpfn::units(cfg),
+        "infillsigmoid" => (infill::grid_r().len() * infill::GRID_L.len()) as u64,
+        "pstarest" => results::pstar_units(cfg),
+        "results" => results::units(cfg),
+        "l1connectivity" => l1::connectivity_units(),
+        "l1proof" => l1::proof_units(cfg),
+        _ => 1,
+    }
+}
+
+fn num(v: f64) -> String {
+    if v.abs() >= 100.0 {
+        format!("{v:.1}")
+    } else if v.abs() >= 1.0 {
+        format!("{v:.3}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+/// `DIR/README.md`: per figure, the pictures, settings, the paper's numbers, ours, the
+/// difference, and the checks with their tolerances.
+pub fn readme(cfg: &ReportConfig, entries: &[Entry]) -> String {
+    let checks: Vec<&Check> = entries.iter().flat_map(|e| &e.checks).collect();
+    let passed = checks.iter().filter(|c| c.pass).count();
+    let mut s = format!(
+        "# The paper's figures, regenerated\n\n\
+         Made by `qrrt report{}` (seed {}). Every mean comes with its standard error (SE) or a 95 % \
+         confidence interval (mean +- 1.96 SE). Each number the paper prints is checked against ours \
+         within the tolerance given next to it: {passed} of {} checks pass.\n\n",
+        if cfg.scale == Scale::Quick { " --quick" } else { "" },
+        cfg.seed,
+        checks.len()
+    );
+    for e in entries {
+        s += &format!("## {} (`{}`)\n\n", e.title, e.figure);
+        for f in &e.files {
+            s += &format!("![{f}]({f})\n");
+        }
+        s += &format!(
+            "\n- **Settings:** {}\n- **Paper:** {}\n- **Ours:** {}\n- **Difference:** {}\n",
+            e.settings, e.paper, e.ours, e.difference
+        );
+        if !e.checks.is_empty() {
+            s += "\n| check | paper | ours | tolerance | basis | pass |\n|---|---|---|---|---|---|\n";
+            for c in &e.checks {
+                s += &format!(
+                    "| {} | {} | {} | {} | {} | {} |\n",
+                    c.what,
+                    num(c.paper),
+                    num(c.ours),
+                    num(c.tolerance),
+                    c.basis,
+                    if c.pass { "yes" } else { "**no**" }
+                );
+            }
+        }
+        s += "\n";
+    }
+    s
+}
+
+/// What a report folder holds besides its pictures: `report.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReportManifest {
+    /// Always `report`.
+    pub kind: String,
+    /// Sample sizes.
+    pub scale: Scale,
+    /// Master seed.
+    pub seed: u64,
+    /// `[K, N]`: shard `K` of `N` (`[1, 1]` for a whole report).
+    pub shard: (usize, usize),
+    /// The figure groups asked for (before sharding), in report order.
+    pub figures: Vec<String>,
+    /// The entries made, in report order.
+    pub entries: Vec<Entry>,
+}
+
+/// The figure groups of shard `(k, n)` of `figures`: every `n`-th from the `k`-th.
+pub fn shard_figures(figures: &[String], (k, n): (usize, usize)) -> Vec<String> {
+    figures
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| n > 0 && i % n == k.wrapping_sub(1))
+        .map(|(_, f)| f.clone())
+        .collect()
+}
+
+/// Merge the manifests of the `N` shards of one report: the same scale, seed and figure
+/// list, every shard once; the entries in report order.
+pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, String> {
+    let (first_name, first) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
+    let n = first.shard.1;
+    let mut seen = vec![false; n];
+    for (name, m) in &parts {
+        if (m.scale, m.seed, &m.figures) != (first.scale, first.seed, &first.figures) {
+            return Err(format!(
+                "{name} is a shard of another report than {first_name} (report.json differs)"
+            ));
+        }
+        let (k, pn) = m.shard;
+        if pn != n || k == 0 || k > n {
+            return Err(format!("{name}: shard {k}/{pn} does not fit shards of {n}"));
+        }
+        if std::mem::replace(&mut seen[k - 1], true) {
+            return Err(format!("shard {k}/{n} is given twice ({name})"));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(format!("shard {}/{n} is missing", k + 1));
+    }
+    let mut entries = Vec::new();
+    for (i, id) in first.figures.iter().enumerate() {
+        let k = i % n + 1;
+        let (name, m) = parts.iter().find(|(_, m)| m.shard.0 == k).ok_or("shard vanished")?;
+        let j =
+            shard_figures(&first.figures, (k, n)).iter().position(|f| f == id).ok_or("figure vanished")?;
+        entries.push(m.entries.get(j).cloned().ok_or_else(|| format!("{name}: no entry for {id}"))?);
+    }
+    Ok(ReportManifest { shard: (1, 1), entries, ..first.clone() })
+}

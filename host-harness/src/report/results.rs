@@ -1,0 +1,241 @@
+//! Fig. pstarest (section V-A), Figs. resultOracle and resultTime (V-B) and Figs.
+//! databasesizeoracle and databasesizetime (V-C): the experiment in the paper's settings,
+//! with enough cases for a 2 % SE, plus the `fitted` rule beside the authors' `reference`.
+
+use super::{Check, Entry, ReportConfig};
+use crate::experiment::{self, mean_se, ExperimentConfig, SummaryRow};
+use crate::planning::QrrtRule;
+use qrrt_kernel::theory::{self, PStarCoefficients};
+
+/// Fig. pstarest's cases.
+pub fn pstar_cases(cfg: &ReportConfig) -> usize {
+    cfg.scale.pick(1000, 60)
+}
+
+/// Progress units of Fig. pstarest: cases.
+pub fn pstar_units(cfg: &ReportConfig) -> u64 {
+    pstar_cases(cfg) as u64
+}
+
+/// Fig. pstarest: L = 32, r = 0.6, M = 5, 2^11 entries.
+pub fn pstar(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) -> Result<Entry, String> {
+    let (size, r, nodes, qubits) = (32u32, 0.6f32, 5u32, 11u32);
+    let cases = pstar_cases(cfg);
+    let shares = experiment::pstar_shares(size, r, nodes as usize, qubits, cases, cfg.seed, tick)?;
+    let l = size as f32;
+    let p1 = f64::from(theory::p_star(r, l, PStarCoefficients::PAPER).map_err(|e| e.to_string())?);
+    let p2 = f64::from(theory::p2_star(r, l, nodes, PStarCoefficients::PAPER).map_err(|e| e.to_string())?);
+    experiment::plot_pstar(
+        &shares,
+        p1,
+        p2,
+        &out.join("pstarest.svg"),
+        &format!("Reachable share of a 2^{qubits} database, L = {size}, r = {r}, M = {nodes}, {cases} cases"),
+    )?;
+    let (mean, se) = mean_se(&shares);
+    let above = shares.iter().filter(|&&s| s > p2).count();
+    let above_p1 = shares.iter().filter(|&&s| s > p1).count();
+    Ok(Entry {
+        figure: "fig:pstarest".into(),
+        title: "p* and p2* against the reachable share of fresh databases".into(),
+        files: vec!["pstarest.svg".into()],
+        settings: format!(
+            "L = {size}, r = {r}, a q-RRT tree of M = {nodes} nodes (rule reference), then one fresh 2^{qubits} database of \
+             uniform candidates with their nearest nodes; share the LTI oracle reaches; {cases} random cases (the paper: 250)."
+        ),
+        paper: "p* is a slightly high estimate of the mean share; p2* bounds the shares from above (histogram of 250 cases).".into(),
+        ours: format!(
+            "mean share {mean:.4} +- {se:.4} (95 % CI {:.4} to {:.4}); p* = {p1:.4}, p2* = {p2:.4}; {above_p1} of {cases} cases \
+             above p*, {above} above p2*.",
+            mean - 1.96 * se,
+            mean + 1.96 * se
+        ),
+        difference: {
+            let l_star = 3.0 * f64::from(size) / f64::from(nodes).sqrt();
+            let alt = f64::from(
+                theory::p_star(r, l / (nodes as f32).sqrt(), PStarCoefficients::PAPER).map_err(|e| e.to_string())?,
+            );
+            let above_alt = shares.iter().filter(|&&s| s > alt).count();
+            let first = if mean < p1 { "p* lies above the mean share, as the paper says." } else { "p* lies below the mean share, unlike the paper." };
+            if above == 0 {
+                format!("{first} No case exceeds p2*, as the paper says.")
+            } else {
+                format!(
+                    "{first} Theorem 2 as printed takes L* = 3 L / sqrt(M) = {l_star:.1}, longer than L = {size} whenever M < 9, \
+                     so p2* < p* and p2* bounds nothing here: {above} of {cases} cases exceed it. With L* = L / sqrt(M) (the \
+                     proof's CVT length, without the factor 3) p2* would be {alt:.4}, exceeded by {above_alt} cases."
+                )
+            }
+        },
+        checks: vec![],
+    })
+}
+
+/// Cases per concentration of the experiment.
+pub fn cases(cfg: &ReportConfig) -> usize {
+    cfg.scale.pick(2000, 60)
+}
+
+/// Progress units of the experiment: cases.
+pub fn units(cfg: &ReportConfig) -> u64 {
+    (cases(cfg) * 6) as u64
+}
+
+/// The paper's per-case sample: 50 cases at each of 6 concentrations.
+const PAPER_CASES: f64 = 300.0;
+
+fn row<'a>(rows: &'a [SummaryRow], series: &str) -> Result<&'a SummaryRow, String> {
+    rows.iter().find(|r| r.r.is_nan() && r.series == series).ok_or_else(|| format!("no {series} row"))
+}
+
+/// A paper mean against ours: the tolerance is 3 combined SE, ours and the paper's (the
+/// paper's estimated from our SD over its 300 cases).
+fn mean_check(what: &str, paper: f64, r: &SummaryRow) -> Check {
+    let sd = r.se_oracle_calls * (r.runs as f64).sqrt();
+    let paper_se = sd / PAPER_CASES.sqrt();
+    let tol = 3.0 * (r.se_oracle_calls.powi(2) + paper_se.powi(2)).sqrt();
+    Check::new(
+        what,
+        paper,
+        r.mean_oracle_calls,
+        tol,
+        &format!(
+            "3 combined SE: ours {:.1}, the paper's 300 cases {paper_se:.1} (our SD)",
+            r.se_oracle_calls
+        ),
+    )
+}
+
+fn ci(r: &SummaryRow) -> String {
+    let h = 1.96 * r.se_oracle_calls;
+    format!(
+        "{:.1} +- {:.1} (95 % CI {:.1} to {:.1})",
+        r.mean_oracle_calls,
+        r.se_oracle_calls,
+        r.mean_oracle_calls - h,
+        r.mean_oracle_calls + h
+    )
+}
+
+/// One experiment figure: file, series shown, title, y axis, and the plotted mean and SE.
+type Figure<'a> = (&'a str, &'a [&'a str], &'a str, &'a str, fn(&SummaryRow) -> (f64, f64));
+
+/// The experiment figures.
+pub fn run(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) -> Result<Entry, String> {
+    let ecfg = ExperimentConfig {
+        qubits: vec![8, 9],
+        rules: vec![QrrtRule::Reference, QrrtRule::Fitted(None)],
+        cases: cases(cfg),
+        seed: cfg.seed,
+        ..ExperimentConfig::default()
+    };
+    let results = experiment::run(&ecfg, tick)?;
+    let rows = experiment::summarize(&results, &ecfg.concentrations);
+    crate::output::write_atomic(&out.join("experiment_summary.csv"), experiment::csv(&rows).as_bytes())?;
+    crate::output::write_atomic(
+        &out.join("experiment_timing.csv"),
+        experiment::timing_csv(&rows).as_bytes(),
+    )?;
+    let pick = |names: &[&str]| -> Vec<SummaryRow> {
+        rows.iter().filter(|r| names.contains(&r.series.as_str())).cloned().collect()
+    };
+    let (q9, q8, q9f, rrt) = ("qrrt n=9 reference", "qrrt n=8 reference", "qrrt n=9 fitted", "rrt");
+    let figures: [Figure; 5] = [
+        (
+            "resultOracle.svg",
+            &[q9, rrt],
+            "Oracle calls for an 11-node tree, L = 72",
+            "oracle calls",
+            experiment::calls_of,
+        ),
+        ("resultTime.svg", &[q9, rrt], "Planning time per case, L = 72", "ms", experiment::ms_of),
+        (
+            "databasesizeoracle.svg",
+            &[q8, q9, rrt],
+            "Oracle calls, databases of 2^8 and 2^9",
+            "oracle calls",
+            experiment::calls_of,
+        ),
+        (
+            "databasesizetime.svg",
+            &[q8, q9, rrt],
+            "Planning time, databases of 2^8 and 2^9",
+            "ms",
+            experiment::ms_of,
+        ),
+        (
+            "fittedrule.svg",
+            &[q9, q9f, rrt],
+            "Rule fitted (LTI-reachability p*) against reference",
+            "oracle calls",
+            experiment::calls_of,
+        ),
+    ];
+    for (file, series, title, y, value) in figures {
+        experiment::plot(&pick(series), &out.join(file), title, y, value)?;
+    }
+    let (a9, a8, af, ar) = (row(&rows, q9)?, row(&rows, q8)?, row(&rows, q9f)?, row(&rows, rrt)?);
+    let per_r = |series: &str| -> String {
+        rows.iter()
+            .filter(|r| !r.r.is_nan() && r.series == series)
+            .map(|r| format!("{:.0}", r.mean_oracle_calls))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let n8_above: Vec<String> = ecfg
+        .concentrations
+        .iter()
+        .filter(|&&r| {
+            let m = |s: &str| {
+                rows.iter().find(|x| x.r == r && x.series == s).map_or(f64::NAN, |x| x.mean_oracle_calls)
+            };
+            m(q8) > m(q9)
+        })
+        .map(|r| r.to_string())
+        .collect();
+    Ok(Entry {
+        figure: "fig:resultOracle, fig:resultTime, fig:databasesizeoracle, fig:databasesizetime".into(),
+        title: "q-RRT against RRT in random lattices (sections V-B and V-C)".into(),
+        files: figures.iter().map(|f| f.0.to_string()).collect(),
+        settings: format!(
+            "L = 72, M = 11, r = 0.45 to 0.7 in steps of 0.05, {} cases per r (the paper: 50), Euclidean parent, SPEC 1 exact \
+             lattices; q-RRT with 2^8 and 2^9 entries and the rules reference (the authors' code) and fitted (Eq. pstar \
+             refitted to LTI reachability, `--rule fitted`), RRT on the same cases. Table in `experiment_summary.csv`.",
+            ecfg.cases
+        ),
+        paper: "Over r in [0.45, 0.7] q-RRT averaged 308 oracle calls and RRT 3820; q-RRT 14.7 s per case against RRT's \
+                4.3 s (Matlab, simulated quantum arrays). 2^9 entries need fewer calls than 2^8, especially at higher r; \
+                the larger database takes longer to simulate."
+            .into(),
+        ours: format!(
+            "q-RRT (n = 9, reference) {}; RRT {}; per r, q-RRT {} and RRT {}. n = 8: {} (per r {}); n = 8 needs more calls \
+             than n = 9 at r = {}. Rule fitted: {} (per r {}). Run times are in the two time figures and \
+             `experiment_timing.csv` (they vary from run to run, so this text leaves them out).",
+            ci(a9),
+            ci(ar),
+            per_r(q9),
+            per_r(rrt),
+            ci(a8),
+            per_r(q8),
+            if n8_above.is_empty() { "none".to_string() } else { n8_above.join(", ") },
+            ci(af),
+            per_r(q9f)
+        ),
+        difference: format!(
+            "The q-RRT mean sits {:.1} SE from the paper's 308, within the paper's own sampling error (50 cases per r); \
+             the README's 'Which reading of the paper each rule is' shows that Algorithm 2 line 10 as printed (rule \
+             line10) gives about 317. The rule fitted spends {:.0} calls against reference's {:.0}: its p* is the share \
+             reachable from one free point, below the share a growing tree in the largest component meets, so its k is \
+             too large; the connectivity model of reference over-estimates the one-point share by about as much as the \
+             tree raises it. The time ratio is not the paper's: our state-vector simulation is compiled and costs little \
+             next to the classical oracle calls.",
+            (a9.mean_oracle_calls - 308.0).abs() / a9.se_oracle_calls,
+            af.mean_oracle_calls,
+            a9.mean_oracle_calls
+        ),
+        checks: vec![
+            mean_check("q-RRT mean oracle calls, n = 9", 308.0, a9),
+            mean_check("RRT mean oracle calls", 3820.0, ar),
+        ],
+    })
+}
