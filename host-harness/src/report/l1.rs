@@ -231,7 +231,8 @@ pub fn proof(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)
         .iter()
         .map(|p| {
             let calls = if p.calls_per_node.0.is_finite() {
-                format!("{:.1} +- {:.1} calls per node ({} of {} runs admitted nodes)", p.calls_per_node.0, p.calls_per_node.1.max(0.0), p.runs_with_nodes, p.runs)
+                let se = if p.calls_per_node.1.is_finite() { format!(" +- {:.1}", p.calls_per_node.1) } else { String::new() };
+                format!("{:.1}{se} calls per node ({} of {} runs admitted nodes)", p.calls_per_node.0, p.runs_with_nodes, p.runs)
             } else {
                 format!("no node admitted in {} runs of 60 databases", p.runs)
             };
