@@ -76,6 +76,7 @@ impl Axis {
 /// Whether every cell entered going from `p` to `t` is inside `grid` and free, given that
 /// `start` (the cell of `p`) is. Each iteration consumes at least one crossing, and there are
 /// at most `W + H` of them, so the loop's budget is never the reason it ends.
+#[inline]
 pub(crate) fn free_walk<G: Grid + ?Sized>(
     grid: &G,
     clock_x: Clock,

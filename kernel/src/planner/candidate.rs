@@ -77,17 +77,22 @@ pub fn candidate<T: TreeStore + ?Sized>(
     for _ in 0..REDRAW_BUDGET {
         let t = uniform_point(width, height, rng);
         let parent = tree.nearest(t, metric);
+        if matches!(sampling, Sampling::Uniform) {
+            return Ok((t, parent));
+        }
         let p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
-        let d = p.dist_l1(t);
         let moved = match sampling {
-            Sampling::Uniform => return Ok((t, parent)),
-            Sampling::L1SphereRedraw { distance } if d < distance => continue,
-            Sampling::L1SphereRedraw { distance } | Sampling::L1Sphere { distance } if d > 0.0 => {
-                let s = distance / d;
-                Point::new(p.x + (t.x - p.x) * s, p.y + (t.y - p.y) * s)
-            }
             Sampling::L1SphereRedraw { distance } | Sampling::L1Sphere { distance } => {
-                Point::new(p.x + distance, p.y)
+                let d = p.dist_l1(t);
+                if d < distance && matches!(sampling, Sampling::L1SphereRedraw { .. }) {
+                    continue;
+                }
+                if d > 0.0 {
+                    let s = distance / d;
+                    Point::new(p.x + (t.x - p.x) * s, p.y + (t.y - p.y) * s)
+                } else {
+                    Point::new(p.x + distance, p.y)
+                }
             }
             Sampling::L1Ball { distance } => {
                 // (a, b) uniform in [-D, D]^2 maps linearly onto the L1 ball |x| + |y| <= D.
@@ -95,6 +100,7 @@ pub fn candidate<T: TreeStore + ?Sized>(
                 let b = (rng.unit_f32() * 2.0 - 1.0) * distance;
                 Point::new(p.x + 0.5 * (a + b), p.y + 0.5 * (a - b))
             }
+            Sampling::Uniform => t,
         };
         // The redraw's point lies between p and t, in the map: the clamp leaves it as it is.
         return Ok((Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent));

@@ -229,9 +229,7 @@ impl fmt::Display for PlanError {
             PlanError::GoalBlocked => f.write_str("the goal lies in a blocked cell"),
             PlanError::GoalRadiusInvalid => f.write_str("the goal radius must be positive and finite"),
             PlanError::GoalMissing => f.write_str("q-FPS plans from a start to a goal: give a goal"),
-            PlanError::SamplingBudgetExhausted => f.write_str(
-                "the redrawing L1 sphere drew 1024 points in a row nearer than D to the tree (D too large for the map?)",
-            ),
+            PlanError::SamplingBudgetExhausted => f.write_str("L1 redraw budget exhausted (D too large?)"),
             PlanError::NodesOutOfRange { nodes, capacity } => {
                 write!(f, "a tree of {nodes} nodes: must be between 1 and the capacity {capacity}")
             }
