@@ -17,7 +17,7 @@ use qrrt_kernel::grid::Grid;
 use qrrt_kernel::planner::{Budget, Status};
 use qrrt_kernel::{Point, Rng};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -73,7 +73,7 @@ impl ScenConfig {
 }
 
 /// One problem of a scenario file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Problem {
     /// 0-based index among the file's problems.
     pub index: usize,
@@ -84,10 +84,10 @@ pub struct Problem {
     /// Map file name.
     pub map: String,
     /// Start point (the start cell's centre).
-    #[serde(serialize_with = "point")]
+    #[serde(serialize_with = "point", deserialize_with = "point_back")]
     pub start: Point,
     /// Goal point (the goal cell's centre).
-    #[serde(serialize_with = "point")]
+    #[serde(serialize_with = "point", deserialize_with = "point_back")]
     pub goal: Point,
     /// Optimal octile length.
     pub optimal: f64,
@@ -95,6 +95,11 @@ pub struct Problem {
 
 fn point<S: serde::Serializer>(p: &Point, s: S) -> Result<S::Ok, S::Error> {
     [p.x, p.y].serialize(s)
+}
+
+fn point_back<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
+    let [x, y] = <[f32; 2]>::deserialize(d)?;
+    Ok(Point::new(x, y))
 }
 
 /// The problems of `scen` and their maps, loaded from `map_dir`. Every map is read once; a
@@ -147,8 +152,9 @@ pub fn load(scen: &Path, map_dir: &Path) -> Result<(Vec<Problem>, BTreeMap<Strin
     Ok((problems, lattices))
 }
 
-/// One planner on one problem.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// One planner on one problem. Serialised without its wall time, so that `results.json` and
+/// `results.csv` depend on the inputs and seed alone (the times go to `timings.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenResult {
     /// The problem.
     #[serde(flatten)]
@@ -160,7 +166,7 @@ pub struct ScenResult {
     /// Whether the tree holds the exact goal, joined by the oracle.
     pub solved: bool,
     /// How the plan ended (SPEC 5 spelling).
-    #[serde(serialize_with = "planning::status_name")]
+    #[serde(serialize_with = "planning::status_name", deserialize_with = "planning::status_from_name")]
     pub status: Status,
     /// Oracle calls (SPEC 3).
     pub oracle_calls: u64,
@@ -176,7 +182,9 @@ pub struct ScenResult {
     pub length_ratio: Option<f64>,
     /// Edges the exact reference rejects (always 0 with the perfect oracle).
     pub infeasible_edges: u64,
-    /// Planning time in seconds (the only field that differs between runs of the same seed).
+    /// Planning time in seconds (the only field that differs between runs of the same seed;
+    /// not serialised).
+    #[serde(skip)]
     pub time_s: f64,
 }
 
@@ -302,11 +310,20 @@ pub fn summarize(results: &[ScenResult], width: u32) -> Vec<BucketRow> {
         .collect()
 }
 
-/// The summary as a text table: one block per planner, one line per bucket, then all.
-pub fn table(rows: &[BucketRow]) -> String {
+/// The summary as a text table: one block per planner, one line per bucket, then all; with
+/// the mean planning time when `with_time` (the printed table; `summary.txt` leaves it out
+/// so that it depends on the inputs and seed alone).
+pub fn table(rows: &[BucketRow], with_time: bool) -> String {
     let mut out = format!(
-        "{:<18} {:>6} {:>5} {:>8} {:>20} {:>14} {:>11} {:>9}\n",
-        "planner", "bucket", "runs", "solved", "oracle calls (SE)", "calls, solved", "len/optimal", "time ms"
+        "{:<18} {:>6} {:>5} {:>8} {:>20} {:>14} {:>11}{}\n",
+        "planner",
+        "bucket",
+        "runs",
+        "solved",
+        "oracle calls (SE)",
+        "calls, solved",
+        "len/optimal",
+        if with_time { format!(" {:>9}", "time ms") } else { String::new() }
     );
     for r in rows {
         let bucket = match (r.bucket, r.bucket_end) {
@@ -316,7 +333,7 @@ pub fn table(rows: &[BucketRow]) -> String {
         };
         let se = if r.se_oracle_calls.is_finite() { format!("{:.0}", r.se_oracle_calls) } else { "-".into() };
         out += &format!(
-            "{:<18} {:>6} {:>5} {:>7.1}% {:>11.0} ({:>6}) {:>14.0} {:>11.3} {:>9.1}\n",
+            "{:<18} {:>6} {:>5} {:>7.1}% {:>11.0} ({:>6}) {:>14.0} {:>11.3}{}\n",
             r.planner,
             bucket,
             r.runs,
@@ -325,23 +342,23 @@ pub fn table(rows: &[BucketRow]) -> String {
             se,
             r.mean_oracle_calls_solved,
             r.mean_length_ratio,
-            r.mean_time_s * 1e3
+            if with_time { format!(" {:>9.1}", r.mean_time_s * 1e3) } else { String::new() }
         );
     }
     out
 }
 
-/// Every result as CSV, one line per (problem, planner).
+/// Every result as CSV, one line per (problem, planner); the times are in `timings.json`.
 pub fn csv(results: &[ScenResult]) -> String {
     let mut out = String::from(
         "index,line,bucket,map,start_x,start_y,goal_x,goal_y,optimal,planner,seed,solved,status,oracle_calls,\
-         oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges,time_s\n",
+         oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for r in results {
         let p = &r.problem;
         out += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.index,
             p.line,
             p.bucket,
@@ -361,8 +378,7 @@ pub fn csv(results: &[ScenResult]) -> String {
             r.goal_attempts,
             opt(r.path_length),
             opt(r.length_ratio),
-            r.infeasible_edges,
-            r.time_s
+            r.infeasible_edges
         );
     }
     out

@@ -1,4 +1,5 @@
-//! Sharded experiment runs (`qrrt experiment --shard K/N`) and their merge (`qrrt merge`).
+//! Sharded runs (`qrrt experiment`, `qrrt scen` and `qrrt report` with `--shard K/N`) and
+//! their merge (`qrrt merge`).
 //!
 //! Every case's seed derives from the master seed, the concentration index and the case index
 //! alone ([`crate::experiment::case_seed`]), so shard `K` of `N` runs exactly the cases the
@@ -118,32 +119,38 @@ pub fn read_part(dir: &std::path::Path) -> Result<Part, String> {
     Ok(Part { name: dir.display().to_string(), manifest, results })
 }
 
+/// Check that the folders `(name, same, (k, n))` are the `n` shards of one run: each says
+/// whether its settings equal the first folder's, and each shard comes once. Errors name the
+/// folder that does not fit. Returns `n`.
+pub fn check_cover(shards: &[(String, bool, (usize, usize))]) -> Result<usize, String> {
+    let (first, _, (_, n)) = shards.first().ok_or("qrrt merge: give the folders of the shards")?;
+    let mut seen = vec![false; *n];
+    for (name, same, (k, pn)) in shards {
+        if !same {
+            return Err(format!("{name} is a shard of another run than {first} (its settings differ)"));
+        }
+        if pn != n || *k == 0 || k > n {
+            return Err(format!("{name}: shard {k}/{pn} does not fit shards of {n}"));
+        }
+        if std::mem::replace(&mut seen[k - 1], true) {
+            return Err(format!("shard {k}/{n} is given twice ({name})"));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(format!("shard {}/{n} is missing", k + 1));
+    }
+    Ok(*n)
+}
+
 /// Merge the `N` shards of one run into the whole run: the same manifest (but `[1, 1]`) and
 /// the cases in the order the whole run makes them. Errors name what does not fit: a folder
 /// of another run, a shard missing or given twice, a case of the wrong shard.
 pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
     let first = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
     let whole = first.manifest.whole();
-    let n = first.manifest.shard.1;
-    let mut seen = vec![false; n];
-    for p in &parts {
-        if p.manifest.whole() != whole {
-            return Err(format!(
-                "{} is a shard of another run than {} (run.json differs)",
-                p.name, first.name
-            ));
-        }
-        let (k, pn) = p.manifest.shard;
-        if pn != n || k == 0 || k > n {
-            return Err(format!("{}: shard {k}/{pn} does not fit shards of {n}", p.name));
-        }
-        if std::mem::replace(&mut seen[k - 1], true) {
-            return Err(format!("shard {k}/{n} is given twice ({})", p.name));
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(format!("shard {}/{n} is missing", k + 1));
-    }
+    let cover: Vec<_> =
+        parts.iter().map(|p| (p.name.clone(), p.manifest.whole() == whole, p.manifest.shard)).collect();
+    check_cover(&cover)?;
     let index = |c: &CaseResult| -> Result<(usize, usize), String> {
         let ri = whole
             .concentrations
@@ -169,4 +176,63 @@ pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
     // Stable: the runs of one case keep their order (q-RRT rules, then RRT).
     keyed.sort_by_key(|(key, _)| *key);
     Ok((whole, keyed.into_iter().map(|(_, c)| c).collect()))
+}
+
+/// What a run of `qrrt scen` was asked to do: everything its results depend on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenManifest {
+    /// Always `scen`.
+    pub kind: String,
+    /// The scenario file, as given.
+    pub file: String,
+    /// Its stem (for the figures' titles).
+    pub stem: String,
+    /// Problems in the file (all shards).
+    pub problems: usize,
+    /// Planner names, in report order.
+    pub planners: Vec<String>,
+    /// Database qubits.
+    pub qubits: u32,
+    /// Tree cap.
+    pub max_nodes: usize,
+    /// Oracle-call budget per run.
+    pub max_oracle_calls: u64,
+    /// Goal radius.
+    pub goal_radius: f32,
+    /// Master seed.
+    pub seed: u64,
+    /// `[K, N]`.
+    pub shard: (usize, usize),
+}
+
+/// Merge the shards of one `qrrt scen` run: `(name, manifest, results with their times)`.
+/// The results come back in the whole run's order, (problem, planner).
+pub fn merge_scen(
+    parts: Vec<(String, ScenManifest, Vec<crate::scen::ScenResult>)>,
+) -> Result<(ScenManifest, Vec<crate::scen::ScenResult>), String> {
+    let (_, first, _) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
+    let whole = ScenManifest { shard: (1, 1), ..first.clone() };
+    let cover: Vec<_> = parts
+        .iter()
+        .map(|(name, m, _)| (name.clone(), ScenManifest { shard: (1, 1), ..m.clone() } == whole, m.shard))
+        .collect();
+    check_cover(&cover)?;
+    let mut keyed = Vec::new();
+    for (name, m, results) in parts {
+        let (k, n) = m.shard;
+        for r in results {
+            let planner = whole.planners.iter().position(|p| *p == r.planner).ok_or_else(|| {
+                format!("{name}: a run of planner {} which the run does not name", r.planner)
+            })?;
+            if r.problem.index % n != k - 1 {
+                return Err(format!(
+                    "{name}: problem {} belongs to another shard than {k}/{n}",
+                    r.problem.index
+                ));
+            }
+            keyed.push(((r.problem.index, planner), r));
+        }
+    }
+    keyed.sort_by_key(|(key, _)| *key);
+    Ok((whole, keyed.into_iter().map(|(_, r)| r).collect()))
 }

@@ -47,10 +47,9 @@ fn run(out: &Path, extra: &[&str]) -> (i32, String, String) {
     qrrt(&args)
 }
 
-/// results.csv without its last column (the time).
-fn csv_without_time(dir: &Path) -> String {
-    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
-    text.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string() + "\n").collect()
+/// results.csv (it holds no wall time: those are in timings.json).
+fn results_csv(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("results.csv")).unwrap()
 }
 
 #[test]
@@ -63,12 +62,23 @@ fn scen_writes_every_output_and_does_not_depend_on_threads() {
         "{out}"
     );
     assert!(out.contains("0 infeasible edges"), "{out}");
-    for f in ["summary.txt", "results.json", "results.csv", "success.svg", "oracle_calls.svg"] {
+    for f in [
+        "run.json",
+        "summary.txt",
+        "results.json",
+        "results.csv",
+        "timings.json",
+        "success.svg",
+        "oracle_calls.svg",
+    ] {
         assert!(a.join(f).is_file(), "{f} missing");
     }
     let (code, _, err) = run(&b, &["--jobs", "2"]);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(csv_without_time(&a), csv_without_time(&b));
+    for f in ["results.csv", "results.json", "summary.txt"] {
+        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        assert!(x == y, "{f} depends on the thread count");
+    }
     // Every run is reported; solved runs end at the goal with a length ratio.
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("results.json")).unwrap()).unwrap();
@@ -84,22 +94,36 @@ fn scen_writes_every_output_and_does_not_depend_on_threads() {
 }
 
 #[test]
-fn shards_partition_the_problems() {
+fn shards_merge_into_the_whole_run_byte_for_byte() {
     let whole = tmp("whole");
-    assert_eq!(run(&whole, &["--algo", "rrt"]).0, 0);
-    let mut lines: Vec<String> = Vec::new();
-    for k in 1..=3 {
+    assert_eq!(run(&whole, &["--algo", "rrt,qrrt"]).0, 0);
+    let mut dirs = Vec::new();
+    for k in [3, 1, 2] {
         let dir = tmp(&format!("shard{k}"));
         let shard = format!("{k}/3");
-        let (code, out, err) = run(&dir, &["--algo", "rrt", "--shard", &shard]);
+        let (code, out, err) = run(&dir, &["--algo", "rrt,qrrt", "--shard", &shard]);
         assert_eq!(code, 0, "{err}");
         assert!(out.contains("10 of 30 problems"), "{out}");
-        lines.extend(csv_without_time(&dir).lines().skip(1).map(String::from));
+        dirs.push(dir.to_str().unwrap().to_string());
     }
-    let mut all: Vec<String> = csv_without_time(&whole).lines().skip(1).map(String::from).collect();
-    lines.sort();
-    all.sort();
-    assert_eq!(lines, all, "the shards' runs are the whole run's, seeds included");
+    let merged = tmp("merged");
+    let mut args = vec!["merge", "--out", merged.to_str().unwrap()];
+    args.extend(dirs.iter().map(String::as_str));
+    let (code, out, err) = qrrt(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("merged 3 scenario shards"), "{out}");
+    for f in ["run.json", "summary.txt", "results.json", "results.csv", "success.svg", "oracle_calls.svg"] {
+        let (x, y) = (std::fs::read(whole.join(f)).unwrap(), std::fs::read(merged.join(f)).unwrap());
+        assert!(x == y, "{f} differs between the whole run and the merged shards");
+    }
+    assert_eq!(results_csv(&whole).lines().count(), 61);
+    // Shards of two different runs do not merge.
+    let other = tmp("other");
+    assert_eq!(run(&other, &["--algo", "rrt,qrrt", "--shard", "1/3", "--seed", "9"]).0, 0);
+    let (code, _, err) =
+        qrrt(&["merge", "--out", merged.to_str().unwrap(), other.to_str().unwrap(), &dirs[0], &dirs[2]]);
+    assert_eq!(code, 2);
+    assert!(err.contains("another run") && err.lines().count() == 1, "{err}");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use super::args::GeneratorArg;
 use super::plan::{MetricArg, RuleArg};
-use super::{emit, emitln, write_file};
+use super::{emit, emitln, to_json, write_file};
 use clap::{Args, ValueEnum};
 use qrrt_harness::experiment::{self, CaseResult, ExperimentConfig};
 use qrrt_harness::planning::MAX_PLAN_QUBITS;
@@ -168,10 +168,10 @@ pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) ->
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let rows = experiment::summarize(results, &manifest.concentrations);
     emit(&experiment::table(&rows))?;
-    write_file(&out.join("run.json"), pretty(manifest)?.as_bytes())?;
-    write_file(&out.join("results.json"), pretty(results)?.as_bytes())?;
+    write_file(&out.join("run.json"), to_json(manifest)?.as_bytes())?;
+    write_file(&out.join("results.json"), to_json(results)?.as_bytes())?;
     let seconds: Vec<f64> = results.iter().map(|c| c.seconds).collect();
-    write_file(&out.join("timings.json"), pretty(&seconds)?.as_bytes())?;
+    write_file(&out.join("timings.json"), to_json(&seconds)?.as_bytes())?;
     write_file(&out.join("summary.csv"), experiment::csv(&rows).as_bytes())?;
     write_file(&out.join("timing.csv"), experiment::timing_csv(&rows).as_bytes())?;
     let files = "run.json, results.json, timings.json, summary.csv, timing.csv";
@@ -194,9 +194,4 @@ pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) ->
     } else {
         emitln(&format!("no cases ran: wrote {}/{{{files}}} and no figures", out.display()))
     }
-}
-
-/// Pretty JSON.
-fn pretty<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, String> {
-    serde_json::to_string_pretty(v).map_err(|e| e.to_string())
 }

@@ -2,12 +2,15 @@
 //! whole run's folder (byte for byte the unsharded run's `run.json`, `results.json`,
 //! `summary.csv` and `oracle_calls.svg`; the wall times are the shards' own), or the shards
 //! of one `qrrt report --shard K/N` (the figures copied, `report.json` and `README.md` byte
-//! for byte the unsharded report's).
+//! for byte the unsharded report's), or of one `qrrt scen --shard K/N` (`run.json`,
+//! `summary.txt`, `results.json`, `results.csv` and the plots byte for byte the unsharded
+//! run's).
 
 use super::emitln;
 use clap::Args;
 use qrrt_harness::report::{self, ReportManifest};
-use qrrt_harness::shard;
+use qrrt_harness::scen::ScenResult;
+use qrrt_harness::shard::{self, ScenManifest};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -54,9 +57,59 @@ fn run_report(a: &MergeArgs) -> Result<ExitCode, String> {
     super::report::finish(&out, &merged)
 }
 
+/// Merge `qrrt scen` shards: check their manifests, put the runs back in (problem, planner)
+/// order, and write the whole run's folder (all but the OMPL log, which needs the run's
+/// wall-clock header: run the scenarios unsharded for one).
+fn run_scen(a: &MergeArgs) -> Result<ExitCode, String> {
+    let read = |d: &std::path::Path, file: &str| {
+        let path = d.join(file);
+        std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    };
+    let mut parts = Vec::new();
+    for d in &a.dirs {
+        let name = d.display().to_string();
+        let m: ScenManifest =
+            serde_json::from_str(&read(d, "run.json")?).map_err(|e| format!("{name}/run.json: {e}"))?;
+        let mut results: Vec<ScenResult> = serde_json::from_str(&read(d, "results.json")?)
+            .map_err(|e| format!("{name}/results.json: {e}"))?;
+        let times: Vec<f64> = serde_json::from_str(&read(d, "timings.json")?)
+            .map_err(|e| format!("{name}/timings.json: {e}"))?;
+        if times.len() != results.len() {
+            return Err(format!(
+                "{name}: timings.json has {} times for {} results",
+                times.len(),
+                results.len()
+            ));
+        }
+        for (r, t) in results.iter_mut().zip(times) {
+            r.time_s = t;
+        }
+        parts.push((name, m, results));
+    }
+    let n = parts.len();
+    let (manifest, results) = shard::merge_scen(parts)?;
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&manifest.stem));
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    emitln(&format!("merged {n} scenario shards of {}", manifest.file))?;
+    super::scen::write_outputs(&out, &manifest, &results)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The `kind` of a run folder's `run.json` (`experiment` when it has none, as older runs).
+fn kind(dir: &std::path::Path) -> String {
+    std::fs::read_to_string(dir.join("run.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(String::from))
+        .unwrap_or_else(|| "experiment".into())
+}
+
 pub fn run(a: MergeArgs) -> Result<ExitCode, String> {
     if a.dirs.first().is_some_and(|d| d.join("report.json").is_file()) {
         return run_report(&a);
+    }
+    if a.dirs.first().is_some_and(|d| kind(d) == "scen") {
+        return run_scen(&a);
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/experiment"));
     let parts = a.dirs.iter().map(|d| shard::read_part(d)).collect::<Result<Vec<_>, _>>()?;

@@ -145,6 +145,11 @@ pub(crate) fn emitln(text: &str) -> Result<(), String> {
     emit(&format!("{text}\n"))
 }
 
+/// Pretty JSON of a value, or the serialiser's error as a message.
+pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, String> {
+    serde_json::to_string_pretty(v).map_err(|e| e.to_string())
+}
+
 /// Write a file atomically (a temporary file in the same folder, then a rename), naming it in
 /// the error.
 pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {

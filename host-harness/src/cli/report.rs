@@ -37,8 +37,7 @@ pub struct ReportArgs {
 /// give exit status 4 when one fails.
 pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, String> {
     let cfg = ReportConfig { scale: manifest.scale, seed: manifest.seed };
-    let json = serde_json::to_string_pretty(manifest).map_err(|e| e.to_string())?;
-    write_file(&out.join("report.json"), json.as_bytes())?;
+    write_file(&out.join("report.json"), super::to_json(manifest)?.as_bytes())?;
     write_file(&out.join("README.md"), report::readme(&cfg, &manifest.entries).as_bytes())?;
     let checks: Vec<_> = manifest.entries.iter().flat_map(|e| &e.checks).collect();
     for c in &checks {

@@ -2,11 +2,12 @@
 //! a summary by bucket, plots and (optionally) OMPL's benchmark log.
 
 use super::plan::RuleArg;
-use super::{emit, emitln, write_file};
+use super::{emit, emitln, to_json, write_file};
 use clap::Args;
 use qrrt_harness::planning::Algo;
-use qrrt_harness::scen::{self, LogHeader, ScenConfig};
-use std::path::PathBuf;
+use qrrt_harness::scen::{self, LogHeader, ScenConfig, ScenResult};
+use qrrt_harness::shard::ScenManifest;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
@@ -103,51 +104,25 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
     bar.finish_and_clear();
     let results = results?;
     let secs = t.elapsed().as_secs_f64();
-    // Plots and summary.txt by bucket; the printed table by groups of 10 buckets.
-    let rows = scen::summarize(&results, 1);
-    let grouped = scen::table(&scen::summarize(&results, 10));
-    let table = scen::table(&rows);
-    let header = format!(
-        "{}: {} of {} problems (shard {}/{}), {} on {} threads, max {} nodes, {} oracle calls, goal radius {}, seed {} ({:.1} s)\n",
-        a.file.display(),
-        mine.len(),
-        problems.len(),
-        cfg.shard.0,
-        cfg.shard.1,
-        cfg.algos.iter().map(|&x| cfg.planner_name(x)).collect::<Vec<_>>().join(", "),
-        pool.current_num_threads(),
-        cfg.max_nodes,
-        cfg.max_oracle_calls,
-        cfg.goal_radius,
-        cfg.seed,
-        secs
-    );
-    emit(&header)?;
-    emit(&grouped)?;
-    let infeasible: u64 = results.iter().map(|r| r.infeasible_edges).sum();
-    write_file(
-        &out.join("summary.txt"),
-        format!("{header}\nby 10 buckets:\n{grouped}\nby bucket:\n{table}").as_bytes(),
-    )?;
-    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
-    write_file(&out.join("results.json"), json.as_bytes())?;
-    write_file(&out.join("results.csv"), scen::csv(&results).as_bytes())?;
-    scen::plot(
-        &rows,
-        &out.join("success.svg"),
-        &format!("{stem}: solved share by bucket"),
-        "solved share",
-        false,
-        |r| r.solved as f64 / r.runs.max(1) as f64,
-    )?;
-    scen::plot(
-        &rows,
-        &out.join("oracle_calls.svg"),
-        &format!("{stem}: mean oracle calls by bucket"),
-        "oracle calls (all runs)",
-        true,
-        |r| r.mean_oracle_calls,
-    )?;
+    let manifest = ScenManifest {
+        kind: "scen".into(),
+        file: a.file.display().to_string(),
+        stem: stem.clone(),
+        problems: problems.len(),
+        planners: cfg.algos.iter().map(|&x| cfg.planner_name(x)).collect(),
+        qubits: cfg.qubits,
+        max_nodes: cfg.max_nodes,
+        max_oracle_calls: cfg.max_oracle_calls,
+        goal_radius: cfg.goal_radius,
+        seed: cfg.seed,
+        shard: cfg.shard,
+    };
+    emitln(&format!(
+        "{} ({secs:.1} s on {} threads)",
+        summary_header(&manifest, mine.len()),
+        pool.current_num_threads()
+    ))?;
+    let infeasible = write_outputs(&out, &manifest, &results)?;
     if let Some(log) = &a.ompl_log {
         let host = std::fs::read_to_string("/etc/hostname")
             .ok()
@@ -165,12 +140,74 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         write_file(log, scen::ompl_log(&cfg, &results, &h).as_bytes())?;
         emitln(&format!("wrote OMPL benchmark log {}", log.display()))?;
     }
-    emitln(&format!(
-        "wrote {0}/summary.txt, results.json, results.csv, success.svg, oracle_calls.svg; {infeasible} infeasible edges",
-        out.display()
-    ))?;
     if infeasible > 0 {
         return Err(format!("{infeasible} tree edges failed the f64 reference: a bug, please report it"));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The first line of `summary.txt`: what ran (no wall time, so that it depends on the
+/// inputs alone).
+fn summary_header(m: &ScenManifest, runs: usize) -> String {
+    format!(
+        "{}: {runs} of {} problems (shard {}/{}), {}, max {} nodes, {} oracle calls, goal radius {}, seed {}",
+        m.file,
+        m.problems,
+        m.shard.0,
+        m.shard.1,
+        m.planners.join(", "),
+        m.max_nodes,
+        m.max_oracle_calls,
+        m.goal_radius,
+        m.seed
+    )
+}
+
+/// Print the summary by groups of 10 buckets and write a scenario run's folder: `run.json`,
+/// `summary.txt` (by 10 buckets and by bucket), `results.json`, `results.csv`,
+/// `timings.json` and the two plots. `qrrt scen` and `qrrt merge` both end here, so a merged
+/// run's files are the unsharded run's. Returns the infeasible edges.
+pub fn write_outputs(out: &Path, m: &ScenManifest, results: &[ScenResult]) -> Result<u64, String> {
+    let rows = scen::summarize(results, 1);
+    let grouped = scen::summarize(results, 10);
+    emit(&scen::table(&grouped, true))?;
+    let runs = results.iter().map(|r| r.problem.index).collect::<std::collections::BTreeSet<_>>().len();
+    let header = summary_header(m, runs);
+    write_file(
+        &out.join("summary.txt"),
+        format!(
+            "{header}\n\nby 10 buckets:\n{}\nby bucket:\n{}",
+            scen::table(&grouped, false),
+            scen::table(&rows, false)
+        )
+        .as_bytes(),
+    )?;
+    write_file(&out.join("run.json"), to_json(m)?.as_bytes())?;
+    write_file(&out.join("results.json"), to_json(results)?.as_bytes())?;
+    let seconds: Vec<f64> = results.iter().map(|r| r.time_s).collect();
+    write_file(&out.join("timings.json"), to_json(&seconds)?.as_bytes())?;
+    write_file(&out.join("results.csv"), scen::csv(results).as_bytes())?;
+    scen::plot(
+        &rows,
+        &out.join("success.svg"),
+        &format!("{}: solved share by bucket", m.stem),
+        "solved share",
+        false,
+        |r| r.solved as f64 / r.runs.max(1) as f64,
+    )?;
+    scen::plot(
+        &rows,
+        &out.join("oracle_calls.svg"),
+        &format!("{}: mean oracle calls by bucket", m.stem),
+        "oracle calls (all runs)",
+        true,
+        |r| r.mean_oracle_calls,
+    )?;
+    let infeasible: u64 = results.iter().map(|r| r.infeasible_edges).sum();
+    emitln(&format!(
+        "wrote {}/{{run.json, summary.txt, results.json, results.csv, timings.json, success.svg, oracle_calls.svg}}; \
+         {infeasible} infeasible edges",
+        out.display()
+    ))?;
+    Ok(infeasible)
 }

@@ -230,26 +230,18 @@ pub fn shard_figures(figures: &[String], (k, n): (usize, usize)) -> Vec<String> 
 /// Merge the manifests of the `N` shards of one report: the same scale, seed and figure
 /// list, every shard once; the entries in report order.
 pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, String> {
-    let (first_name, first) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
-    let n = first.shard.1;
-    let mut seen = vec![false; n];
-    for (name, m) in &parts {
-        if (m.scale, m.seed, &m.figures) != (first.scale, first.seed, &first.figures) {
-            return Err(format!(
-                "{name} is a shard of another report than {first_name} (report.json differs)"
-            ));
-        }
-        let (k, pn) = m.shard;
-        if pn != n || k == 0 || k > n {
-            return Err(format!("{name}: shard {k}/{pn} does not fit shards of {n}"));
-        }
-        if std::mem::replace(&mut seen[k - 1], true) {
-            return Err(format!("shard {k}/{n} is given twice ({name})"));
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(format!("shard {}/{n} is missing", k + 1));
-    }
+    let (_, first) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
+    let cover: Vec<_> = parts
+        .iter()
+        .map(|(name, m)| {
+            (
+                name.clone(),
+                (m.scale, m.seed, &m.figures) == (first.scale, first.seed, &first.figures),
+                m.shard,
+            )
+        })
+        .collect();
+    let n = crate::shard::check_cover(&cover)?;
     let mut entries = Vec::new();
     for (i, id) in first.figures.iter().enumerate() {
         let k = i % n + 1;
