@@ -115,8 +115,6 @@ fn scenario_run_golden() {
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));
-    let csv = scen::csv(&results);
-    let no_time: String =
-        csv.lines().map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string() + "\n").collect();
-    check_golden(&dir.join("golden/scen-gen-72-r55-s7.csv"), &no_time);
+    // results.csv holds no wall time, so it is pinned as it is.
+    check_golden(&dir.join("golden/scen-gen-72-r55-s7.csv"), &scen::csv(&results));
 }
