@@ -1,28 +1,22 @@
 //! `qrrt experiment --shard K/N` and `qrrt merge`: the merged shards are the unsharded run,
 //! byte for byte, and folders that do not fit are refused in one line.
 
+mod common;
+
+use common::qrrt;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("qrrt-merge-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn qrrt(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_qrrt")).args(args).output().expect("run qrrt");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::fresh_dir("merge", name)
 }
 
 /// A small experiment with two rules, RRT and two concentrations (11 cases each, so the
-/// shards are uneven), into `out`.
+/// shards are uneven), seed 77, into `out`.
 fn experiment(out: &Path, extra: &[&str]) -> (i32, String, String) {
+    experiment_seeded(out, "77", extra)
+}
+
+fn experiment_seeded(out: &Path, seed: &str, extra: &[&str]) -> (i32, String, String) {
     let mut args = vec![
         "experiment",
         "--cases",
@@ -32,7 +26,7 @@ fn experiment(out: &Path, extra: &[&str]) -> (i32, String, String) {
         "--rule",
         "reference,adaptive",
         "--seed",
-        "77",
+        seed,
         "--out",
         out.to_str().unwrap(),
     ];
@@ -84,25 +78,7 @@ fn merged_shards_equal_the_whole_run_byte_for_byte() {
 
     // What does not fit is one line and status 2.
     let other = base.join("other-seed");
-    assert_eq!(
-        qrrt(&[
-            "experiment",
-            "--cases",
-            "11",
-            "--concentrations",
-            "0.5,0.65",
-            "--rule",
-            "reference,adaptive",
-            "--seed",
-            "78",
-            "--shard",
-            "1/4",
-            "--out",
-            other.to_str().unwrap()
-        ])
-        .0,
-        0
-    );
+    assert_eq!(experiment_seeded(&other, "78", &["--shard", "1/4"]).0, 0);
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec![&dirs[0], &dirs[1], &dirs[2]], "is missing"),
         (vec![&dirs[0], &dirs[0], &dirs[1], &dirs[2], &dirs[3]], "given twice"),

@@ -3,24 +3,14 @@
 //! and three shards merged with `qrrt merge` equal the whole report byte for byte (all but
 //! the wall-time files).
 
+mod common;
+
+use common::qrrt;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("qrrt-report-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn qrrt(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_qrrt")).args(args).output().expect("run qrrt");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::fresh_dir("report", name)
 }
 
 /// The wall-time files: the only ones that differ from run to run.

@@ -1,8 +1,15 @@
 //! `qrrt scen` end to end: outputs, thread-count independence, shards, errors, and the OMPL
 //! round trip through `ompl_benchmark_statistics` (skipped when the wheel cannot install).
 
+mod common;
+
+use common::qrrt;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+fn tmp(name: &str) -> PathBuf {
+    common::fresh_dir("scen", name)
+}
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -10,21 +17,6 @@ fn root() -> PathBuf {
 
 fn scen_file() -> String {
     root().join("fixtures/scen/gen-72-r55-s7.scen").display().to_string()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("qrrt-scen-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn qrrt(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_qrrt")).args(args).output().expect("run qrrt");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 /// Run the fixture scenarios into `out` with extra arguments.

@@ -183,3 +183,11 @@ pub fn with_coefficients(
     }
     Ok(())
 }
+
+/// A worker pool of `jobs` threads (`None`: one per core), for `--jobs`.
+pub fn pool(jobs: Option<u64>) -> Result<rayon::ThreadPool, String> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0) as usize)
+        .build()
+        .map_err(|e| format!("cannot start worker threads: {e}"))
+}

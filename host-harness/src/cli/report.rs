@@ -84,10 +84,7 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
     }
     let cfg = ReportConfig { scale: if a.quick { Scale::Quick } else { Scale::Full }, seed: a.seed };
     std::fs::create_dir_all(&a.out).map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.jobs.unwrap_or(0) as usize)
-        .build()
-        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let pool = super::args::pool(a.jobs.map(u64::from))?;
     let start = Instant::now();
     let mut entries = Vec::new();
     for id in &mine {

@@ -92,10 +92,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&stem));
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.jobs.unwrap_or(0) as usize)
-        .build()
-        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let pool = super::args::pool(a.jobs)?;
     let started = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let total = (mine.len() * cfg.algos.len()) as u64;
     let bar = super::args::progress(total, "scenario runs");
