@@ -884,16 +884,16 @@ pub fn run_maps(
     Ok(results?.into_iter().flatten().collect())
 }
 
-/// The maps experiment as a table: per map and series, mean oracle calls with SE, the share of
-/// failed final checks, the realised reachable share, and completed runs.
+/// The maps experiment as a table: per map and series, mean oracle calls with SE and 95 % CI,
+/// the share of failed final checks, the realised reachable share, and completed runs.
 pub fn maps_table(results: &[MapCaseResult]) -> String {
     let mut keys: Vec<(String, String)> = results.iter().map(|c| (c.map.clone(), c.series.clone())).collect();
     keys.sort();
     keys.dedup();
     let width = keys.iter().map(|k| k.1.len()).max().unwrap_or(6);
     let mut s = format!(
-        "{:<20} {:<width$} {:>5} {:>5} {:>18} {:>14} {:>16}\n",
-        "map", "series", "runs", "done", "mean calls +- SE", "failed checks", "reachable share"
+        "{:<20} {:<width$} {:>5} {:>5} {:>18} {:>21} {:>14} {:>16}\n",
+        "map", "series", "runs", "done", "mean calls +- SE", "95 % CI", "failed checks", "reachable share"
     );
     for (map, series) in keys {
         let sel: Vec<&MapCaseResult> =
@@ -907,8 +907,13 @@ pub fn maps_table(results: &[MapCaseResult]) -> String {
         let failed =
             if databases == 0 { "-".to_string() } else { format!("{:.3}", failed as f64 / databases as f64) };
         let done = sel.iter().filter(|c| c.status == Status::Complete).count();
+        let ci = if se.is_finite() {
+            format!("[{:.1}, {:.1}]", mean - 1.96 * se, mean + 1.96 * se)
+        } else {
+            "-".to_string()
+        };
         s.push_str(&format!(
-            "{map:<20} {series:<width$} {:>5} {done:>5} {mean:>9.1} +- {se:>5.1} {failed:>14} {share:>16}\n",
+            "{map:<20} {series:<width$} {:>5} {done:>5} {mean:>9.1} +- {se:>5.1} {ci:>21} {failed:>14} {share:>16}\n",
             sel.len()
         ));
     }
