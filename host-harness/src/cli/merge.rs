@@ -19,7 +19,8 @@ pub struct MergeArgs {
     /// The shards' output folders (all N of them, in any order).
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
-    /// Output folder of the merged run [default: out/experiment, or out/report for reports].
+    /// Output folder of the merged run [default: out/experiment, out/scen/<scenario file
+    /// name> or out/report].
     #[arg(long)]
     out: Option<PathBuf>,
 }

@@ -66,8 +66,9 @@ enum Command {
     /// paper's numbers with ours within stated tolerances. Exit status 4 when a comparison
     /// fails.
     Report(report::ReportArgs),
-    /// Merge the folders of `qrrt experiment --shard K/N` runs into the whole run's folder
-    /// (the same results.json and summary.csv, byte for byte, as the unsharded run).
+    /// Merge the folders of `--shard K/N` runs of `qrrt experiment`, `qrrt scen` or `qrrt
+    /// report` into the whole run's folder (byte for byte the unsharded run's, but for the
+    /// wall times).
     Merge(merge::MergeArgs),
 }
 

@@ -10,8 +10,8 @@ use std::time::Instant;
 
 #[derive(Args)]
 pub struct ReportArgs {
-    /// Small samples (about a minute on 2 cores; CI runs this); the tolerances of the checks
-    /// widen with the standard errors.
+    /// Small samples (2.4 s on 2 cores against 53 s; the tests run it); the tolerances of the
+    /// checks widen with the standard errors.
     #[arg(long)]
     quick: bool,
     /// Output folder.
