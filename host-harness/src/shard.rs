@@ -85,26 +85,21 @@ pub struct Part {
     pub results: Vec<CaseResult>,
 }
 
-/// Read a shard's folder: `run.json`, `results.json` and `timings.json`.
-pub fn read_part(dir: &std::path::Path) -> Result<Part, String> {
-    let read = |file: &str| {
-        let path = dir.join(file);
-        std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
-    };
-    let parse_err = |file: &str, e: serde_json::Error| format!("{}: {e}", dir.join(file).display());
-    let manifest: Manifest =
-        serde_json::from_str(&read("run.json")?).map_err(|e| parse_err("run.json", e))?;
-    if manifest.kind != "experiment" {
-        return Err(format!(
-            "{}: a run of kind {:?}; qrrt merge reads experiment runs",
-            dir.display(),
-            manifest.kind
-        ));
-    }
-    let mut results: Vec<CaseResult> =
-        serde_json::from_str(&read("results.json")?).map_err(|e| parse_err("results.json", e))?;
-    let seconds: Vec<f64> =
-        serde_json::from_str(&read("timings.json")?).map_err(|e| parse_err("timings.json", e))?;
+/// Read `dir/file` as JSON; errors name the file.
+pub fn read_json<T: serde::de::DeserializeOwned>(dir: &std::path::Path, file: &str) -> Result<T, String> {
+    let path = dir.join(file);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Read a run folder's `results.json` and put back the wall times of its `timings.json`
+/// (one per result, in the same order) with `set_time`.
+pub fn read_timed<T: serde::de::DeserializeOwned>(
+    dir: &std::path::Path,
+    set_time: fn(&mut T, f64),
+) -> Result<Vec<T>, String> {
+    let mut results: Vec<T> = read_json(dir, "results.json")?;
+    let seconds: Vec<f64> = read_json(dir, "timings.json")?;
     if seconds.len() != results.len() {
         return Err(format!(
             "{}: timings.json has {} times for {} results",
@@ -113,9 +108,23 @@ pub fn read_part(dir: &std::path::Path) -> Result<Part, String> {
             results.len()
         ));
     }
-    for (c, s) in results.iter_mut().zip(seconds) {
-        c.seconds = s;
+    for (r, s) in results.iter_mut().zip(seconds) {
+        set_time(r, s);
     }
+    Ok(results)
+}
+
+/// Read a shard's folder: `run.json`, `results.json` and `timings.json`.
+pub fn read_part(dir: &std::path::Path) -> Result<Part, String> {
+    let manifest: Manifest = read_json(dir, "run.json")?;
+    if manifest.kind != "experiment" {
+        return Err(format!(
+            "{}: a run of kind {:?}; qrrt merge reads experiment runs",
+            dir.display(),
+            manifest.kind
+        ));
+    }
+    let results = read_timed(dir, |c: &mut CaseResult, s| c.seconds = s)?;
     Ok(Part { name: dir.display().to_string(), manifest, results })
 }
 
@@ -203,6 +212,16 @@ pub struct ScenManifest {
     pub seed: u64,
     /// `[K, N]`.
     pub shard: (usize, usize),
+}
+
+/// Read a `qrrt scen` shard's folder: its name, `run.json`, and `results.json` with the times
+/// of `timings.json`.
+pub fn read_scen_part(
+    dir: &std::path::Path,
+) -> Result<(String, ScenManifest, Vec<crate::scen::ScenResult>), String> {
+    let manifest: ScenManifest = read_json(dir, "run.json")?;
+    let results = read_timed(dir, |r: &mut crate::scen::ScenResult, s| r.time_s = s)?;
+    Ok((dir.display().to_string(), manifest, results))
 }
 
 /// Merge the shards of one `qrrt scen` run: `(name, manifest, results with their times)`.

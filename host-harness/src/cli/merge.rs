@@ -9,8 +9,7 @@
 use super::emitln;
 use clap::Args;
 use qrrt_harness::report::{self, ReportManifest};
-use qrrt_harness::scen::ScenResult;
-use qrrt_harness::shard::{self, ScenManifest};
+use qrrt_harness::shard;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -31,11 +30,7 @@ fn run_report(a: &MergeArgs) -> Result<ExitCode, String> {
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/report"));
     let mut parts = Vec::new();
     for d in &a.dirs {
-        let path = d.join("report.json");
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let m: ReportManifest =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let m: ReportManifest = shard::read_json(d, "report.json")?;
         parts.push((d.display().to_string(), m));
     }
     let merged = report::merge(parts)?;
@@ -62,31 +57,7 @@ fn run_report(a: &MergeArgs) -> Result<ExitCode, String> {
 /// order, and write the whole run's folder (all but the OMPL log, which needs the run's
 /// wall-clock header: run the scenarios unsharded for one).
 fn run_scen(a: &MergeArgs) -> Result<ExitCode, String> {
-    let read = |d: &std::path::Path, file: &str| {
-        let path = d.join(file);
-        std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
-    };
-    let mut parts = Vec::new();
-    for d in &a.dirs {
-        let name = d.display().to_string();
-        let m: ScenManifest =
-            serde_json::from_str(&read(d, "run.json")?).map_err(|e| format!("{name}/run.json: {e}"))?;
-        let mut results: Vec<ScenResult> = serde_json::from_str(&read(d, "results.json")?)
-            .map_err(|e| format!("{name}/results.json: {e}"))?;
-        let times: Vec<f64> = serde_json::from_str(&read(d, "timings.json")?)
-            .map_err(|e| format!("{name}/timings.json: {e}"))?;
-        if times.len() != results.len() {
-            return Err(format!(
-                "{name}: timings.json has {} times for {} results",
-                times.len(),
-                results.len()
-            ));
-        }
-        for (r, t) in results.iter_mut().zip(times) {
-            r.time_s = t;
-        }
-        parts.push((name, m, results));
-    }
+    let parts = a.dirs.iter().map(|d| shard::read_scen_part(d)).collect::<Result<Vec<_>, _>>()?;
     let n = parts.len();
     let (manifest, results) = shard::merge_scen(parts)?;
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&manifest.stem));
@@ -98,9 +69,8 @@ fn run_scen(a: &MergeArgs) -> Result<ExitCode, String> {
 
 /// The `kind` of a run folder's `run.json` (`experiment` when it has none, as older runs).
 fn kind(dir: &std::path::Path) -> String {
-    std::fs::read_to_string(dir.join("run.json"))
+    shard::read_json::<serde_json::Value>(dir, "run.json")
         .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(String::from))
         .unwrap_or_else(|| "experiment".into())
 }
