@@ -644,28 +644,18 @@ pub fn l1_connectivity(
                 let mut sizes = vec![0u32; max_components(lattice.cells())];
                 let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
                 let (largest, _) = comps.largest().ok_or("no free cell")?;
-                let free: Vec<(u32, u32)> = if any_free {
-                    let (w, h) = (lattice.width(), lattice.height());
-                    (0..h)
-                        .flat_map(|y| (0..w).map(move |x| (x, y)))
-                        .filter(|&(x, y)| comps.label(x, y).is_some())
-                        .collect()
-                } else {
-                    Vec::new()
-                };
+                let free =
+                    any_free.then(|| crate::maps::FreeCells::of(&comps, lattice.width(), lattice.height()));
                 let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
                 let mut rng = Rng::seed_from_u64(s ^ (di as u64) << 40);
                 let (w, h) = (lattice.width() as f32, lattice.height() as f32);
                 for _ in 0..pairs {
-                    let (Point { x: px, y: py }, id) = if any_free {
-                        let i = rng.below(free.len() as u64).map_err(|e| e.to_string())? as usize;
-                        let cell = free.get(i).copied().ok_or("free cell index out of range")?;
-                        (
-                            qrrt_kernel::grid::sample::point_in_cell(cell, &mut rng),
-                            comps.label(cell.0, cell.1).unwrap_or(largest),
-                        )
-                    } else {
-                        (comps.random_point(largest, &mut rng).map_err(|e| e.to_string())?, largest)
+                    let (Point { x: px, y: py }, id) = match &free {
+                        Some(free) => {
+                            let (p, cell) = free.random_point(&mut rng)?;
+                            (p, comps.label(cell.0, cell.1).unwrap_or(largest))
+                        }
+                        None => (comps.random_point(largest, &mut rng).map_err(|e| e.to_string())?, largest),
                     };
                     // Uniform on the L1 sphere: a uniform point of the diamond's perimeter.
                     let u = rng.unit_f32() * 4.0;

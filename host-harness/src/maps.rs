@@ -1,6 +1,6 @@
 //! Map files on the host: read into lent host storage sized to the map, write, summarise.
 
-use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::grid::components::{label_components, max_components, Components};
 use qrrt_kernel::grid::map::{parse_header, parse_map, write_map};
 use qrrt_kernel::grid::{words_for, BitGrid, Grid};
 use serde::Serialize;
@@ -61,6 +61,38 @@ pub fn components<G: Grid + ?Sized>(lattice: &G) -> (Vec<u32>, Vec<u32>) {
     };
     sizes.truncate(count);
     (labels, sizes)
+}
+
+/// The free cells of a labelled lattice, for uniform draws over its free space (the paper's
+/// "free-random point", in any component).
+pub struct FreeCells(Vec<(u32, u32)>);
+
+impl FreeCells {
+    /// The free cells of a `width x height` lattice labelled `comps`, in row-major order.
+    pub fn of(comps: &Components<'_>, width: u32, height: u32) -> FreeCells {
+        FreeCells(
+            (0..height)
+                .flat_map(|y| (0..width).map(move |x| (x, y)))
+                .filter(|&(x, y)| comps.label(x, y).is_some())
+                .collect(),
+        )
+    }
+
+    /// Whether no cell is free.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// A uniform point of a uniformly drawn free cell (one `Rng::below`, then
+    /// `point_in_cell`), and that cell.
+    pub fn random_point(
+        &self,
+        rng: &mut qrrt_kernel::Rng,
+    ) -> Result<(qrrt_kernel::Point, (u32, u32)), String> {
+        let i = rng.below(self.0.len() as u64).map_err(|e| e.to_string())? as usize;
+        let cell = self.0.get(i).copied().ok_or("no free cell to draw from")?;
+        Ok((qrrt_kernel::grid::sample::point_in_cell(cell, rng), cell))
+    }
 }
 
 /// What `qrrt map stats` prints.

@@ -6,11 +6,11 @@
 
 use super::fit::{self, Fit};
 use crate::experiment::{case_seed, write_svg, PALETTE};
-use crate::maps::HostLattice;
+use crate::maps::{FreeCells, HostLattice};
 use plotters::prelude::*;
 use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::grid::generate::Generator;
-use qrrt_kernel::grid::sample::{point_in_cell, uniform_point};
+use qrrt_kernel::grid::sample::uniform_point;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
 use qrrt_kernel::Rng;
 use rayon::prelude::*;
@@ -74,22 +74,17 @@ fn one_lattice(lattice: &HostLattice, pairs: usize, rng: &mut Rng) -> Result<(u6
     let mut sizes = vec![0u32; max_components(lattice.cells())];
     let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
     let (w, h) = (lattice.width(), lattice.height());
-    let free: Vec<(u32, u32)> = (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .filter(|&(x, y)| comps.label(x, y).is_some())
-        .collect();
+    let free = FreeCells::of(&comps, w, h);
     if free.is_empty() {
         return Ok((0, 0, 0));
     }
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
     let (mut conn, mut reach) = (0u64, 0u64);
     for _ in 0..pairs {
-        let i = rng.below(free.len() as u64).map_err(|e| e.to_string())? as usize;
-        let cell = free.get(i).copied().ok_or("free cell index out of range")?;
-        let x1 = point_in_cell(cell, rng);
+        let (x1, cell) = free.random_point(rng)?;
         let x2 = uniform_point(w, h, rng);
-        let same = comps.label(x2.x as u32, x2.y as u32).is_some()
-            && comps.label(x2.x as u32, x2.y as u32) == comps.label(cell.0, cell.1);
+        // The cell of x1 is free, so its label is Some: equal labels mean the same component.
+        let same = comps.label(x2.x as u32, x2.y as u32) == comps.label(cell.0, cell.1);
         conn += u64::from(same);
         reach += u64::from(oracle.query(x1, x2).map_err(|e| e.to_string())?);
     }
