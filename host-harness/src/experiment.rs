@@ -298,13 +298,14 @@ pub fn summarize(results: &[CaseResult], concentrations: &[f32]) -> Vec<SummaryR
         let failed: u64 = sel.iter().map(|c| c.failed_final_checks).sum();
         let shares: Vec<f64> = sel.iter().map(|c| c.reachable_share).filter(|v| v.is_finite()).collect();
         let per_node: Vec<f64> = sel.iter().map(|c| c.oracle_calls as f64 / c.nodes.max(1) as f64).collect();
+        let (share, per_node) = (mean_se(&shares), mean_se(&per_node));
         rows.push(SummaryRow {
             r,
             series: name.to_string(),
-            reachable_share: mean_se(&shares).0,
-            se_reachable_share: mean_se(&shares).1,
-            calls_per_node: mean_se(&per_node).0,
-            se_calls_per_node: mean_se(&per_node).1,
+            reachable_share: share.0,
+            se_reachable_share: share.1,
+            calls_per_node: per_node.0,
+            se_calls_per_node: per_node.1,
             runs: sel.len(),
             complete: sel.iter().filter(|c| c.status == Status::Complete).count(),
             se_oracle_calls: se,
