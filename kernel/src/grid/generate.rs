@@ -52,6 +52,24 @@ fn check_concentration(r: f32) -> Result<(), GridError> {
     }
 }
 
+/// Block `k <= m` distinct cells, uniformly without replacement, among the row-major indices
+/// `offset .. offset + m` (Floyd: for `j` in `m-k .. m`, pick `t` in `[0, j]`; block `t`, or
+/// `j` if `t` is taken; the lattice's own bits are the "already chosen" set).
+fn block_distinct<S: AsRef<[u32]> + AsMut<[u32]>>(
+    lattice: &mut BitGrid<S>,
+    k: usize,
+    offset: usize,
+    m: usize,
+    rng: &mut Rng,
+) -> Result<(), GridError> {
+    for j in m.saturating_sub(k)..m {
+        let t = rng.below(j as u64 + 1)? as usize;
+        let pick = if lattice.is_blocked_index(offset + t) { j } else { t };
+        lattice.set_blocked_index(offset + pick, true)?;
+    }
+    Ok(())
+}
+
 /// Fill `lattice` (resized to `width x height`) with a random lattice of concentration `r`.
 /// `r` outside `[0, 1]` or NaN is [`GridError::ConcentrationOutOfRange`].
 pub fn random_lattice<S: AsRef<[u32]> + AsMut<[u32]>>(
@@ -66,25 +84,11 @@ pub fn random_lattice<S: AsRef<[u32]> + AsMut<[u32]>>(
     lattice.reset(width, height)?;
     let n = lattice.cells();
     match generator {
-        Generator::Exact => {
-            let k = exact_blocked_count(r, n)?;
-            // Floyd: for j in n-k..n, pick t in [0, j]; block t, or j if t is taken.
-            for j in (n - k)..n {
-                let t = rng.below(j as u64 + 1)? as usize;
-                let pick = if lattice.is_blocked_index(t) { j } else { t };
-                lattice.set_blocked_index(pick, true)?;
-            }
-        }
+        Generator::Exact => block_distinct(lattice, exact_blocked_count(r, n)?, 0, n, rng)?,
+        // Row-major index 0 is (0, 0) and n - 1 is (W-1, H-1): the cells 1..=n-2 lie between
+        // them (none in a 1 x 1 lattice).
         Generator::Authors => {
-            // Floyd over the n - 2 cells 1..=n-2 (row-major index 0 is (0, 0) and n - 1 is
-            // (W-1, H-1)); a 1 x 1 lattice has no cell between them.
-            let k = authors_blocked_count(r, n)?;
-            let between = n.saturating_sub(2);
-            for j in (between - k)..between {
-                let t = rng.below(j as u64 + 1)? as usize;
-                let pick = if lattice.is_blocked_index(t + 1) { j } else { t };
-                lattice.set_blocked_index(pick + 1, true)?;
-            }
+            block_distinct(lattice, authors_blocked_count(r, n)?, 1, n.saturating_sub(2), rng)?
         }
         Generator::Bernoulli => {
             for i in 0..n {
