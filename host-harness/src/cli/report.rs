@@ -3,7 +3,7 @@
 
 use super::{emitln, write_file};
 use clap::Args;
-use qrrt_harness::report::{self, ReportConfig, ReportManifest, Scale, FIGURES};
+use qrrt_harness::report::{self, ReportConfig, ReportManifest, Scale, GROUPS};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -60,19 +60,14 @@ pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, String>
 }
 
 pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
-    let figures: Vec<String> = if a.only.is_empty() {
-        FIGURES.iter().map(|s| s.to_string()).collect()
-    } else {
-        for f in &a.only {
-            if !FIGURES.contains(&f.as_str()) {
-                return Err(format!(
-                    "--only {f}: no such figure group (figure groups: {})",
-                    FIGURES.join(", ")
-                ));
-            }
-        }
-        FIGURES.iter().filter(|f| a.only.iter().any(|o| o == *f)).map(|s| s.to_string()).collect()
-    };
+    for f in &a.only {
+        report::group(f).map_err(|e| format!("--only {f}: {e}"))?;
+    }
+    let figures: Vec<String> = GROUPS
+        .iter()
+        .filter(|g| a.only.is_empty() || a.only.iter().any(|o| o == g.id))
+        .map(|g| g.id.to_string())
+        .collect();
     let mine = report::shard_figures(&figures, a.shard);
     if mine.is_empty() {
         return Err(format!(
@@ -88,9 +83,10 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
     let start = Instant::now();
     let mut entries = Vec::new();
     for id in &mine {
-        let bar = super::args::progress(report::work_units(id, &cfg), id);
+        let group = report::group(id)?;
+        let bar = super::args::progress((group.units)(&cfg), id);
         let t = Instant::now();
-        let entry = pool.install(|| report::run_figure(id, &cfg, &a.out, &|| bar.inc(1)));
+        let entry = pool.install(|| (group.run)(&cfg, &a.out, &|| bar.inc(1)));
         bar.finish_and_clear();
         let entry = entry?;
         emitln(&format!("{id}: {} ({:.1} s)", entry.files.join(", "), t.elapsed().as_secs_f64()))?;

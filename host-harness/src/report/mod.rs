@@ -103,49 +103,42 @@ pub struct Entry {
     pub checks: Vec<Check>,
 }
 
-/// The figure groups, in report order.
-pub const FIGURES: [&str; 8] = [
-    "amplitudes",
-    "falseposfalseneg",
-    "environment",
-    "infillsigmoid",
-    "pstarest",
-    "results",
-    "l1connectivity",
-    "l1proof",
-];
+/// How a figure group runs: settings, output folder, and a progress tick.
+pub type RunGroup = fn(&ReportConfig, &std::path::Path, &(dyn Fn() + Sync)) -> Result<Entry, String>;
 
-/// Make one figure group into `out`; `tick` reports progress in the group's own units.
-pub fn run_figure(
-    id: &str,
-    cfg: &ReportConfig,
-    out: &std::path::Path,
-    tick: &(dyn Fn() + Sync),
-) -> Result<Entry, String> {
-    match id {
-        "amplitudes" => amplitudes::run(cfg, out),
-        "falseposfalseneg" => fpfn::run(cfg, out, tick),
-        "environment" => environment::run(cfg, out),
-        "infillsigmoid" => infill::run(cfg, out, tick),
-        "pstarest" => results::pstar(cfg, out, tick),
-        "results" => results::run(cfg, out, tick),
-        "l1connectivity" => l1::connectivity(cfg, out, tick),
-        "l1proof" => l1::proof(cfg, out, tick),
-        other => Err(format!("no figure {other:?} (figures: {})", FIGURES.join(", "))),
-    }
+/// One figure group of the report: its name, how it runs (`tick` reports progress), and how
+/// many progress units it reports.
+pub struct Group {
+    /// The name `--only` takes.
+    pub id: &'static str,
+    /// Make the group into the folder.
+    pub run: RunGroup,
+    /// Progress units at this scale.
+    pub units: fn(&ReportConfig) -> u64,
 }
 
-/// Progress units of each figure group (for the progress bar).
-pub fn work_units(id: &str, cfg: &ReportConfig) -> u64 {
-    match id {
-        "falseposfalseneg" => fpfn::units(cfg),
-        "infillsigmoid" => (infill::grid_r().len() * infill::GRID_L.len()) as u64,
-        "pstarest" => results::pstar_units(cfg),
-        "results" => results::units(cfg),
-        "l1connectivity" => l1::connectivity_units(),
-        "l1proof" => l1::proof_units(cfg),
-        _ => 1,
-    }
+/// The figure groups, in report order.
+pub const GROUPS: [Group; 8] = [
+    Group { id: "amplitudes", run: |c, o, _| amplitudes::run(c, o), units: |_| 1 },
+    Group { id: "falseposfalseneg", run: fpfn::run, units: fpfn::units },
+    Group { id: "environment", run: |c, o, _| environment::run(c, o), units: |_| 1 },
+    Group {
+        id: "infillsigmoid",
+        run: infill::run,
+        units: |_| (infill::grid_r().len() * infill::GRID_L.len()) as u64,
+    },
+    Group { id: "pstarest", run: results::pstar, units: results::pstar_units },
+    Group { id: "results", run: results::run, units: results::units },
+    Group { id: "l1connectivity", run: l1::connectivity, units: |_| l1::connectivity_units() },
+    Group { id: "l1proof", run: l1::proof, units: l1::proof_units },
+];
+
+/// The group named `id`, or an error that lists the names.
+pub fn group(id: &str) -> Result<&'static Group, String> {
+    GROUPS.iter().find(|g| g.id == id).ok_or_else(|| {
+        let names: Vec<&str> = GROUPS.iter().map(|g| g.id).collect();
+        format!("no such figure group {id:?} (figure groups: {})", names.join(", "))
+    })
 }
 
 fn num(v: f64) -> String {
