@@ -1,10 +1,9 @@
 //! Fig. environment (section IV): a random lattice with its largest component shaded and a
 //! q-RRT tree grown from a random start in it, drawn with the real LTI curves.
 
-use crate::experiment::{case_seed, make_case};
-use crate::planning::{self, PlanRequest, QrrtRule};
+use crate::experiment::{case_seed, make_case, run_planner};
+use crate::planning::{PlanRequest, QrrtRule};
 use qrrt_kernel::grid::components::{label_components, max_components};
-use qrrt_kernel::Rng;
 
 /// Lattice side, concentration and tree size of the picture.
 pub const SIZE: u32 = 72;
@@ -22,13 +21,8 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
     let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
     let (id, size) = comps.largest().ok_or("no free cell")?;
     let shade: Vec<bool> = comps.labels().iter().map(|&l| l == id).collect();
-    let req = PlanRequest {
-        start: Some(start),
-        concentration: Some(R),
-        seed: seed.wrapping_add(1),
-        ..PlanRequest::qrrt(NODES, 9, QrrtRule::Reference)
-    };
-    let report = planning::run(&lattice, &req, &mut Rng::seed_from_u64(seed.wrapping_add(1)))?;
+    let req = PlanRequest::qrrt(NODES, 9, QrrtRule::Reference);
+    let (report, _) = run_planner(&lattice, start, R, &req, seed.wrapping_add(1))?;
     let edges = crate::svg::Edges::Lti(crate::reference::closed_loop_f64(&req.system));
     crate::output::write_atomic(
         &out.join("environment.svg"),

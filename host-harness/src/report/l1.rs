@@ -5,8 +5,10 @@
 
 use super::fit;
 use super::{Entry, ReportConfig};
-use crate::experiment::{self, case_seed, draw_legend, draw_series, make_case, mean_se, write_svg, PALETTE};
-use crate::planning::{self, L1Request, PlanRequest, QrrtRule};
+use crate::experiment::{
+    self, case_seed, draw_legend, draw_series, make_case, mean_se, run_planner, write_svg, PALETTE,
+};
+use crate::planning::{L1Request, PlanRequest, QrrtRule};
 use plotters::prelude::*;
 use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
@@ -148,25 +150,21 @@ pub fn proof(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)
                 let (lattice, start) = make_case(72, r, seed)?;
                 let mut req = PlanRequest::qrrt(6, QUBITS, QrrtRule::L1)
                     .with_tree(|t| t.l1 = L1Request::OracleBudget(nx));
-                req.start = Some(start);
-                req.concentration = Some(r);
-                req.seed = seed.wrapping_add(1);
                 req.budget = Budget { databases: 60, ..Budget::default() };
-                let rep = planning::run(&lattice, &req, &mut Rng::seed_from_u64(seed.wrapping_add(1)))?;
+                let (rep, _) = run_planner(&lattice, start, r, &req, seed.wrapping_add(1))?;
                 tick();
                 let admitted = rep.nodes.len().saturating_sub(1);
                 Ok::<_, String>((admitted > 0).then(|| rep.oracle_calls as f64 / admitted as f64))
             })
             .collect::<Result<_, _>>()?;
         let got: Vec<f64> = per_node.iter().flatten().copied().collect();
-        let ms = |v: Vec<f64>| mean_se(&v);
         points.push(ProofPoint {
             nx,
             d,
             p_selected,
-            reach: ms(shares.iter().map(|s| s.0).collect()),
-            conn: ms(shares.iter().map(|s| s.1).collect()),
-            calls_per_node: ms(got.clone()),
+            reach: mean_se(&shares.iter().map(|s| s.0).collect::<Vec<_>>()),
+            conn: mean_se(&shares.iter().map(|s| s.1).collect::<Vec<_>>()),
+            calls_per_node: mean_se(&got),
             runs_with_nodes: got.len(),
             runs,
         });
