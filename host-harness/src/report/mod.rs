@@ -236,12 +236,10 @@ pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, Str
         .collect();
     let n = crate::shard::check_cover(&cover)?;
     let mut entries = Vec::new();
+    // Figure i went to shard i % n + 1, as its (i / n)-th entry (`shard_figures`).
     for (i, id) in first.figures.iter().enumerate() {
-        let k = i % n + 1;
-        let (name, m) = parts.iter().find(|(_, m)| m.shard.0 == k).ok_or("shard vanished")?;
-        let j =
-            shard_figures(&first.figures, (k, n)).iter().position(|f| f == id).ok_or("figure vanished")?;
-        entries.push(m.entries.get(j).cloned().ok_or_else(|| format!("{name}: no entry for {id}"))?);
+        let (name, m) = parts.iter().find(|(_, m)| m.shard.0 == i % n + 1).ok_or("shard vanished")?;
+        entries.push(m.entries.get(i / n).cloned().ok_or_else(|| format!("{name}: no entry for {id}"))?);
     }
     Ok(ReportManifest { shard: (1, 1), entries, ..first.clone() })
 }
