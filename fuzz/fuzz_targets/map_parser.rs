@@ -9,7 +9,7 @@ use qrrt_kernel::grid::{Grid, Lattice256};
 fuzz_target!(|data: &[u8]| {
     let Ok(mut fixed) = Lattice256::new(1, 1) else { return };
     let kernel = parse_map(data, &mut fixed);
-    let host = qrrt_harness::maps::parse(data);
+    let host = qrrt_harness::io::maps::parse(data);
     if let Ok(header) = kernel {
         assert_eq!((fixed.width(), fixed.height()), (header.width, header.height));
         let mut text = String::new();
@@ -19,6 +19,6 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(again, fixed, "write/parse round trip changed the lattice");
         // What fits the kernel's lattice, the host parses identically.
         let host = host.expect("the host refuses a map the kernel accepts");
-        assert_eq!(qrrt_harness::maps::to_text(&host), text);
+        assert_eq!(qrrt_harness::io::maps::to_text(&host), text);
     }
 });

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use qrrt_harness::pairs::{parse, PairLine};
+use qrrt_harness::io::pairs::{parse, PairLine};
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(lines) = parse(data, "fuzz") {

@@ -2,8 +2,8 @@
 //! End-to-end runs stay in `qrrt bench`; these time one operation each.
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
-use qrrt_harness::experiment::make_case;
-use qrrt_harness::maps;
+use qrrt_harness::io::maps;
+use qrrt_harness::jobs::experiment::make_case;
 use qrrt_harness::trees::TreeBuffers;
 use qrrt_kernel::grid::sample::uniform_point;
 use qrrt_kernel::grid::Grid;

@@ -1,6 +1,6 @@
 //! Kernel-versus-reference agreement: the cross-checks the tests and `qrrt validate` run.
 
-use crate::fixtures::{fixed_pairs, near_pairs};
+use crate::io::fixtures::{fixed_pairs, near_pairs};
 use crate::reference::{paper_closed_loop, RefGrid};
 use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ClosedLoop, LtiSystem};

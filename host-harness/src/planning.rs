@@ -1,6 +1,6 @@
 //! Host driver for the planners: one `qrrt plan` run from a request to a SPEC 5 report.
 
-use crate::maps::{self, HostLattice};
+use crate::io::maps::{self, HostLattice};
 use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};

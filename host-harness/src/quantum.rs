@@ -1,8 +1,8 @@
 //! Host drivers for the kernel's QAA simulator: `qrrt grover`, `qrrt theory`, and the
 //! Grover-iterate bandwidth benchmark.
 
-use crate::experiment::median;
 use crate::reference::quantum as refq;
+use crate::stats::median;
 use qrrt_kernel::quantum::{words_for, Amp, BornSampler, MarkedSet, StateVector, MAX_QUBITS};
 use qrrt_kernel::theory::{self, PStarCoefficients};
 use qrrt_kernel::Rng;

@@ -2,7 +2,7 @@
 //! round-trips every map and agrees with the reference's own parser.
 
 use qrrt_harness::agreement::ref_grid;
-use qrrt_harness::maps;
+use qrrt_harness::io::maps;
 use qrrt_harness::reference::RefGrid;
 use qrrt_kernel::grid::components::NO_COMPONENT;
 use qrrt_kernel::grid::generate::{random_lattice, Generator};
@@ -118,7 +118,7 @@ fn every_scenario_of_the_shared_scen_file_parses_and_fits_its_map() {
         // The generator's octile Dijkstra agrees with Moving AI's optimal length (the file
         // prints 8 decimals).
         if n % 10 == 0 {
-            let d = qrrt_harness::scengen::octile_distances(&lattice, s.start);
+            let d = qrrt_harness::jobs::scengen::octile_distances(&lattice, s.start);
             let ours = d[(s.goal.1 * lattice.width() + s.goal.0) as usize];
             assert!((ours - s.optimal).abs() < 1e-6, "line {}: ours {ours}, file {}", s.line, s.optimal);
         }
@@ -134,8 +134,14 @@ fn generated_scenarios_are_valid_and_deterministic() {
     use qrrt_kernel::grid::scen::scenarios;
     let lattice = maps::load(&qrrt_tests::fixtures_dir().join("lattices/gen-72-r55-s7.map")).unwrap();
     let gen = |seed| {
-        qrrt_harness::scengen::generate(&lattice, "gen-72-r55-s7.map", 400, 3, &mut Rng::seed_from_u64(seed))
-            .unwrap()
+        qrrt_harness::jobs::scengen::generate(
+            &lattice,
+            "gen-72-r55-s7.map",
+            400,
+            3,
+            &mut Rng::seed_from_u64(seed),
+        )
+        .unwrap()
     };
     let text = gen(5);
     assert_eq!(text, gen(5));
@@ -149,7 +155,7 @@ fn generated_scenarios_are_valid_and_deterministic() {
         assert!(s.bucket >= last, "sorted by bucket");
         last = s.bucket;
         *per.entry(s.bucket).or_insert(0) += 1;
-        let d = qrrt_harness::scengen::octile_distances(&lattice, s.start);
+        let d = qrrt_harness::jobs::scengen::octile_distances(&lattice, s.start);
         assert!((d[(s.goal.1 * 72 + s.goal.0) as usize] - s.optimal).abs() < 1e-7);
     }
     assert!(per.values().all(|&n| n <= 3) && per.len() > 5, "{per:?}");
@@ -157,8 +163,13 @@ fn generated_scenarios_are_valid_and_deterministic() {
     // --pairs 400 --per-bucket 2 --seed 1` writes.
     let fixture =
         std::fs::read_to_string(qrrt_tests::fixtures_dir().join("scen/gen-72-r55-s7.scen")).unwrap();
-    let again =
-        qrrt_harness::scengen::generate(&lattice, "gen-72-r55-s7.map", 400, 2, &mut Rng::seed_from_u64(1))
-            .unwrap();
+    let again = qrrt_harness::jobs::scengen::generate(
+        &lattice,
+        "gen-72-r55-s7.map",
+        400,
+        2,
+        &mut Rng::seed_from_u64(1),
+    )
+    .unwrap();
     assert_eq!(fixture, again, "fixtures/scen/gen-72-r55-s7.scen drifted from its generator");
 }

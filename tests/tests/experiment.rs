@@ -5,7 +5,7 @@
 //! and its bold headline numbers (the CLI's default of 2,000 cases per r, too slow for a test)
 //! must be those of the committed `docs/figures/summary.csv` the README's command wrote.
 
-use qrrt_harness::experiment::{run, summarize, ExperimentConfig};
+use qrrt_harness::jobs::experiment::{run, summarize, ExperimentConfig};
 use qrrt_tests::{check_golden, fixtures_dir};
 use std::fmt::Write;
 

@@ -1,7 +1,7 @@
 //! Golden fixtures: component sizes and oracle answers (with float bits) for every fixture
 //! lattice, compared exactly. `BLESS=1 cargo test -p qrrt-tests --test golden` rewrites them.
 
-use qrrt_harness::{fixtures, maps};
+use qrrt_harness::io::{fixtures, maps};
 use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::Rng;
 use qrrt_tests::{check_golden, fixtures_dir, manifest};
@@ -98,9 +98,9 @@ fn lattice_type_sizes() {
 /// pins the goal connection, the index-backed trees and the curve lengths.
 #[test]
 fn scenario_run_golden() {
+    use qrrt_harness::jobs::scen::{self, ScenConfig};
     use qrrt_harness::planning::Algo;
     use qrrt_harness::planning::QrrtRule;
-    use qrrt_harness::scen::{self, ScenConfig};
     let dir = fixtures_dir();
     let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
     let cfg = ScenConfig {

@@ -4,7 +4,7 @@
 //! prints how many there were.
 
 use qrrt_harness::agreement::{compare_oracle, paper, Agreement};
-use qrrt_harness::maps;
+use qrrt_harness::io::maps;
 use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::oracle::{ClosedLoop, Method};
 use qrrt_kernel::Rng;
@@ -77,7 +77,7 @@ fn conservative_oracle_never_accepts_unreachable() {
     let (mut accepted_cons, mut accepted_exact) = (0usize, 0usize);
     for (i, lattice) in random_lattices(99).iter().enumerate().step_by(2) {
         let a = compare_oracle(lattice, conservative, m64, 50 + i as u64, 1000);
-        let pairs = qrrt_harness::fixtures::near_pairs(lattice, 3 + i as u64, 500, 6.0);
+        let pairs = qrrt_harness::io::fixtures::near_pairs(lattice, 3 + i as u64, 500, 6.0);
         for (p, t) in pairs {
             accepted_cons += usize::from(conservative.reachable(lattice, p, t).unwrap());
             accepted_exact += usize::from(exact.reachable(lattice, p, t).unwrap());
@@ -121,7 +121,7 @@ fn the_judge_notices_a_wrong_oracle() {
     ignore = "about 50 s: CI runs it in the micromath build (cargo test -p qrrt-tests --features micromath)"
 )]
 fn a_million_held_out_pairs_without_a_wrong_acceptance() {
-    use qrrt_harness::fixtures::{fixed_pairs, near_pairs};
+    use qrrt_harness::io::fixtures::{fixed_pairs, near_pairs};
     use qrrt_harness::reference::RefGrid;
     use rayon::prelude::*;
     let mut lattices: Vec<maps::HostLattice> = random_lattices(424_242);

@@ -3,8 +3,8 @@
 //! Proposition 1 with an imperfect oracle; typed input errors before any work; golden trees.
 
 use qrrt_harness::agreement::ref_grid;
-use qrrt_harness::fixtures;
-use qrrt_harness::maps::{self, HostLattice};
+use qrrt_harness::io::fixtures;
+use qrrt_harness::io::maps::{self, HostLattice};
 use qrrt_harness::planning::{
     self, Algo, L1Request, PlanReport, PlanRequest, Planner, QfpsRequest, QrrtRule,
 };
@@ -167,7 +167,7 @@ fn a_failed_goal_attempt_goes_on() {
         }
         text.push('\n');
     }
-    let mut lattice = qrrt_harness::maps::lattice(16, 16).unwrap();
+    let mut lattice = qrrt_harness::io::maps::lattice(16, 16).unwrap();
     qrrt_kernel::grid::map::parse_map(text.as_bytes(), &mut lattice).unwrap();
     let mut attempts_over_one = 0;
     for seed in 0..20 {
@@ -305,7 +305,7 @@ fn golden_trees() {
 
 #[test]
 fn experiment_is_deterministic_across_threads() {
-    use qrrt_harness::experiment::{run, summarize, ExperimentConfig};
+    use qrrt_harness::jobs::experiment::{run, summarize, ExperimentConfig};
     let cfg = ExperimentConfig {
         size: 40,
         concentrations: vec![0.45, 0.6],
@@ -313,7 +313,7 @@ fn experiment_is_deterministic_across_threads() {
         qubits: vec![7],
         ..Default::default()
     };
-    let key = |v: &[qrrt_harness::experiment::CaseResult]| {
+    let key = |v: &[qrrt_harness::jobs::experiment::CaseResult]| {
         v.iter()
             .map(|c| (c.r.to_bits(), c.case, c.algorithm.clone(), c.oracle_calls, c.databases, c.status))
             .collect::<Vec<_>>()

@@ -4,7 +4,7 @@
 
 use proptest::prelude::*;
 use qrrt_harness::agreement::{ref_grid, NEAR_TIE};
-use qrrt_harness::maps;
+use qrrt_harness::io::maps;
 use qrrt_harness::planning::{self, PlanRequest, QrrtRule};
 use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::grid::map::{parse_map, write_map};

@@ -3,9 +3,10 @@
 
 use super::emitln;
 use clap::{Args, Subcommand};
-use qrrt_harness::experiment::{case_seed, make_case, median, run_planner};
+use qrrt_harness::jobs::experiment::{case_seed, make_case, run_planner};
 use qrrt_harness::planning::{PlanRequest, QrrtRule};
 use qrrt_harness::quantum;
+use qrrt_harness::stats::median;
 use std::process::ExitCode;
 
 #[derive(Args)]
@@ -95,8 +96,8 @@ const NEAREST_SIZES: [usize; 7] = [16, 64, 256, 1024, 4096, 16384, 65536];
 mod instr {
     //! The counted workloads: each `instr_*` function is the whole measured work (setup is
     //! outside it), not inlined, so callgrind's `--toggle-collect=*instr_*` counts it alone.
-    use qrrt_harness::experiment::make_case;
-    use qrrt_harness::maps::HostLattice;
+    use qrrt_harness::io::maps::HostLattice;
+    use qrrt_harness::jobs::experiment::make_case;
     use qrrt_kernel::grid::sample::uniform_point;
     use qrrt_kernel::grid::Grid;
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
@@ -185,7 +186,7 @@ mod instr {
 }
 
 fn bench_growth(quick: bool, out: &std::path::Path) -> Result<(), String> {
-    use qrrt_harness::growth;
+    use qrrt_harness::jobs::growth;
     let cfg = if quick { growth::GrowthConfig::quick() } else { growth::GrowthConfig::full() };
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let points = cfg.qubits.len() + cfg.sides.len() + cfg.nodes.len() + cfg.grover_qubits.len();
@@ -294,12 +295,12 @@ fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
     }
     // The exponent of the least-squares power law over the sizes from `from` on.
     let fit = |pick: fn(&(f64, f64, f64)) -> f64, from: f64| {
-        let pts: Vec<qrrt_harness::growth::GrowthPoint> = rows
+        let pts: Vec<qrrt_harness::jobs::growth::GrowthPoint> = rows
             .iter()
             .filter(|r| r.0 >= from)
-            .map(|r| qrrt_harness::growth::GrowthPoint { x: r.0, y: pick(r) })
+            .map(|r| qrrt_harness::jobs::growth::GrowthPoint { x: r.0, y: pick(r) })
             .collect();
-        qrrt_harness::growth::fit(&pts).0
+        qrrt_harness::jobs::growth::fit(&pts).0
     };
     let from = qrrt_kernel::planner::tree::INDEX_FROM as f64;
     emitln(&format!(

@@ -4,9 +4,9 @@ use super::args::GeneratorArg;
 use super::plan::{MetricArg, RuleArg};
 use super::{emit, emitln, to_json, write_file};
 use clap::{Args, ValueEnum};
-use qrrt_harness::experiment::{self, CaseResult, ExperimentConfig};
+use qrrt_harness::io::shard::Manifest;
+use qrrt_harness::jobs::experiment::{self, CaseResult, ExperimentConfig};
 use qrrt_harness::planning::MAX_PLAN_QUBITS;
-use qrrt_harness::shard::Manifest;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -78,7 +78,7 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Stri
     let mut paths = Vec::new();
     for p in &a.maps {
         if p.as_os_str() == "shared" {
-            let shared = qrrt_harness::maps::shared_maps();
+            let shared = qrrt_harness::io::maps::shared_maps();
             if shared.is_empty() {
                 return Err("--maps shared: ../shared/maps not found (set QRRT_SHARED_MAPS)".into());
             }
@@ -90,7 +90,7 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Stri
     let mut maps = Vec::new();
     for p in &paths {
         let name = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        maps.push((name, qrrt_harness::maps::load(p)?));
+        maps.push((name, qrrt_harness::io::maps::load(p)?));
     }
     let out = &a.out;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;

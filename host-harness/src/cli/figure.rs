@@ -4,7 +4,7 @@
 use super::args::probability;
 use super::emitln;
 use clap::{Args, Subcommand};
-use qrrt_harness::experiment;
+use qrrt_harness::jobs::experiment;
 use qrrt_kernel::theory::{self, PStarCoefficients};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -105,7 +105,7 @@ enum FigureCommand {
 pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
     match a.which {
         FigureCommand::Advantage { size, concentrations, cases, map_cases, nodes, qubits, seed, out } => {
-            use qrrt_harness::advantage;
+            use qrrt_harness::jobs::advantage;
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
             let cfg = experiment::ExperimentConfig {
                 size,
@@ -116,14 +116,14 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
                 seed,
                 ..Default::default()
             };
-            let shared = if map_cases > 0 { qrrt_harness::maps::shared_maps() } else { Vec::new() };
+            let shared = if map_cases > 0 { qrrt_harness::io::maps::shared_maps() } else { Vec::new() };
             if map_cases > 0 && shared.is_empty() {
                 eprintln!("qrrt figure advantage: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only");
             }
             let mut maps = Vec::new();
             for p in &shared {
                 let name = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-                maps.push((name, qrrt_harness::maps::load(p)?));
+                maps.push((name, qrrt_harness::io::maps::load(p)?));
             }
             let total = cases * concentrations.len() as u64 + map_cases * maps.len() as u64;
             let bar = super::args::progress(total, "figure advantage cases");

@@ -3,7 +3,7 @@
 use super::args::{probability, GeneratorArg};
 use super::{emitln, write_file};
 use clap::{Args, Subcommand};
-use qrrt_harness::maps;
+use qrrt_harness::io::maps;
 use qrrt_kernel::grid::generate::random_lattice;
 use qrrt_kernel::Rng;
 use std::path::PathBuf;
@@ -77,7 +77,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, String> {
             let lattice = maps::load(&file)?;
             let name = file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
             let mut rng = Rng::seed_from_u64(seed);
-            let text = qrrt_harness::scengen::generate(
+            let text = qrrt_harness::jobs::scengen::generate(
                 &lattice,
                 &name,
                 pairs as usize,

@@ -8,8 +8,8 @@
 
 use super::emitln;
 use clap::Args;
-use qrrt_harness::report::{self, ReportManifest};
-use qrrt_harness::shard;
+use qrrt_harness::io::shard;
+use qrrt_harness::jobs::report::{self, ReportManifest};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -154,5 +154,5 @@ pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, Str
 /// Write a file atomically (a temporary file in the same folder, then a rename), naming it in
 /// the error.
 pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
-    qrrt_harness::output::write_atomic(path, bytes)
+    qrrt_harness::io::output::write_atomic(path, bytes)
 }

@@ -4,11 +4,11 @@
 use super::args::{non_negative, point, positive, probability, GeneratorArg, SystemArgs};
 use super::{emitln, write_file};
 use clap::{ArgGroup, Args, ValueEnum};
-use qrrt_harness::maps;
+use qrrt_harness::io::maps;
+use qrrt_harness::io::svg::{self, Edges};
 use qrrt_harness::planning::{
     self, Algo, L1Request, L1Shape, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule, TreeRequest,
 };
-use qrrt_harness::svg::{self, Edges};
 use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::{Budget, Metric};
 use qrrt_kernel::{Point, Rng};

@@ -3,8 +3,8 @@
 use super::args::SystemArgs;
 use super::emit;
 use clap::Args;
-use qrrt_harness::maps;
-use qrrt_harness::pairs::PairLine;
+use qrrt_harness::io::maps;
+use qrrt_harness::io::pairs::PairLine;
 use qrrt_kernel::oracle::{LtiOracle, OracleError};
 use qrrt_kernel::Point;
 use std::io::Read;
@@ -36,7 +36,7 @@ pub fn run(args: ReachArgs) -> Result<ExitCode, String> {
             std::fs::read(pairs).map_err(|e| format!("cannot read pairs {}: {e}", pairs.display()))?;
         (bytes, pairs.display().to_string())
     };
-    let parsed = qrrt_harness::pairs::parse(&bytes, &source)?;
+    let parsed = qrrt_harness::io::pairs::parse(&bytes, &source)?;
     let mut oracle = LtiOracle::new(&lattice, &args.system.system()).map_err(|e| e.to_string())?;
     let (w, h) = (lattice.width(), lattice.height());
     let mut out = String::with_capacity(parsed.len() * 2);

@@ -3,7 +3,7 @@
 
 use super::{emitln, write_file};
 use clap::Args;
-use qrrt_harness::report::{self, ReportConfig, ReportManifest, Scale, GROUPS};
+use qrrt_harness::jobs::report::{self, ReportConfig, ReportManifest, Scale, GROUPS};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;

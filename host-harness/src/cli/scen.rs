@@ -4,9 +4,9 @@
 use super::plan::RuleArg;
 use super::{emit, emitln, to_json, write_file};
 use clap::Args;
+use qrrt_harness::io::shard::ScenManifest;
+use qrrt_harness::jobs::scen::{self, LogHeader, ScenConfig, ScenResult};
 use qrrt_harness::planning::Algo;
-use qrrt_harness::scen::{self, LogHeader, ScenConfig, ScenResult};
-use qrrt_harness::shard::ScenManifest;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};

@@ -2,7 +2,8 @@
 
 use super::emitln;
 use clap::Args;
-use qrrt_harness::{agreement, maps};
+use qrrt_harness::agreement;
+use qrrt_harness::io::maps;
 use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::Rng;
 use std::process::ExitCode;

@@ -4,7 +4,7 @@
 //! both cells beside it free, as in Moving AI's own files), bucketed by `floor(length / 4)`
 //! with a quota per bucket.
 
-use crate::maps::HostLattice;
+use crate::io::maps::HostLattice;
 use qrrt_kernel::grid::Grid;
 use qrrt_kernel::Rng;
 use std::cmp::Ordering;
@@ -71,7 +71,7 @@ pub fn generate(
     per_bucket: usize,
     rng: &mut Rng,
 ) -> Result<String, String> {
-    let (labels, sizes) = crate::maps::components(lattice);
+    let (labels, sizes) = crate::io::maps::components(lattice);
     let largest = sizes.iter().enumerate().max_by_key(|&(_, &s)| s).map(|(i, _)| i as u32);
     let largest = largest.ok_or("the map has no free cell")?;
     let cells: Vec<u32> = (0..labels.len() as u32).filter(|&c| labels[c as usize] == largest).collect();

@@ -2,14 +2,14 @@
 //! their merge (`qrrt merge`).
 //!
 //! Every case's seed derives from the master seed, the concentration index and the case index
-//! alone ([`crate::experiment::case_seed`]), so shard `K` of `N` runs exactly the cases the
+//! alone ([`crate::jobs::experiment::case_seed`]), so shard `K` of `N` runs exactly the cases the
 //! whole run would give it, with the same results. A shard's folder holds `run.json` (this
 //! module's [`Manifest`]), `results.json` (its cases) and `timings.json` (their wall times, in
 //! the same order). [`merge`] checks that the folders are the `N` shards of one run and puts
 //! their cases back in the whole run's order, so the merged `results.json` and `summary.csv`
 //! equal the unsharded run's byte for byte.
 
-use crate::experiment::{CaseResult, ExperimentConfig};
+use crate::jobs::experiment::{CaseResult, ExperimentConfig};
 use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::planner::Metric;
 use serde::{Deserialize, Serialize};
@@ -218,17 +218,17 @@ pub struct ScenManifest {
 /// of `timings.json`.
 pub fn read_scen_part(
     dir: &std::path::Path,
-) -> Result<(String, ScenManifest, Vec<crate::scen::ScenResult>), String> {
+) -> Result<(String, ScenManifest, Vec<crate::jobs::scen::ScenResult>), String> {
     let manifest: ScenManifest = read_json(dir, "run.json")?;
-    let results = read_timed(dir, |r: &mut crate::scen::ScenResult, s| r.time_s = s)?;
+    let results = read_timed(dir, |r: &mut crate::jobs::scen::ScenResult, s| r.time_s = s)?;
     Ok((dir.display().to_string(), manifest, results))
 }
 
 /// Merge the shards of one `qrrt scen` run: `(name, manifest, results with their times)`.
 /// The results come back in the whole run's order, (problem, planner).
 pub fn merge_scen(
-    parts: Vec<(String, ScenManifest, Vec<crate::scen::ScenResult>)>,
-) -> Result<(ScenManifest, Vec<crate::scen::ScenResult>), String> {
+    parts: Vec<(String, ScenManifest, Vec<crate::jobs::scen::ScenResult>)>,
+) -> Result<(ScenManifest, Vec<crate::jobs::scen::ScenResult>), String> {
     let (_, first, _) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
     let whole = ScenManifest { shard: (1, 1), ..first.clone() };
     let cover: Vec<_> = parts

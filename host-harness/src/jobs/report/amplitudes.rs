@@ -2,7 +2,7 @@
 //! the amplitude of a marked and of an unmarked entry and the probability of measuring a
 //! marked one after `k = 0 ... 2 i_max` Grover iterates, from the kernel's state vector.
 
-use crate::experiment::{draw_legend, draw_series, write_svg, PALETTE};
+use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use plotters::prelude::*;
 use qrrt_kernel::quantum::{words_for, Amp, MarkedSet, StateVector};
 use qrrt_kernel::{theory, Rng};
@@ -74,7 +74,7 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
     for r in &rows {
         csv += &format!("{},{:.6},{:.6},{:.6}\n", r.0, r.1, r.2, r.3);
     }
-    crate::output::write_atomic(&out.join("amplitudes.csv"), csv.as_bytes())?;
+    crate::io::output::write_atomic(&out.join("amplitudes.csv"), csv.as_bytes())?;
     let exact = theory::success_probability(1024.0, 5.0, 11).map_err(|e| e.to_string())?;
     Ok(super::Entry {
         figure: "fig:amplitudes".into(),

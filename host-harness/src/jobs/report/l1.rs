@@ -5,10 +5,10 @@
 
 use super::fit;
 use super::{Entry, ReportConfig};
-use crate::experiment::{
-    self, case_seed, draw_legend, draw_series, make_case, mean_se, run_planner, write_svg, PALETTE,
-};
+use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
+use crate::jobs::experiment::{self, case_seed, make_case, run_planner};
 use crate::planning::{L1Request, PlanRequest, QrrtRule};
+use crate::stats::mean_se;
 use plotters::prelude::*;
 use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
@@ -45,7 +45,7 @@ pub fn connectivity(
     for r in &rows {
         csv += &format!("{},{},{:.5},{:.5}\n", r.0, r.1, r.3, r.2);
     }
-    crate::output::write_atomic(&out.join("L1Connectivity.csv"), csv.as_bytes())?;
+    crate::io::output::write_atomic(&out.join("L1Connectivity.csv"), csv.as_bytes())?;
     let abc = |p: &[f64]| format!("a = {:.3}, b = {:.3}, c = {:.3}", p[0], p[1], p[2]);
     Ok(Entry {
         figure: "fig:L1Connectivity".into(),

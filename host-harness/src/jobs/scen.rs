@@ -7,10 +7,12 @@
 //! curves of the tree edges (the `f64` reference's arc length), and compared with the
 //! scenario's optimal 8-connected octile length.
 
-use crate::experiment::{case_seed, draw_legend, draw_series, mean_se, write_svg, PALETTE};
-use crate::maps::{self, HostLattice};
+use crate::io::maps::{self, HostLattice};
+use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
+use crate::jobs::experiment::case_seed;
 use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule};
 use crate::reference::{closed_loop_f64, curve_length};
+use crate::stats::mean_se;
 use plotters::prelude::*;
 use qrrt_kernel::grid::scen::{scenarios, Scenario};
 use qrrt_kernel::grid::Grid;

@@ -4,7 +4,7 @@
 //! answers on fixed pairs, each coordinate printed both as the shortest round-trip decimal and
 //! as its `f32` bit pattern.
 
-use crate::maps;
+use crate::io::maps;
 use qrrt_kernel::grid::components::label_components;
 use qrrt_kernel::grid::sample::{clamp_half_open, point_in_cell, uniform_point};
 use qrrt_kernel::grid::Grid;

@@ -8,7 +8,9 @@
 //!
 //! The planners run straight on the kernel (no reference check), timed around the plan alone.
 
-use crate::experiment::{case_seed, draw_legend, draw_series, make_case, median, write_svg, PALETTE};
+use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
+use crate::jobs::experiment::{case_seed, make_case};
+use crate::stats::median;
 use crate::trees::TreeBuffers;
 use plotters::prelude::*;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};

@@ -9,7 +9,9 @@
 //! wrongly. Both readings are computed: with per-state rates (the statement) and with the
 //! realised shares of the tagged sets (the proof).
 
-use crate::experiment::{case_seed, draw_legend, mean_se, write_svg, PALETTE};
+use crate::io::plot::{draw_legend, write_svg, PALETTE};
+use crate::jobs::experiment::case_seed;
+use crate::stats::mean_se;
 use plotters::prelude::*;
 use qrrt_kernel::quantum::{words_for, Amp, MarkedSet, StateVector};
 use qrrt_kernel::{theory, Rng};
@@ -196,7 +198,7 @@ pub fn run(
             p.q, p.v, p.trials, p.measured, p.se, p.predicted_statement, p.predicted_proof
         );
     }
-    crate::output::write_atomic(&out.join("falseposfalseneg.csv"), csv.as_bytes())?;
+    crate::io::output::write_atomic(&out.join("falseposfalseneg.csv"), csv.as_bytes())?;
     // In units of the binomial SE at the predicted value (the measured SE is 0 at P = 1).
     let z = |pick: fn(&Point) -> f64| {
         points

@@ -1,6 +1,6 @@
 //! SVG pictures of a lattice with a tree, root, goal and path.
 
-use crate::maps::HostLattice;
+use crate::io::maps::HostLattice;
 use crate::planning::PlanReport;
 use crate::reference::expm_apply;
 use std::fmt::Write;

@@ -2,8 +2,10 @@
 //! `M = 11` node tree in random `L = 72` lattices over a sweep of concentrations, 50 cases
 //! per point, both planners on the same lattice and start.
 
-use crate::maps::HostLattice;
+use crate::io::maps::HostLattice;
+use crate::io::plot::{draw_legend, draw_series, PALETTE};
 use crate::planning::{self, PlanRequest, QrrtRule};
+use crate::stats::{mean_se, median};
 use plotters::prelude::*;
 use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::planner::Status;
@@ -241,20 +243,6 @@ pub struct SummaryRow {
     pub median_ms: f64,
 }
 
-/// The median (mean of the two middle values for an even count; NaN when empty).
-pub fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 /// A series label: `qrrt n=9`, `qrrt n=9 adaptive` when rules are compared, `rrt`.
 pub fn series_label(qubits: Option<u32>, rule: Option<&str>) -> String {
     match (qubits, rule) {
@@ -267,20 +255,6 @@ pub fn series_label(qubits: Option<u32>, rule: Option<&str>) -> String {
 /// Series label of a result ([`series_label`]).
 pub fn series(c: &CaseResult) -> String {
     series_label(c.qubits, c.rule.as_deref())
-}
-
-/// Mean and standard error of the mean (`NaN` SE below two values).
-pub fn mean_se(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    if v.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let mean = v.iter().sum::<f64>() / n;
-    if v.len() < 2 {
-        return (mean, f64::NAN);
-    }
-    let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0);
-    (mean, (var / n).sqrt())
 }
 
 /// Per (concentration, series) means and medians, plus an `all` row per series over the
@@ -423,70 +397,6 @@ fn decade_above(v: f64) -> f64 {
     10f64.powf(v.log10().ceil())
 }
 
-/// The series colours of every figure, in order.
-pub const PALETTE: [RGBColor; 6] = [
-    RGBColor(30, 136, 229),
-    RGBColor(216, 27, 96),
-    RGBColor(0, 137, 123),
-    RGBColor(255, 143, 0),
-    RGBColor(94, 53, 177),
-    RGBColor(109, 76, 65),
-];
-
-/// One series: a line through `line` with a dot of `radius` at each point, labelled in the
-/// legend.
-pub fn draw_series<'a, CT>(
-    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
-    line: &[(f64, f64)],
-    label: &str,
-    color: RGBColor,
-    radius: i32,
-) -> Result<(), String>
-where
-    CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
-{
-    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-    chart
-        .draw_series(LineSeries::new(line.to_vec(), color.stroke_width(2)))
-        .map_err(e)?
-        .label(label)
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-    chart.draw_series(line.iter().map(|&p| Circle::new(p, radius, color.filled()))).map_err(e)?;
-    Ok(())
-}
-
-/// The legend box every figure uses, at `position`.
-pub fn draw_legend<'a, CT>(
-    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
-    position: SeriesLabelPosition,
-) -> Result<(), String>
-where
-    CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
-{
-    chart
-        .configure_series_labels()
-        .position(position)
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| e.to_string())
-}
-
-/// Draw on a white SVG canvas of `size` pixels and write it to `path` atomically.
-pub fn write_svg<F>(path: &std::path::Path, size: (u32, u32), draw: F) -> Result<(), String>
-where
-    F: FnOnce(&DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<(), String>,
-{
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        draw(&root)?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    crate::output::write_atomic(path, svg.as_bytes())
-}
-
 /// Oracle calls of a row: mean and SE.
 pub fn calls_of(r: &SummaryRow) -> (f64, f64) {
     (r.mean_oracle_calls, r.se_oracle_calls)
@@ -521,7 +431,7 @@ pub fn plot(
     }
     let (rmin, rmax) =
         pts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), r| (a.min(r.r), b.max(r.r)));
-    crate::experiment::write_svg(path, (720, 440), |root| {
+    crate::io::plot::write_svg(path, (720, 440), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
         let mut chart = ChartBuilder::on(root)
             .caption(format!("{title} (bars: 95 % CI)"), ("sans-serif", 18))
@@ -645,8 +555,8 @@ pub fn l1_connectivity(
                 let mut sizes = vec![0u32; max_components(lattice.cells())];
                 let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
                 let (largest, _) = comps.largest().ok_or("no free cell")?;
-                let free =
-                    any_free.then(|| crate::maps::FreeCells::of(&comps, lattice.width(), lattice.height()));
+                let free = any_free
+                    .then(|| crate::io::maps::FreeCells::of(&comps, lattice.width(), lattice.height()));
                 let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
                 let mut rng = Rng::seed_from_u64(s ^ (di as u64) << 40);
                 let (w, h) = (lattice.width() as f32, lattice.height() as f32);
@@ -700,7 +610,7 @@ pub fn plot_pstar(
         counts[b] += 1;
     }
     let top = counts.iter().copied().max().unwrap_or(1) as f64 * 1.15;
-    crate::experiment::write_svg(path, (720, 440), |root| {
+    crate::io::plot::write_svg(path, (720, 440), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
@@ -745,7 +655,7 @@ pub fn plot_pstar(
 
 /// Measured L1 connectivity and reachability against Eq. (L1) (Fig. L1Connectivity).
 pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<(), String> {
-    crate::experiment::write_svg(path, (760, 480), |root| {
+    crate::io::plot::write_svg(path, (760, 480), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
         let dmax = rows.iter().map(|r| r.1 as f64).fold(1.0, f64::max);
         let mut chart = ChartBuilder::on(root)

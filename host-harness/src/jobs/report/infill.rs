@@ -5,8 +5,9 @@
 //! parameter space unmanageable); that fit is the built-in model of `--rule fitted`.
 
 use super::fit::{self, Fit};
-use crate::experiment::{case_seed, write_svg, PALETTE};
-use crate::maps::{FreeCells, HostLattice};
+use crate::io::maps::{FreeCells, HostLattice};
+use crate::io::plot::{write_svg, PALETTE};
+use crate::jobs::experiment::case_seed;
 use plotters::prelude::*;
 use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::grid::generate::Generator;
@@ -155,7 +156,7 @@ pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -
             )
             .map_err(e)?;
         }
-        crate::experiment::draw_legend(&mut left, SeriesLabelPosition::UpperRight)?;
+        crate::io::plot::draw_legend(&mut left, SeriesLabelPosition::UpperRight)?;
         let floor = 1e-5;
         let mut right = ChartBuilder::on(&halves[1])
             .caption(
@@ -184,7 +185,7 @@ pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -
                 )
                 .map_err(e)?;
         }
-        crate::experiment::draw_legend(&mut right, SeriesLabelPosition::LowerLeft)
+        crate::io::plot::draw_legend(&mut right, SeriesLabelPosition::LowerLeft)
     })
 }
 
@@ -232,8 +233,8 @@ pub fn run(
     for p in &points {
         csv += &format!("{},{},{},{:.5},{:.5}\n", p.r, p.l, p.tests, p.connected, p.reachable);
     }
-    crate::output::write_atomic(&out.join("infill_points.csv"), csv.as_bytes())?;
-    crate::output::write_atomic(
+    crate::io::output::write_atomic(&out.join("infill_points.csv"), csv.as_bytes())?;
+    crate::io::output::write_atomic(
         &out.join("lti_coefficients.json"),
         coefficients_json(&reach.params).as_bytes(),
     )?;

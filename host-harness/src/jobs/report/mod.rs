@@ -234,7 +234,7 @@ pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, Str
             )
         })
         .collect();
-    let n = crate::shard::check_cover(&cover)?;
+    let n = crate::io::shard::check_cover(&cover)?;
     let mut entries = Vec::new();
     // Figure i went to shard i % n + 1, as its (i / n)-th entry (`shard_figures`).
     for (i, id) in first.figures.iter().enumerate() {

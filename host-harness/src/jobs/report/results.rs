@@ -3,8 +3,9 @@
 //! with enough cases for a 2 % SE, plus the `fitted` rule beside the authors' `reference`.
 
 use super::{Check, Entry, ReportConfig};
-use crate::experiment::{self, mean_se, ExperimentConfig, SummaryRow};
+use crate::jobs::experiment::{self, ExperimentConfig, SummaryRow};
 use crate::planning::QrrtRule;
+use crate::stats::mean_se;
 use qrrt_kernel::theory::{self, PStarCoefficients};
 
 /// Fig. pstarest's cases.
@@ -131,8 +132,8 @@ pub fn run(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) 
     };
     let results = experiment::run(&ecfg, tick)?;
     let rows = experiment::summarize(&results, &ecfg.concentrations);
-    crate::output::write_atomic(&out.join("experiment_summary.csv"), experiment::csv(&rows).as_bytes())?;
-    crate::output::write_atomic(
+    crate::io::output::write_atomic(&out.join("experiment_summary.csv"), experiment::csv(&rows).as_bytes())?;
+    crate::io::output::write_atomic(
         &out.join("experiment_timing.csv"),
         experiment::timing_csv(&rows).as_bytes(),
     )?;

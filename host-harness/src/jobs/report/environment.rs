@@ -1,7 +1,7 @@
 //! Fig. environment (section IV): a random lattice with its largest component shaded and a
 //! q-RRT tree grown from a random start in it, drawn with the real LTI curves.
 
-use crate::experiment::{case_seed, make_case, run_planner};
+use crate::jobs::experiment::{case_seed, make_case, run_planner};
 use crate::planning::{PlanRequest, QrrtRule};
 use qrrt_kernel::grid::components::{label_components, max_components};
 
@@ -23,10 +23,10 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
     let shade: Vec<bool> = comps.labels().iter().map(|&l| l == id).collect();
     let req = PlanRequest::qrrt(NODES, 9, QrrtRule::Reference);
     let (report, _) = run_planner(&lattice, start, R, &req, seed.wrapping_add(1))?;
-    let edges = crate::svg::Edges::Lti(crate::reference::closed_loop_f64(&req.system));
-    crate::output::write_atomic(
+    let edges = crate::io::svg::Edges::Lti(crate::reference::closed_loop_f64(&req.system));
+    crate::io::output::write_atomic(
         &out.join("environment.svg"),
-        crate::svg::render_shaded(&lattice, &report, edges, &shade).as_bytes(),
+        crate::io::svg::render_shaded(&lattice, &report, edges, &shade).as_bytes(),
     )?;
     let free = lattice.cells() - lattice.blocked_count();
     Ok(super::Entry {

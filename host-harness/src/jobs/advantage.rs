@@ -7,9 +7,10 @@
 //! q-RRT can hope for is the ratio `(1/p) / (pi/4 sqrt(1/p) + 1)`, which falls below 1 above
 //! the break-even share [`breakeven`] (about 0.465). Above it, q-RRT cannot win.
 
-use crate::experiment::{self, mean_se, ExperimentConfig};
-use crate::maps::HostLattice;
+use crate::io::maps::HostLattice;
+use crate::jobs::experiment::{self, ExperimentConfig};
 use crate::planning::QrrtRule;
+use crate::stats::mean_se;
 use plotters::prelude::*;
 use serde::Serialize;
 
@@ -151,7 +152,7 @@ pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), Str
     let (pmin, pmax) = (1e-3f64, 1.0f64);
     let rmin = finite.iter().map(|p| p.ratio).fold(1.0f64, f64::min).min(0.1) * 0.8;
     let rmax = finite.iter().map(|p| p.ratio).fold(1.0f64, f64::max).max(ideal_ratio(pmin)) * 1.3;
-    crate::experiment::write_svg(path, (820, 520), |root| {
+    crate::io::plot::write_svg(path, (820, 520), |root| {
         let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
         let mut chart = ChartBuilder::on(root)
             .caption(

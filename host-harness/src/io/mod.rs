@@ -1,0 +1,17 @@
+//! Files in and out: maps, pairs, plots, output files, run manifests, golden text.
+//!
+//! * [`maps`]: loading and saving map files with clear, one-line errors;
+//! * [`pairs`]: the `qrrt reach` pairs files;
+//! * [`output`]: atomic output files;
+//! * [`plot`]: the helpers every figure shares;
+//! * [`svg`]: map and tree drawings;
+//! * [`shard`]: run manifests and `qrrt merge`;
+//! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
+
+pub mod fixtures;
+pub mod maps;
+pub mod output;
+pub mod pairs;
+pub mod plot;
+pub mod shard;
+pub mod svg;

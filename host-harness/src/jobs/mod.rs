@@ -1,0 +1,15 @@
+//! The jobs: each runs many plans and writes a folder of results.
+//!
+//! * [`experiment`]: the paper's q-RRT against RRT sweep, and the rules on real maps;
+//! * [`scen`]: Moving AI scenario files with every planner;
+//! * [`report`]: every figure group of the paper (`qrrt report`);
+//! * [`growth`]: how cost grows with n, L, M and N (`qrrt bench growth`);
+//! * [`advantage`]: the quantum advantage figure;
+//! * [`scengen`]: scenario files for any map (octile Dijkstra).
+
+pub mod advantage;
+pub mod experiment;
+pub mod growth;
+pub mod report;
+pub mod scen;
+pub mod scengen;
