@@ -82,7 +82,7 @@ fuzz_target!(|input: Input| {
     };
 
     let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
-    let cfg = RrtConfig { nodes, metric, sampling, goal, budget };
+    let cfg = RrtConfig { nodes, metric, sampling, goal, budget, ..RrtConfig::paper() };
     if let Ok(mut tree) = Tree::<16>::new(start) {
         if let Ok(stats) = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(input.seed)) {
             within(&stats, &budget, 1);

@@ -6,9 +6,12 @@ use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
 use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
+use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::simplify;
+use qrrt_kernel::planner::star::{self, StarBuffers, StarConfig, StarTree};
 use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
-use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, TreeStore};
+use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Steering, TreeStore};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
 use qrrt_kernel::theory::PStarCoefficients;
@@ -26,10 +29,16 @@ pub const MAX_PLAN_QUBITS: u32 = 20;
 pub enum Algo {
     /// q-RRT (Algorithm 2).
     Qrrt,
-    /// Classical RRT.
+    /// Classical RRT (with a goal: OMPL's goal bias and range, SPEC 6).
     Rrt,
     /// q-FPS (Algorithm 1).
     Qfps,
+    /// RRT-Connect as OMPL's RRTConnect runs it (SPEC 6).
+    #[serde(rename = "rrt-connect")]
+    RrtConnect,
+    /// RRT* as OMPL's RRTstar runs it (SPEC 6).
+    #[serde(rename = "rrt-star")]
+    RrtStar,
 }
 
 impl Algo {
@@ -39,7 +48,14 @@ impl Algo {
             Algo::Qrrt => "qrrt",
             Algo::Rrt => "rrt",
             Algo::Qfps => "qfps",
+            Algo::RrtConnect => "rrt-connect",
+            Algo::RrtStar => "rrt-star",
         }
+    }
+
+    /// Whether it grows trees toward a goal with goal bias and range (SPEC 6).
+    pub fn is_classical_tree(self) -> bool {
+        matches!(self, Algo::Rrt | Algo::RrtConnect | Algo::RrtStar)
     }
 }
 
@@ -134,6 +150,12 @@ pub struct TreeRequest {
     /// Where an L1 candidate goes: on the sphere (pushing near draws out, or redrawing them
     /// as the authors' code did) or in the ball.
     pub l1_shape: L1Shape,
+    /// Goal bias (SPEC 6) of RRT and RRT*; `None`: OMPL's 0.05 with a goal, 0 without.
+    pub goal_bias: Option<f32>,
+    /// Range (SPEC 6) of the classical planners, `f32::INFINITY` for none; `None`: OMPL's
+    /// 0.2 x the diagonal with a goal (always for RRT-Connect and RRT*), none for RRT without
+    /// a goal (the paper's RRT).
+    pub range: Option<f32>,
 }
 
 /// Where section V-D's L1 candidates go.
@@ -157,6 +179,8 @@ impl Default for TreeRequest {
             goal: None,
             l1: L1Request::None,
             l1_shape: L1Shape::Push,
+            goal_bias: None,
+            range: None,
         }
     }
 }
@@ -222,6 +246,10 @@ pub enum Planner {
     Rrt(TreeRequest),
     /// q-FPS.
     Qfps(QfpsRequest),
+    /// RRT-Connect (`nodes` caps each tree; no L1 sampling).
+    RrtConnect(TreeRequest),
+    /// RRT* (`nodes` caps the tree; no L1 sampling).
+    RrtStar(TreeRequest),
 }
 
 impl Planner {
@@ -231,6 +259,8 @@ impl Planner {
             Planner::Qrrt(_) => Algo::Qrrt,
             Planner::Rrt(_) => Algo::Rrt,
             Planner::Qfps(_) => Algo::Qfps,
+            Planner::RrtConnect(_) => Algo::RrtConnect,
+            Planner::RrtStar(_) => Algo::RrtStar,
         }
     }
 }
@@ -254,6 +284,10 @@ pub struct PlanRequest {
     pub false_positive: f32,
     /// Imperfect-oracle false-negative rate `v`.
     pub false_negative: f32,
+    /// Simplify a found path (SPEC 6, OMPL's `PathSimplifier`), its checks counted.
+    pub simplify: bool,
+    /// Wall-clock limit of the planning (not of the simplification); `None`: none.
+    pub time_limit: Option<std::time::Duration>,
 }
 
 impl PlanRequest {
@@ -268,6 +302,8 @@ impl PlanRequest {
             system: LtiSystem::PAPER,
             false_positive: 0.0,
             false_negative: 0.0,
+            simplify: false,
+            time_limit: None,
         }
     }
 
@@ -286,7 +322,7 @@ impl PlanRequest {
     pub fn tree_mut(&mut self) -> Option<&mut TreeRequest> {
         match &mut self.planner {
             Planner::Qrrt(q) => Some(&mut q.tree),
-            Planner::Rrt(t) => Some(t),
+            Planner::Rrt(t) | Planner::RrtConnect(t) | Planner::RrtStar(t) => Some(t),
             Planner::Qfps(_) => None,
         }
     }
@@ -363,9 +399,34 @@ pub struct PlanReport {
     /// `complete`, `tree_full` or `budget_exhausted`.
     #[serde(serialize_with = "status_name")]
     pub status: Status,
-    /// Path root -> goal node, when a goal was reached.
+    /// Path root -> goal node, when a goal was reached (SPEC 6: start to the exact goal,
+    /// every leg `reach(x_i, x_i+1)`; empty when a goal was given and not reached).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path: Option<Vec<[f32; 2]>>,
+    /// The sum of the path legs' curve lengths (SPEC 6; straight legs for q-FPS).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub path_length: Option<f64>,
+    /// The path after simplification, when it ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simplified_path: Option<Vec<[f32; 2]>>,
+    /// Its length.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simplified_path_length: Option<f64>,
+    /// Oracle calls the simplification spent (included in `oracle_calls`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simplify_oracle_calls: Option<u64>,
+    /// The goal tree of a bidirectional planner (`goal_nodes[0]` = the goal).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_nodes: Option<Vec<[f32; 2]>>,
+    /// Its parents (`goal_parents[i] < i`; the edge is `reach(child, parent)`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_parents: Option<Vec<u16>>,
+    /// Goal bias in use (classical planners with a goal).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_bias: Option<f32>,
+    /// Range in use (classical planners; absent when unlimited).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub range: Option<f32>,
     /// Iteration rule (q-RRT).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rule: Option<&'static str>,
@@ -401,8 +462,9 @@ pub struct PlanReport {
     /// admitted).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub calls_per_node: Option<f64>,
-    /// Tree edges (path legs for q-FPS) that the exact oracle rejects, checked after planning
-    /// (outside `oracle_calls`). Always 0 with a perfect oracle; with an imperfect one, edges
+    /// Tree edges (both trees', each in its direction) and simplified-path legs (path legs
+    /// for q-FPS) that the exact oracle rejects, checked after planning (outside
+    /// `oracle_calls`). Always 0 with a perfect oracle; with an imperfect one, edges
     /// admitted without a final check can be infeasible.
     pub infeasible_edges: u64,
 }
@@ -469,7 +531,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     let qubits = match &req.planner {
         Planner::Qrrt(q) => Some(q.qubits),
         Planner::Qfps(q) => Some(q.qubits),
-        Planner::Rrt(_) => None,
+        _ => None,
     };
     if let Some(q) = qubits.filter(|&q| q > MAX_PLAN_QUBITS) {
         return Err(format!("--qubits must be at most {MAX_PLAN_QUBITS}, got {q}"));
@@ -496,6 +558,14 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         failed_final_checks: 0,
         status: Status::BudgetExhausted,
         path: None,
+        path_length: None,
+        simplified_path: None,
+        simplified_path_length: None,
+        simplify_oracle_calls: None,
+        goal_nodes: None,
+        goal_parents: None,
+        goal_bias: None,
+        range: None,
         rule: None,
         qubits,
         samples: 0,
@@ -534,7 +604,10 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
             }
             .map_err(|e| explain(e, lattice, start, Some(goal.point)))?
         }
-        Planner::Qrrt(QrrtRequest { tree, .. }) | Planner::Rrt(tree) => {
+        Planner::Qrrt(QrrtRequest { tree, .. })
+        | Planner::Rrt(tree)
+        | Planner::RrtConnect(tree)
+        | Planner::RrtStar(tree) => {
             let l1_distance = match tree.l1 {
                 L1Request::None => None,
                 L1Request::Distance(d) => Some(d),
@@ -544,6 +617,9 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
                     })?)
                 }
             };
+            if l1_distance.is_some() && matches!(req.planner, Planner::RrtConnect(_) | Planner::RrtStar(_)) {
+                return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", req.planner.algo().name()));
+            }
             report.l1_distance = l1_distance;
             let sampling = match (l1_distance, tree.l1_shape) {
                 (None, _) => Sampling::Uniform,
@@ -553,13 +629,17 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
             };
             let goal = tree.goal.map(|(point, radius)| Goal { point, radius });
             report.goal = goal.map(|g| pt(g.point));
+            let steering = steering_for(&req.planner, tree, w, h);
+            if req.planner.algo().is_classical_tree() {
+                report.goal_bias = goal.map(|_| steering.goal_bias).filter(|_| req.planner.algo() != Algo::RrtConnect);
+                report.range = Some(steering.range).filter(|r| r.is_finite());
+            }
             let env = Environment { concentration, length };
             let perfect = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
+            let setup = TreeSetup { tree, start, sampling, goal, env, steering };
             let grow = |oracle: &mut dyn Reachability<Grid = HostLattice>,
                         report: &mut PlanReport,
-                        rng: &mut Rng| {
-                grow_tree(oracle, &req.planner, tree, start, sampling, goal, env, req.budget, report, rng)
-            };
+                        rng: &mut Rng| { plan_tree(oracle, req, &setup, report, rng) };
             if imperfect {
                 let mut noisy =
                     ImperfectOracle::new(perfect, req.false_positive, req.false_negative).map_err(rates)?;
@@ -595,12 +675,25 @@ fn infeasible_edges(lattice: &HostLattice, req: &PlanRequest, report: &PlanRepor
     let p = |v: [f32; 2]| Point::new(v[0], v[1]);
     let mut exact = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
     let mut bad = 0;
+    // (from, to) of every edge in the direction the robot drives it (SPEC 6).
+    let mut legs: Vec<([f32; 2], [f32; 2])> = Vec::new();
     for (&node, &parent) in report.nodes.iter().zip(&report.parents).skip(1) {
-        let from = *report.nodes.get(usize::from(parent)).ok_or("a parent index outside the tree")?;
+        legs.push((*report.nodes.get(usize::from(parent)).ok_or("a parent index outside the tree")?, node));
+    }
+    if let (Some(nodes), Some(parents)) = (&report.goal_nodes, &report.goal_parents) {
+        for (&node, &parent) in nodes.iter().zip(parents).skip(1) {
+            legs.push((node, *nodes.get(usize::from(parent)).ok_or("a parent index outside the goal tree")?));
+        }
+    }
+    // The raw path is made of tree edges; the simplified one has legs of its own.
+    if let Some(path) = &report.simplified_path {
+        legs.extend(path.windows(2).map(|w| (w[0], w[1])));
+    }
+    for (from, to) in legs {
         let ok = if report.algorithm == Algo::Qfps {
-            qrrt_kernel::oracle::paths::polyline_free(lattice, p(from), &[], p(node))
+            qrrt_kernel::oracle::paths::polyline_free(lattice, p(from), &[], p(to))
         } else {
-            exact.query(p(from), p(node))
+            exact.query(p(from), p(to))
         };
         bad += u64::from(!ok.unwrap_or(false));
     }
@@ -652,9 +745,11 @@ fn grow_tree(
     sampling: Sampling,
     goal: Option<Goal>,
     env: Environment,
+    steering: Steering,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
+    keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     let mut buffers = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
@@ -679,8 +774,8 @@ fn grow_tree(
             kq::plan(oracle, &cfg, ws, &mut tree, rng)?
         }
         _ => {
-            let cfg = RrtConfig { nodes: tree_req.nodes, metric: tree_req.metric, sampling, goal, budget };
-            rrt::plan(oracle, &cfg, &mut tree, rng)?
+            let cfg = RrtConfig { nodes: tree_req.nodes, metric: tree_req.metric, sampling, steering, goal, budget };
+            rrt::plan_until(oracle, &cfg, &mut tree, rng, keep_going)?
         }
     };
     report.nodes = tree.nodes().iter().map(|&p| pt(p)).collect();
@@ -689,6 +784,165 @@ fn grow_tree(
         let mut path = vec![Point::default(); tree.len()];
         let len = tree.path(g, &mut path)?;
         report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
+    }
+    Ok(stats)
+}
+
+/// The tree planners' common settings, resolved from the request.
+struct TreeSetup<'a> {
+    tree: &'a TreeRequest,
+    start: Point,
+    sampling: Sampling,
+    goal: Option<Goal>,
+    env: Environment,
+    steering: Steering,
+}
+
+/// Goal bias and range of a tree planner: the request's, or OMPL's defaults with a goal
+/// (RRT-Connect: no bias), none without one (the paper's RRT). q-RRT takes neither.
+pub fn steering_for(planner: &Planner, tree: &TreeRequest, width: u32, height: u32) -> Steering {
+    let ompl = Steering::ompl(width, height);
+    let default = match planner {
+        Planner::RrtConnect(_) => Steering { goal_bias: 0.0, ..ompl },
+        Planner::RrtStar(_) => ompl,
+        Planner::Rrt(t) if t.goal.is_some() => ompl,
+        _ => Steering::NONE,
+    };
+    Steering {
+        goal_bias: tree.goal_bias.unwrap_or(default.goal_bias),
+        range: tree.range.unwrap_or(default.range),
+    }
+}
+
+/// Plan with one of the tree planners, then (with `req.simplify`) simplify its path.
+fn plan_tree(
+    oracle: &mut dyn Reachability<Grid = HostLattice>,
+    req: &PlanRequest,
+    s: &TreeSetup<'_>,
+    report: &mut PlanReport,
+    rng: &mut Rng,
+) -> Result<PlanStats, PlanError> {
+    let deadline = req.time_limit.map(|d| std::time::Instant::now() + d);
+    let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d);
+    let mut stats = match &req.planner {
+        Planner::RrtConnect(t) => connect_trees(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?,
+        Planner::RrtStar(t) => grow_star(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?,
+        planner => grow_tree(
+            oracle, planner, s.tree, s.start, s.sampling, s.goal, s.env, s.steering, req.budget, report, rng, &mut keep_going,
+        )?,
+    };
+    let length = |oracle: &dyn Reachability<Grid = HostLattice>, path: &[[f32; 2]]| -> Option<f64> {
+        path.windows(2)
+            .map(|w| oracle.curve_length(Point::new(w[0][0], w[0][1]), Point::new(w[1][0], w[1][1])).ok().map(f64::from))
+            .sum()
+    };
+    report.path_length = report.path.as_deref().and_then(|p| length(oracle, p));
+    if req.simplify {
+        if let Some(path) = report.path.clone().filter(|p| p.len() > 2) {
+            let mut buf: Vec<Point> = path.iter().map(|v| Point::new(v[0], v[1])).collect();
+            let len = buf.len();
+            buf.resize(len * 2 + 4, Point::default());
+            let left = req.budget.oracle_calls.saturating_sub(stats.oracle_calls);
+            let (n, st) = simplify::simplify(oracle, &mut buf, len, left, rng)?;
+            stats.oracle_calls += st.oracle_calls;
+            report.simplify_oracle_calls = Some(st.oracle_calls);
+            let out: Vec<[f32; 2]> = buf[..n].iter().map(|&p| pt(p)).collect();
+            report.simplified_path_length = length(oracle, &out);
+            report.simplified_path = Some(out);
+        } else if let Some(path) = &report.path {
+            report.simplify_oracle_calls = Some(0);
+            report.simplified_path_length = report.path_length;
+            report.simplified_path = Some(path.clone());
+        }
+    }
+    Ok(stats)
+}
+
+/// RRT-Connect: a start tree and a goal tree in host buffers; the report gets both trees and
+/// the joined path.
+#[allow(clippy::too_many_arguments)]
+fn connect_trees(
+    oracle: &mut dyn Reachability<Grid = HostLattice>,
+    tree_req: &TreeRequest,
+    start: Point,
+    goal: Option<Goal>,
+    steering: Steering,
+    budget: Budget,
+    report: &mut PlanReport,
+    rng: &mut Rng,
+    keep_going: &mut dyn FnMut(&PlanStats) -> bool,
+) -> Result<PlanStats, PlanError> {
+    let goal = goal.ok_or(PlanError::GoalMissing)?;
+    let (width, height) = (oracle.grid().width(), oracle.grid().height());
+    let mut a = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
+    let mut b = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
+    let mut ts = a.tree(start)?;
+    let mut tg = b.tree(goal.point)?;
+    let cfg = ConnectConfig { nodes: tree_req.nodes, metric: tree_req.metric, range: steering.range, budget };
+    let (stats, joint) = connect::plan(oracle, &cfg, &mut ts, &mut tg, rng, keep_going)?;
+    report.nodes = ts.nodes().iter().map(|&p| pt(p)).collect();
+    report.parents = ts.parents().to_vec();
+    report.goal_nodes = Some(tg.nodes().iter().map(|&p| pt(p)).collect());
+    report.goal_parents = Some(tg.parents().to_vec());
+    if let Some(j) = joint {
+        let mut path = vec![Point::default(); ts.len() + tg.len()];
+        let len = connect::join_path(&ts, &tg, j, &mut path)?;
+        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
+    }
+    Ok(stats)
+}
+
+/// RRT*: the tree in host buffers, reordered breadth-first for SPEC 5 (`parents[i] < i`).
+#[allow(clippy::too_many_arguments)]
+fn grow_star(
+    oracle: &mut dyn Reachability<Grid = HostLattice>,
+    tree_req: &TreeRequest,
+    start: Point,
+    goal: Option<Goal>,
+    steering: Steering,
+    budget: Budget,
+    report: &mut PlanReport,
+    rng: &mut Rng,
+    keep_going: &mut dyn FnMut(&PlanStats) -> bool,
+) -> Result<PlanStats, PlanError> {
+    let goal = goal.ok_or(PlanError::GoalMissing)?;
+    let m = tree_req.nodes.clamp(1, usize::from(u16::MAX));
+    let (mut nodes, mut parents) = (vec![Point::default(); m], vec![0u16; m]);
+    let (mut cost, mut inc) = (vec![0f32; m], vec![0f32; m]);
+    let (mut fc, mut ns) = (vec![0u16; m], vec![0u16; m]);
+    let bufs = StarBuffers {
+        nodes: &mut nodes,
+        parents: &mut parents,
+        cost: &mut cost,
+        inc: &mut inc,
+        first_child: &mut fc,
+        next_sibling: &mut ns,
+    };
+    let mut tree = StarTree::new(start, bufs)?;
+    let cfg = StarConfig { nodes: tree_req.nodes, steering, rewire_factor: star::REWIRE_FACTOR, goal, budget };
+    let mut stats = star::plan(oracle, &cfg, &mut tree, rng, keep_going)?;
+    // Breadth-first order from the root: each parent before its children.
+    let (tn, tp) = (tree.nodes(), tree.parents());
+    let mut children: Vec<Vec<u16>> = vec![Vec::new(); tn.len()];
+    for (i, &p) in tp.iter().enumerate().skip(1) {
+        children[usize::from(p)].push(i as u16);
+    }
+    let mut order = vec![0u16];
+    let mut new_index = vec![0u16; tn.len()];
+    let mut k = 0;
+    while k < order.len() {
+        let i = order[k];
+        new_index[usize::from(i)] = k as u16;
+        order.extend_from_slice(&children[usize::from(i)]);
+        k += 1;
+    }
+    report.nodes = order.iter().map(|&i| pt(tn[usize::from(i)])).collect();
+    report.parents = order.iter().map(|&i| new_index[usize::from(tp[usize::from(i)])]).collect();
+    if let Some(g) = stats.goal_node {
+        let mut path = vec![Point::default(); tree.len()];
+        let len = tree.path(g, &mut path)?;
+        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
+        stats.goal_node = Some(new_index[usize::from(g)]);
     }
     Ok(stats)
 }

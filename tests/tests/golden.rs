@@ -112,6 +112,12 @@ fn scenario_run_golden() {
         goal_radius: 4.0,
         seed: 3,
         shard: (1, 1),
+        // The paper's RRT (no goal bias, no range) and no simplification, as pinned before
+        // SPEC 6; scenario_run_goal_planners_golden pins OMPL's settings.
+        goal_bias: Some(0.0),
+        range: Some(f32::INFINITY),
+        simplify: false,
+        time_limit: None,
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));

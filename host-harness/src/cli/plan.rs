@@ -182,6 +182,26 @@ pub struct PlanArgs {
     /// Precision bits t of quantum counting (qfps, and qrrt's `counting` rule) [default: 7].
     #[arg(long)]
     counting_bits: Option<u32>,
+    /// rrt, rrt-star: probability that a candidate is the goal itself (SPEC 6) [default with
+    /// --goal: 0.05, OMPL's; without a goal: 0].
+    #[arg(long, value_parser = probability)]
+    goal_bias: Option<f32>,
+    /// rrt, rrt-connect, rrt-star: longest step from the nearest node, in cells (SPEC 6)
+    /// [default with --goal, and always for rrt-connect and rrt-star: 0.2 x the map's
+    /// diagonal, OMPL's; rrt without a goal: none].
+    #[arg(long, value_parser = positive, conflicts_with = "no_range")]
+    range: Option<f32>,
+    /// rrt: no range limit (the paper's RRT), also with a goal.
+    #[arg(long)]
+    no_range: bool,
+    /// rrt, qrrt, rrt-connect, rrt-star: simplify the found path (OMPL's PathSimplifier; its
+    /// checks are counted in oracle_calls and reported as simplify_oracle_calls).
+    #[arg(long)]
+    simplify: bool,
+    /// rrt, rrt-connect, rrt-star: wall-clock limit of the planning in seconds (the run then
+    /// ends budget_exhausted, or complete when RRT* has a path).
+    #[arg(long, value_parser = positive)]
+    time_limit: Option<f32>,
     /// Imperfect oracle (Proposition 1): probability an unreachable target is tagged reachable.
     #[arg(long, default_value_t = 0.0, value_parser = probability)]
     false_positive: f32,
@@ -196,23 +216,30 @@ impl PlanArgs {
     /// Refuse every option given that `self.algo` does not use.
     fn refuse_foreign_options(&self) -> Result<(), String> {
         let algo = self.algo;
-        let given: [(&str, bool, &[Algo]); 16] = [
-            ("--nodes", self.nodes.is_some(), &[Algo::Rrt, Algo::Qrrt]),
+        const TREES: &[Algo] = &[Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::RrtStar];
+        const CLASSICAL: &[Algo] = &[Algo::Rrt, Algo::RrtConnect, Algo::RrtStar];
+        let given: [(&str, bool, &[Algo]); 21] = [
+            ("--nodes", self.nodes.is_some(), TREES),
             ("--qubits", self.qubits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
             ("--rule", self.rule.is_some(), &[Algo::Qrrt]),
-            ("--metric", self.metric.is_some(), &[Algo::Rrt, Algo::Qrrt]),
+            ("--metric", self.metric.is_some(), &[Algo::Rrt, Algo::Qrrt, Algo::RrtConnect]),
+            ("--goal-bias", self.goal_bias.is_some(), &[Algo::Rrt, Algo::RrtStar]),
+            ("--range", self.range.is_some(), CLASSICAL),
+            ("--no-range", self.no_range, &[Algo::Rrt]),
+            ("--simplify", self.simplify, TREES),
+            ("--time-limit", self.time_limit.is_some(), CLASSICAL),
             ("--l1-distance", self.l1_distance.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--oracle-budget", self.oracle_budget.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--l1-ball", self.l1_ball, &[Algo::Rrt, Algo::Qrrt]),
             ("--l1-near", self.l1_near.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--no-final-check", self.no_final_check, &[Algo::Qrrt, Algo::Qfps]),
             ("--max-databases", self.max_databases.is_some(), &[Algo::Qrrt, Algo::Qfps]),
-            ("--max-samples", self.max_samples.is_some(), &[Algo::Rrt]),
+            ("--max-samples", self.max_samples.is_some(), CLASSICAL),
             ("--waypoints", self.waypoints.is_some(), &[Algo::Qfps]),
             ("--deviation", self.deviation.is_some(), &[Algo::Qfps]),
             ("--exact-count", self.exact_count, &[Algo::Qfps]),
             ("--counting-bits", self.counting_bits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
-            ("--a/--b/--k", self.system.given(), &[Algo::Rrt, Algo::Qrrt]),
+            ("--a/--b/--k", self.system.given(), TREES),
         ];
         for (flag, is_given, applies) in given {
             if is_given && !applies.contains(&algo) {
@@ -255,9 +282,24 @@ impl PlanArgs {
                 (false, Some(L1NearArg::Redraw)) => L1Shape::Redraw,
                 (false, _) => L1Shape::Push,
             },
+            goal_bias: self.goal_bias,
+            range: if self.no_range { Some(f32::INFINITY) } else { self.range },
         };
         let planner = match self.algo {
             Algo::Rrt => Planner::Rrt(tree()),
+            Algo::RrtConnect | Algo::RrtStar => {
+                if self.goal.is_none() {
+                    return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
+                }
+                if self.l1_distance.is_some() || self.oracle_budget.is_some() {
+                    return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", self.algo.name()));
+                }
+                if self.algo == Algo::RrtConnect {
+                    Planner::RrtConnect(tree())
+                } else {
+                    Planner::RrtStar(tree())
+                }
+            }
             Algo::Qrrt => {
                 let rule = self.rule.unwrap_or(if self.map.is_some() {
                     RuleArg::Adaptive
@@ -303,6 +345,8 @@ impl PlanArgs {
             system: self.system.system(),
             false_positive: self.false_positive,
             false_negative: self.false_negative,
+            simplify: self.simplify,
+            time_limit: self.time_limit.map(std::time::Duration::from_secs_f32),
         })
     }
 }

@@ -53,6 +53,20 @@ pub struct ScenArgs {
     /// Output folder [default: out/scen/<scenario file name>].
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Do not simplify the found paths (simplification is on by default: OMPL's
+    /// PathSimplifier with the same oracle, its checks counted).
+    #[arg(long)]
+    no_simplify: bool,
+    /// Goal bias of rrt and rrt-star [default: 0.05, OMPL's].
+    #[arg(long, value_parser = super::args::probability)]
+    goal_bias: Option<f32>,
+    /// Range of rrt, rrt-connect and rrt-star, in cells [default: 0.2 x the map's diagonal,
+    /// OMPL's].
+    #[arg(long, value_parser = super::args::positive)]
+    range: Option<f32>,
+    /// Wall-clock limit of each run's planning, in seconds (rrt, rrt-connect, rrt-star).
+    #[arg(long, value_parser = super::args::positive)]
+    time_limit: Option<f32>,
     /// Also write OMPL's benchmark log here (for ompl_benchmark_statistics and Planner Arena).
     #[arg(long)]
     ompl_log: Option<PathBuf>,
@@ -80,6 +94,10 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         goal_radius: a.goal_radius,
         seed: a.seed,
         shard: a.shard,
+        goal_bias: a.goal_bias,
+        range: a.range,
+        simplify: !a.no_simplify,
+        time_limit: a.time_limit.map(f64::from),
     };
     let mine = scen::shard(&problems, cfg.shard);
     if mine.is_empty() {
@@ -113,6 +131,10 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         goal_radius: cfg.goal_radius,
         seed: cfg.seed,
         shard: cfg.shard,
+        goal_bias: cfg.goal_bias,
+        range: cfg.range,
+        simplify: cfg.simplify,
+        time_limit: cfg.time_limit,
     };
     emitln(&format!(
         "{} ({secs:.1} s on {} threads)",

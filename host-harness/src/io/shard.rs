@@ -212,6 +212,18 @@ pub struct ScenManifest {
     pub seed: u64,
     /// `[K, N]`.
     pub shard: (usize, usize),
+    /// Goal bias given (`None`: OMPL's default).
+    #[serde(default)]
+    pub goal_bias: Option<f32>,
+    /// Range given (`None`: OMPL's default).
+    #[serde(default)]
+    pub range: Option<f32>,
+    /// Whether paths were simplified.
+    #[serde(default)]
+    pub simplify: bool,
+    /// Time limit per run, in seconds.
+    #[serde(default)]
+    pub time_limit: Option<f64>,
 }
 
 /// Read a `qrrt scen` shard's folder: its name, `run.json`, and `results.json` with the times

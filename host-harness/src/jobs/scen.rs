@@ -10,7 +10,7 @@
 use crate::io::maps::{self, HostLattice};
 use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use crate::jobs::experiment::case_seed;
-use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule};
+use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule, TreeRequest};
 use crate::reference::{closed_loop_f64, curve_length};
 use crate::stats::mean_se;
 use plotters::prelude::*;
@@ -43,6 +43,15 @@ pub struct ScenConfig {
     pub seed: u64,
     /// Run only the problems with `index % n == k - 1` (`(k, n)`, 1-based `k`).
     pub shard: (usize, usize),
+    /// Goal bias of RRT and RRT* (`None`: OMPL's 0.05, SPEC 6).
+    pub goal_bias: Option<f32>,
+    /// Range of the classical planners (`None`: OMPL's 0.2 x the diagonal; `f32::INFINITY`:
+    /// none, with `goal_bias` 0 the paper's RRT).
+    pub range: Option<f32>,
+    /// Simplify every found path (OMPL's `PathSimplifier`; its checks are counted).
+    pub simplify: bool,
+    /// Wall-clock limit of each run's planning, in seconds.
+    pub time_limit: Option<f64>,
 }
 
 impl ScenConfig {
@@ -58,6 +67,10 @@ impl ScenConfig {
         let goal = Some((p.goal, self.goal_radius));
         let mut req = match algo {
             Algo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
+            Algo::RrtConnect | Algo::RrtStar => {
+                let t = TreeRequest { nodes: self.max_nodes, goal, ..TreeRequest::default() };
+                PlanRequest::new(if algo == Algo::RrtConnect { Planner::RrtConnect(t) } else { Planner::RrtStar(t) })
+            }
             Algo::Qrrt => {
                 PlanRequest::qrrt(self.max_nodes, self.qubits, self.rule).with_tree(|t| t.goal = goal)
             }
@@ -67,6 +80,14 @@ impl ScenConfig {
                 ..QfpsRequest::to(p.goal)
             })),
         };
+        if algo.is_classical_tree() {
+            req = req.with_tree(|t| {
+                t.goal_bias = self.goal_bias;
+                t.range = self.range;
+            });
+        }
+        req.simplify = self.simplify && algo != Algo::Qfps;
+        req.time_limit = self.time_limit.map(std::time::Duration::from_secs_f64);
         req.start = Some(p.start);
         req.seed = seed;
         req.budget = Budget { oracle_calls: self.max_oracle_calls, ..Budget::default() };
@@ -182,6 +203,18 @@ pub struct ScenResult {
     pub path_length: Option<f64>,
     /// `path_length / optimal` (solved runs with a positive optimal length).
     pub length_ratio: Option<f64>,
+    /// Length of the simplified path (solved runs, with simplification on).
+    #[serde(default)]
+    pub simplified_length: Option<f64>,
+    /// `simplified_length / optimal`.
+    #[serde(default)]
+    pub simplified_ratio: Option<f64>,
+    /// Oracle calls the simplification spent (included in `oracle_calls`).
+    #[serde(default)]
+    pub simplify_oracle_calls: u64,
+    /// The path's waypoints, start to goal (the simplified path when simplification ran).
+    #[serde(default)]
+    pub path: Vec<[f32; 2]>,
     /// Edges the exact reference rejects (always 0 with the perfect oracle).
     pub infeasible_edges: u64,
     /// Planning time in seconds (the only field that differs between runs of the same seed;
@@ -219,7 +252,7 @@ pub fn run(
             let time_s = t.elapsed().as_secs_f64();
             let solved = report.is_complete()
                 && report.path.as_ref().and_then(|path| path.last()) == Some(&[p.goal.x, p.goal.y]);
-            let path_length = report.path.as_ref().filter(|_| solved).map(|path| {
+            let length_of = |path: &Vec<[f32; 2]>| {
                 path.windows(2)
                     .map(|w| {
                         let (a, b) = (
@@ -233,7 +266,11 @@ pub fn run(
                         }
                     })
                     .sum::<f64>()
-            });
+            };
+            let path_length = report.path.as_ref().filter(|_| solved).map(length_of);
+            let simplified = report.simplified_path.as_ref().filter(|_| solved);
+            let simplified_length = simplified.map(length_of);
+            let ratio = |l: Option<f64>| l.filter(|_| p.optimal > 0.0).map(|l| l / p.optimal);
             tick();
             Ok(ScenResult {
                 problem: p.clone(),
@@ -246,7 +283,11 @@ pub fn run(
                 nodes: report.nodes.len(),
                 goal_attempts: report.goal_attempts,
                 path_length,
-                length_ratio: path_length.filter(|_| p.optimal > 0.0).map(|l| l / p.optimal),
+                length_ratio: ratio(path_length),
+                simplified_length,
+                simplified_ratio: ratio(simplified_length),
+                simplify_oracle_calls: report.simplify_oracle_calls.unwrap_or(0),
+                path: simplified.or(report.path.as_ref().filter(|_| solved)).cloned().unwrap_or_default(),
                 infeasible_edges: report.infeasible_edges,
                 time_s,
             })
@@ -354,13 +395,14 @@ pub fn table(rows: &[BucketRow], with_time: bool) -> String {
 pub fn csv(results: &[ScenResult]) -> String {
     let mut out = String::from(
         "index,line,bucket,map,start_x,start_y,goal_x,goal_y,optimal,planner,seed,solved,status,oracle_calls,\
-         oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges\n",
+         oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges,simplified_length,\
+         simplified_ratio,simplify_oracle_calls\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for r in results {
         let p = &r.problem;
         out += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.index,
             p.line,
             p.bucket,
@@ -380,7 +422,10 @@ pub fn csv(results: &[ScenResult]) -> String {
             r.goal_attempts,
             opt(r.path_length),
             opt(r.length_ratio),
-            r.infeasible_edges
+            r.infeasible_edges,
+            opt(r.simplified_length),
+            opt(r.simplified_ratio),
+            r.simplify_oracle_calls
         );
     }
     out
@@ -516,7 +561,7 @@ pub fn ompl_log(cfg: &ScenConfig, results: &[ScenResult], h: &LogHeader) -> Stri
         let name = cfg.planner_name(algo);
         out += &format!("{name}\n");
         let common: Vec<String> = match algo {
-            Algo::Rrt => vec![],
+            Algo::Rrt | Algo::RrtConnect | Algo::RrtStar => vec![],
             Algo::Qrrt => {
                 vec![format!("qubits INTEGER = {}", cfg.qubits), format!("rule TEXT = {}", cfg.rule.name())]
             }

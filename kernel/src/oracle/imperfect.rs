@@ -54,6 +54,9 @@ impl<O: Reachability> Reachability for ImperfectOracle<O> {
     fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
         self.inner.check(p, t, rng)
     }
+    fn curve_length(&self, p: Point, t: Point) -> Result<f32, OracleError> {
+        self.inner.curve_length(p, t)
+    }
 }
 
 impl<O: PathOracle> PathOracle for ImperfectOracle<O> {

@@ -53,4 +53,7 @@ impl<G: Grid + ?Sized> Reachability for LtiOracle<'_, G> {
     fn evaluations(&self) -> u64 {
         self.evaluations
     }
+    fn curve_length(&self, p: Point, t: Point) -> Result<f32, OracleError> {
+        super::length::curve_length(&self.closed, p, t)
+    }
 }

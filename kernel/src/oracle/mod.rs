@@ -10,7 +10,8 @@
 //! * [`conservative`]: the Lyapunov-box method for any other stable closed loop;
 //! * [`LtiOracle`]: the counted perfect oracle on one grid;
 //! * [`ImperfectOracle`]: Proposition 1's oracle with false-positive and false-negative rates;
-//! * [`SegmentPaths`]: straight-leg path feasibility for q-FPS.
+//! * [`SegmentPaths`]: straight-leg path feasibility for q-FPS;
+//! * [`length`]: the length of a closed-loop curve (RRT*'s edge cost, SPEC 6).
 //!
 //! The traits [`Reachability`] and [`PathOracle`] are the seams to the planner layer: an
 //! oracle owns (a reference to) its grid, and the planners see the map only through it.
@@ -18,6 +19,7 @@
 pub mod conservative;
 pub mod exact;
 mod imperfect;
+pub mod length;
 mod lti;
 pub mod paths;
 pub mod system;
@@ -44,6 +46,9 @@ pub enum OracleError {
     Undecided,
     /// An imperfect oracle's error rate is outside `[0, 1]` (or NaN).
     RateOutOfRange,
+    /// The curve length of this closed loop is not available: only diagonal closed loops
+    /// have it ([`length::curve_length`]).
+    LengthUnsupported,
 }
 
 impl fmt::Display for OracleError {
@@ -54,6 +59,9 @@ impl fmt::Display for OracleError {
                 "the conservative oracle could not decide within its step cap (a stiff or slowly converging closed loop)"
             }
             OracleError::RateOutOfRange => "an oracle error rate must lie in [0, 1]",
+            OracleError::LengthUnsupported => {
+                "curve lengths need a diagonal closed loop A - B K (the paper's is diagonal)"
+            }
         })
     }
 }
@@ -76,6 +84,13 @@ pub trait Reachability {
     /// [`ImperfectOracle`] asks its inner oracle and draws no error.
     fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
         self.reachable(p, t, rng)
+    }
+    /// The length of the curve from `p` toward `t` (SPEC 6's edge cost), not counted as a
+    /// call. The default is [`OracleError::LengthUnsupported`]; [`LtiOracle`] answers for a
+    /// diagonal closed loop ([`length::curve_length`]).
+    fn curve_length(&self, p: Point, t: Point) -> Result<f32, OracleError> {
+        let _ = (p, t);
+        Err(OracleError::LengthUnsupported)
     }
 }
 

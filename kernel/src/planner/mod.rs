@@ -18,16 +18,21 @@
 
 pub mod adaptive;
 pub mod candidate;
+pub mod connect;
 pub mod qfps;
 pub mod qrrt;
 mod round;
 pub mod rrt;
 pub mod rules;
+pub mod simplify;
 pub mod spatial;
+pub mod star;
+pub mod steer;
 pub mod tree;
 
 pub use candidate::{candidate, Sampling};
 pub use spatial::BucketIndex;
+pub use steer::Steering;
 pub use tree::{LentTree, Metric, Tree, TreeError, TreeStore};
 
 use crate::grid::Grid;
@@ -163,7 +168,7 @@ pub enum PlanError {
     GoalBlocked,
     /// The goal radius is not positive and finite.
     GoalRadiusInvalid,
-    /// q-FPS needs a goal.
+    /// q-FPS, RRT-Connect and RRT* plan from a start to a goal: a goal is needed.
     GoalMissing,
     /// The target tree size is zero or over the tree's capacity.
     NodesOutOfRange {
@@ -197,6 +202,10 @@ pub enum PlanError {
     SamplingBudgetExhausted,
     /// A q-FPS waypoint deviation that is negative or not finite.
     DeviationInvalid,
+    /// A goal bias outside `[0, 1]` (SPEC 6).
+    GoalBiasInvalid,
+    /// A range that is NaN or not above 0 (SPEC 6).
+    RangeInvalid,
     /// A rule's parameters (`r`, `L`, `D`) are outside its equation's domain.
     Theory(TheoryError),
     /// The oracle could not answer.
@@ -228,7 +237,7 @@ impl fmt::Display for PlanError {
             PlanError::GoalOutside => f.write_str("the goal lies outside the map"),
             PlanError::GoalBlocked => f.write_str("the goal lies in a blocked cell"),
             PlanError::GoalRadiusInvalid => f.write_str("the goal radius must be positive and finite"),
-            PlanError::GoalMissing => f.write_str("q-FPS plans from a start to a goal: give a goal"),
+            PlanError::GoalMissing => f.write_str("this planner plans from a start to a goal: give a goal"),
             PlanError::SamplingBudgetExhausted => f.write_str("L1 redraw budget exhausted (D too large?)"),
             PlanError::NodesOutOfRange { nodes, capacity } => {
                 write!(f, "a tree of {nodes} nodes: must be between 1 and the capacity {capacity}")
@@ -249,6 +258,8 @@ impl fmt::Display for PlanError {
             PlanError::SamplingDistanceInvalid => {
                 f.write_str("the L1 sampling distance must be positive and finite")
             }
+            PlanError::GoalBiasInvalid => f.write_str("the goal bias must lie in [0, 1]"),
+            PlanError::RangeInvalid => f.write_str("the range must be above 0"),
             PlanError::DeviationInvalid => {
                 f.write_str("the waypoint deviation must be non-negative and finite")
             }

@@ -1,0 +1,222 @@
+//! RRT-Connect as OMPL's `RRTConnect` runs it (SPEC 6): a start tree and a goal tree; each
+//! iteration grows one tree toward a uniform draw (extend: one step of at most `range`), then
+//! grows the other tree greedily toward the new node (connect: steps until it is reached or
+//! a step fails), and the trees swap roles.
+//!
+//! The oracle is directional. A start-tree edge is valid when `reach(parent, child)`; a
+//! goal-tree edge when `reach(child, parent)`, since the robot drives from the child to its
+//! parent on toward the goal. When connect reaches the new node, that point is in both trees,
+//! and the solution is the start tree's path to it followed by the goal tree's path from it
+//! to the goal ([`join_path`]): every leg `reach(x_i, x_i+1)`. Every step asks one oracle
+//! call (SPEC 3 and 6).
+
+use super::tree::{Metric, TreeError, TreeStore};
+use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::sample::uniform_point;
+use crate::grid::Grid;
+use crate::oracle::Reachability;
+use crate::point::Point;
+use crate::rng::Rng;
+
+use super::steer::Steering;
+
+/// RRT-Connect settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ConnectConfig {
+    /// Most nodes in each tree (the run ends `tree_full` when either fills first).
+    pub nodes: usize,
+    /// Nearest-node metric.
+    pub metric: Metric,
+    /// Longest step (OMPL's `range`); the goal bias is not used (OMPL's RRTConnect has none).
+    pub range: f32,
+    /// Samples (one per iteration) and oracle calls.
+    pub budget: Budget,
+}
+
+/// Where the trees met: the same point is node `start_node` of the start tree and node
+/// `goal_node` of the goal tree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Connection {
+    /// Index in the start tree.
+    pub start_node: u16,
+    /// Index in the goal tree.
+    pub goal_node: u16,
+}
+
+/// How one growth step ended (OMPL's `GrowState`).
+enum Grow {
+    /// The step's motion was invalid, or no progress was possible.
+    Trapped,
+    /// A node was added short of the target.
+    Advanced,
+    /// The target itself was added (its index).
+    Reached(u16),
+}
+
+/// One step of `tree` toward `target` (OMPL's `growTree`): from the nearest node, at most
+/// `range`, one oracle call in the tree's direction. The caller checks room and budget.
+fn grow<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
+    oracle: &mut O,
+    tree: &mut T,
+    forward: bool,
+    target: Point,
+    cfg: &ConnectConfig,
+    stats: &mut PlanStats,
+    rng: &mut Rng,
+) -> Result<(Grow, u16), PlanError> {
+    let (w, h) = (oracle.grid().width(), oracle.grid().height());
+    let near = tree.nearest(target, cfg.metric);
+    let from = tree.node(near)?;
+    let to = Steering { goal_bias: 0.0, range: cfg.range }.steer(from, target, w, h);
+    if to == from {
+        return Ok((Grow::Trapped, near));
+    }
+    stats.oracle_calls += 1;
+    let valid = if forward { oracle.reachable(from, to, rng)? } else { oracle.reachable(to, from, rng)? };
+    if !valid {
+        return Ok((Grow::Trapped, near));
+    }
+    let index = tree.push(to, near)?;
+    Ok((if to == target { Grow::Reached(index) } else { Grow::Advanced }, index))
+}
+
+/// What one iteration ended with.
+enum Step {
+    Continue,
+    Joined(u16, u16),
+    Full,
+    Budget,
+}
+
+/// One iteration: extend `tree` toward `r`, then connect `other` to the new node.
+#[allow(clippy::too_many_arguments)]
+fn iterate<O: Reachability + ?Sized, T: TreeStore + ?Sized, U: TreeStore + ?Sized>(
+    oracle: &mut O,
+    tree: &mut T,
+    other: &mut U,
+    tree_is_start: bool,
+    r: Point,
+    cfg: &ConnectConfig,
+    stats: &mut PlanStats,
+    rng: &mut Rng,
+) -> Result<Step, PlanError> {
+    if tree.len() >= cfg.nodes {
+        return Ok(Step::Full);
+    }
+    let (gs, added) = grow(oracle, tree, tree_is_start, r, cfg, stats, rng)?;
+    if matches!(gs, Grow::Trapped) {
+        return Ok(Step::Continue);
+    }
+    let target = tree.node(added)?;
+    // Connect: each advance adds a node to `other`, so its capacity bounds the loop.
+    for _ in 0..cfg.nodes {
+        if other.len() >= cfg.nodes {
+            return Ok(Step::Full);
+        }
+        if stats.oracle_calls >= cfg.budget.oracle_calls {
+            return Ok(Step::Budget);
+        }
+        match grow(oracle, other, !tree_is_start, target, cfg, stats, rng)? {
+            (Grow::Trapped, _) => return Ok(Step::Continue),
+            (Grow::Advanced, _) => {}
+            (Grow::Reached(j), _) => return Ok(Step::Joined(added, j)),
+        }
+    }
+    Ok(Step::Full)
+}
+
+/// Plan from `start_tree`'s root to `goal_tree`'s root (the goal; `goal.radius` is not
+/// used: the trees must meet exactly). Both trees must hold only their roots. Returns the
+/// counters and, when the trees met, the [`Connection`]. Input errors come before any work;
+/// a full tree is [`Status::TreeFull`], a spent budget [`Status::BudgetExhausted`], both with
+/// the partial trees. `keep_going` is asked before each iteration (a host's time limit);
+/// returning false ends the run as [`Status::BudgetExhausted`].
+pub fn plan<O, A, B, F>(
+    oracle: &mut O,
+    cfg: &ConnectConfig,
+    start_tree: &mut A,
+    goal_tree: &mut B,
+    rng: &mut Rng,
+    mut keep_going: F,
+) -> Result<(PlanStats, Option<Connection>), PlanError>
+where
+    O: Reachability + ?Sized,
+    A: TreeStore + ?Sized,
+    B: TreeStore + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    let cap = start_tree.capacity().min(goal_tree.capacity());
+    if cfg.nodes < 2 || cfg.nodes > cap {
+        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: cap });
+    }
+    if start_tree.len() != 1 || goal_tree.len() != 1 {
+        return Err(PlanError::TreeNotFresh);
+    }
+    check_start(oracle.grid(), start_tree.root())?;
+    check_goal(oracle.grid(), &Goal { point: goal_tree.root(), radius: 1.0 })?;
+    Steering { goal_bias: 0.0, range: cfg.range }.check()?;
+    let mut stats = PlanStats::new();
+    if start_tree.root() == goal_tree.root() {
+        stats.status = Status::Complete;
+        return Ok((stats, Some(Connection { start_node: 0, goal_node: 0 })));
+    }
+    let (w, h) = (oracle.grid().width(), oracle.grid().height());
+    let mut start_side = true;
+    for _ in 0..cfg.budget.samples {
+        if stats.oracle_calls >= cfg.budget.oracle_calls || !keep_going(&stats) {
+            break;
+        }
+        let r = uniform_point(w, h, rng);
+        stats.samples += 1;
+        let step = if start_side {
+            iterate(oracle, start_tree, goal_tree, true, r, cfg, &mut stats, rng)?
+        } else {
+            iterate(oracle, goal_tree, start_tree, false, r, cfg, &mut stats, rng)?
+        };
+        match step {
+            Step::Continue => {}
+            Step::Joined(a, b) => {
+                let (start_node, goal_node) = if start_side { (a, b) } else { (b, a) };
+                stats.status = Status::Complete;
+                return Ok((stats, Some(Connection { start_node, goal_node })));
+            }
+            Step::Full => {
+                stats.status = Status::TreeFull;
+                return Ok((stats, None));
+            }
+            Step::Budget => break,
+        }
+        start_side = !start_side;
+    }
+    stats.status = Status::BudgetExhausted;
+    Ok((stats, None))
+}
+
+/// Write the solution of a [`Connection`] into `out`: the start tree's path from its root to
+/// the meeting point, then the goal tree's path from there to its root (the goal). Returns
+/// its length; [`TreeError::OutputTooShort`] when `out` is too short.
+pub fn join_path<A: TreeStore + ?Sized, B: TreeStore + ?Sized>(
+    start_tree: &A,
+    goal_tree: &B,
+    joint: Connection,
+    out: &mut [Point],
+) -> Result<usize, TreeError> {
+    let have = out.len();
+    let head = start_tree.path(joint.start_node, out)?;
+    let mut len = head;
+    let mut i = joint.goal_node;
+    // Up the goal tree: its parent indices lead to the root in at most len() steps.
+    for _ in 0..goal_tree.len() {
+        if i == 0 {
+            break;
+        }
+        i = goal_tree.parents().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)?;
+        let p = goal_tree.node(i)?;
+        let slot = out.get_mut(len).ok_or(TreeError::OutputTooShort { need: len + 1, have })?;
+        *slot = p;
+        len += 1;
+    }
+    Ok(len)
+}

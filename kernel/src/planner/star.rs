@@ -1,0 +1,441 @@
+//! RRT* as OMPL's `RRTstar` runs it by default (SPEC 6): goal bias and range, `k`-nearest
+//! neighbours with `k = ceil(k_rrt ln(n + 1))`, `k_rrt = rewire_factor (e + e / d)`, `d = 2`,
+//! the delayed collision check of choose-parent (neighbours sorted by cost through them,
+//! checked until one is valid), and rewiring of the neighbours through the new node. Anytime:
+//! it runs until its tree, its budget or the caller's `keep_going` ends it.
+//!
+//! Edge costs are the real closed-loop curve lengths ([`Reachability::curve_length`]). The
+//! oracle is directional, so unlike OMPL (whose motions are symmetric) a rewire
+//! `new -> neighbour` asks the oracle itself instead of reusing the choose-parent check of
+//! `neighbour -> new`. Choose-parent and rewiring checks skip neighbours at or beyond `range`,
+//! as OMPL's do with `k`-nearest. The goal joins as in every tree planner here (SPEC 1): a
+//! new node within the goal radius tries the exact goal once (one call); the goal node is then
+//! improved by rewiring like any other.
+//!
+//! Rewiring changes parents, so a [`StarTree`]'s parent indices need not be smaller than
+//! their children's; the host reorders the tree for SPEC 5 output.
+
+use super::steer::Steering;
+use super::tree::TreeError;
+use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::Grid;
+use crate::math;
+use crate::oracle::Reachability;
+use crate::point::Point;
+use crate::rng::Rng;
+use heapless::Vec;
+
+/// No node (a child or sibling link).
+const NONE: u16 = u16::MAX;
+/// Most neighbours one iteration looks at (`k` at 65,535 nodes is 50).
+pub const MAX_NEIGHBOURS: usize = 64;
+/// OMPL's default `rewire_factor`.
+pub const REWIRE_FACTOR: f32 = 1.1;
+
+/// RRT*'s tree in caller-lent slices: nodes, parents, costs from the root, the cost of each
+/// node's edge, and child lists (first child, next sibling) for cost updates after rewiring.
+#[derive(Debug)]
+pub struct StarTree<'a> {
+    nodes: &'a mut [Point],
+    parents: &'a mut [u16],
+    cost: &'a mut [f32],
+    inc: &'a mut [f32],
+    first_child: &'a mut [u16],
+    next_sibling: &'a mut [u16],
+    len: usize,
+}
+
+/// The slices a [`StarTree`] of capacity `M` borrows: `M` points, then `M` of each of the
+/// others.
+pub struct StarBuffers<'a> {
+    /// Node points.
+    pub nodes: &'a mut [Point],
+    /// Parent indices.
+    pub parents: &'a mut [u16],
+    /// Costs from the root.
+    pub cost: &'a mut [f32],
+    /// Edge costs.
+    pub inc: &'a mut [f32],
+    /// First child links.
+    pub first_child: &'a mut [u16],
+    /// Next sibling links.
+    pub next_sibling: &'a mut [u16],
+}
+
+impl<'a> StarTree<'a> {
+    /// A tree holding only `root`; its capacity is the shortest slice, at most 65,535 (0 is
+    /// [`TreeError::BadCapacity`]).
+    pub fn new(root: Point, b: StarBuffers<'a>) -> Result<Self, TreeError> {
+        let cap = [b.nodes.len(), b.parents.len(), b.cost.len(), b.inc.len(), b.first_child.len(), b.next_sibling.len()]
+            .into_iter()
+            .min()
+            .unwrap_or(0);
+        if cap == 0 || cap > usize::from(NONE) {
+            return Err(TreeError::BadCapacity);
+        }
+        let mut t = StarTree {
+            nodes: b.nodes,
+            parents: b.parents,
+            cost: b.cost,
+            inc: b.inc,
+            first_child: b.first_child,
+            next_sibling: b.next_sibling,
+            len: 0,
+        };
+        t.set(0, root, 0, 0.0, 0.0)?;
+        t.len = 1;
+        Ok(t)
+    }
+
+    fn cap(&self) -> usize {
+        [self.nodes.len(), self.parents.len(), self.cost.len(), self.inc.len(), self.first_child.len()]
+            .into_iter()
+            .fold(self.next_sibling.len(), usize::min)
+    }
+
+    fn set(&mut self, i: usize, p: Point, parent: u16, cost: f32, inc: f32) -> Result<(), TreeError> {
+        *self.nodes.get_mut(i).ok_or(TreeError::Full)? = p;
+        *self.parents.get_mut(i).ok_or(TreeError::Full)? = parent;
+        *self.cost.get_mut(i).ok_or(TreeError::Full)? = cost;
+        *self.inc.get_mut(i).ok_or(TreeError::Full)? = inc;
+        *self.first_child.get_mut(i).ok_or(TreeError::Full)? = NONE;
+        *self.next_sibling.get_mut(i).ok_or(TreeError::Full)? = NONE;
+        Ok(())
+    }
+
+    fn link(&self, v: &[u16], i: u16) -> Result<u16, TreeError> {
+        v.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    }
+
+    /// The nodes, root first.
+    pub fn nodes(&self) -> &[Point] {
+        self.nodes.get(..self.len).unwrap_or(&[])
+    }
+
+    /// Each node's parent (the root's is 0); not ordered (rewiring).
+    pub fn parents(&self) -> &[u16] {
+        self.parents.get(..self.len).unwrap_or(&[])
+    }
+
+    /// Each node's cost from the root (the sum of its path's curve lengths).
+    pub fn costs(&self) -> &[f32] {
+        self.cost.get(..self.len).unwrap_or(&[])
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Always false: a tree has its root.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Most nodes it can hold.
+    pub fn capacity(&self) -> usize {
+        self.cap().min(usize::from(NONE))
+    }
+
+    fn node(&self, i: u16) -> Result<Point, TreeError> {
+        self.nodes().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    }
+
+    fn cost_of(&self, i: u16) -> Result<f32, TreeError> {
+        self.costs().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    }
+
+    /// Append `p` under `parent` with edge cost `inc`.
+    fn add(&mut self, p: Point, parent: u16, inc: f32) -> Result<u16, TreeError> {
+        if self.len >= self.capacity() {
+            return Err(TreeError::Full);
+        }
+        let cost = self.cost_of(parent)? + inc;
+        let i = self.len;
+        self.set(i, p, parent, cost, inc)?;
+        self.len += 1;
+        let index = i as u16;
+        self.attach(index, parent)?;
+        Ok(index)
+    }
+
+    fn attach(&mut self, child: u16, parent: u16) -> Result<(), TreeError> {
+        let head = self.link(self.first_child, parent)?;
+        *self.next_sibling.get_mut(usize::from(child)).ok_or(TreeError::UnknownNode)? = head;
+        *self.first_child.get_mut(usize::from(parent)).ok_or(TreeError::UnknownNode)? = child;
+        Ok(())
+    }
+
+    fn detach(&mut self, child: u16) -> Result<(), TreeError> {
+        let parent = self.link(self.parents, child)?;
+        let after = self.link(self.next_sibling, child)?;
+        let mut cur = self.link(self.first_child, parent)?;
+        if cur == child {
+            *self.first_child.get_mut(usize::from(parent)).ok_or(TreeError::UnknownNode)? = after;
+            return Ok(());
+        }
+        for _ in 0..self.len {
+            let next = self.link(self.next_sibling, cur)?;
+            if next == child {
+                *self.next_sibling.get_mut(usize::from(cur)).ok_or(TreeError::UnknownNode)? = after;
+                return Ok(());
+            }
+            if next == NONE {
+                break;
+            }
+            cur = next;
+        }
+        Err(TreeError::UnknownNode)
+    }
+
+    /// Whether `a` is `b` or one of its ancestors.
+    fn is_ancestor(&self, a: u16, mut b: u16) -> Result<bool, TreeError> {
+        for _ in 0..=self.len {
+            if a == b {
+                return Ok(true);
+            }
+            if b == 0 {
+                return Ok(false);
+            }
+            b = self.link(self.parents, b)?;
+        }
+        Ok(false)
+    }
+
+    /// Give `child` the parent `parent` with edge cost `inc`, and update the costs of its
+    /// subtree (OMPL's `updateChildCosts`), walking the child lists without a stack.
+    fn rewire(&mut self, child: u16, parent: u16, inc: f32) -> Result<(), TreeError> {
+        self.detach(child)?;
+        *self.parents.get_mut(usize::from(child)).ok_or(TreeError::UnknownNode)? = parent;
+        *self.inc.get_mut(usize::from(child)).ok_or(TreeError::UnknownNode)? = inc;
+        self.attach(child, parent)?;
+        let mut cur = child;
+        for _ in 0..self.len {
+            let p = self.link(self.parents, cur)?;
+            let c = self.cost_of(p)? + self.inc.get(usize::from(cur)).copied().unwrap_or(0.0);
+            *self.cost.get_mut(usize::from(cur)).ok_or(TreeError::UnknownNode)? = c;
+            // Next in depth-first order within child's subtree.
+            let fc = self.link(self.first_child, cur)?;
+            if fc != NONE {
+                cur = fc;
+                continue;
+            }
+            let mut up = cur;
+            let mut next = NONE;
+            for _ in 0..self.len {
+                if up == child {
+                    break;
+                }
+                let ns = self.link(self.next_sibling, up)?;
+                if ns != NONE {
+                    next = ns;
+                    break;
+                }
+                up = self.link(self.parents, up)?;
+            }
+            if next == NONE {
+                return Ok(());
+            }
+            cur = next;
+        }
+        Ok(())
+    }
+
+    /// Write the path root -> `node` into `out`; returns its length.
+    pub fn path(&self, node: u16, out: &mut [Point]) -> Result<usize, TreeError> {
+        let mut depth = 1usize;
+        let mut i = node;
+        self.node(i)?;
+        for _ in 0..self.len {
+            if i == 0 {
+                break;
+            }
+            i = self.link(self.parents, i)?;
+            depth += 1;
+        }
+        let have = out.len();
+        let out = out.get_mut(..depth).ok_or(TreeError::OutputTooShort { need: depth, have })?;
+        let mut i = node;
+        for slot in out.iter_mut().rev() {
+            *slot = self.node(i)?;
+            i = self.link(self.parents, i)?;
+        }
+        Ok(depth)
+    }
+}
+
+/// RRT* settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct StarConfig {
+    /// Most nodes (the run ends when the tree is full).
+    pub nodes: usize,
+    /// Goal bias and range.
+    pub steering: Steering,
+    /// OMPL's `rewire_factor` (1.1).
+    pub rewire_factor: f32,
+    /// The goal (required).
+    pub goal: Goal,
+    /// Samples and oracle calls.
+    pub budget: Budget,
+}
+
+/// The `k` of OMPL's `k`-nearest rewiring for a tree of `n` nodes, at most
+/// [`MAX_NEIGHBOURS`].
+pub fn neighbours_for(n: usize, rewire_factor: f32) -> usize {
+    let e = core::f32::consts::E;
+    let k_rrt = rewire_factor * (e + e / 2.0);
+    let k = math::exact::ln(n as f32 + 1.0) * k_rrt;
+    let k = math::to_u32_sat(-math::floor(-k)) as usize;
+    k.clamp(1, MAX_NEIGHBOURS)
+}
+
+/// The `k` nearest nodes to `p` (Euclidean), nearest first, ties to the smaller index.
+fn k_nearest(tree: &StarTree<'_>, p: Point, k: usize) -> Vec<(f32, u16), MAX_NEIGHBOURS> {
+    let mut best: Vec<(f32, u16), MAX_NEIGHBOURS> = Vec::new();
+    for (i, &n) in tree.nodes().iter().enumerate() {
+        let d = n.dist2(p);
+        let full = best.len() >= k;
+        if full && best.last().is_some_and(|&(bd, _)| d >= bd) {
+            continue;
+        }
+        if full {
+            best.pop();
+        }
+        let at = best.iter().position(|&(bd, _)| d < bd).unwrap_or(best.len());
+        let _ = best.insert(at, (d, i as u16));
+    }
+    best
+}
+
+/// Grow `tree` (holding only the start) with RRT*. Returns the counters; `goal_node` is the
+/// goal's index once it joined. The run ends when the tree is full, a budget is spent or
+/// `keep_going` says stop; its status is [`Status::Complete`] when the goal is in the tree,
+/// else [`Status::TreeFull`] or [`Status::BudgetExhausted`].
+pub fn plan<O, F>(
+    oracle: &mut O,
+    cfg: &StarConfig,
+    tree: &mut StarTree<'_>,
+    rng: &mut Rng,
+    mut keep_going: F,
+) -> Result<PlanStats, PlanError>
+where
+    O: Reachability + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    let (w, h) = (oracle.grid().width(), oracle.grid().height());
+    if cfg.nodes == 0 || cfg.nodes > tree.capacity() {
+        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() });
+    }
+    if tree.len() != 1 {
+        return Err(PlanError::TreeNotFresh);
+    }
+    let start = tree.node(0)?;
+    check_start(oracle.grid(), start)?;
+    check_goal(oracle.grid(), &cfg.goal)?;
+    cfg.steering.check()?;
+    if !(cfg.rewire_factor > 0.0 && cfg.rewire_factor.is_finite()) {
+        return Err(PlanError::RangeInvalid);
+    }
+    // The curve length must be available before any work.
+    oracle.curve_length(start, cfg.goal.point)?;
+    let mut stats = PlanStats::new();
+    let g = cfg.goal;
+    if start == g.point {
+        stats.goal_node = Some(0);
+    }
+    let range = cfg.steering.range;
+    let mut ended = Status::BudgetExhausted;
+    for _ in 0..cfg.budget.samples {
+        if stats.oracle_calls >= cfg.budget.oracle_calls || !keep_going(&stats) {
+            break;
+        }
+        if tree.len() >= cfg.nodes {
+            ended = Status::TreeFull;
+            break;
+        }
+        let r = cfg.steering.draw(Some(g.point), w, h, rng);
+        stats.samples += 1;
+        let near = k_nearest(tree, r, 1).first().map_or(0, |&(_, i)| i);
+        let from = tree.node(near)?;
+        let x = cfg.steering.steer(from, r, w, h);
+        if x == from {
+            continue;
+        }
+        stats.oracle_calls += 1;
+        if !oracle.reachable(from, x, rng)? {
+            continue;
+        }
+        // Choose-parent with the delayed check: neighbours by cost through them.
+        let k = neighbours_for(tree.len(), cfg.rewire_factor);
+        let nbh = k_nearest(tree, x, k);
+        let mut through: Vec<(f32, f32, u16), MAX_NEIGHBOURS> = Vec::new();
+        for &(_, i) in nbh.iter() {
+            let inc = oracle.curve_length(tree.node(i)?, x)?;
+            let _ = through.push((tree.cost_of(i)? + inc, inc, i));
+        }
+        through.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+        let mut parent = None;
+        for &(_, inc, i) in through.iter() {
+            if i == near {
+                parent = Some((i, inc));
+                break;
+            }
+            let p = tree.node(i)?;
+            if p.dist2(x) >= range * range {
+                continue;
+            }
+            if stats.oracle_calls >= cfg.budget.oracle_calls {
+                break;
+            }
+            stats.oracle_calls += 1;
+            if oracle.reachable(p, x, rng)? {
+                parent = Some((i, inc));
+                break;
+            }
+        }
+        let (p_index, inc) = match parent {
+            Some(v) => v,
+            None => (near, oracle.curve_length(from, x)?),
+        };
+        let xi = tree.add(x, p_index, inc)?;
+        // Rewire the neighbours through x.
+        for &(_, i) in nbh.iter() {
+            if i == p_index {
+                continue;
+            }
+            let q = tree.node(i)?;
+            if q.dist2(x) >= range * range {
+                continue;
+            }
+            let inc = oracle.curve_length(x, q)?;
+            if !(tree.cost_of(xi)? + inc < tree.cost_of(i)?) || tree.is_ancestor(i, xi)? {
+                continue;
+            }
+            if stats.oracle_calls >= cfg.budget.oracle_calls {
+                break;
+            }
+            stats.oracle_calls += 1;
+            if oracle.reachable(x, q, rng)? {
+                tree.rewire(i, xi, inc)?;
+            }
+        }
+        if stats.goal_node.is_none() {
+            if x == g.point {
+                stats.goal_node = Some(xi);
+            } else if x.dist2(g.point) <= g.radius * g.radius
+                && tree.len() < cfg.nodes
+                && stats.oracle_calls < cfg.budget.oracle_calls
+            {
+                stats.oracle_calls += 1;
+                stats.goal_attempts += 1;
+                if oracle.check(x, g.point, rng)? {
+                    let inc = oracle.curve_length(x, g.point)?;
+                    stats.goal_node = Some(tree.add(g.point, xi, inc)?);
+                }
+            }
+        }
+    }
+    stats.status = if stats.goal_node.is_some() { Status::Complete } else { ended };
+    Ok(stats)
+}
