@@ -4,14 +4,16 @@ use crate::io::maps::{self, HostLattice};
 use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
+use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
 use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
-use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
 use qrrt_kernel::planner::simplify;
 use qrrt_kernel::planner::star::{self, StarBuffers, StarConfig, StarTree};
-use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
-use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Steering, TreeStore};
+use qrrt_kernel::planner::{
+    Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Steering, TreeStore,
+};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
 use qrrt_kernel::theory::PStarCoefficients;
@@ -618,7 +620,10 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
                 }
             };
             if l1_distance.is_some() && matches!(req.planner, Planner::RrtConnect(_) | Planner::RrtStar(_)) {
-                return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", req.planner.algo().name()));
+                return Err(format!(
+                    "L1 sampling applies to rrt and qrrt only, not {}",
+                    req.planner.algo().name()
+                ));
             }
             report.l1_distance = l1_distance;
             let sampling = match (l1_distance, tree.l1_shape) {
@@ -631,7 +636,8 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
             report.goal = goal.map(|g| pt(g.point));
             let steering = steering_for(&req.planner, tree, w, h);
             if req.planner.algo().is_classical_tree() {
-                report.goal_bias = goal.map(|_| steering.goal_bias).filter(|_| req.planner.algo() != Algo::RrtConnect);
+                report.goal_bias =
+                    goal.map(|_| steering.goal_bias).filter(|_| req.planner.algo() != Algo::RrtConnect);
                 report.range = Some(steering.range).filter(|r| r.is_finite());
             }
             let env = Environment { concentration, length };
@@ -774,7 +780,14 @@ fn grow_tree(
             kq::plan(oracle, &cfg, ws, &mut tree, rng)?
         }
         _ => {
-            let cfg = RrtConfig { nodes: tree_req.nodes, metric: tree_req.metric, sampling, steering, goal, budget };
+            let cfg = RrtConfig {
+                nodes: tree_req.nodes,
+                metric: tree_req.metric,
+                sampling,
+                steering,
+                goal,
+                budget,
+            };
             rrt::plan_until(oracle, &cfg, &mut tree, rng, keep_going)?
         }
     };
@@ -825,15 +838,35 @@ fn plan_tree(
     let deadline = req.time_limit.map(|d| std::time::Instant::now() + d);
     let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d);
     let mut stats = match &req.planner {
-        Planner::RrtConnect(t) => connect_trees(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?,
-        Planner::RrtStar(t) => grow_star(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?,
+        Planner::RrtConnect(t) => {
+            connect_trees(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?
+        }
+        Planner::RrtStar(t) => {
+            grow_star(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?
+        }
         planner => grow_tree(
-            oracle, planner, s.tree, s.start, s.sampling, s.goal, s.env, s.steering, req.budget, report, rng, &mut keep_going,
+            oracle,
+            planner,
+            s.tree,
+            s.start,
+            s.sampling,
+            s.goal,
+            s.env,
+            s.steering,
+            req.budget,
+            report,
+            rng,
+            &mut keep_going,
         )?,
     };
     let length = |oracle: &dyn Reachability<Grid = HostLattice>, path: &[[f32; 2]]| -> Option<f64> {
         path.windows(2)
-            .map(|w| oracle.curve_length(Point::new(w[0][0], w[0][1]), Point::new(w[1][0], w[1][1])).ok().map(f64::from))
+            .map(|w| {
+                oracle
+                    .curve_length(Point::new(w[0][0], w[0][1]), Point::new(w[1][0], w[1][1]))
+                    .ok()
+                    .map(f64::from)
+            })
             .sum()
     };
     report.path_length = report.path.as_deref().and_then(|p| length(oracle, p));
@@ -919,7 +952,8 @@ fn grow_star(
         next_sibling: &mut ns,
     };
     let mut tree = StarTree::new(start, bufs)?;
-    let cfg = StarConfig { nodes: tree_req.nodes, steering, rewire_factor: star::REWIRE_FACTOR, goal, budget };
+    let cfg =
+        StarConfig { nodes: tree_req.nodes, steering, rewire_factor: star::REWIRE_FACTOR, goal, budget };
     let mut stats = star::plan(oracle, &cfg, &mut tree, rng, keep_going)?;
     // Breadth-first order from the root: each parent before its children.
     let (tn, tp) = (tree.nodes(), tree.parents());

@@ -81,7 +81,16 @@ fn scen_writes_every_output_and_does_not_depend_on_threads() {
     assert!(solved >= 45, "only {solved} of 60 solved");
     for r in runs.iter().filter(|r| r["solved"] == true) {
         assert!(r["path_length"].as_f64().unwrap() > 0.0);
-        assert!(r["goal_attempts"].as_u64().unwrap() >= 1);
+        // q-RRT has no goal bias: it reaches the goal through a goal attempt. RRT with OMPL's
+        // goal bias can also draw the goal itself.
+        if r["planner"].as_str().unwrap().starts_with("qrrt") {
+            assert!(r["goal_attempts"].as_u64().unwrap() >= 1);
+        }
+        // Simplification is on by default: never longer than the raw path, and the path
+        // reported ends at the exact goal.
+        assert!(r["simplified_length"].as_f64().unwrap() <= r["path_length"].as_f64().unwrap() + 1e-6);
+        let path = r["path"].as_array().unwrap();
+        assert_eq!(path.last().unwrap(), &r["goal"], "{r}");
     }
 }
 

@@ -124,3 +124,32 @@ fn scenario_run_golden() {
     // results.csv holds no wall time, so it is pinned as it is.
     check_golden(&dir.join("golden/scen-gen-72-r55-s7.csv"), &scen::csv(&results));
 }
+
+/// The same scenarios with SPEC 6's planners at OMPL's settings (goal bias 0.05, range 0.2 x
+/// the diagonal) and simplification on: pins goal bias, range, both trees of RRT-Connect,
+/// RRT*'s rewiring and the simplifier, every field but the time.
+#[test]
+fn scenario_run_goal_planners_golden() {
+    use qrrt_harness::jobs::scen::{self, ScenConfig};
+    use qrrt_harness::planning::{Algo, QrrtRule};
+    let dir = fixtures_dir();
+    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
+    let cfg = ScenConfig {
+        algos: vec![Algo::Rrt, Algo::RrtConnect, Algo::RrtStar],
+        rule: QrrtRule::Adaptive,
+        qubits: 8,
+        max_nodes: 512,
+        max_oracle_calls: 50_000,
+        goal_radius: 4.0,
+        seed: 3,
+        shard: (1, 1),
+        goal_bias: None,
+        range: None,
+        simplify: true,
+        time_limit: None,
+    };
+    let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
+    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    assert!(results.iter().all(|r| r.oracle_calls <= 50_000), "a run over its budget");
+    check_golden(&dir.join("golden/scen-goal-planners-gen-72-r55-s7.csv"), &scen::csv(&results));
+}

@@ -292,7 +292,10 @@ impl PlanArgs {
                     return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
                 }
                 if self.l1_distance.is_some() || self.oracle_budget.is_some() {
-                    return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", self.algo.name()));
+                    return Err(format!(
+                        "L1 sampling applies to rrt and qrrt only, not {}",
+                        self.algo.name()
+                    ));
                 }
                 if self.algo == Algo::RrtConnect {
                     Planner::RrtConnect(tree())

@@ -69,7 +69,11 @@ impl ScenConfig {
             Algo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
             Algo::RrtConnect | Algo::RrtStar => {
                 let t = TreeRequest { nodes: self.max_nodes, goal, ..TreeRequest::default() };
-                PlanRequest::new(if algo == Algo::RrtConnect { Planner::RrtConnect(t) } else { Planner::RrtStar(t) })
+                PlanRequest::new(if algo == Algo::RrtConnect {
+                    Planner::RrtConnect(t)
+                } else {
+                    Planner::RrtStar(t)
+                })
             }
             Algo::Qrrt => {
                 PlanRequest::qrrt(self.max_nodes, self.qubits, self.rule).with_tree(|t| t.goal = goal)

@@ -8,13 +8,14 @@
 //!   (`x_a -> s0` and `s1 -> x_b`), since a point on a chord is not on the curve;
 //! * a shortcut is checked only when it is shorter by curve length (OMPL checks first);
 //! * every check goes forward along the path (`reach(earlier, later)`).
+//!
 //! Not done: OMPL's B-spline smoothing and `findBetterGoal` (the goal is a single point).
 //! The path only changes by replacing a section with legs the oracle accepted, so every leg
 //! of the result is `reach(x_i, x_i+1)`.
 
 use super::PlanError;
-use crate::oracle::Reachability;
 use crate::math::f64m;
+use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::rng::Rng;
 use heapless::Vec;
@@ -264,7 +265,7 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
             for &(u, v) in legs.iter() {
                 new += self.length(u, v)?;
             }
-            if !(new < old) {
+            if new.partial_cmp(&old) != Some(core::cmp::Ordering::Less) {
                 continue;
             }
             let mut valid = true;
@@ -282,10 +283,8 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
             }
             // Replace x_a+1 .. x_b-1 with the new interior points.
             self.erase(a + 1, b);
-            let mut at = a + 1;
-            for q in [p0, p1].into_iter().flatten() {
+            for (at, q) in (a + 1..).zip([p0, p1].into_iter().flatten()) {
                 self.insert(at, q);
-                at += 1;
             }
             self.stats.changes += 1;
             nochange = 0;

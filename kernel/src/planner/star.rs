@@ -66,10 +66,17 @@ impl<'a> StarTree<'a> {
     /// A tree holding only `root`; its capacity is the shortest slice, at most 65,535 (0 is
     /// [`TreeError::BadCapacity`]).
     pub fn new(root: Point, b: StarBuffers<'a>) -> Result<Self, TreeError> {
-        let cap = [b.nodes.len(), b.parents.len(), b.cost.len(), b.inc.len(), b.first_child.len(), b.next_sibling.len()]
-            .into_iter()
-            .min()
-            .unwrap_or(0);
+        let cap = [
+            b.nodes.len(),
+            b.parents.len(),
+            b.cost.len(),
+            b.inc.len(),
+            b.first_child.len(),
+            b.next_sibling.len(),
+        ]
+        .into_iter()
+        .min()
+        .unwrap_or(0);
         if cap == 0 || cap > usize::from(NONE) {
             return Err(TreeError::BadCapacity);
         }
@@ -409,7 +416,9 @@ where
                 continue;
             }
             let inc = oracle.curve_length(x, q)?;
-            if !(tree.cost_of(xi)? + inc < tree.cost_of(i)?) || tree.is_ancestor(i, xi)? {
+            let better =
+                (tree.cost_of(xi)? + inc).partial_cmp(&tree.cost_of(i)?) == Some(core::cmp::Ordering::Less);
+            if !better || tree.is_ancestor(i, xi)? {
                 continue;
             }
             if stats.oracle_calls >= cfg.budget.oracle_calls {

@@ -62,7 +62,7 @@ impl Steering {
     /// (OMPL's `interpolate(from, to, range / d)`), kept inside `[0, W) x [0, H)`.
     pub fn steer(self, from: Point, to: Point, width: u32, height: u32) -> Point {
         let d2 = from.dist2(to);
-        if !(d2 > self.range * self.range) {
+        if d2.partial_cmp(&(self.range * self.range)) != Some(core::cmp::Ordering::Greater) {
             return to;
         }
         let s = self.range / math::exact::sqrt(d2);
