@@ -184,12 +184,12 @@ pub struct PlanArgs {
     counting_bits: Option<u32>,
     /// rrt, rrt-star: probability that a candidate is the goal itself (SPEC 6) [default with
     /// --goal: 0.05, OMPL's; without a goal: 0].
-    #[arg(long, value_parser = probability)]
+    #[arg(long, value_parser = probability, allow_hyphen_values = true)]
     goal_bias: Option<f32>,
     /// rrt, rrt-connect, rrt-star: longest step from the nearest node, in cells (SPEC 6)
     /// [default with --goal, and always for rrt-connect and rrt-star: 0.2 x the map's
     /// diagonal, OMPL's; rrt without a goal: none].
-    #[arg(long, value_parser = positive, conflicts_with = "no_range")]
+    #[arg(long, value_parser = positive, conflicts_with = "no_range", allow_hyphen_values = true)]
     range: Option<f32>,
     /// rrt: no range limit (the paper's RRT), also with a goal.
     #[arg(long)]
@@ -200,7 +200,7 @@ pub struct PlanArgs {
     simplify: bool,
     /// rrt, rrt-connect, rrt-star: wall-clock limit of the planning in seconds (the run then
     /// ends budget_exhausted, or complete when RRT* has a path).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
     time_limit: Option<f32>,
     /// Imperfect oracle (Proposition 1): probability an unreachable target is tagged reachable.
     #[arg(long, default_value_t = 0.0, value_parser = probability)]

@@ -58,14 +58,14 @@ pub struct ScenArgs {
     #[arg(long)]
     no_simplify: bool,
     /// Goal bias of rrt and rrt-star [default: 0.05, OMPL's].
-    #[arg(long, value_parser = super::args::probability)]
+    #[arg(long, value_parser = super::args::probability, allow_hyphen_values = true)]
     goal_bias: Option<f32>,
     /// Range of rrt, rrt-connect and rrt-star, in cells [default: 0.2 x the map's diagonal,
     /// OMPL's].
-    #[arg(long, value_parser = super::args::positive)]
+    #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
     range: Option<f32>,
     /// Wall-clock limit of each run's planning, in seconds (rrt, rrt-connect, rrt-star).
-    #[arg(long, value_parser = super::args::positive)]
+    #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
     time_limit: Option<f32>,
     /// Also write OMPL's benchmark log here (for ompl_benchmark_statistics and Planner Arena).
     #[arg(long)]
