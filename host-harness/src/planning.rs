@@ -838,12 +838,8 @@ fn plan_tree(
     let deadline = req.time_limit.map(|d| std::time::Instant::now() + d);
     let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d);
     let mut stats = match &req.planner {
-        Planner::RrtConnect(t) => {
-            connect_trees(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?
-        }
-        Planner::RrtStar(t) => {
-            grow_star(oracle, t, s.start, s.goal, s.steering, req.budget, report, rng, &mut keep_going)?
-        }
+        Planner::RrtConnect(_) => connect_trees(oracle, s, req.budget, report, rng, &mut keep_going)?,
+        Planner::RrtStar(_) => grow_star(oracle, s, req.budget, report, rng, &mut keep_going)?,
         planner => grow_tree(
             oracle,
             planner,
@@ -893,19 +889,16 @@ fn plan_tree(
 
 /// RRT-Connect: a start tree and a goal tree in host buffers; the report gets both trees and
 /// the joined path.
-#[allow(clippy::too_many_arguments)]
 fn connect_trees(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
-    tree_req: &TreeRequest,
-    start: Point,
-    goal: Option<Goal>,
-    steering: Steering,
+    s: &TreeSetup<'_>,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
     keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
-    let goal = goal.ok_or(PlanError::GoalMissing)?;
+    let (tree_req, start, steering) = (s.tree, s.start, s.steering);
+    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     let mut a = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
     let mut b = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
@@ -926,19 +919,16 @@ fn connect_trees(
 }
 
 /// RRT*: the tree in host buffers, reordered breadth-first for SPEC 5 (`parents[i] < i`).
-#[allow(clippy::too_many_arguments)]
 fn grow_star(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
-    tree_req: &TreeRequest,
-    start: Point,
-    goal: Option<Goal>,
-    steering: Steering,
+    s: &TreeSetup<'_>,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
     keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
-    let goal = goal.ok_or(PlanError::GoalMissing)?;
+    let (tree_req, start, steering) = (s.tree, s.start, s.steering);
+    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
     let m = tree_req.nodes.clamp(1, usize::from(u16::MAX));
     let (mut nodes, mut parents) = (vec![Point::default(); m], vec![0u16; m]);
     let (mut cost, mut inc) = (vec![0f32; m], vec![0f32; m]);
