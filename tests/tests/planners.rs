@@ -141,7 +141,13 @@ fn goal_runs_return_a_path_to_the_goal() {
             Algo::Qrrt => PlanRequest::qrrt(500, 9, QrrtRule::Reference),
             _ => PlanRequest::rrt(500),
         }
-        .with_tree(|t| t.goal = Some((Point::new(14.5, 14.5), 1.5)));
+        .with_tree(|t| {
+            t.goal = Some((Point::new(14.5, 14.5), 1.5));
+            // This test is about SPEC 1's goal attempt: RRT without OMPL's goal bias, which
+            // could draw the goal itself (tests/tests/goal_planners.rs covers that).
+            t.goal_bias = Some(0.0);
+            t.range = Some(f32::INFINITY);
+        });
         let req = PlanRequest { start: Some(Point::new(1.5, 1.5)), ..req };
         let report = planning::run(&lattice, &req, &mut Rng::seed_from_u64(2)).unwrap();
         assert!(report.is_complete(), "{algo:?}: {:?}", report.status);
