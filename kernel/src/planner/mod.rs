@@ -206,6 +206,8 @@ pub enum PlanError {
     GoalBiasInvalid,
     /// A range that is NaN or not above 0 (SPEC 6).
     RangeInvalid,
+    /// Goal bias or range asked of a kernel built without the feature `steering`.
+    SteeringNotBuilt,
     /// A rule's parameters (`r`, `L`, `D`) are outside its equation's domain.
     Theory(TheoryError),
     /// The oracle could not answer.
@@ -260,6 +262,9 @@ impl fmt::Display for PlanError {
             }
             PlanError::GoalBiasInvalid => f.write_str("the goal bias must lie in [0, 1]"),
             PlanError::RangeInvalid => f.write_str("the range must be above 0"),
+            PlanError::SteeringNotBuilt => {
+                f.write_str("goal bias and range need the kernel feature `steering`")
+            }
             PlanError::DeviationInvalid => {
                 f.write_str("the waypoint deviation must be non-negative and finite")
             }

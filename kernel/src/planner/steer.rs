@@ -39,7 +39,12 @@ impl Steering {
 
     /// A bias outside `[0, 1]` is [`PlanError::GoalBiasInvalid`]; a range that is NaN or not
     /// above 0 is [`PlanError::RangeInvalid`].
+    /// Without the kernel feature `steering` (the firmware builds leave it out to keep the
+    /// M0's flash budget), anything but [`Steering::NONE`] is [`PlanError::SteeringNotBuilt`].
     pub fn check(self) -> Result<(), PlanError> {
+        if cfg!(not(feature = "steering")) && self != Steering::NONE {
+            return Err(PlanError::SteeringNotBuilt);
+        }
         if !(0.0..=1.0).contains(&self.goal_bias) {
             return Err(PlanError::GoalBiasInvalid);
         }
@@ -88,15 +93,24 @@ impl Steering {
         height: u32,
         rng: &mut Rng,
     ) -> Result<(Point, u16), PlanError> {
+        #[cfg(not(feature = "steering"))]
+        {
+            let _ = goal;
+            candidate(tree, metric, sampling, width, height, rng)
+        }
+        #[cfg(feature = "steering")]
         let (r, parent) = match goal {
             Some(g) if self.goal_bias > 0.0 && rng.chance(self.goal_bias) => (g, tree.nearest(g, metric)),
             _ => candidate(tree, metric, sampling, width, height, rng)?,
         };
-        if self.range == f32::INFINITY {
-            return Ok((r, parent));
+        #[cfg(feature = "steering")]
+        {
+            if self.range == f32::INFINITY {
+                return Ok((r, parent));
+            }
+            let from = tree.node(parent)?;
+            Ok((self.steer(from, r, width, height), parent))
         }
-        let from = tree.node(parent)?;
-        Ok((self.steer(from, r, width, height), parent))
     }
 }
 
@@ -112,6 +126,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg(feature = "steering")]
     fn steer_stops_at_range_and_checks_its_inputs() {
         let s = Steering { goal_bias: 0.0, range: 2.0 };
         let p = s.steer(Point::new(1.0, 1.0), Point::new(9.0, 1.0), 10, 10);
