@@ -405,7 +405,8 @@ pub struct PlanReport {
     /// every leg `reach(x_i, x_i+1)`; empty when a goal was given and not reached).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path: Option<Vec<[f32; 2]>>,
-    /// The sum of the path legs' curve lengths (SPEC 6; straight legs for q-FPS).
+    /// The sum of the path legs' curve lengths (SPEC 6; the tree planners only, absent for
+    /// q-FPS and when the closed loop has no curve length).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path_length: Option<f64>,
     /// The path after simplification, when it ran.

@@ -43,6 +43,8 @@ pub struct StarTree<'a> {
     first_child: &'a mut [u16],
     next_sibling: &'a mut [u16],
     len: usize,
+    /// The shortest slice's length, checked at construction.
+    cap: usize,
 }
 
 /// The slices a [`StarTree`] of capacity `M` borrows: `M` points, then `M` of each of the
@@ -88,16 +90,11 @@ impl<'a> StarTree<'a> {
             first_child: b.first_child,
             next_sibling: b.next_sibling,
             len: 0,
+            cap,
         };
         t.set(0, root, 0, 0.0, 0.0)?;
         t.len = 1;
         Ok(t)
-    }
-
-    fn cap(&self) -> usize {
-        [self.nodes.len(), self.parents.len(), self.cost.len(), self.inc.len(), self.first_child.len()]
-            .into_iter()
-            .fold(self.next_sibling.len(), usize::min)
     }
 
     fn set(&mut self, i: usize, p: Point, parent: u16, cost: f32, inc: f32) -> Result<(), TreeError> {
@@ -141,7 +138,7 @@ impl<'a> StarTree<'a> {
 
     /// Most nodes it can hold.
     pub fn capacity(&self) -> usize {
-        self.cap().min(usize::from(NONE))
+        self.cap
     }
 
     fn node(&self, i: u16) -> Result<Point, TreeError> {
