@@ -83,6 +83,7 @@ impl Steering {
     /// its nearest node: `(candidate, parent)`. With [`Steering::NONE`] this is exactly
     /// [`candidate`], draw for draw.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn candidate<T: TreeStore + ?Sized>(
         self,
         tree: &T,
