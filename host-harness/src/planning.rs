@@ -418,6 +418,10 @@ pub struct PlanReport {
     /// Oracle calls the simplification spent (included in `oracle_calls`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simplify_oracle_calls: Option<u64>,
+    /// Wall time the simplification took, in seconds (not serialised: outputs depend on the
+    /// inputs and seed alone).
+    #[serde(skip)]
+    pub simplify_seconds: f64,
     /// The goal tree of a bidirectional planner (`goal_nodes[0]` = the goal).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_nodes: Option<Vec<[f32; 2]>>,
@@ -565,6 +569,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         simplified_path: None,
         simplified_path_length: None,
         simplify_oracle_calls: None,
+        simplify_seconds: 0.0,
         goal_nodes: None,
         goal_parents: None,
         goal_bias: None,
@@ -873,7 +878,9 @@ fn plan_tree(
             let len = buf.len();
             buf.resize(len * 2 + 4, Point::default());
             let left = req.budget.oracle_calls.saturating_sub(stats.oracle_calls);
+            let started = std::time::Instant::now();
             let (n, st) = simplify::simplify(oracle, &mut buf, len, left, rng)?;
+            report.simplify_seconds = started.elapsed().as_secs_f64();
             stats.oracle_calls += st.oracle_calls;
             report.simplify_oracle_calls = Some(st.oracle_calls);
             let out: Vec<[f32; 2]> = buf[..n].iter().map(|&p| pt(p)).collect();

@@ -27,3 +27,32 @@ pub fn median(mut v: Vec<f64>) -> f64 {
         0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
+
+/// The `p`-quantile of sorted values by linear interpolation between order statistics
+/// (Hyndman and Fan's type 7, R's and numpy's default); `None` when empty.
+pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
+    let last = sorted.len().checked_sub(1)?;
+    let h = p.clamp(0.0, 1.0) * last as f64;
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    let (a, b) = (sorted[lo.min(last)], sorted[hi.min(last)]);
+    Some(a + (h - lo as f64) * (b - a))
+}
+
+/// First quartile, median and third quartile ([`quantile_sorted`]); `None` when empty.
+pub fn quartiles(mut v: Vec<f64>) -> Option<(f64, f64, f64)> {
+    v.sort_by(f64::total_cmp);
+    Some((quantile_sorted(&v, 0.25)?, quantile_sorted(&v, 0.5)?, quantile_sorted(&v, 0.75)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quartiles_interpolate_as_numpy_does() {
+        // numpy.percentile([1, 2, 3, 4], [25, 50, 75]) = [1.75, 2.5, 3.25].
+        assert_eq!(quartiles(vec![4.0, 1.0, 3.0, 2.0]), Some((1.75, 2.5, 3.25)));
+        assert_eq!(quartiles(vec![7.0]), Some((7.0, 7.0, 7.0)));
+        assert_eq!(quartiles(vec![]), None);
+    }
+}

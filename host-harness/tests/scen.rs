@@ -97,12 +97,13 @@ fn scen_writes_every_output_and_does_not_depend_on_threads() {
 #[test]
 fn shards_merge_into_the_whole_run_byte_for_byte() {
     let whole = tmp("whole");
-    assert_eq!(run(&whole, &["--algo", "rrt,qrrt"]).0, 0);
+    // Two runs per problem: the merge keys each run by problem, planner and run.
+    assert_eq!(run(&whole, &["--algo", "rrt,qrrt", "--runs", "2"]).0, 0);
     let mut dirs = Vec::new();
     for k in [3, 1, 2] {
         let dir = tmp(&format!("shard{k}"));
         let shard = format!("{k}/3");
-        let (code, out, err) = run(&dir, &["--algo", "rrt,qrrt", "--shard", &shard]);
+        let (code, out, err) = run(&dir, &["--algo", "rrt,qrrt", "--runs", "2", "--shard", &shard]);
         assert_eq!(code, 0, "{err}");
         assert!(out.contains("10 of 30 problems"), "{out}");
         dirs.push(dir.to_str().unwrap().to_string());
@@ -117,7 +118,7 @@ fn shards_merge_into_the_whole_run_byte_for_byte() {
         let (x, y) = (std::fs::read(whole.join(f)).unwrap(), std::fs::read(merged.join(f)).unwrap());
         assert!(x == y, "{f} differs between the whole run and the merged shards");
     }
-    assert_eq!(results_csv(&whole).lines().count(), 61);
+    assert_eq!(results_csv(&whole).lines().count(), 121, "30 problems x 2 planners x 2 runs and a header");
     // Shards of two different runs do not merge.
     let other = tmp("other");
     assert_eq!(run(&other, &["--algo", "rrt,qrrt", "--shard", "1/3", "--seed", "9"]).0, 0);
@@ -163,9 +164,12 @@ fn scen_errors_are_one_line() {
     }
 }
 
-/// The log the project writes goes through OMPL's own `ompl_benchmark_statistics` (the
-/// `ompl` wheel from PyPI, in a virtual environment `tools/python-venv` makes) into the SQLite
-/// database Planner Arena opens; the runs read back match results.json.
+/// The logs the project writes (one experiment per problem, `--runs 2`) and a log OMPL itself
+/// writes (`ompl_own_log.py`, OMPL's `Benchmark`) go through OMPL's own
+/// `ompl_benchmark_statistics` (the `ompl` wheel from PyPI, in a virtual environment
+/// `tools/python-venv` makes) into one SQLite database: the views Planner Arena reads have a
+/// time for every planner, both logs carry OMPL's status labels, and the runs read back match
+/// results.json.
 #[test]
 fn ompl_benchmark_statistics_reads_the_log() {
     let venv = root().join("target/venv/ompl");
@@ -185,15 +189,22 @@ fn ompl_benchmark_statistics_reads_the_log() {
         }
     };
     let dir = tmp("ompl");
-    let log = dir.join("qrrt.log");
-    let (code, out, err) = run(&dir, &["--ompl-log", log.to_str().unwrap()]);
+    let logs = dir.join("ompl");
+    let (code, out, err) = run(&dir, &["--runs", "2", "--ompl-log", logs.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("wrote OMPL benchmark log"), "{out}");
+    assert!(out.contains("wrote 30 OMPL benchmark logs"), "{out}");
+    let own = dir.join("ompl-own.log");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ompl_own_log.py");
+    let o = Command::new(&python).arg(&script).arg(&own).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let db = dir.join("benchmark.db");
     let _ = std::fs::remove_file(&db);
-    let script = Path::new(&python).with_file_name("ompl_benchmark_statistics");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&logs).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    files.push(own);
+    let stats = Path::new(&python).with_file_name("ompl_benchmark_statistics");
     let st =
-        Command::new(&script).arg("-d").arg(&db).arg(&log).output().expect("run ompl_benchmark_statistics");
+        Command::new(&stats).arg("-d").arg(&db).args(&files).output().expect("run ompl_benchmark_statistics");
     assert!(
         st.status.success(),
         "{}{}",
@@ -202,29 +213,57 @@ fn ompl_benchmark_statistics_reads_the_log() {
     );
     let query = "import sqlite3, json, sys\n\
         c = sqlite3.connect(sys.argv[1])\n\
-        e = c.execute('select name, runcount, max_nodes, goal_radius from experiments').fetchall()\n\
-        r = c.execute('select p.name, count(*), sum(r.solved), sum(r.oracle_calls), sum(r.nodes), \
-        sum(r.status = 0) from runs r join plannerConfigs p on p.id = r.plannerid group by p.name order by p.name').fetchall()\n\
-        best = c.execute('select count(*) from bestPlannerConfigs').fetchone()[0]\n\
-        print(json.dumps({'experiments': e, 'runs': r, 'best': best}))\n";
+        q = lambda s: c.execute(s).fetchall()\n\
+        print(json.dumps({\n\
+          'experiments': q(\"select name, runcount, max_nodes, datetime(date) is not null, version from experiments order by id\"),\n\
+          'best': q('select count(*), count(avg_total_time) from bestPlannerConfigs'),\n\
+          'per_experiment': q('select count(*), count(avg_total_time) from bestPlannerConfigsPerExperiment'),\n\
+          'labels': q(\"select p.name, e.description, count(*) from runs r join plannerConfigs p on p.id = r.plannerid \\\n\
+              join enums e on e.name = 'status' and e.value = r.status group by 1, 2 order by 1, 2\"),\n\
+          'runs': q('select p.name, count(*), sum(r.solved), sum(r.oracle_calls), sum(r.graph_states), \\\n\
+              sum(r.qrrt_status = \\'complete\\') from runs r join plannerConfigs p on p.id = r.plannerid \\\n\
+              where r.oracle_calls is not null group by p.name order by p.name'),\n\
+        }))\n";
     let q = Command::new(&python).arg("-c").arg(query).arg(&db).output().unwrap();
     assert!(q.status.success(), "{}", String::from_utf8_lossy(&q.stderr));
     let got: serde_json::Value = serde_json::from_slice(&q.stdout).unwrap();
-    assert_eq!(got["experiments"][0][0], "qrrt-scen-gen-72-r55-s7");
-    assert_eq!(got["experiments"][0][1], 30);
-    assert_eq!(got["experiments"][0][2], 1024);
-    assert_eq!(got["best"], 2);
+    let experiments = got["experiments"].as_array().unwrap();
+    assert_eq!(experiments.len(), 31, "30 problems and OMPL's own experiment");
+    for e in &experiments[..30] {
+        assert!(e[0].as_str().unwrap().starts_with("gen-72-r55-s7-"), "{e}");
+        assert_eq!((e[1].as_u64(), e[2].as_u64(), e[3].as_u64()), (Some(2), Some(1024), Some(1)), "{e}");
+    }
+    assert_eq!(experiments[30][0], "ompl-own-log");
+    assert_eq!(experiments[30][3], 1, "SQLite parses OMPL's date too");
+    // Every planner, and every planner in every experiment, has a time.
+    assert_eq!(got["best"][0][0], got["best"][0][1], "{}", got["best"]);
+    assert_eq!(got["best"][0][0], 4, "rrt, qrrt_adaptive, geometric_RRT, geometric_RRTConnect");
+    assert_eq!(got["per_experiment"][0][0], got["per_experiment"][0][1], "{}", got["per_experiment"]);
+    // OMPL's labels, from both logs: qrrt's runs are exact solutions or timeouts.
+    let labels: Vec<(String, String)> = got["labels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| (l[0].as_str().unwrap().to_string(), l[1].as_str().unwrap().to_string()))
+        .collect();
+    assert!(labels.iter().any(|(p, l)| p.starts_with("geometric_") && l == "Exact solution"), "{labels:?}");
+    for (p, l) in labels.iter().filter(|(p, _)| !p.starts_with("geometric_")) {
+        assert!(l == "Exact solution" || l == "Timeout", "{p}: {l}");
+    }
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
-    for row in got["runs"].as_array().unwrap() {
+    let rows = got["runs"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    for row in rows {
         let name = row[0].as_str().unwrap();
         let mine: Vec<&serde_json::Value> =
             results.as_array().unwrap().iter().filter(|r| r["planner"] == name).collect();
         let sum = |k: &str| mine.iter().map(|r| r[k].as_u64().unwrap()).sum::<u64>();
         assert_eq!(row[1].as_u64().unwrap(), mine.len() as u64, "{name} runs");
+        assert_eq!(mine.len(), 60, "{name}: 30 problems x 2 runs");
         assert_eq!(row[2].as_u64().unwrap(), mine.iter().filter(|r| r["solved"] == true).count() as u64);
         assert_eq!(row[3].as_u64().unwrap(), sum("oracle_calls"), "{name} oracle calls");
-        assert_eq!(row[4].as_u64().unwrap(), sum("nodes"), "{name} nodes");
+        assert_eq!(row[4].as_u64().unwrap(), sum("nodes"), "{name} graph states");
         assert_eq!(
             row[5].as_u64().unwrap(),
             mine.iter().filter(|r| r["status"] == "complete").count() as u64

@@ -118,6 +118,7 @@ fn scenario_run_golden() {
         range: Some(f32::INFINITY),
         simplify: false,
         time_limit: None,
+        runs: 1,
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));
@@ -147,6 +148,7 @@ fn scenario_run_goal_planners_golden() {
         range: None,
         simplify: true,
         time_limit: None,
+        runs: 1,
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));

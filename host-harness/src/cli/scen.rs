@@ -4,8 +4,9 @@
 use super::plan::RuleArg;
 use super::{emit, emitln, to_json, write_file};
 use clap::Args;
+use qrrt_harness::io::ompl::{self, LogHeader};
 use qrrt_harness::io::shard::ScenManifest;
-use qrrt_harness::jobs::scen::{self, LogHeader, ScenConfig, ScenResult};
+use qrrt_harness::jobs::scen::{self, ScenConfig, ScenResult};
 use qrrt_harness::planning::Algo;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -67,7 +68,12 @@ pub struct ScenArgs {
     /// Wall-clock limit of each run's planning, in seconds (rrt, rrt-connect, rrt-star).
     #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
     time_limit: Option<f32>,
-    /// Also write OMPL's benchmark log here (for ompl_benchmark_statistics and Planner Arena).
+    /// Runs per problem and planner, each with its own seed derived from --seed, the planner,
+    /// the problem and the run.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    runs: u64,
+    /// Also write OMPL's benchmark logs into this folder, one experiment per problem
+    /// (`<scenario stem>-<index>.log`, for ompl_benchmark_statistics and Planner Arena).
     #[arg(long)]
     ompl_log: Option<PathBuf>,
 }
@@ -98,6 +104,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         range: a.range,
         simplify: !a.no_simplify,
         time_limit: a.time_limit.map(f64::from),
+        runs: a.runs as usize,
     };
     let mine = scen::shard(&problems, cfg.shard);
     if mine.is_empty() {
@@ -112,7 +119,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let pool = super::args::pool(a.jobs)?;
     let started = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
-    let total = (mine.len() * cfg.algos.len()) as u64;
+    let total = (mine.len() * cfg.algos.len() * cfg.runs) as u64;
     let bar = super::args::progress(total, "scenario runs");
     let t = Instant::now();
     let results = pool.install(|| scen::run(&cfg, &mine, &lattices, &|| bar.inc(1)));
@@ -135,6 +142,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         range: cfg.range,
         simplify: cfg.simplify,
         time_limit: cfg.time_limit,
+        runs: cfg.runs,
     };
     emitln(&format!(
         "{} ({secs:.1} s on {} threads)",
@@ -142,7 +150,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         pool.current_num_threads()
     ))?;
     let infeasible = write_outputs(&out, &manifest, &results)?;
-    if let Some(log) = &a.ompl_log {
+    if let Some(dir) = &a.ompl_log {
         let host = std::fs::read_to_string("/etc/hostname")
             .ok()
             .map(|h| h.trim().to_string())
@@ -150,14 +158,23 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
             .or_else(|| std::env::var("HOSTNAME").ok())
             .unwrap_or_else(|| "UNKNOWN".into());
         let h = LogHeader {
-            name: format!("qrrt-scen-{stem}"),
             host,
-            date: scen::utc_date(started),
-            total_time: secs,
+            started,
             scen: a.file.display().to_string(),
+            stem: stem.clone(),
+            threads: pool.current_num_threads(),
         };
-        write_file(log, scen::ompl_log(&cfg, &results, &h).as_bytes())?;
-        emitln(&format!("wrote OMPL benchmark log {}", log.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("--ompl-log {}: cannot create it: {e}", dir.display()))?;
+        let logs = ompl::problem_logs(&cfg, &results, &h);
+        for (name, text) in &logs {
+            write_file(&dir.join(name), text.as_bytes())?;
+        }
+        emitln(&format!(
+            "wrote {} OMPL benchmark logs (one experiment per problem) in {}",
+            logs.len(),
+            dir.display()
+        ))?;
     }
     if infeasible > 0 {
         return Err(format!("{infeasible} tree edges failed the f64 reference: a bug, please report it"));

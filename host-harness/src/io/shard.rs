@@ -224,6 +224,13 @@ pub struct ScenManifest {
     /// Time limit per run, in seconds.
     #[serde(default)]
     pub time_limit: Option<f64>,
+    /// Runs per problem and planner.
+    #[serde(default = "one")]
+    pub runs: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 /// Read a `qrrt scen` shard's folder: its name, `run.json`, and `results.json` with the times
@@ -261,7 +268,7 @@ pub fn merge_scen(
                     r.problem.index
                 ));
             }
-            keyed.push(((r.problem.index, planner), r));
+            keyed.push(((r.problem.index, planner, r.run), r));
         }
     }
     keyed.sort_by_key(|(key, _)| *key);

@@ -12,7 +12,7 @@ use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use crate::jobs::experiment::case_seed;
 use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule, TreeRequest};
 use crate::reference::{closed_loop_f64, curve_length};
-use crate::stats::mean_se;
+use crate::stats::{mean_se, quartiles};
 use plotters::prelude::*;
 use qrrt_kernel::grid::scen::{scenarios, Scenario};
 use qrrt_kernel::grid::Grid;
@@ -52,6 +52,8 @@ pub struct ScenConfig {
     pub simplify: bool,
     /// Wall-clock limit of each run's planning, in seconds.
     pub time_limit: Option<f64>,
+    /// Runs per problem and planner, each with its own derived seed.
+    pub runs: usize,
 }
 
 impl ScenConfig {
@@ -188,6 +190,9 @@ pub struct ScenResult {
     pub problem: Problem,
     /// Planner name ([`ScenConfig::planner_name`]).
     pub planner: String,
+    /// Which of the problem's runs this is (0-based; `--runs`).
+    #[serde(default)]
+    pub run: usize,
     /// The run's seed.
     pub seed: u64,
     /// Whether the tree holds the exact goal, joined by the oracle.
@@ -199,7 +204,7 @@ pub struct ScenResult {
     pub oracle_calls: u64,
     /// Classical evaluations for phase masks.
     pub oracle_evaluations: u64,
-    /// Tree nodes (path waypoints for q-FPS).
+    /// Tree nodes, both trees for RRT-Connect (path waypoints for q-FPS).
     pub nodes: usize,
     /// Goal attempts (one oracle call each).
     pub goal_attempts: u64,
@@ -219,12 +224,27 @@ pub struct ScenResult {
     /// The path's waypoints, start to goal (the simplified path when simplification ran).
     #[serde(default)]
     pub path: Vec<[f32; 2]>,
+    /// Legs of the raw path (solved runs).
+    #[serde(default)]
+    pub path_segments: Option<usize>,
+    /// Legs of the simplified path (solved runs, with simplification on).
+    #[serde(default)]
+    pub simplified_segments: Option<usize>,
+    /// Goal bias in use (classical planners).
+    #[serde(default)]
+    pub goal_bias: Option<f32>,
+    /// Range in use (classical planners).
+    #[serde(default)]
+    pub range: Option<f32>,
     /// Edges the exact reference rejects (always 0 with the perfect oracle).
     pub infeasible_edges: u64,
     /// Planning time in seconds (the only field that differs between runs of the same seed;
     /// not serialised).
     #[serde(skip)]
     pub time_s: f64,
+    /// The part of `time_s` the simplification took (not serialised).
+    #[serde(skip)]
+    pub simplify_time_s: f64,
 }
 
 /// The problems of this shard.
@@ -232,22 +252,31 @@ pub fn shard(problems: &[Problem], (k, n): (usize, usize)) -> Vec<Problem> {
     problems.iter().filter(|p| n > 0 && p.index % n == k.saturating_sub(1)).cloned().collect()
 }
 
-/// Run every planner on every problem, in parallel (rayon's current pool); `tick` is called
-/// once per finished run. Results are in (problem, planner) order whatever the thread count.
+/// The seed of run `run` of planner `ai` on problem `index`: with one run per problem, the
+/// seed of every run before `--runs` existed.
+pub fn run_seed(cfg: &ScenConfig, ai: usize, index: usize, run: usize) -> u64 {
+    case_seed(cfg.seed, ai, index * cfg.runs.max(1) + run)
+}
+
+/// Run every planner on every problem, `cfg.runs` times each, in parallel (rayon's current
+/// pool); `tick` is called once per finished run. Results are in (problem, planner, run)
+/// order whatever the thread count.
 pub fn run(
     cfg: &ScenConfig,
     problems: &[Problem],
     lattices: &BTreeMap<String, HostLattice>,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<ScenResult>, String> {
-    let jobs: Vec<(usize, usize)> =
-        (0..problems.len()).flat_map(|p| (0..cfg.algos.len()).map(move |a| (p, a))).collect();
+    let runs = cfg.runs.max(1);
+    let jobs: Vec<(usize, usize, usize)> = (0..problems.len())
+        .flat_map(|p| (0..cfg.algos.len()).flat_map(move |a| (0..runs).map(move |k| (p, a, k))))
+        .collect();
     let closed_loop = closed_loop_f64(&qrrt_kernel::oracle::LtiSystem::PAPER);
     jobs.par_iter()
-        .map(|&(pi, ai)| {
+        .map(|&(pi, ai, run)| {
             let (p, algo) = (&problems[pi], cfg.algos[ai]);
             let lattice = lattices.get(&p.map).ok_or_else(|| format!("map {} not loaded", p.map))?;
-            let seed = case_seed(cfg.seed, ai, p.index);
+            let seed = run_seed(cfg, ai, p.index, run);
             let req = cfg.request(algo, p, seed);
             let mut rng = Rng::seed_from_u64(seed);
             let t = Instant::now();
@@ -279,12 +308,13 @@ pub fn run(
             Ok(ScenResult {
                 problem: p.clone(),
                 planner: cfg.planner_name(algo),
+                run,
                 seed,
                 solved,
                 status: report.status,
                 oracle_calls: report.oracle_calls,
                 oracle_evaluations: report.oracle_evaluations,
-                nodes: report.nodes.len(),
+                nodes: report.nodes.len() + report.goal_nodes.as_ref().map_or(0, Vec::len),
                 goal_attempts: report.goal_attempts,
                 path_length,
                 length_ratio: ratio(path_length),
@@ -292,8 +322,13 @@ pub fn run(
                 simplified_ratio: ratio(simplified_length),
                 simplify_oracle_calls: report.simplify_oracle_calls.unwrap_or(0),
                 path: simplified.or(report.path.as_ref().filter(|_| solved)).cloned().unwrap_or_default(),
+                path_segments: report.path.as_ref().filter(|_| solved).map(|p| p.len().saturating_sub(1)),
+                simplified_segments: simplified.map(|p| p.len().saturating_sub(1)),
+                goal_bias: report.goal_bias,
+                range: report.range,
                 infeasible_edges: report.infeasible_edges,
                 time_s,
+                simplify_time_s: report.simplify_seconds,
             })
         })
         .collect()
@@ -320,6 +355,10 @@ pub struct BucketRow {
     pub mean_oracle_calls_solved: f64,
     /// Mean path length over optimal (solved runs).
     pub mean_length_ratio: f64,
+    /// Quartiles of the oracle calls over all runs: first, median, third.
+    pub quartile_oracle_calls: Option<(f64, f64, f64)>,
+    /// Median simplified length over optimal (solved runs with simplification).
+    pub median_simplified_ratio: Option<f64>,
     /// Mean planning time in seconds.
     pub mean_time_s: f64,
 }
@@ -351,6 +390,11 @@ pub fn summarize(results: &[ScenResult], width: u32) -> Vec<BucketRow> {
                 se_oracle_calls: se,
                 mean_oracle_calls_solved: mean_of(solved.iter().map(|r| r.oracle_calls as f64).collect()),
                 mean_length_ratio: mean_of(solved.iter().filter_map(|r| r.length_ratio).collect()),
+                quartile_oracle_calls: quartiles(calls.clone()),
+                median_simplified_ratio: quartiles(
+                    solved.iter().filter_map(|r| r.simplified_ratio).collect(),
+                )
+                .map(|q| q.1),
                 mean_time_s: mean_of(rs.iter().map(|r| r.time_s).collect()),
             }
         })
@@ -362,33 +406,40 @@ pub fn summarize(results: &[ScenResult], width: u32) -> Vec<BucketRow> {
 /// so that it depends on the inputs and seed alone).
 pub fn table(rows: &[BucketRow], with_time: bool) -> String {
     let mut out = format!(
-        "{:<18} {:>6} {:>5} {:>8} {:>20} {:>14} {:>11}{}\n",
+        "{:<18} {:>6} {:>5} {:>8} {:>20} {:>24} {:>14} {:>11} {:>11}{}\n",
         "planner",
         "bucket",
         "runs",
         "solved",
         "oracle calls (SE)",
+        "median calls (q1-q3)",
         "calls, solved",
         "len/optimal",
+        "simplified",
         if with_time { format!(" {:>9}", "time ms") } else { String::new() }
     );
+    // An undefined statistic (no solved run, one run) prints as "-", never as NaN.
+    let num = |v: f64, digits: usize| if v.is_finite() { format!("{v:.digits$}") } else { "-".into() };
     for r in rows {
         let bucket = match (r.bucket, r.bucket_end) {
             (u32::MAX, _) => "all".to_string(),
             (a, b) if a == b => a.to_string(),
             (a, b) => format!("{a}-{b}"),
         };
-        let se = if r.se_oracle_calls.is_finite() { format!("{:.0}", r.se_oracle_calls) } else { "-".into() };
+        let quartiles =
+            r.quartile_oracle_calls.map_or("-".into(), |(a, m, b)| format!("{m:.0} ({a:.0}-{b:.0})"));
         out += &format!(
-            "{:<18} {:>6} {:>5} {:>7.1}% {:>11.0} ({:>6}) {:>14.0} {:>11.3}{}\n",
+            "{:<18} {:>6} {:>5} {:>7.1}% {:>11} ({:>6}) {:>24} {:>14} {:>11} {:>11}{}\n",
             r.planner,
             bucket,
             r.runs,
             100.0 * r.solved as f64 / r.runs.max(1) as f64,
-            r.mean_oracle_calls,
-            se,
-            r.mean_oracle_calls_solved,
-            r.mean_length_ratio,
+            num(r.mean_oracle_calls, 0),
+            num(r.se_oracle_calls, 0),
+            quartiles,
+            num(r.mean_oracle_calls_solved, 0),
+            num(r.mean_length_ratio, 3),
+            r.median_simplified_ratio.map_or("-".into(), |v| num(v, 3)),
             if with_time { format!(" {:>9.1}", r.mean_time_s * 1e3) } else { String::new() }
         );
     }
@@ -400,13 +451,13 @@ pub fn csv(results: &[ScenResult]) -> String {
     let mut out = String::from(
         "index,line,bucket,map,start_x,start_y,goal_x,goal_y,optimal,planner,seed,solved,status,oracle_calls,\
          oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges,simplified_length,\
-         simplified_ratio,simplify_oracle_calls\n",
+         simplified_ratio,simplify_oracle_calls,run\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for r in results {
         let p = &r.problem;
         out += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.index,
             p.line,
             p.bucket,
@@ -429,7 +480,8 @@ pub fn csv(results: &[ScenResult]) -> String {
             r.infeasible_edges,
             opt(r.simplified_length),
             opt(r.simplified_ratio),
-            r.simplify_oracle_calls
+            r.simplify_oracle_calls,
+            r.run
         );
     }
     out
@@ -501,147 +553,4 @@ where
         draw_series(chart, &line, name, color, 3)?;
     }
     draw_legend(chart, legend)
-}
-
-/// The experiment-level facts of an OMPL log.
-#[derive(Debug, Clone)]
-pub struct LogHeader {
-    /// Experiment name (one token: OMPL's parser keeps only the last word).
-    pub name: String,
-    /// Host name.
-    pub host: String,
-    /// Start of the run, as text.
-    pub date: String,
-    /// Seconds the whole run took.
-    pub total_time: f64,
-    /// The scenario file.
-    pub scen: String,
-}
-
-/// OMPL's benchmark log (the text format of `Benchmark::saveResultsToStream`, as
-/// `ompl_benchmark_statistics` reads it): the header, one enum (`status`), and per planner
-/// its common settings, the per-run properties and one line per run (values separated by
-/// `"; "`, with a trailing separator). Planner Arena reads the database the script makes.
-pub fn ompl_log(cfg: &ScenConfig, results: &[ScenResult], h: &LogHeader) -> String {
-    const STATUSES: [Status; 3] = [Status::Complete, Status::TreeFull, Status::BudgetExhausted];
-    let token = |s: &str| s.split_whitespace().collect::<Vec<_>>().join("_");
-    let mut out = String::new();
-    out += &format!("qrrt version {}\n", env!("CARGO_PKG_VERSION"));
-    out += &format!("Experiment {}\n", token(&h.name));
-    out += "5 experiment properties\n";
-    out += &format!("scenario_file TEXT = {}\n", token(&h.scen));
-    out += &format!("max_nodes INTEGER = {}\n", cfg.max_nodes);
-    out += &format!("max_oracle_calls INTEGER = {}\n", cfg.max_oracle_calls);
-    out += &format!("goal_radius REAL = {}\n", cfg.goal_radius);
-    out += &format!("shard TEXT = {}/{}\n", cfg.shard.0, cfg.shard.1);
-    out += &format!("Running on {}\n", token(&h.host));
-    out += &format!("Starting at {}\n", h.date);
-    out += "<<<|\n";
-    out += "qrrt scen: Moving AI scenarios, the LTI reachability oracle of the paper (SPEC 2).\n";
-    out += "A run is solved when the tree holds the exact goal point, joined by the oracle.\n";
-    out += "Limits are tree nodes and oracle calls, not time or memory (hence 0 below).\n";
-    out += "|>>>\n";
-    out += "<<<|\n";
-    out += &format!("{} threads\n", rayon::current_num_threads());
-    out += "|>>>\n";
-    out += &format!("{} is the random seed\n", cfg.seed);
-    out += "0 seconds per run\n";
-    out += "0 MB per run\n";
-    let runs = results
-        .iter()
-        .filter(|r| cfg.algos.first().is_some_and(|&a| r.planner == cfg.planner_name(a)))
-        .count();
-    out += &format!("{runs} runs per planner\n");
-    out += &format!("{} seconds spent to collect the data\n", h.total_time);
-    out += "1 enum type\n";
-    out += "status";
-    for s in STATUSES {
-        out += "|";
-        out += s.as_str();
-    }
-    out += "\n";
-    out += &format!("{} planners\n", cfg.algos.len());
-    for &algo in &cfg.algos {
-        let name = cfg.planner_name(algo);
-        out += &format!("{name}\n");
-        let common: Vec<String> = match algo {
-            Algo::Rrt | Algo::RrtConnect | Algo::RrtStar => vec![],
-            Algo::Qrrt => {
-                vec![format!("qubits INTEGER = {}", cfg.qubits), format!("rule TEXT = {}", cfg.rule.name())]
-            }
-            Algo::Qfps => vec![format!("qubits INTEGER = {}", cfg.qubits)],
-        };
-        out += &format!("{} common properties\n", common.len());
-        for c in &common {
-            out += c;
-            out += "\n";
-        }
-        let props = [
-            "time REAL",
-            "solved BOOLEAN",
-            "oracle_calls INTEGER",
-            "oracle_evaluations INTEGER",
-            "nodes INTEGER",
-            "path_length REAL",
-            "status ENUM",
-            "bucket INTEGER",
-            "optimal_length REAL",
-            "length_ratio REAL",
-            "goal_attempts INTEGER",
-        ];
-        out += &format!("{} properties for each run\n", props.len());
-        for p in props {
-            out += p;
-            out += "\n";
-        }
-        let mine: Vec<&ScenResult> = results.iter().filter(|r| r.planner == name).collect();
-        out += &format!("{} runs\n", mine.len());
-        for r in mine {
-            let status = STATUSES.iter().position(|&s| s == r.status).unwrap_or(0);
-            let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
-            out += &format!(
-                "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; {}; \n",
-                r.time_s,
-                u8::from(r.solved),
-                r.oracle_calls,
-                r.oracle_evaluations,
-                r.nodes,
-                opt(r.path_length),
-                status,
-                r.problem.bucket,
-                r.problem.optimal,
-                opt(r.length_ratio),
-                r.goal_attempts
-            );
-        }
-        out += ".\n";
-    }
-    out
-}
-
-/// `YYYY-MM-DD HH:MM:SS UTC` of a Unix time in seconds (civil-from-days, proleptic Gregorian).
-pub fn utc_date(unix: u64) -> String {
-    let (days, secs) = ((unix / 86_400) as i64, unix % 86_400);
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC", secs / 3600, secs / 60 % 60, secs % 60)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn dates() {
-        assert_eq!(utc_date(0), "1970-01-01 00:00:00 UTC");
-        assert_eq!(utc_date(951_782_400), "2000-02-29 00:00:00 UTC");
-        assert_eq!(utc_date(1_797_278_027), "2026-12-14 19:53:47 UTC");
-    }
 }
