@@ -137,7 +137,7 @@ pub mod prelude {
     pub use crate::planner::rrt::{self, RrtConfig};
     pub use crate::planner::rules::{Environment, IterationRule, Strategy};
     pub use crate::planner::{
-        Budget, Goal, LentTree, Metric, PlanError, PlanStats, Sampling, Status, Tree, TreeStore,
+        Budget, Goal, LentTree, Metric, PlanError, PlanStats, Sampling, Status, Steering, Tree, TreeStore,
     };
     pub use crate::quantum::words_for;
     pub use crate::{Error, Point, Rng};

@@ -9,6 +9,8 @@
 //! branches, which the firmware's panic-never link forbids).
 #![no_std]
 
+pub mod goal;
+
 use qrrt_kernel::grid::sample::{clamp_half_open, point_in_cell, uniform_point};
 use qrrt_kernel::prelude::*;
 use qrrt_kernel::quantum::{counting, Amp, MarkedSet, QaaError, StateVector};

@@ -17,6 +17,20 @@ pub struct DigestArgs {
     /// Which board's workload profile.
     #[arg(long, value_enum)]
     board: BoardArg,
+    /// m4f: also SPEC 6's goal workloads (rrt, connect, star), as the firmware's goal-*
+    /// variants run them after the board's own.
+    #[arg(long, value_delimiter = ',')]
+    goal: Vec<GoalArg>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum GoalArg {
+    /// RRT with OMPL's goal bias and range.
+    Rrt,
+    /// RRT-Connect.
+    Connect,
+    /// RRT*.
+    Star,
 }
 
 /// The digest's bytes, collected in memory (the workloads write through a byte sink).
@@ -32,8 +46,20 @@ pub fn run(a: DigestArgs) -> Result<ExitCode, String> {
     let mut out = DigestBuffer(Vec::new());
     let r = match a.board {
         BoardArg::M4f => qrrt_workloads::run_m4f(&mut out),
-        BoardArg::M0 => qrrt_workloads::run_m0(&mut out),
+        BoardArg::M0 if a.goal.is_empty() => qrrt_workloads::run_m0(&mut out),
+        BoardArg::M0 => return Err("--goal applies to --board m4f only".into()),
     };
+    let r = r.and_then(|()| {
+        if a.goal.is_empty() {
+            return Ok(());
+        }
+        let goals = qrrt_workloads::goal::Goals {
+            rrt: a.goal.contains(&GoalArg::Rrt),
+            connect: a.goal.contains(&GoalArg::Connect),
+            star: a.goal.contains(&GoalArg::Star),
+        };
+        qrrt_workloads::goal::run_m4f_goal(&mut out, goals)
+    });
     emit(&String::from_utf8_lossy(&out.0))?;
     r.map_err(|e| format!("workload failed: {e}"))?;
     Ok(ExitCode::SUCCESS)

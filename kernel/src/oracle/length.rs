@@ -73,7 +73,8 @@ pub fn curve_length(closed: &ClosedLoop, p: Point, t: Point) -> Result<f32, Orac
     }
     let length = 0.5 * h * sum;
     let upper = crate::math::abs(dx) + crate::math::abs(dy);
-    Ok(length.clamp(chord, upper))
+    // max then min, not clamp: clamp asserts its bounds' order, a panic branch.
+    Ok(length.max(chord).min(upper))
 }
 
 #[cfg(test)]

@@ -206,7 +206,7 @@ pub enum PlanError {
     GoalBiasInvalid,
     /// A range that is NaN or not above 0 (SPEC 6).
     RangeInvalid,
-    /// Goal bias or range asked of a kernel built without the feature `steering`.
+    /// RRT with goal bias or range, asked of a kernel built without the feature `steering`.
     SteeringNotBuilt,
     /// A rule's parameters (`r`, `L`, `D`) are outside its equation's domain.
     Theory(TheoryError),

@@ -76,6 +76,9 @@ pub fn plan_until<O: Reachability + ?Sized, T: TreeStore + ?Sized, F: FnMut(&Pla
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, tree)?;
     cfg.steering.check()?;
+    if cfg!(not(feature = "steering")) && cfg.steering != Steering::NONE {
+        return Err(PlanError::SteeringNotBuilt);
+    }
     let goal = cfg.goal.map(|g| g.point);
     let mut stats = PlanStats::new();
     if tree.len() >= cfg.nodes && cfg.goal.is_none() {

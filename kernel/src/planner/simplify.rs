@@ -66,15 +66,21 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
         Ok(self.oracle.curve_length(a, b)?)
     }
 
-    /// Remove vertices `from..to` (exclusive of `to`).
+    /// Remove vertices `from..to` (exclusive of `to`), shifting the rest down (element by
+    /// element: the slice rotations carry panic branches).
     fn erase(&mut self, from: usize, to: usize) {
         if to <= from || to > self.len {
             return;
         }
-        if let Some(tail) = self.path.get_mut(from..self.len) {
-            tail.rotate_left(to - from);
+        let k = to - from;
+        for i in from..self.len - k {
+            if let Some(v) = self.path.get(i + k).copied() {
+                if let Some(slot) = self.path.get_mut(i) {
+                    *slot = v;
+                }
+            }
         }
-        self.len -= to - from;
+        self.len -= k;
     }
 
     /// A uniform integer in `[lo, hi]`.
@@ -293,16 +299,20 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
         Ok(result)
     }
 
-    /// Insert `q` at `i` (the caller checked the room).
+    /// Insert `q` at `i` (the caller checked the room), shifting the rest up.
     fn insert(&mut self, i: usize, q: Point) {
         if self.len >= self.path.len() || i > self.len {
             return;
         }
-        if let Some(tail) = self.path.get_mut(i..=self.len) {
-            tail.rotate_right(1);
-            if let Some(first) = tail.first_mut() {
-                *first = q;
+        for j in (i..self.len).rev() {
+            if let Some(v) = self.path.get(j).copied() {
+                if let Some(slot) = self.path.get_mut(j + 1) {
+                    *slot = v;
+                }
             }
+        }
+        if let Some(slot) = self.path.get_mut(i) {
+            *slot = q;
         }
         self.len += 1;
     }

@@ -294,20 +294,46 @@ pub fn neighbours_for(n: usize, rewire_factor: f32) -> usize {
     k.clamp(1, MAX_NEIGHBOURS)
 }
 
+/// Insert `item` into `list` (ordered by `before`, at most `cap` long) after every item it
+/// does not come before, shifting by hand (heapless's `insert` and the slice sorts carry panic
+/// branches the firmware's panic-never link refuses). Drops the last item when full.
+fn insert_sorted<T: Copy, const N: usize>(
+    list: &mut Vec<T, N>,
+    cap: usize,
+    item: T,
+    before: impl Fn(&T, &T) -> bool,
+) {
+    if list.len() >= cap.min(N) {
+        if !list.last().is_some_and(|last| before(&item, last)) {
+            return;
+        }
+        list.pop();
+    }
+    if list.push(item).is_err() {
+        return;
+    }
+    // Move the new item down to its place.
+    let mut i = list.len() - 1;
+    while i > 0 {
+        let (Some(&a), Some(&b)) = (list.get(i - 1), list.get(i)) else { break };
+        if !before(&b, &a) {
+            break;
+        }
+        if let Some(slot) = list.get_mut(i - 1) {
+            *slot = b;
+        }
+        if let Some(slot) = list.get_mut(i) {
+            *slot = a;
+        }
+        i -= 1;
+    }
+}
+
 /// The `k` nearest nodes to `p` (Euclidean), nearest first, ties to the smaller index.
 fn k_nearest(tree: &StarTree<'_>, p: Point, k: usize) -> Vec<(f32, u16), MAX_NEIGHBOURS> {
     let mut best: Vec<(f32, u16), MAX_NEIGHBOURS> = Vec::new();
     for (i, &n) in tree.nodes().iter().enumerate() {
-        let d = n.dist2(p);
-        let full = best.len() >= k;
-        if full && best.last().is_some_and(|&(bd, _)| d >= bd) {
-            continue;
-        }
-        if full {
-            best.pop();
-        }
-        let at = best.iter().position(|&(bd, _)| d < bd).unwrap_or(best.len());
-        let _ = best.insert(at, (d, i as u16));
+        insert_sorted(&mut best, k, (n.dist2(p), i as u16), |a, b| a.0 < b.0);
     }
     best
 }
@@ -373,12 +399,13 @@ where
         // Choose-parent with the delayed check: neighbours by cost through them.
         let k = neighbours_for(tree.len(), cfg.rewire_factor);
         let nbh = k_nearest(tree, x, k);
+        // Sorted by cost through the neighbour, ties to the smaller index.
         let mut through: Vec<(f32, f32, u16), MAX_NEIGHBOURS> = Vec::new();
         for &(_, i) in nbh.iter() {
             let inc = oracle.curve_length(tree.node(i)?, x)?;
-            let _ = through.push((tree.cost_of(i)? + inc, inc, i));
+            let before = |a: &(f32, f32, u16), b: &(f32, f32, u16)| a.0 < b.0 || (a.0 == b.0 && a.2 < b.2);
+            insert_sorted(&mut through, MAX_NEIGHBOURS, (tree.cost_of(i)? + inc, inc, i), before);
         }
-        through.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
         let mut parent = None;
         for &(_, inc, i) in through.iter() {
             if i == near {

@@ -39,12 +39,7 @@ impl Steering {
 
     /// A bias outside `[0, 1]` is [`PlanError::GoalBiasInvalid`]; a range that is NaN or not
     /// above 0 is [`PlanError::RangeInvalid`].
-    /// Without the kernel feature `steering` (the firmware builds leave it out to keep the
-    /// M0's flash budget), anything but [`Steering::NONE`] is [`PlanError::SteeringNotBuilt`].
     pub fn check(self) -> Result<(), PlanError> {
-        if cfg!(not(feature = "steering")) && self != Steering::NONE {
-            return Err(PlanError::SteeringNotBuilt);
-        }
         if !(0.0..=1.0).contains(&self.goal_bias) {
             return Err(PlanError::GoalBiasInvalid);
         }
@@ -81,7 +76,9 @@ impl Steering {
     /// A goal-biased candidate: the goal with probability `goal_bias`, else `sampling`'s
     /// candidate (Algorithm 2 lines 4-5, section V-D), then steered to at most `range` from
     /// its nearest node: `(candidate, parent)`. With [`Steering::NONE`] this is exactly
-    /// [`candidate`], draw for draw.
+    /// [`candidate`], draw for draw. Without the kernel feature `steering` (the shipped
+    /// firmware leaves it out to keep the M0's flash budget) it is always [`candidate`], and
+    /// RRT refuses any other steering with [`PlanError::SteeringNotBuilt`].
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn candidate<T: TreeStore + ?Sized>(
