@@ -22,6 +22,8 @@ use serde::{Serialize, Serializer};
 
 /// Tree capacity of the host build (`--nodes` may not exceed it).
 pub const TREE_CAPACITY: usize = crate::trees::MAX_NODES;
+/// Points a path may grow to while it is simplified (shortcuts add points on their lines).
+pub const SIMPLIFY_ROOM: usize = 4096;
 /// Largest database of the host build.
 pub const MAX_PLAN_QUBITS: u32 = 20;
 
@@ -876,7 +878,7 @@ fn plan_tree(
         if let Some(path) = report.path.clone().filter(|p| p.len() > 2) {
             let mut buf: Vec<Point> = path.iter().map(|v| Point::new(v[0], v[1])).collect();
             let len = buf.len();
-            buf.resize(len * 2 + 4, Point::default());
+            buf.resize(SIMPLIFY_ROOM.max(len * 2 + 4), Point::default());
             let left = req.budget.oracle_calls.saturating_sub(stats.oracle_calls);
             let started = std::time::Instant::now();
             let (n, st) = simplify::simplify(oracle, &mut buf, len, left, rng)?;

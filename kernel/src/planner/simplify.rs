@@ -6,7 +6,9 @@
 //! being straight and symmetric, this one does not:
 //! * a shortcut between two points inside path legs also checks the two new partial legs
 //!   (`x_a -> s0` and `s1 -> x_b`), since a point on a chord is not on the curve;
-//! * a shortcut is checked only when it is shorter by curve length (OMPL checks first);
+//! * a change is checked only when it makes the path shorter by curve length (OMPL checks
+//!   shortcuts first, and connects vertices whatever the length: straight motions obey the
+//!   triangle inequality, closed-loop curves do not);
 //! * every check goes forward along the path (`reach(earlier, later)`).
 //!
 //! Not done: OMPL's B-spline smoothing and `findBetterGoal` (the goal is a single point).
@@ -66,6 +68,23 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
         Ok(self.oracle.curve_length(a, b)?)
     }
 
+    /// Curve length of the path from vertex `a` to vertex `b`.
+    fn section_length(&self, a: usize, b: usize) -> Result<f32, PlanError> {
+        let mut total = 0.0f32;
+        for k in a..b {
+            total += self.length(self.at(k), self.at(k + 1))?;
+        }
+        Ok(total)
+    }
+
+    /// Whether joining vertices `a < b` directly is shorter, by curve length, than the path
+    /// between them (OMPL assumes it always is: straight motions obey the triangle inequality,
+    /// closed-loop curves do not).
+    fn shorter(&self, a: usize, b: usize) -> Result<bool, PlanError> {
+        let direct = self.length(self.at(a), self.at(b))?;
+        Ok(direct.partial_cmp(&self.section_length(a, b)?) == Some(core::cmp::Ordering::Less))
+    }
+
     /// Remove vertices `from..to` (exclusive of `to`), shifting the rest down (element by
     /// element: the slice rotations carry panic branches).
     fn erase(&mut self, from: usize, to: usize) {
@@ -95,14 +114,16 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
         }
         let steps = self.len;
         let (first, last) = (self.at(0), self.at(self.len - 1));
-        match self.check(first, last)? {
-            None => return Ok(false),
-            Some(true) => {
-                self.erase(1, self.len - 1);
-                self.stats.changes += 1;
-                return Ok(true);
+        if self.shorter(0, self.len - 1)? {
+            match self.check(first, last)? {
+                None => return Ok(false),
+                Some(true) => {
+                    self.erase(1, self.len - 1);
+                    self.stats.changes += 1;
+                    return Ok(true);
+                }
+                Some(false) => {}
             }
-            Some(false) => {}
         }
         let mut result = false;
         let mut nochange = 0;
@@ -126,6 +147,9 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
             }
             if p1 > p2 {
                 core::mem::swap(&mut p1, &mut p2);
+            }
+            if !self.shorter(p1, p2)? {
+                continue;
             }
             match self.check(self.at(p1), self.at(p2))? {
                 None => break,
@@ -169,6 +193,12 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
             }
             let Some((p1, p2)) = best else { break };
             let (a, b) = (self.at(p1), self.at(p2));
+            if !self.shorter(p1, p2)? {
+                if failed.push((a, b)).is_err() {
+                    break;
+                }
+                continue;
+            }
             match self.check(a, b)? {
                 None => break,
                 Some(true) => {
@@ -194,13 +224,13 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
         for k in 0..self.len.saturating_sub(1) {
             let (a, b) = (self.at(k), self.at(k + 1));
             let seg = f64m::sqrt(f64::from(a.dist2(b)));
-            if dist - acc < snap {
-                return Spot::Vertex(k);
-            }
-            if acc + seg - dist < snap {
-                return Spot::Vertex(k + 1);
-            }
             if dist < acc + seg {
+                if dist - acc < snap {
+                    return Spot::Vertex(k);
+                }
+                if acc + seg - dist < snap {
+                    return Spot::Vertex(k + 1);
+                }
                 let t = ((dist - acc) / seg) as f32;
                 return Spot::Inside(k, Point::new(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t));
             }
@@ -251,11 +281,8 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
             if new_len > self.path.len() || (b - a - 1 == 0 && added == 0) {
                 continue;
             }
-            // Old and new costs of the section from x_a to x_b.
-            let mut old = 0.0f32;
-            for k in a..b {
-                old += self.length(self.at(k), self.at(k + 1))?;
-            }
+            // Old and new curve lengths of the section from x_a to x_b.
+            let old = self.section_length(a, b)?;
             let mut legs: Vec<(Point, Point), 3> = Vec::new();
             let (xa, xb) = (self.at(a), self.at(b));
             let q0 = p0.unwrap_or(xa);
@@ -358,4 +385,55 @@ pub fn simplify<O: Reachability + ?Sized>(
         }
     }
     Ok((run.len, run.stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Lattice32;
+    use crate::oracle::{LtiOracle, LtiSystem};
+
+    #[test]
+    fn points_along_the_path_land_in_their_segment() {
+        let l = Lattice32::new(20, 20).unwrap();
+        let mut oracle = LtiOracle::new(&l, &LtiSystem::PAPER).unwrap();
+        let mut rng = Rng::seed_from_u64(1);
+        let mut path =
+            [Point::new(1.0, 1.0), Point::new(11.0, 1.0), Point::new(11.0, 11.0), Point::default()];
+        let run = Run {
+            oracle: &mut oracle,
+            rng: &mut rng,
+            path: &mut path,
+            len: 3,
+            budget: 0,
+            stats: SimplifyStats::default(),
+        };
+        // 15 cells along: the middle of the second segment.
+        assert!(matches!(run.locate(15.0, 0.1), Spot::Inside(1, q) if q == Point::new(11.0, 6.0)));
+        assert!(matches!(run.locate(9.95, 0.1), Spot::Vertex(1)));
+        assert!(matches!(run.locate(0.05, 0.1), Spot::Vertex(0)));
+        assert!(matches!(run.locate(19.99, 0.1), Spot::Vertex(2)));
+    }
+
+    #[test]
+    fn simplification_never_lengthens_and_counts_its_checks() {
+        let l = Lattice32::new(20, 20).unwrap();
+        let mut oracle = LtiOracle::new(&l, &LtiSystem::PAPER).unwrap();
+        let mut rng = Rng::seed_from_u64(2);
+        let zigzag = [(1.5, 1.5), (6.5, 9.5), (9.5, 2.5), (13.5, 12.5), (18.5, 3.5), (18.5, 18.5)];
+        let mut path = [Point::default(); 16];
+        for (slot, &(x, y)) in path.iter_mut().zip(zigzag.iter()) {
+            *slot = Point::new(x, y);
+        }
+        let length = |p: &[Point], o: &LtiOracle<'_, Lattice32>| -> f32 {
+            p.windows(2).map(|w| o.curve_length(w[0], w[1]).unwrap()).sum()
+        };
+        let before = length(&path[..6], &oracle);
+        let (n, st) = simplify(&mut oracle, &mut path, 6, 1_000, &mut rng).unwrap();
+        let after = length(&path[..n], &oracle);
+        assert!(after < before, "{after} >= {before}");
+        assert_eq!((path[0], path[n - 1]), (Point::new(1.5, 1.5), Point::new(18.5, 18.5)));
+        assert_eq!(oracle.evaluations(), st.oracle_calls);
+        assert!(st.oracle_calls <= 1_000 && st.changes > 0);
+    }
 }
