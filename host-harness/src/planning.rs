@@ -22,6 +22,8 @@ use serde::{Serialize, Serializer};
 
 /// Tree capacity of the host build (`--nodes` may not exceed it).
 pub const TREE_CAPACITY: usize = crate::trees::MAX_NODES;
+/// Oracle calls the simplification of one path may spend by default.
+pub const DEFAULT_SIMPLIFY_BUDGET: u64 = 10_000;
 /// Points a path may grow to while it is simplified (shortcuts add points on their lines).
 pub const SIMPLIFY_ROOM: usize = 4096;
 /// Largest database of the host build.
@@ -288,8 +290,12 @@ pub struct PlanRequest {
     pub false_positive: f32,
     /// Imperfect-oracle false-negative rate `v`.
     pub false_negative: f32,
-    /// Simplify a found path (SPEC 6, OMPL's `PathSimplifier`), its checks counted.
+    /// Simplify a found path (SPEC 6, OMPL's `PathSimplifier`), its checks counted in
+    /// `oracle_calls`.
     pub simplify: bool,
+    /// Oracle calls the simplification may spend, beyond the planning's budget (as OMPL gives
+    /// its simplifier a time of its own).
+    pub simplify_budget: u64,
     /// Wall-clock limit of the planning (not of the simplification); `None`: none.
     pub time_limit: Option<std::time::Duration>,
 }
@@ -307,6 +313,7 @@ impl PlanRequest {
             false_positive: 0.0,
             false_negative: 0.0,
             simplify: false,
+            simplify_budget: DEFAULT_SIMPLIFY_BUDGET,
             time_limit: None,
         }
     }
@@ -879,9 +886,8 @@ fn plan_tree(
             let mut buf: Vec<Point> = path.iter().map(|v| Point::new(v[0], v[1])).collect();
             let len = buf.len();
             buf.resize(SIMPLIFY_ROOM.max(len * 2 + 4), Point::default());
-            let left = req.budget.oracle_calls.saturating_sub(stats.oracle_calls);
             let started = std::time::Instant::now();
-            let (n, st) = simplify::simplify(oracle, &mut buf, len, left, rng)?;
+            let (n, st) = simplify::simplify(oracle, &mut buf, len, req.simplify_budget, rng)?;
             report.simplify_seconds = started.elapsed().as_secs_f64();
             stats.oracle_calls += st.oracle_calls;
             report.simplify_oracle_calls = Some(st.oracle_calls);

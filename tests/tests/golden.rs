@@ -117,6 +117,7 @@ fn scenario_run_golden() {
         goal_bias: Some(0.0),
         range: Some(f32::INFINITY),
         simplify: false,
+        simplify_budget: 10_000,
         time_limit: None,
         runs: 1,
     };
@@ -147,11 +148,18 @@ fn scenario_run_goal_planners_golden() {
         goal_bias: None,
         range: None,
         simplify: true,
+        simplify_budget: 10_000,
         time_limit: None,
         runs: 1,
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));
-    assert!(results.iter().all(|r| r.oracle_calls <= 50_000), "a run over its budget");
+    // The planning's 50,000 calls, and the simplification's 10,000 beyond them.
+    assert!(
+        results
+            .iter()
+            .all(|r| r.oracle_calls - r.simplify_oracle_calls <= 50_000 && r.simplify_oracle_calls <= 10_000),
+        "a run over its budget"
+    );
     check_golden(&dir.join("golden/scen-goal-planners-gen-72-r55-s7.csv"), &scen::csv(&results));
 }

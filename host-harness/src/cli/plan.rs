@@ -198,6 +198,10 @@ pub struct PlanArgs {
     /// checks are counted in oracle_calls and reported as simplify_oracle_calls).
     #[arg(long)]
     simplify: bool,
+    /// With --simplify: oracle calls the simplification may spend, beyond --max-oracle-calls
+    /// (both are counted in oracle_calls) [default: 10000].
+    #[arg(long, requires = "simplify", value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+    max_simplify_calls: Option<u64>,
     /// rrt, rrt-connect, rrt-star: wall-clock limit of the planning in seconds (the run then
     /// ends budget_exhausted, or complete when RRT* has a path).
     #[arg(long, value_parser = positive, allow_hyphen_values = true)]
@@ -349,6 +353,7 @@ impl PlanArgs {
             false_positive: self.false_positive,
             false_negative: self.false_negative,
             simplify: self.simplify,
+            simplify_budget: self.max_simplify_calls.unwrap_or(planning::DEFAULT_SIMPLIFY_BUDGET),
             time_limit: self.time_limit.map(std::time::Duration::from_secs_f32),
         })
     }

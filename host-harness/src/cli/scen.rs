@@ -58,6 +58,10 @@ pub struct ScenArgs {
     /// PathSimplifier with the same oracle, its checks counted).
     #[arg(long)]
     no_simplify: bool,
+    /// Oracle calls each path's simplification may spend, beyond --max-oracle-calls (both are
+    /// counted in oracle_calls).
+    #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+    max_simplify_calls: u64,
     /// Goal bias of rrt and rrt-star [default: 0.05, OMPL's].
     #[arg(long, value_parser = super::args::probability, allow_hyphen_values = true)]
     goal_bias: Option<f32>,
@@ -103,6 +107,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         goal_bias: a.goal_bias,
         range: a.range,
         simplify: !a.no_simplify,
+        simplify_budget: a.max_simplify_calls,
         time_limit: a.time_limit.map(f64::from),
         runs: a.runs as usize,
     };
@@ -141,6 +146,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         goal_bias: cfg.goal_bias,
         range: cfg.range,
         simplify: cfg.simplify,
+        simplify_budget: cfg.simplify_budget,
         time_limit: cfg.time_limit,
         runs: cfg.runs,
     };

@@ -108,6 +108,9 @@ fn common_properties(cfg: &ScenConfig, algo: Algo, first: Option<&ScenResult>) -
         _ => {}
     }
     v.push(format!("simplify = {}", u8::from(cfg.simplify && algo != Algo::Qfps)));
+    if cfg.simplify && algo != Algo::Qfps {
+        v.push(format!("simplify_max_calls = {}", cfg.simplify_budget));
+    }
     v.sort();
     v
 }

@@ -221,6 +221,9 @@ pub struct ScenManifest {
     /// Whether paths were simplified.
     #[serde(default)]
     pub simplify: bool,
+    /// Oracle calls each simplification could spend.
+    #[serde(default = "ten_thousand")]
+    pub simplify_budget: u64,
     /// Time limit per run, in seconds.
     #[serde(default)]
     pub time_limit: Option<f64>,
@@ -231,6 +234,10 @@ pub struct ScenManifest {
 
 fn one() -> usize {
     1
+}
+
+fn ten_thousand() -> u64 {
+    10_000
 }
 
 /// Read a `qrrt scen` shard's folder: its name, `run.json`, and `results.json` with the times

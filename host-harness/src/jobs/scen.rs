@@ -50,6 +50,8 @@ pub struct ScenConfig {
     pub range: Option<f32>,
     /// Simplify every found path (OMPL's `PathSimplifier`; its checks are counted).
     pub simplify: bool,
+    /// Oracle calls each simplification may spend, beyond `max_oracle_calls`.
+    pub simplify_budget: u64,
     /// Wall-clock limit of each run's planning, in seconds.
     pub time_limit: Option<f64>,
     /// Runs per problem and planner, each with its own derived seed.
@@ -93,6 +95,7 @@ impl ScenConfig {
             });
         }
         req.simplify = self.simplify && algo != Algo::Qfps;
+        req.simplify_budget = self.simplify_budget;
         req.time_limit = self.time_limit.map(std::time::Duration::from_secs_f64);
         req.start = Some(p.start);
         req.seed = seed;
