@@ -7,8 +7,9 @@ run on stdout.
 
 EVERY keeps the problems whose 0-based index is a multiple of it (qrrt scen --shard 1/EVERY).
 BUDGET caps each RRT and RRTConnect run's checks, STAR_BUDGET each RRTstar run's (RRTstar is
-anytime: it runs until its budget). A check is one reachability query: a motion check or a goal
-attempt. The goal rule: a new state within GOAL_RADIUS of the goal tries the exact goal once
+anytime: it runs until its budget). A check is one reachability query: a motion check, a goal
+attempt, or a state validity check that fails (RRTConnect's goal tree asks isValid before its
+motion check; qrrt's one query answers both). The goal rule: a new state within GOAL_RADIUS of the goal tries the exact goal once
 (one check); the path then ends at the goal. RRTConnect grows a goal tree from the exact goal
 and needs no attempt.
 """
@@ -79,7 +80,16 @@ def run(map_path, problem, planner_name, budget, radius, seed):
     bounds.setHigh(1, float(oracle.height))
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(lambda s: oracle.point_free(s[0], s[1]))
+    def valid(s):
+        # RRTConnect checks a goal-tree state with isValid before its motion; a state in a
+        # blocked cell then ends the step without a motion check. In qrrt's accounting
+        # (SPEC 3) that step is one reachability query, so it is counted as a check here.
+        ok = oracle.point_free(s[0], s[1])
+        if not ok:
+            oracle.calls += 1
+        return ok
+
+    si.setStateValidityChecker(valid)
     validator = Validator(si, oracle)
     si.setMotionValidator(validator)
     si.setup()

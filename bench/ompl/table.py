@@ -29,9 +29,9 @@ def fmt(v, digits=0):
     return f"{v:,.{digits}f}"
 
 
-def qrrt_rows(out, m):
+def qrrt_rows(out, m, parts=("main", "star")):
     rows = []
-    for part in ("main", "star"):
+    for part in parts:
         d = f"{out}/{m}/qrrt-{part}"
         with open(f"{d}/results.csv") as f:
             res = list(csv.DictReader(f))
@@ -55,9 +55,9 @@ def qrrt_rows(out, m):
     return rows
 
 
-def ompl_rows(out, m):
+def ompl_rows(out, m, name="ompl"):
     rows = []
-    with open(f"{out}/{m}/ompl.jsonl") as f:
+    with open(f"{out}/{m}/{name}.jsonl") as f:
         for line in f:
             if not line.startswith("{"):
                 continue
@@ -109,6 +109,34 @@ def main():
             ratios = [ta[i] / tb[i] for i in ta if i in tb and tb[i] > 0]
             speed.append(f"| {m} | {b} | {fmt(med(ratios), 1)} | {fmt(min(ratios), 1)} |")
     lines += ["", "| map | qrrt planner | OMPL's time over qrrt's, median per problem | lowest |", "|---|---|---|---|"] + speed
+    # The classical planners' checks on the larger sample, with a bootstrap 95 % interval of
+    # the ratio of medians (2,000 resamples of the problems, seeded).
+    import random
+    rng = random.Random(1)
+    lines += [
+        "",
+        "| map | planners | problems | median checks, OMPL | qrrt | qrrt / OMPL (95 % bootstrap CI) | solved, OMPL | qrrt |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for m in maps:
+        rows = ompl_rows(out, m, "ompl-classic") + qrrt_rows(out, m, ("classic",))
+        for a, b in (("OMPL RRT", "qrrt rrt"), ("OMPL RRTConnect", "qrrt rrt-connect")):
+            ca = {r["index"]: r for r in rows if r["planner"] == a}
+            cb = {r["index"]: r for r in rows if r["planner"] == b}
+            keys = sorted(set(ca) & set(cb))
+            va, vb = [ca[k]["checks"] for k in keys], [cb[k]["checks"] for k in keys]
+            ratio = statistics.median(vb) / statistics.median(va)
+            boots = []
+            for _ in range(2000):
+                idx = [rng.randrange(len(keys)) for _ in keys]
+                boots.append(statistics.median(vb[i] for i in idx) / statistics.median(va[i] for i in idx))
+            boots.sort()
+            lo, hi = boots[49], boots[1949]
+            sa, sb = sum(ca[k]["solved"] for k in keys), sum(cb[k]["solved"] for k in keys)
+            lines.append(
+                f"| {m} | {a.split()[1]} | {len(keys)} | {fmt(statistics.median(va))} | {fmt(statistics.median(vb))} | "
+                f"{ratio:.2f} ({lo:.2f}-{hi:.2f}) | {sa}/{len(keys)} | {sb}/{len(keys)} |"
+            )
     text = "\n".join(lines) + "\n"
     with open(f"{out}/table.md", "w") as f:
         f.write(text)
