@@ -88,6 +88,10 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         Some(d) => d.clone(),
         None => a.file.parent().map(PathBuf::from).unwrap_or_default(),
     };
+    // RRT*'s tree keeps child links in u16 with one value reserved: 65,535 nodes at most.
+    if a.algo.contains(&Algo::RrtStar) && a.max_nodes > u64::from(u16::MAX) {
+        return Err(format!("--max-nodes {}: rrt-star holds at most {} nodes", a.max_nodes, u16::MAX));
+    }
     let (problems, lattices) = scen::load(&a.file, &map_dir)?;
     let mut algos = Vec::new();
     for &algo in &a.algo {
