@@ -196,8 +196,11 @@ pub struct PlanArgs {
     no_range: bool,
     /// rrt, qrrt, rrt-connect, rrt-star: simplify the found path (OMPL's PathSimplifier; its
     /// checks are counted in oracle_calls and reported as simplify_oracle_calls).
-    #[arg(long)]
+    #[arg(long, overrides_with = "no_simplify")]
     simplify: bool,
+    /// Do not simplify (the default of `qrrt plan`).
+    #[arg(long, overrides_with = "simplify")]
+    no_simplify: bool,
     /// With --simplify: oracle calls the simplification may spend, beyond --max-oracle-calls
     /// (both are counted in oracle_calls) [default: 10000].
     #[arg(long, requires = "simplify", value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]

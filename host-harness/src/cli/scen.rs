@@ -56,8 +56,11 @@ pub struct ScenArgs {
     out: Option<PathBuf>,
     /// Do not simplify the found paths (simplification is on by default: OMPL's
     /// PathSimplifier with the same oracle, its checks counted).
-    #[arg(long)]
+    #[arg(long, overrides_with = "simplify")]
     no_simplify: bool,
+    /// Simplify the found paths (the default of `qrrt scen`).
+    #[arg(long, overrides_with = "no_simplify")]
+    simplify: bool,
     /// Oracle calls each path's simplification may spend, beyond --max-oracle-calls (both are
     /// counted in oracle_calls).
     #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
