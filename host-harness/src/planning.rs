@@ -410,12 +410,12 @@ pub struct PlanReport {
     /// `complete`, `tree_full` or `budget_exhausted`.
     #[serde(serialize_with = "status_name")]
     pub status: Status,
-    /// Path root -> goal node, when a goal was reached (SPEC 6: start to the exact goal,
-    /// every leg `reach(x_i, x_i+1)`; empty when a goal was given and not reached).
+    /// Path root -> goal node (SPEC 6: start to the exact goal, every leg
+    /// `reach(x_i, x_i+1)`): present whenever a goal was given, empty when it was not reached.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path: Option<Vec<[f32; 2]>>,
-    /// The sum of the path legs' curve lengths (SPEC 6; the tree planners only, absent for
-    /// q-FPS and when the closed loop has no curve length).
+    /// The sum of the path legs' curve lengths (SPEC 6; q-FPS's legs are straight). Absent
+    /// without a path, and when the closed loop has no curve length.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path_length: Option<f64>,
     /// The path after simplification, when it ran.
@@ -462,8 +462,9 @@ pub struct PlanReport {
     pub marked_total: u64,
     /// Concentration given to the rules that model the map (the blocked share unless given).
     pub concentration: f32,
-    /// Characteristic length `sqrt(W H)`.
-    pub length: f32,
+    /// The paper's characteristic length `sqrt(W H)` of the map (the `L` of Eq. pstar), not a
+    /// path length: that is `path_length`.
+    pub characteristic_length: f32,
     /// L1 distance `D` in use (section V-D).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub l1_distance: Option<f32>,
@@ -591,7 +592,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         goal_attempts: 0,
         marked_total: 0,
         concentration,
-        length,
+        characteristic_length: length,
         l1_distance: None,
         goal: None,
         infeasible_edges: 0,
@@ -682,6 +683,15 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     report.goal_attempts = stats.goal_attempts;
     report.marked_total = stats.marked_total;
     report.status = stats.status;
+    if report.goal.is_some() {
+        // SPEC 6: with a goal, `path` is always there, empty when the goal was not reached.
+        let path = report.path.get_or_insert_with(Vec::new);
+        if report.algorithm == Algo::Qfps && !path.is_empty() {
+            // q-FPS's legs are straight segments.
+            let leg = |w: &[[f32; 2]]| f64::from(w[0][0] - w[1][0]).hypot(f64::from(w[0][1] - w[1][1]));
+            report.path_length = Some(path.windows(2).map(leg).sum());
+        }
+    }
     report.infeasible_edges = infeasible_edges(lattice, req, &report)?;
     let entries = stats.databases * qubits.map_or(0, |q| 1u64 << q);
     report.reachable_share = (entries > 0).then(|| stats.marked_total as f64 / entries as f64);
