@@ -44,6 +44,21 @@ pub fn quartiles(mut v: Vec<f64>) -> Option<(f64, f64, f64)> {
     Some((quantile_sorted(&v, 0.25)?, quantile_sorted(&v, 0.5)?, quantile_sorted(&v, 0.75)?))
 }
 
+/// `v` with `digits` decimals, or `undefined` when it is not a finite number (an SE of one
+/// value, a share that does not apply): no output prints NaN or infinity.
+pub fn fixed_or(v: f64, digits: usize, undefined: &str) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        undefined.to_string()
+    }
+}
+
+/// [`fixed_or`] for CSV: an undefined value is an empty field.
+pub fn fixed(v: f64, digits: usize) -> String {
+    fixed_or(v, digits, "")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -54,5 +69,13 @@ mod tests {
         assert_eq!(quartiles(vec![4.0, 1.0, 3.0, 2.0]), Some((1.75, 2.5, 3.25)));
         assert_eq!(quartiles(vec![7.0]), Some((7.0, 7.0, 7.0)));
         assert_eq!(quartiles(vec![]), None);
+    }
+
+    #[test]
+    fn undefined_numbers_are_not_printed() {
+        assert_eq!(fixed(f64::NAN, 3), "");
+        assert_eq!(fixed(f64::INFINITY, 1), "");
+        assert_eq!(fixed_or(f64::NAN, 1, "-"), "-");
+        assert_eq!(fixed(1.23456, 3), "1.235");
     }
 }

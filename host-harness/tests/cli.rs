@@ -436,3 +436,25 @@ fn reach_reads_pairs_from_standard_input() {
     assert!(out.status.success());
     assert_eq!(String::from_utf8_lossy(&out.stdout), "1\n\n0\n");
 }
+
+/// An experiment of one case per r has no standard error, and RRT has no reachable share:
+/// the CSVs leave those fields empty and the table prints "-", never NaN or inf (issue 26).
+#[test]
+fn undefined_statistics_are_empty_never_nan() {
+    let out = tmp("one-case");
+    let (code, stdout, err) =
+        qrrt(&["experiment", "--cases", "1", "--concentrations", "0.5", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for text in [
+        stdout,
+        std::fs::read_to_string(out.join("summary.csv")).unwrap(),
+        std::fs::read_to_string(out.join("timing.csv")).unwrap(),
+    ] {
+        assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    }
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let rrt = csv.lines().find(|l| l.contains(",rrt,")).unwrap();
+    // se_oracle_calls (one case) and reachable_share (RRT) are empty fields.
+    let fields: Vec<&str> = rrt.split(',').collect();
+    assert_eq!((fields[5], fields[10]), ("", ""), "{rrt}");
+}

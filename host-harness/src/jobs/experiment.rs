@@ -5,7 +5,7 @@
 use crate::io::maps::HostLattice;
 use crate::io::plot::{draw_legend, draw_series, PALETTE};
 use crate::planning::{self, PlanRequest, QrrtRule};
-use crate::stats::{mean_se, median};
+use crate::stats::{fixed, fixed_or, mean_se, median};
 use plotters::prelude::*;
 use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::planner::Status;
@@ -309,22 +309,23 @@ pub fn csv(rows: &[SummaryRow]) -> String {
         "r,series,runs,complete,mean_oracle_calls,se_oracle_calls,ci95_low,ci95_high,median_oracle_calls,failed_check_share,reachable_share,se_reachable_share,calls_per_node,se_calls_per_node\n",
     );
     for r in rows {
+        let ci = 1.96 * r.se_oracle_calls;
         csv.push_str(&format!(
-            "{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.5},{:.5},{:.3},{:.3}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r_label(r.r),
             r.series,
             r.runs,
             r.complete,
-            r.mean_oracle_calls,
-            r.se_oracle_calls,
-            r.mean_oracle_calls - 1.96 * r.se_oracle_calls,
-            r.mean_oracle_calls + 1.96 * r.se_oracle_calls,
-            r.median_oracle_calls,
-            r.failed_check_share,
-            r.reachable_share,
-            r.se_reachable_share,
-            r.calls_per_node,
-            r.se_calls_per_node,
+            fixed(r.mean_oracle_calls, 3),
+            fixed(r.se_oracle_calls, 3),
+            fixed(r.mean_oracle_calls - ci, 3),
+            fixed(r.mean_oracle_calls + ci, 3),
+            fixed(r.median_oracle_calls, 3),
+            fixed(r.failed_check_share, 4),
+            fixed(r.reachable_share, 5),
+            fixed(r.se_reachable_share, 5),
+            fixed(r.calls_per_node, 3),
+            fixed(r.se_calls_per_node, 3),
         ));
     }
     csv
@@ -343,16 +344,17 @@ fn r_label(r: f32) -> String {
 pub fn timing_csv(rows: &[SummaryRow]) -> String {
     let mut csv = String::from("r,series,runs,mean_ms,se_ms,ci95_low_ms,ci95_high_ms,median_ms\n");
     for r in rows {
+        let ci = 1.96 * r.se_ms;
         csv.push_str(&format!(
-            "{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4}\n",
+            "{},{},{},{},{},{},{},{}\n",
             r_label(r.r),
             r.series,
             r.runs,
-            r.mean_ms,
-            r.se_ms,
-            r.mean_ms - 1.96 * r.se_ms,
-            r.mean_ms + 1.96 * r.se_ms,
-            r.median_ms
+            fixed(r.mean_ms, 4),
+            fixed(r.se_ms, 4),
+            fixed(r.mean_ms - ci, 4),
+            fixed(r.mean_ms + ci, 4),
+            fixed(r.median_ms, 4)
         ));
     }
     csv
@@ -375,15 +377,15 @@ pub fn table(rows: &[SummaryRow]) -> String {
             (format!("{:5.1}", r.se_oracle_calls), format!("[{:>8.1}, {:>8.1}]", m - e, m + e))
         };
         s.push_str(&format!(
-            "{rl:>5}  {:<width$} {:5} {:5} {:10.1} +- {se}  {ci} {:12.1} {:14.3} {:9.3} {:10.3}\n",
+            "{rl:>5}  {:<width$} {:5} {:5} {:>10} +- {se}  {ci} {:>12} {:>14} {:>9} {:>10}\n",
             r.series,
             r.runs,
             r.complete,
-            r.mean_oracle_calls,
-            r.median_oracle_calls,
-            r.failed_check_share,
-            r.mean_ms,
-            r.median_ms
+            fixed_or(r.mean_oracle_calls, 1, "-"),
+            fixed_or(r.median_oracle_calls, 1, "-"),
+            fixed_or(r.failed_check_share, 3, "-"),
+            fixed_or(r.mean_ms, 3, "-"),
+            fixed_or(r.median_ms, 3, "-")
         ));
     }
     s
@@ -814,8 +816,10 @@ pub fn maps_table(results: &[MapCaseResult]) -> String {
             "-".to_string()
         };
         s.push_str(&format!(
-            "{map:<20} {series:<width$} {:>5} {done:>5} {mean:>9.1} +- {se:>5.1} {ci:>21} {failed:>14} {share:>16}\n",
-            sel.len()
+            "{map:<20} {series:<width$} {:>5} {done:>5} {:>9} +- {:>5} {ci:>21} {failed:>14} {share:>16}\n",
+            sel.len(),
+            fixed_or(mean, 1, "-"),
+            fixed_or(se, 1, "-")
         ));
     }
     s
