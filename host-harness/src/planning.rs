@@ -372,6 +372,10 @@ pub struct MapSize {
     pub height: u32,
 }
 
+fn is_zero(v: &u64) -> bool {
+    *v == 0
+}
+
 /// Serialize a kernel [`Status`] as its SPEC 5 spelling (serde `serialize_with`).
 pub fn status_name<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error> {
     ser.serialize_str(s.as_str())
@@ -427,6 +431,11 @@ pub struct PlanReport {
     /// Oracle calls the simplification spent (included in `oracle_calls`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simplify_oracle_calls: Option<u64>,
+    /// Planning calls beyond `--max-oracle-calls`: at most one unit that cannot be priced
+    /// before it starts (RRT's last goal attempt, a `counting` rule's count; see
+    /// `qrrt_kernel::planner::Budget`). Absent when 0.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub budget_overrun: u64,
     /// Wall time the simplification took, in seconds (not serialised: outputs depend on the
     /// inputs and seed alone).
     #[serde(skip)]
@@ -579,6 +588,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         simplified_path: None,
         simplified_path_length: None,
         simplify_oracle_calls: None,
+        budget_overrun: 0,
         simplify_seconds: 0.0,
         goal_nodes: None,
         goal_parents: None,
@@ -674,6 +684,8 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         }
     };
     report.oracle_calls = stats.oracle_calls;
+    let planning_calls = stats.oracle_calls - report.simplify_oracle_calls.unwrap_or(0);
+    report.budget_overrun = planning_calls.saturating_sub(req.budget.oracle_calls);
     report.oracle_evaluations = stats.oracle_evaluations;
     report.databases = stats.databases;
     report.failed_final_checks = stats.failed_final_checks;

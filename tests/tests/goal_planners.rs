@@ -163,3 +163,30 @@ fn steering_and_connect_refuse_bad_input_and_keep_their_budgets() {
         assert!(joint.is_none() && stats.status == Status::BudgetExhausted);
     }
 }
+
+/// q-RRT and q-FPS price each round before they start it (issue 26): whatever the budget,
+/// their oracle calls stay at or under it, and the JSON reports no overrun.
+#[test]
+fn quantum_planners_never_cross_the_call_budget() {
+    use qrrt_harness::planning::{QfpsRequest, QrrtRule};
+    let lattice = fixture("gen-72-r55-s7");
+    let grid = ref_grid(&lattice);
+    let (start, goal) = endpoints(&grid);
+    for budget in [1u64, 40, 700, 5_000] {
+        let mut reqs = vec![
+            PlanRequest::qrrt(400, 8, QrrtRule::Adaptive),
+            PlanRequest::qrrt(400, 8, QrrtRule::Reference),
+            PlanRequest::new(Planner::Qfps(QfpsRequest::to(goal))),
+        ];
+        for req in &mut reqs {
+            req.start = Some(start);
+            req.budget = Budget { oracle_calls: budget, ..Budget::default() };
+            if let Some(t) = req.tree_mut() {
+                t.goal = Some((goal, 2.0));
+            }
+            let r = planning::run(&lattice, req, &mut Rng::seed_from_u64(9)).unwrap();
+            assert!(r.oracle_calls <= budget, "{:?}: {} calls on {budget}", r.algorithm, r.oracle_calls);
+            assert_eq!(r.budget_overrun, 0);
+        }
+    }
+}

@@ -440,7 +440,7 @@ pub fn table(rows: &[BucketRow], with_time: bool) -> String {
             num(r.mean_oracle_calls, 0),
             num(r.se_oracle_calls, 0),
             quartiles,
-            num(r.mean_oracle_calls_solved, 0),
+            if r.solved == 0 { "none solved".to_string() } else { num(r.mean_oracle_calls_solved, 0) },
             num(r.mean_length_ratio, 3),
             r.median_simplified_ratio.map_or("-".into(), |v| num(v, 3)),
             if with_time { format!(" {:>9.1}", r.mean_time_s * 1e3) } else { String::new() }

@@ -63,9 +63,12 @@ pub struct Budget {
     pub databases: u64,
     /// Samples (classical RRT).
     pub samples: u64,
-    /// Oracle calls (all planners; SPEC 3 accounting). Checked before each unit of work, so
-    /// a run can end one unit over it: one database's calls, or one sample plus the goal
-    /// attempt it triggers.
+    /// Oracle calls (all planners; SPEC 3 accounting), a hard bound wherever a unit of work
+    /// can be priced before it starts: q-RRT and q-FPS start no Grover iterates (and q-FPS no
+    /// quantum count) whose calls and final check would cross it, RRT-Connect and RRT* check
+    /// it before every call. What remains is one unit, reported as the run's overrun: RRT's
+    /// goal attempt after its last sample (1 call), and the quantum count of q-RRT's
+    /// `counting` rule (`2^t - 1` calls, priced inside the rule).
     pub oracle_calls: u64,
 }
 

@@ -153,6 +153,11 @@ pub fn plan<P: PathOracle + ?Sized>(
         let m_est = match cfg.count {
             PathCount::Exact => m as f64,
             PathCount::Counting { bits } => {
+                // Never start a count whose 2^t - 1 calls would cross the budget.
+                let cost = 1u64.checked_shl(bits).map_or(u64::MAX, |c| c - 1);
+                if stats.oracle_calls.saturating_add(cost) > cfg.budget.oracle_calls {
+                    break;
+                }
                 let est = counting::count(n as u64, m as u64, bits, rng)?;
                 stats.oracle_calls += est.oracle_calls;
                 est.estimate
@@ -163,6 +168,10 @@ pub fn plan<P: PathOracle + ?Sized>(
         }
         // Lines 6-12.
         let k = theory::i_max(n as f32, (m_est as f32).min(n as f32))?;
+        // Nor iterates whose calls and final check would.
+        if stats.oracle_calls.saturating_add(u64::from(k) + 1) > cfg.budget.oracle_calls {
+            break;
+        }
         let i = amp.amplify_and_measure(k, &mut stats, rng)?;
         // Line 13: the final check.
         if !amp.check(i, cfg.final_check, &mut stats, || paths.check_path(start, path_of(i)?, g, rng))? {

@@ -247,6 +247,10 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
                     }
                     _ => posterior.choose(),
                 };
+                // Never start iterates whose calls and final check would cross the budget.
+                if stats.oracle_calls.saturating_add(u64::from(k) + 1) > cfg.budget.oracle_calls {
+                    break;
+                }
                 // Lines 12-15: apply Q^k to W|0>, measure; line 16's final check (always on
                 // for the adaptive rule, which learns from it).
                 let i = amp.amplify_and_measure(k, &mut stats, rng)?;
