@@ -98,10 +98,12 @@ fn folders_missing_folders_and_stdout() {
     let (code, _, err) = plan_svg(&missing);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("does not exist"), "{err}");
-    // `-` is standard output.
-    let (code, out, err) = plan_svg(Path::new("-"));
-    assert_eq!(code, 0, "{err}");
-    assert!(out.contains("<svg"), "{out:.80}");
+    // `-` is standard output, and so is /dev/stdout (a link, through /proc, to a pipe here).
+    for stdout in ["-", "/dev/stdout"] {
+        let (code, out, err) = plan_svg(Path::new(stdout));
+        assert_eq!(code, 0, "{stdout}: {err}");
+        assert!(out.contains("<svg"), "{stdout}: {out:.80}");
+    }
     no_temporaries(&dir);
     dev_full_is_a_device();
 }

@@ -21,19 +21,25 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     if path.as_os_str() == "-" {
         return write_stdout(bytes);
     }
-    let target = resolve(path)?;
-    let fail = |e: std::io::Error| {
-        if target == path {
-            format!("cannot write {}: {e}", path.display())
-        } else {
-            format!("cannot write {} (the target of {}): {e}", target.display(), path.display())
+    // The kernel follows the links (also /proc's magic ones, as /dev/stdout is).
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => Err(format!("cannot write {}: it is a folder", path.display())),
+        Ok(m) if !m.is_file() => {
+            write_in_place(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
         }
-    };
-    match std::fs::metadata(&target) {
-        Ok(m) if m.is_dir() => Err(format!("cannot write {}: it is a folder", target.display())),
-        Ok(m) if !m.is_file() => write_in_place(&target, bytes).map_err(fail),
-        Ok(_) => replace(&target, bytes).map_err(fail),
+        Ok(_) => {
+            let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+            let target = if is_link {
+                std::fs::canonicalize(path)
+                    .map_err(|e| format!("cannot resolve the link {}: {e}", path.display()))?
+            } else {
+                path.to_path_buf()
+            };
+            replace(&target, bytes).map_err(|e| fail(path, &target, e))
+        }
         Err(e) if e.kind() == ErrorKind::NotFound => {
+            // Nothing there, or a dangling link: create the file (the link's target).
+            let target = resolve(path)?;
             let dir = folder_of(&target);
             if !dir.is_dir() {
                 return Err(format!(
@@ -42,9 +48,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
                     dir.display()
                 ));
             }
-            replace(&target, bytes).map_err(fail)
+            replace(&target, bytes).map_err(|e| fail(path, &target, e))
         }
-        Err(e) => Err(fail(e)),
+        Err(e) => Err(format!("cannot write {}: {e}", path.display())),
+    }
+}
+
+/// The error of a write to `target`, reached from `path`.
+fn fail(path: &Path, target: &Path, e: std::io::Error) -> String {
+    if target == path {
+        format!("cannot write {}: {e}", path.display())
+    } else {
+        format!("cannot write {} (the target of {}): {e}", target.display(), path.display())
     }
 }
 
