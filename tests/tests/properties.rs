@@ -10,7 +10,7 @@ use qrrt_kernel::grid::generate::{random_lattice, Generator};
 use qrrt_kernel::grid::map::{parse_map, write_map};
 use qrrt_kernel::grid::Lattice32;
 use qrrt_kernel::oracle::{ClosedLoop, Method};
-use qrrt_kernel::planner::Budget;
+use qrrt_kernel::planner::{Budget, Status};
 use qrrt_kernel::{Point, Rng};
 
 /// A random `w x h` lattice (up to 32 x 32) of concentration `r`.
@@ -119,13 +119,20 @@ proptest! {
             prop_assert!(rep.databases <= databases);
             prop_assert_eq!(rep.oracle_evaluations, n * rep.databases);
             if rule != 5 {
-                // Fixed k: iterates + one check per database (+ counting's 2^t - 1).
+                // Fixed k: iterates + one check per database (+ counting's 2^t - 1). The last
+                // database of a run that ran out of calls may stop before its iterates, which
+                // would have crossed the budget: then it has no check.
                 let counting = if rule == 4 { 15 * rep.databases } else { 0 };
-                prop_assert_eq!(rep.oracle_calls, rep.grover_iterations + rep.databases + counting);
+                let full = rep.grover_iterations + rep.databases + counting;
+                let stopped = rep.status == Status::BudgetExhausted && rep.oracle_calls + 1 == full;
+                prop_assert!(rep.oracle_calls == full || stopped, "{} calls, {} expected", rep.oracle_calls, full);
             }
-            // Budgets are checked before each database: the last one may run over by at most
-            // its own cost (k <= pi/4 sqrt(N) < N, one check, counting, or BBHT's 9 sqrt(N) + 1).
-            prop_assert!(rep.oracle_calls <= calls + n + 16 + 9 * 12);
+            // No round starts whose iterates and check would cross the budget, and BBHT searches
+            // within what is left; only the counting rule's count (2^4 - 1 calls) is priced
+            // inside the rule, and can cross it.
+            let overrun = if rule == 4 { 15 } else { 0 };
+            prop_assert!(rep.oracle_calls <= calls + overrun, "{} calls on a budget of {calls}", rep.oracle_calls);
+            prop_assert_eq!(rep.budget_overrun, rep.oracle_calls.saturating_sub(calls));
         }
     }
 }
