@@ -195,7 +195,8 @@ fn ompl_benchmark_statistics_reads_the_log() {
     assert!(out.contains("wrote 30 OMPL benchmark logs"), "{out}");
     let own = dir.join("ompl-own.log");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ompl_own_log.py");
-    let o = Command::new(&python).arg(&script).arg(&own).output().unwrap();
+    // OMPL's Benchmark writes a console log into its working folder: the test's own.
+    let o = Command::new(&python).arg(&script).arg(&own).current_dir(&dir).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let db = dir.join("benchmark.db");
     let _ = std::fs::remove_file(&db);
