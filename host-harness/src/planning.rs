@@ -543,6 +543,10 @@ pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<P
             "--rule adaptive learns from the final checks: drop --no-final-check".into()
         }
         PlanError::Theory(t) => format!("--concentration / map size outside the rule's equation: {t}"),
+        PlanError::Oracle(qrrt_kernel::oracle::OracleError::LengthUnsupported) => {
+            "--a/--b/--k: rrt-star's edge costs and --simplify need curve lengths, which only a diagonal closed loop A - B K has"
+                .into()
+        }
         other => other.to_string(),
     }
 }
@@ -668,6 +672,15 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
             }
             let env = Environment { concentration, length };
             let perfect = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
+            // Refused before any work: the simplifier compares curve lengths.
+            if req.simplify && perfect.closed_loop().method() != qrrt_kernel::oracle::Method::Exact {
+                return Err(explain(
+                    PlanError::Oracle(qrrt_kernel::oracle::OracleError::LengthUnsupported),
+                    lattice,
+                    start,
+                    goal.map(|g| g.point),
+                ));
+            }
             let setup = TreeSetup { tree, start, sampling, goal, env, steering };
             let grow = |oracle: &mut dyn Reachability<Grid = HostLattice>,
                         report: &mut PlanReport,

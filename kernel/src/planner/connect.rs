@@ -148,7 +148,7 @@ where
     F: FnMut(&PlanStats) -> bool,
 {
     let cap = start_tree.capacity().min(goal_tree.capacity());
-    if cfg.nodes < 2 || cfg.nodes > cap {
+    if cfg.nodes == 0 || cfg.nodes > cap {
         return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: cap });
     }
     if start_tree.len() != 1 || goal_tree.len() != 1 {
