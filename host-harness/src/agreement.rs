@@ -1,7 +1,7 @@
 //! Kernel-versus-reference agreement: the cross-checks the tests and `qrrt validate` run.
 
 use crate::io::fixtures::{fixed_pairs, near_pairs};
-use crate::reference::{paper_closed_loop, RefGrid};
+use crate::reference::{self, paper_closed_loop, RefGrid};
 use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ClosedLoop, LtiSystem};
 use qrrt_kernel::Point;
@@ -104,4 +104,29 @@ pub fn compare_oracle<G: Grid + Sync + ?Sized>(
             a.merge(b);
             a
         })
+}
+
+/// A kernel system's closed loop `A - B K` for the reference, in `f64` from its `f32` entries:
+/// the reference's own [`reference::paper_closed_loop`] when the system is the paper's (its
+/// printed matrices, checked against the kernel's in `the_reference_has_the_papers_matrices`).
+pub fn closed_loop_f64(system: &LtiSystem) -> [[f64; 2]; 2] {
+    if *system == LtiSystem::PAPER {
+        return reference::paper_closed_loop();
+    }
+    let f = |m: [[f32; 2]; 2]| m.map(|r| r.map(f64::from));
+    reference::closed_loop(f(system.a), f(system.b), f(system.k))
+}
+
+#[cfg(test)]
+mod paper_matrices {
+    use crate::reference::{PAPER_A, PAPER_B, PAPER_K};
+    use qrrt_kernel::oracle::LtiSystem;
+
+    /// The reference keeps its own copy of the paper's matrices; they are the kernel's.
+    #[test]
+    fn the_reference_has_the_papers_matrices() {
+        let f = |m: [[f64; 2]; 2]| m.map(|r| r.map(|v| v as f32));
+        let k = LtiSystem::PAPER;
+        assert_eq!((f(PAPER_A), f(PAPER_B), f(PAPER_K)), (k.a, k.b, k.k));
+    }
 }

@@ -408,7 +408,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         );
     }
     if let Some(path) = &args.svg {
-        let edges = Edges::Lti(qrrt_harness::reference::closed_loop_f64(&req.system));
+        let edges = Edges::Lti(qrrt_harness::agreement::closed_loop_f64(&req.system));
         write_file(path, svg::render(&lattice, &report, edges).as_bytes())?;
     }
     if args.json {

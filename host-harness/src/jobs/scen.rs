@@ -7,11 +7,12 @@
 //! curves of the tree edges (the `f64` reference's arc length), and compared with the
 //! scenario's optimal 8-connected octile length.
 
+use crate::agreement::closed_loop_f64;
 use crate::io::maps::{self, HostLattice};
 use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use crate::jobs::experiment::case_seed;
 use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule, TreeRequest};
-use crate::reference::{closed_loop_f64, curve_length};
+use crate::reference::curve_length;
 use crate::stats::{mean_se, quartiles};
 use plotters::prelude::*;
 use qrrt_kernel::grid::scen::{scenarios, Scenario};

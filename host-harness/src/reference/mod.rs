@@ -276,14 +276,15 @@ pub fn expm_apply(m: [[f64; 2]; 2], s: f64, e: (f64, f64)) -> (f64, f64) {
     (sum[0][0] * e.0 + sum[0][1] * e.1, sum[1][0] * e.0 + sum[1][1] * e.1)
 }
 
-/// The closed loop `A - B K` of any system, in `f64` from its `f32` entries (the paper's own
-/// system gives [`paper_closed_loop`] exactly).
-pub fn closed_loop_f64(system: &qrrt_kernel::oracle::LtiSystem) -> [[f64; 2]; 2] {
-    if *system == qrrt_kernel::oracle::LtiSystem::PAPER {
-        return paper_closed_loop();
-    }
-    let f = |m: [[f32; 2]; 2]| m.map(|r| r.map(f64::from));
-    let (a, b, k) = (f(system.a), f(system.b), f(system.k));
+/// The paper's state matrix `A` (section V-A), as printed.
+pub const PAPER_A: [[f64; 2]; 2] = [[-1.5, -2.0], [1.0, 3.0]];
+/// The paper's input matrix `B`, as printed.
+pub const PAPER_B: [[f64; 2]; 2] = [[0.5, 0.25], [0.0, 1.0]];
+/// The paper's feedback gain `K`, as printed.
+pub const PAPER_K: [[f64; 2]; 2] = [[1.9, -7.5], [1.0, 7.0]];
+
+/// The closed loop `A - B K` in `f64`.
+pub fn closed_loop(a: [[f64; 2]; 2], b: [[f64; 2]; 2], k: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
     let mut m = [[0.0; 2]; 2];
     for i in 0..2 {
         for j in 0..2 {
@@ -295,16 +296,7 @@ pub fn closed_loop_f64(system: &qrrt_kernel::oracle::LtiSystem) -> [[f64; 2]; 2]
 
 /// The paper's closed loop `A - B K` computed in `f64` from the printed matrices.
 pub fn paper_closed_loop() -> [[f64; 2]; 2] {
-    let a = [[-1.5, -2.0], [1.0, 3.0]];
-    let b = [[0.5, 0.25], [0.0, 1.0]];
-    let k = [[1.9, -7.5], [1.0, 7.0]];
-    let mut m = [[0.0; 2]; 2];
-    for i in 0..2 {
-        for j in 0..2 {
-            m[i][j] = a[i][j] - (b[i][0] * k[0][j] + b[i][1] * k[1][j]);
-        }
-    }
-    m
+    closed_loop(PAPER_A, PAPER_B, PAPER_K)
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
     let shade: Vec<bool> = comps.labels().iter().map(|&l| l == id).collect();
     let req = PlanRequest::qrrt(NODES, 9, QrrtRule::Reference);
     let (report, _) = run_planner(&lattice, start, R, &req, seed.wrapping_add(1))?;
-    let edges = crate::io::svg::Edges::Lti(crate::reference::closed_loop_f64(&req.system));
+    let edges = crate::io::svg::Edges::Lti(crate::agreement::closed_loop_f64(&req.system));
     crate::io::output::write_atomic(
         &out.join("environment.svg"),
         crate::io::svg::render_shaded(&lattice, &report, edges, &shade).as_bytes(),
