@@ -8,7 +8,11 @@
 //!   and [`adaptive`], which learns `k` from the final checks);
 //! * `round` (private): the quantum round both quantum planners share: database, phase
 //!   mask, amplification, measurement, final check;
-//! * [`rrt`], [`qrrt`], [`qfps`]: the planners.
+//! * [`rrt`], [`qrrt`], [`qfps`]: the paper's planners;
+//! * [`steer`], [`connect`], [`star`], [`simplify`]: SPEC 6's goal-directed classical planners
+//!   as OMPL runs them (goal bias and range, RRT-Connect, RRT*, path simplification);
+//! * [`qround`], [`qgoal`], [`qconnect`], [`qstar`]: their quantum forms (goal-biased q-RRT,
+//!   q-RRT-Connect with amplified bridges, q-RRT*), with SPEC 6's accounting.
 //!
 //! A planner takes an oracle (which owns its grid), a config, caller-lent or owned buffers,
 //! and the run's generator; nothing else. Oracle-call accounting follows SPEC 3 exactly: one
@@ -19,8 +23,12 @@
 pub mod adaptive;
 pub mod candidate;
 pub mod connect;
+pub mod qconnect;
 pub mod qfps;
+pub mod qgoal;
+pub mod qround;
 pub mod qrrt;
+pub mod qstar;
 mod round;
 pub mod rrt;
 pub mod rules;

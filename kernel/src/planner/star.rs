@@ -354,27 +354,13 @@ where
     F: FnMut(&PlanStats) -> bool,
 {
     let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    if cfg.nodes == 0 || cfg.nodes > tree.capacity() {
-        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() });
-    }
-    if tree.len() != 1 {
-        return Err(PlanError::TreeNotFresh);
-    }
+    check_plan(oracle, cfg, tree)?;
     let start = tree.node(0)?;
-    check_start(oracle.grid(), start)?;
-    check_goal(oracle.grid(), &cfg.goal)?;
-    cfg.steering.check()?;
-    if !(cfg.rewire_factor > 0.0 && cfg.rewire_factor.is_finite()) {
-        return Err(PlanError::RangeInvalid);
-    }
-    // The curve length must be available before any work.
-    oracle.curve_length(start, cfg.goal.point)?;
     let mut stats = PlanStats::new();
     let g = cfg.goal;
     if start == g.point {
         stats.goal_node = Some(0);
     }
-    let range = cfg.steering.range;
     let mut ended = Status::BudgetExhausted;
     for _ in 0..cfg.budget.samples {
         if stats.oracle_calls >= cfg.budget.oracle_calls || !keep_going(&stats) {
@@ -396,79 +382,125 @@ where
         if !oracle.reachable(from, x, rng)? {
             continue;
         }
-        // Choose-parent with the delayed check: neighbours by cost through them.
-        let k = neighbours_for(tree.len(), cfg.rewire_factor);
-        let nbh = k_nearest(tree, x, k);
-        // Sorted by cost through the neighbour, ties to the smaller index.
-        let mut through: Vec<(f32, f32, u16), MAX_NEIGHBOURS> = Vec::new();
-        for &(_, i) in nbh.iter() {
-            let inc = oracle.curve_length(tree.node(i)?, x)?;
-            let before = |a: &(f32, f32, u16), b: &(f32, f32, u16)| a.0 < b.0 || (a.0 == b.0 && a.2 < b.2);
-            insert_sorted(&mut through, MAX_NEIGHBOURS, (tree.cost_of(i)? + inc, inc, i), before);
-        }
-        let mut parent = None;
-        for &(_, inc, i) in through.iter() {
-            if i == near {
-                parent = Some((i, inc));
-                break;
-            }
-            let p = tree.node(i)?;
-            if p.dist2(x) >= range * range {
-                continue;
-            }
-            if stats.oracle_calls >= cfg.budget.oracle_calls {
-                break;
-            }
-            stats.oracle_calls += 1;
-            if oracle.reachable(p, x, rng)? {
-                parent = Some((i, inc));
-                break;
-            }
-        }
-        let (p_index, inc) = match parent {
-            Some(v) => v,
-            None => (near, oracle.curve_length(from, x)?),
-        };
-        let xi = tree.add(x, p_index, inc)?;
-        // Rewire the neighbours through x.
-        for &(_, i) in nbh.iter() {
-            if i == p_index {
-                continue;
-            }
-            let q = tree.node(i)?;
-            if q.dist2(x) >= range * range {
-                continue;
-            }
-            let inc = oracle.curve_length(x, q)?;
-            let better =
-                (tree.cost_of(xi)? + inc).partial_cmp(&tree.cost_of(i)?) == Some(core::cmp::Ordering::Less);
-            if !better || tree.is_ancestor(i, xi)? {
-                continue;
-            }
-            if stats.oracle_calls >= cfg.budget.oracle_calls {
-                break;
-            }
-            stats.oracle_calls += 1;
-            if oracle.reachable(x, q, rng)? {
-                tree.rewire(i, xi, inc)?;
-            }
-        }
-        if stats.goal_node.is_none() {
-            if x == g.point {
-                stats.goal_node = Some(xi);
-            } else if x.dist2(g.point) <= g.radius * g.radius
-                && tree.len() < cfg.nodes
-                && stats.oracle_calls < cfg.budget.oracle_calls
-            {
-                stats.oracle_calls += 1;
-                stats.goal_attempts += 1;
-                if oracle.check(x, g.point, rng)? {
-                    let inc = oracle.curve_length(x, g.point)?;
-                    stats.goal_node = Some(tree.add(g.point, xi, inc)?);
-                }
-            }
-        }
+        insert(oracle, cfg, tree, near, x, &mut stats, rng)?;
     }
     stats.status = if stats.goal_node.is_some() { Status::Complete } else { ended };
     Ok(stats)
+}
+
+/// The checks RRT* and q-RRT* make before any work: the tree size, a fresh tree whose root is
+/// a valid start, the goal, the steering, the rewire factor, and curve lengths.
+pub(crate) fn check_plan<O: Reachability + ?Sized>(
+    oracle: &O,
+    cfg: &StarConfig,
+    tree: &StarTree<'_>,
+) -> Result<(), PlanError> {
+    if cfg.nodes == 0 || cfg.nodes > tree.capacity() {
+        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() });
+    }
+    if tree.len() != 1 {
+        return Err(PlanError::TreeNotFresh);
+    }
+    let start = tree.node(0)?;
+    check_start(oracle.grid(), start)?;
+    check_goal(oracle.grid(), &cfg.goal)?;
+    cfg.steering.check()?;
+    if !(cfg.rewire_factor > 0.0 && cfg.rewire_factor.is_finite()) {
+        return Err(PlanError::RangeInvalid);
+    }
+    // The curve length must be available before any work.
+    oracle.curve_length(start, cfg.goal.point)?;
+    Ok(())
+}
+
+/// RRT*'s insertion of a node `x` that is reachable from its nearest node `near` (the check
+/// already made and counted): choose-parent among the `k` nearest with the delayed check,
+/// the insertion, rewiring of the neighbours through `x`, and, while the goal is not in the
+/// tree, the goal attempt from `x` when it lies within the goal radius. q-RRT* inserts its
+/// measured entries with the same function.
+pub(crate) fn insert<O: Reachability + ?Sized>(
+    oracle: &mut O,
+    cfg: &StarConfig,
+    tree: &mut StarTree<'_>,
+    near: u16,
+    x: Point,
+    stats: &mut PlanStats,
+    rng: &mut Rng,
+) -> Result<(), PlanError> {
+    let g = cfg.goal;
+    let range = cfg.steering.range;
+    let from = tree.node(near)?;
+    // Choose-parent with the delayed check: neighbours by cost through them.
+    let k = neighbours_for(tree.len(), cfg.rewire_factor);
+    let nbh = k_nearest(tree, x, k);
+    // Sorted by cost through the neighbour, ties to the smaller index.
+    let mut through: Vec<(f32, f32, u16), MAX_NEIGHBOURS> = Vec::new();
+    for &(_, i) in nbh.iter() {
+        let inc = oracle.curve_length(tree.node(i)?, x)?;
+        let before = |a: &(f32, f32, u16), b: &(f32, f32, u16)| a.0 < b.0 || (a.0 == b.0 && a.2 < b.2);
+        insert_sorted(&mut through, MAX_NEIGHBOURS, (tree.cost_of(i)? + inc, inc, i), before);
+    }
+    let mut parent = None;
+    for &(_, inc, i) in through.iter() {
+        if i == near {
+            parent = Some((i, inc));
+            break;
+        }
+        let p = tree.node(i)?;
+        if p.dist2(x) >= range * range {
+            continue;
+        }
+        if stats.oracle_calls >= cfg.budget.oracle_calls {
+            break;
+        }
+        stats.oracle_calls += 1;
+        if oracle.reachable(p, x, rng)? {
+            parent = Some((i, inc));
+            break;
+        }
+    }
+    let (p_index, inc) = match parent {
+        Some(v) => v,
+        None => (near, oracle.curve_length(from, x)?),
+    };
+    let xi = tree.add(x, p_index, inc)?;
+    // Rewire the neighbours through x.
+    for &(_, i) in nbh.iter() {
+        if i == p_index {
+            continue;
+        }
+        let q = tree.node(i)?;
+        if q.dist2(x) >= range * range {
+            continue;
+        }
+        let inc = oracle.curve_length(x, q)?;
+        let better =
+            (tree.cost_of(xi)? + inc).partial_cmp(&tree.cost_of(i)?) == Some(core::cmp::Ordering::Less);
+        if !better || tree.is_ancestor(i, xi)? {
+            continue;
+        }
+        if stats.oracle_calls >= cfg.budget.oracle_calls {
+            break;
+        }
+        stats.oracle_calls += 1;
+        if oracle.reachable(x, q, rng)? {
+            tree.rewire(i, xi, inc)?;
+        }
+    }
+    if stats.goal_node.is_none() {
+        if x == g.point {
+            stats.goal_node = Some(xi);
+        } else if x.dist2(g.point) <= g.radius * g.radius
+            && tree.len() < cfg.nodes
+            && stats.oracle_calls < cfg.budget.oracle_calls
+        {
+            stats.oracle_calls += 1;
+            stats.goal_attempts += 1;
+            if oracle.check(x, g.point, rng)? {
+                let inc = oracle.curve_length(x, g.point)?;
+                stats.goal_node = Some(tree.add(g.point, xi, inc)?);
+            }
+        }
+    }
+    Ok(())
 }

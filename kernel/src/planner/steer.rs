@@ -119,12 +119,11 @@ impl Default for Steering {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "steering"))]
 mod tests {
     use super::*;
 
     #[test]
-    #[cfg(feature = "steering")]
     fn steer_stops_at_range_and_checks_its_inputs() {
         let s = Steering { goal_bias: 0.0, range: 2.0 };
         let p = s.steer(Point::new(1.0, 1.0), Point::new(9.0, 1.0), 10, 10);

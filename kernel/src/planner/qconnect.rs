@@ -1,0 +1,272 @@
+//! q-RRT-Connect: a start tree and a goal tree, each grown by amplified rounds, joined by
+//! amplified bridge rounds (the paper's future work, "q-RRT on disjoint trees", with SPEC 6's
+//! accounting).
+//!
+//! * **Grow round** of one tree: `N` uniform draws, each steered to at most `range` from its
+//!   nearest node. An entry is marked when the edge is valid in the tree's direction:
+//!   `reach(parent, t)` for the start tree, `reach(t, parent)` for the goal tree (SPEC 6).
+//!   Iterates and the final check cost 1 call each.
+//! * **Bridge round**: `N` uniform draws `t`, each with its nearest start-tree node `a` and
+//!   nearest goal-tree node `b`. An entry is marked when `reach(a, t)` and `reach(t, b)`: a
+//!   two-query oracle, so every iterate and the final check cost 2 calls (SPEC 6). A found
+//!   bridge joins `t` to both trees, and the plan is complete: start tree to `t`, goal tree
+//!   from `t` to the exact goal ([`super::connect::join_path`]).
+//! * **Interleaving** ([`Interleave`]): grow rounds alternate between the trees; bridge rounds
+//!   come in between, by a call-balanced rule or on a fixed period.
+//! * **`k`**: one prior-free posterior per kind of round (start grow, goal grow, bridge), or
+//!   the exact-`m` bound ([`Search`]).
+
+use super::connect::Connection;
+use super::qround::{round, BridgeEntry, GoalWorkspace, KindStats, Outcome, Search};
+use super::round::Amplifier;
+use super::steer::Steering;
+use super::tree::{Metric, TreeStore};
+use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::sample::uniform_point;
+use crate::grid::Grid;
+use crate::oracle::{OracleError, Reachability};
+use crate::point::Point;
+use crate::quantum::QaaError;
+use crate::rng::Rng;
+
+/// When bridge rounds run between grow rounds (never two bridge rounds in a row).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Interleave {
+    /// A bridge round whenever the bridge rounds have spent at most `percent` % of the calls
+    /// of the grow rounds (the first round is a bridge round).
+    Balanced {
+        /// Bridge calls over grow calls to keep to, in percent.
+        percent: u16,
+    },
+    /// A bridge round after every `grows` grow rounds (at least 1), and one first.
+    Every {
+        /// Grow rounds between bridge rounds.
+        grows: u32,
+    },
+}
+
+impl Default for Interleave {
+    /// `Balanced { percent: 100 }` (measured in `docs/results/quantum-goal.md`).
+    fn default() -> Self {
+        Interleave::Balanced { percent: 100 }
+    }
+}
+
+/// q-RRT-Connect settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct QconnectConfig {
+    /// Most nodes in each tree (a bridge adds one to each); the run ends `tree_full` when a
+    /// tree fills first.
+    pub nodes: usize,
+    /// Nearest-node metric.
+    pub metric: Metric,
+    /// Longest grow step (`f32::INFINITY`: none); bridges are not steered.
+    pub range: f32,
+    /// How `k` is chosen.
+    pub search: Search,
+    /// When bridge rounds run.
+    pub interleave: Interleave,
+    /// Rounds (`databases`) and oracle calls (a hard bound: no round starts whose iterates
+    /// and check would cross it).
+    pub budget: Budget,
+}
+
+/// The counters of each kind of round.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct QconnectStats {
+    /// Rounds that grew the start tree.
+    pub grow_start: KindStats,
+    /// Rounds that grew the goal tree.
+    pub grow_goal: KindStats,
+    /// Bridge rounds.
+    pub bridge: KindStats,
+}
+
+/// Plan from `start_tree`'s root to `goal_tree`'s root (the exact goal). Both trees must hold
+/// only their roots. Returns the counters, those of each kind of round, and the
+/// [`Connection`] when the trees met. Input errors come before any work; a full tree is
+/// [`Status::TreeFull`], a spent budget (or `keep_going` returning false before a round)
+/// [`Status::BudgetExhausted`], both with the partial trees.
+#[allow(clippy::too_many_lines)]
+pub fn plan<O, A, B, F>(
+    oracle: &mut O,
+    cfg: &QconnectConfig,
+    ws: GoalWorkspace<'_>,
+    start_tree: &mut A,
+    goal_tree: &mut B,
+    rng: &mut Rng,
+    mut keep_going: F,
+) -> Result<(PlanStats, QconnectStats, Option<Connection>), PlanError>
+where
+    O: Reachability + ?Sized,
+    A: TreeStore + ?Sized,
+    B: TreeStore + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    let cap = start_tree.capacity().min(goal_tree.capacity());
+    if cfg.nodes < 2 || cfg.nodes > cap {
+        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: cap });
+    }
+    if start_tree.len() != 1 || goal_tree.len() != 1 {
+        return Err(PlanError::TreeNotFresh);
+    }
+    check_start(oracle.grid(), start_tree.root())?;
+    check_goal(oracle.grid(), &Goal { point: goal_tree.root(), radius: 1.0 })?;
+    let steering = Steering { goal_bias: 0.0, range: cfg.range };
+    steering.check()?;
+    let GoalWorkspace { amps, entries, mask, posteriors, qubits } = ws;
+    let n = 1usize << qubits;
+    let have = entries.len();
+    let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
+    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    posteriors.grow_start.init(n);
+    posteriors.grow_goal.init(n);
+    posteriors.bridge.init(n);
+    let mut stats = PlanStats::new();
+    let mut kinds = QconnectStats::default();
+    if start_tree.root() == goal_tree.root() {
+        stats.status = Status::Complete;
+        return Ok((stats, kinds, Some(Connection { start_node: 0, goal_node: 0 })));
+    }
+    let (w, h) = (oracle.grid().width(), oracle.grid().height());
+    let budget = cfg.budget.oracle_calls;
+    let (mut last_bridge, mut grows_since, mut start_side) = (false, 0u32, true);
+    for _ in 0..cfg.budget.databases {
+        if stats.oracle_calls >= budget || !keep_going(&stats) {
+            break;
+        }
+        if start_tree.len() >= cfg.nodes || goal_tree.len() >= cfg.nodes {
+            stats.status = Status::TreeFull;
+            return Ok((stats, kinds, None));
+        }
+        let bridge = !last_bridge
+            && match cfg.interleave {
+                Interleave::Balanced { percent } => {
+                    let grow = kinds.grow_start.calls + kinds.grow_goal.calls;
+                    kinds.bridge.calls.saturating_mul(100) <= u64::from(percent).saturating_mul(grow)
+                }
+                Interleave::Every { grows } => grows_since >= grows.max(1) || stats.databases == 0,
+            };
+        if bridge {
+            last_bridge = true;
+            grows_since = 0;
+            for e in entries.iter_mut() {
+                let point = uniform_point(w, h, rng);
+                let parent = start_tree.nearest(point, cfg.metric);
+                let goal_parent = goal_tree.nearest(point, cfg.metric);
+                *e = BridgeEntry { point, parent, goal_parent };
+            }
+            stats.samples += n as u64;
+            let legs = |i: usize| -> Result<(Point, Point, Point), OracleError> {
+                let e = entries.get(i).ok_or(OracleError::PointOutside)?;
+                let a = start_tree.nodes().get(usize::from(e.parent)).copied();
+                let b = goal_tree.nodes().get(usize::from(e.goal_parent)).copied();
+                Ok((a.ok_or(OracleError::PointOutside)?, e.point, b.ok_or(OracleError::PointOutside)?))
+            };
+            let m = amp.mark(&mut stats, |i| {
+                let (a, t, b) = legs(i)?;
+                Ok(oracle.reachable(a, t, rng)? && oracle.reachable(t, b, rng)?)
+            })?;
+            let post = &mut posteriors.bridge;
+            let outcome = round(
+                &mut amp,
+                n,
+                m,
+                cfg.search,
+                post,
+                2,
+                budget,
+                &mut stats,
+                &mut kinds.bridge,
+                rng,
+                |i, rng| {
+                    let (a, t, b) = legs(i)?;
+                    // The check asks both queries (2 calls, SPEC 6).
+                    let first = oracle.check(a, t, rng)?;
+                    let second = oracle.check(t, b, rng)?;
+                    Ok(first && second)
+                },
+            )?;
+            match outcome {
+                Outcome::Found(i) => {
+                    let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+                    let start_node = start_tree.push(e.point, e.parent)?;
+                    let goal_node = goal_tree.push(e.point, e.goal_parent)?;
+                    stats.status = Status::Complete;
+                    return Ok((stats, kinds, Some(Connection { start_node, goal_node })));
+                }
+                Outcome::Missed => continue,
+                Outcome::OverBudget => break,
+            }
+        }
+        last_bridge = false;
+        grows_since += 1;
+        let forward = start_side;
+        start_side = !start_side;
+        let outcome = if forward {
+            let (post, kind) = (&mut posteriors.grow_start, &mut kinds.grow_start);
+            grow_round(
+                oracle, start_tree, true, entries, &mut amp, steering, cfg, post, kind, &mut stats, rng,
+            )?
+        } else {
+            let (post, kind) = (&mut posteriors.grow_goal, &mut kinds.grow_goal);
+            grow_round(
+                oracle, goal_tree, false, entries, &mut amp, steering, cfg, post, kind, &mut stats, rng,
+            )?
+        };
+        if matches!(outcome, Outcome::OverBudget) {
+            break;
+        }
+    }
+    stats.status = Status::BudgetExhausted;
+    Ok((stats, kinds, None))
+}
+
+/// One grow round of `tree` (`forward`: the start tree, edges `reach(parent, t)`; else the
+/// goal tree, edges `reach(t, parent)`); a found entry joins the tree.
+#[allow(clippy::too_many_arguments)]
+fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
+    oracle: &mut O,
+    tree: &mut T,
+    forward: bool,
+    entries: &mut [BridgeEntry],
+    amp: &mut Amplifier<'_>,
+    steering: Steering,
+    cfg: &QconnectConfig,
+    posterior: &mut super::adaptive::Posterior,
+    kind: &mut KindStats,
+    stats: &mut PlanStats,
+    rng: &mut Rng,
+) -> Result<Outcome, PlanError> {
+    let (w, h) = (oracle.grid().width(), oracle.grid().height());
+    let n = entries.len();
+    for e in entries.iter_mut() {
+        let u = uniform_point(w, h, rng);
+        let parent = tree.nearest(u, cfg.metric);
+        let point = steering.steer(tree.node(parent)?, u, w, h);
+        *e = BridgeEntry { point, parent, goal_parent: 0 };
+    }
+    stats.samples += n as u64;
+    let edge = |i: usize| -> Result<(Point, Point), OracleError> {
+        let e = entries.get(i).ok_or(OracleError::PointOutside)?;
+        let p = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
+        Ok(if forward { (p, e.point) } else { (e.point, p) })
+    };
+    let m = amp.mark(stats, |i| {
+        let (from, to) = edge(i)?;
+        Ok(from != to && oracle.reachable(from, to, rng)?)
+    })?;
+    let outcome =
+        round(amp, n, m, cfg.search, posterior, 1, cfg.budget.oracle_calls, stats, kind, rng, |i, rng| {
+            let (from, to) = edge(i)?;
+            Ok(from != to && oracle.check(from, to, rng)?)
+        })?;
+    if let Outcome::Found(i) = outcome {
+        let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+        tree.push(e.point, e.parent)?;
+    }
+    Ok(outcome)
+}

@@ -1,0 +1,153 @@
+//! Goal-biased q-RRT: q-RRT's rounds (Algorithm 2 lines 3-16) with OMPL's range and an
+//! analogue of RRT's goal bias (SPEC 6), in one of two designs ([`GoalBiasDesign`]).
+//!
+//! Each entry of a database is a uniform draw steered to at most `range` from its nearest
+//! node; it is marked when `reach(parent, entry)`. `k` comes from the prior-free posterior
+//! ([`Search::Adaptive`]) or, as a bound, from the true marked count ([`Search::Exact`]).
+//! Once a node lands within the goal radius the goal itself is tried from it, one classical
+//! call (as q-RRT and RRT do); the plan is complete when the exact goal is a node.
+
+use super::qround::{round, GoalWorkspace, KindStats, Outcome, Search};
+use super::round::Amplifier;
+use super::steer::Steering;
+use super::tree::{Metric, TreeStore};
+use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Sampling, Status};
+use crate::grid::sample::uniform_point;
+use crate::grid::Grid;
+use crate::oracle::{OracleError, Reachability};
+use crate::point::Point;
+use crate::quantum::QaaError;
+use crate::rng::Rng;
+
+/// Where the goal bias acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum GoalBiasDesign {
+    /// With probability `goal_bias` per round, instead of a database, one classical step from
+    /// the goal's nearest node toward the goal (at most `range`, one call): RRT's goal sample.
+    #[default]
+    Attempt,
+    /// Each database entry is, with probability `goal_bias`, the goal steered from its nearest
+    /// node (those entries are one and the same candidate): the bias costs no call, and when
+    /// that step is reachable it holds a share of about `goal_bias` of the marked amplitude.
+    Entries,
+}
+
+/// Goal-biased q-RRT settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct QgoalConfig {
+    /// Most nodes in the tree (the goal node included); a full tree ends `tree_full`.
+    pub nodes: usize,
+    /// Nearest-node metric.
+    pub metric: Metric,
+    /// Goal bias and range (OMPL's defaults: [`Steering::ompl`]).
+    pub steering: Steering,
+    /// Where the bias acts.
+    pub design: GoalBiasDesign,
+    /// How `k` is chosen.
+    pub search: Search,
+    /// The goal and the radius within which it is tried.
+    pub goal: Goal,
+    /// Rounds (`databases`) and oracle calls: a hard bound, the goal attempt included.
+    pub budget: Budget,
+}
+
+/// Plan from `tree`'s root (the tree holds only it) to `cfg.goal`. Returns the counters and
+/// those of its rounds (one kind; its realised share is the databases' marked share). Input
+/// errors come before any work; `keep_going` is asked before each round (a host's time
+/// limit; false ends the run as [`Status::BudgetExhausted`]).
+pub fn plan<O, T, F>(
+    oracle: &mut O,
+    cfg: &QgoalConfig,
+    ws: GoalWorkspace<'_>,
+    tree: &mut T,
+    rng: &mut Rng,
+    mut keep_going: F,
+) -> Result<(PlanStats, KindStats), PlanError>
+where
+    O: Reachability + ?Sized,
+    T: TreeStore + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, tree)?;
+    cfg.steering.check()?;
+    let GoalWorkspace { amps, entries, mask, posteriors, qubits } = ws;
+    let n = 1usize << qubits;
+    let have = entries.len();
+    let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
+    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    let posterior = &mut posteriors.grow_start;
+    posterior.init(n);
+    let mut stats = PlanStats::new();
+    let mut kind = KindStats::default();
+    if tree.root() == cfg.goal.point {
+        stats.goal_node = Some(0);
+        stats.status = Status::Complete;
+        return Ok((stats, kind));
+    }
+    let (w, h) = (oracle.grid().width(), oracle.grid().height());
+    let (bias, steering) = (cfg.steering.goal_bias, cfg.steering);
+    let goal = cfg.goal.point;
+    // One call stays in reserve for the goal attempt that may follow an admission.
+    let budget = cfg.budget.oracle_calls.saturating_sub(1);
+    for _ in 0..cfg.budget.databases {
+        if stats.oracle_calls >= budget || !keep_going(&stats) {
+            break;
+        }
+        if cfg.design == GoalBiasDesign::Attempt && bias > 0.0 && rng.chance(bias) {
+            // RRT's goal sample: one classical step toward the goal.
+            let parent = tree.nearest(goal, cfg.metric);
+            let from = tree.node(parent)?;
+            let to = steering.steer(from, goal, w, h);
+            stats.samples += 1;
+            if to != from {
+                stats.oracle_calls += 1;
+                if oracle.reachable(from, to, rng)?
+                    && admit(tree, (to, parent), cfg.nodes, Some(&cfg.goal), &mut stats, oracle, rng)?
+                {
+                    return Ok((stats, kind));
+                }
+            }
+            continue;
+        }
+        // Algorithm 2 lines 3-7, with the range (and, by design, goal entries).
+        for e in entries.iter_mut() {
+            let u = if cfg.design == GoalBiasDesign::Entries && bias > 0.0 && rng.chance(bias) {
+                goal
+            } else {
+                uniform_point(w, h, rng)
+            };
+            let parent = tree.nearest(u, cfg.metric);
+            let point = steering.steer(tree.node(parent)?, u, w, h);
+            *e = super::qround::BridgeEntry { point, parent, goal_parent: 0 };
+        }
+        stats.samples += n as u64;
+        let edge = |i: usize| -> Result<(Point, Point), OracleError> {
+            let e = entries.get(i).ok_or(OracleError::PointOutside)?;
+            let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
+            Ok((from, e.point))
+        };
+        let m = amp.mark(&mut stats, |i| {
+            let (from, to) = edge(i)?;
+            Ok(from != to && oracle.reachable(from, to, rng)?)
+        })?;
+        let outcome =
+            round(&mut amp, n, m, cfg.search, posterior, 1, budget, &mut stats, &mut kind, rng, |i, rng| {
+                let (from, to) = edge(i)?;
+                Ok(from != to && oracle.check(from, to, rng)?)
+            })?;
+        match outcome {
+            Outcome::Found(i) => {
+                let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+                if admit(tree, (e.point, e.parent), cfg.nodes, Some(&cfg.goal), &mut stats, oracle, rng)? {
+                    return Ok((stats, kind));
+                }
+            }
+            Outcome::Missed => {}
+            Outcome::OverBudget => break,
+        }
+    }
+    stats.status = Status::BudgetExhausted;
+    Ok((stats, kind))
+}

@@ -1,0 +1,185 @@
+//! What the goal-directed quantum planners ([`super::qgoal`], [`super::qconnect`]) share: the
+//! lent buffers, the search strategy, per-kind counters, and one amplified round whose oracle
+//! combines `j` reachability queries (SPEC 6: a Grover iterate costs `j` calls, and so does
+//! the final check).
+
+use super::adaptive::{AdaptiveConfig, Posterior};
+use super::qrrt::lent_database;
+use super::round::Amplifier;
+use super::{PlanError, PlanStats};
+use crate::oracle::OracleError;
+use crate::point::Point;
+use crate::quantum::{Amp, QaaError, MAX_QUBITS};
+use crate::rng::Rng;
+use crate::theory;
+
+/// How the iterate count `k` of each round is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Search {
+    /// The prior-free posterior of [`super::adaptive`], one per kind of round: it reads only
+    /// its own `k`s and the final checks' outcomes.
+    Adaptive(AdaptiveConfig),
+    /// A bound, not a planner: `k = i_max(N, m)` from the true marked count `m` (which only a
+    /// simulator knows), and a database with `m = 0` skipped at no cost.
+    Exact,
+}
+
+impl Default for Search {
+    /// [`Search::Adaptive`] with its default drift.
+    fn default() -> Self {
+        Search::Adaptive(AdaptiveConfig::default())
+    }
+}
+
+/// One database entry of the goal-directed quantum planners: a candidate point and its
+/// nearest node in the start tree and (bridge rounds only) in the goal tree.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct BridgeEntry {
+    /// The candidate `t`.
+    pub point: Point,
+    /// Its parent in the tree a grow round grows, or its nearest start-tree node.
+    pub parent: u16,
+    /// Its nearest goal-tree node (bridge rounds).
+    pub goal_parent: u16,
+}
+
+/// Counters of one kind of round.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct KindStats {
+    /// Databases built.
+    pub rounds: u64,
+    /// Entries over those databases (`rounds x N`).
+    pub entries: u64,
+    /// Marked entries over them; `marked / entries` is the realised share.
+    pub marked: u64,
+    /// Oracle calls spent (iterates and final checks, `j` each).
+    pub calls: u64,
+    /// Rounds whose measured entry passed its final check.
+    pub found: u64,
+}
+
+impl KindStats {
+    /// The realised share `marked / entries` (`None` before the first round).
+    pub fn share(&self) -> Option<f32> {
+        (self.entries > 0).then(|| self.marked as f32 / self.entries as f32)
+    }
+}
+
+/// The posteriors of the kinds of round (one each, about 4 KiB each).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Posteriors {
+    /// Rounds that grow the start tree (all rounds of goal-biased q-RRT).
+    pub grow_start: Posterior,
+    /// Rounds that grow the goal tree.
+    pub grow_goal: Posterior,
+    /// Bridge rounds.
+    pub bridge: Posterior,
+}
+
+impl Posteriors {
+    /// Three empty posteriors; the planners initialise them for their database.
+    pub const EMPTY: Posteriors =
+        Posteriors { grow_start: Posterior::EMPTY, grow_goal: Posterior::EMPTY, bridge: Posterior::EMPTY };
+}
+
+/// Caller-lent buffers of one goal-directed quantum plan: `N = 2^n` amplitudes, `N` entries,
+/// [`crate::quantum::words_for`]`(N)` mask words and the posteriors.
+#[derive(Debug)]
+pub struct GoalWorkspace<'a> {
+    pub(crate) amps: &'a mut [Amp],
+    pub(crate) entries: &'a mut [BridgeEntry],
+    pub(crate) mask: &'a mut [u32],
+    pub(crate) posteriors: &'a mut Posteriors,
+    pub(crate) qubits: u32,
+}
+
+impl<'a> GoalWorkspace<'a> {
+    /// Lend the buffers: `amps.len()` a power of two up to `2^MAX_QUBITS`, at least as many
+    /// entries, enough mask words.
+    pub fn new(
+        amps: &'a mut [Amp],
+        entries: &'a mut [BridgeEntry],
+        mask: &'a mut [u32],
+        posteriors: &'a mut Posteriors,
+    ) -> Result<Self, PlanError> {
+        let qubits = lent_database(amps, mask)?;
+        let n = amps.len();
+        if entries.len() < n {
+            return Err(PlanError::WorkspaceTooSmall { need: n, have: entries.len() });
+        }
+        if qubits > MAX_QUBITS {
+            return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
+        }
+        Ok(GoalWorkspace { amps, entries, mask, posteriors, qubits })
+    }
+
+    /// Database qubits `n`.
+    pub fn qubits(&self) -> u32 {
+        self.qubits
+    }
+}
+
+/// How one round ended.
+pub(crate) enum Outcome {
+    /// The measured entry passed its final check.
+    Found(usize),
+    /// It failed, or (`Search::Exact`) the database held no marked entry.
+    Missed,
+    /// Its iterates and check would cross the call budget: not started.
+    OverBudget,
+}
+
+/// One amplified round over a database of `n` entries whose phase mask holds `m` marked
+/// entries (built by the caller with [`Amplifier::mark`]): `k` from `search`, `Q^k` at
+/// `weight` calls per iterate, one measurement, and the final check `check` at `weight`
+/// calls. Nothing starts whose calls would cross `budget`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn round<C>(
+    amp: &mut Amplifier<'_>,
+    n: usize,
+    m: usize,
+    search: Search,
+    posterior: &mut Posterior,
+    weight: u64,
+    budget: u64,
+    stats: &mut PlanStats,
+    kind: &mut KindStats,
+    rng: &mut Rng,
+    check: C,
+) -> Result<Outcome, PlanError>
+where
+    C: FnOnce(usize, &mut Rng) -> Result<bool, OracleError>,
+{
+    stats.databases += 1;
+    kind.rounds += 1;
+    kind.entries += n as u64;
+    kind.marked += m as u64;
+    let k = match search {
+        Search::Adaptive(_) => posterior.choose(),
+        Search::Exact if m == 0 => return Ok(Outcome::Missed),
+        Search::Exact => theory::i_max(n as f32, m as f32)?,
+    };
+    let price = weight * (u64::from(k) + 1);
+    if stats.oracle_calls.saturating_add(price) > budget {
+        return Ok(Outcome::OverBudget);
+    }
+    let i = amp.amplify_and_measure(k, stats, rng)?;
+    // amplify_and_measure counted one call per iterate; a j-query oracle costs j.
+    stats.oracle_calls += weight.saturating_sub(1) * u64::from(k);
+    stats.oracle_calls += weight;
+    kind.calls += price;
+    let ok = check(i, rng)?;
+    if let Search::Adaptive(a) = search {
+        posterior.update(k, ok, a.drift);
+    }
+    if ok {
+        kind.found += 1;
+        Ok(Outcome::Found(i))
+    } else {
+        stats.failed_final_checks += 1;
+        Ok(Outcome::Missed)
+    }
+}
