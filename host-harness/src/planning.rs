@@ -5,12 +5,17 @@ use qrrt_kernel::grid::components::{label_components, max_components};
 use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
 use qrrt_kernel::planner::connect::{self, ConnectConfig};
+use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
+use qrrt_kernel::planner::qgoal::{self, GoalBiasDesign, QgoalConfig};
+use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, KindStats, Posteriors, Search};
 use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
+use qrrt_kernel::planner::qstar::{self, QstarConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
 use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
 use qrrt_kernel::planner::simplify;
 use qrrt_kernel::planner::star::{self, StarBuffers, StarConfig, StarTree};
+use qrrt_kernel::planner::BucketIndex;
 use qrrt_kernel::planner::{
     Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Steering, TreeStore,
 };
@@ -19,6 +24,7 @@ use qrrt_kernel::theory;
 use qrrt_kernel::theory::PStarCoefficients;
 use qrrt_kernel::{Point, Rng};
 use serde::{Serialize, Serializer};
+use std::collections::BTreeMap;
 
 /// Tree capacity of the host build (`--nodes` may not exceed it).
 pub const TREE_CAPACITY: usize = crate::trees::MAX_NODES;
@@ -45,6 +51,15 @@ pub enum Algo {
     /// RRT* as OMPL's RRTstar runs it (SPEC 6).
     #[serde(rename = "rrt-star")]
     RrtStar,
+    /// Goal-biased q-RRT: q-RRT's rounds with OMPL's range and a goal bias.
+    #[serde(rename = "qrrt-goal")]
+    QrrtGoal,
+    /// q-RRT-Connect: two trees grown by q-RRT rounds, joined by amplified bridge rounds.
+    #[serde(rename = "qrrt-connect")]
+    QrrtConnect,
+    /// q-RRT*: goal-biased q-RRT's amplified extension, then RRT*'s choose-parent and rewiring.
+    #[serde(rename = "qrrt-star")]
+    QrrtStar,
 }
 
 impl Algo {
@@ -56,7 +71,25 @@ impl Algo {
             Algo::Qfps => "qfps",
             Algo::RrtConnect => "rrt-connect",
             Algo::RrtStar => "rrt-star",
+            Algo::QrrtGoal => "qrrt-goal",
+            Algo::QrrtConnect => "qrrt-connect",
+            Algo::QrrtStar => "qrrt-star",
         }
+    }
+
+    /// Whether it is one of the goal-directed quantum planners (issue 21).
+    pub fn is_quantum_goal(self) -> bool {
+        matches!(self, Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar)
+    }
+
+    /// Whether it is anytime (RRT*, q-RRT*): it spends its budget improving the path.
+    pub fn is_anytime(self) -> bool {
+        matches!(self, Algo::RrtStar | Algo::QrrtStar)
+    }
+
+    /// Whether it plans with two trees (its report has `goal_nodes`).
+    pub fn is_bidirectional(self) -> bool {
+        matches!(self, Algo::RrtConnect | Algo::QrrtConnect)
     }
 
     /// Whether it grows trees toward a goal with goal bias and range (SPEC 6).
@@ -243,6 +276,43 @@ impl QfpsRequest {
     }
 }
 
+/// The goal-directed quantum planners' own settings (goal-biased q-RRT, q-RRT-Connect).
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuantumGoalRequest {
+    /// The tree (`nodes` caps each tree; `goal_bias` and `range` as for RRT; no L1 sampling).
+    pub tree: TreeRequest,
+    /// Database qubits `n`.
+    pub qubits: u32,
+    /// `k` from the true `m` (a bound) instead of the prior-free posterior.
+    pub exact: bool,
+    /// Where goal-biased q-RRT's bias acts.
+    pub design: GoalBiasDesign,
+    /// When q-RRT-Connect's bridge rounds run.
+    pub interleave: Interleave,
+}
+
+impl QuantumGoalRequest {
+    /// The defaults (`n = 9`, the posterior, the default design and interleaving) for `tree`.
+    pub fn new(tree: TreeRequest) -> Self {
+        QuantumGoalRequest {
+            tree,
+            qubits: 9,
+            exact: false,
+            design: GoalBiasDesign::default(),
+            interleave: Interleave::default(),
+        }
+    }
+
+    /// The kernel's search.
+    pub fn search(&self) -> Search {
+        if self.exact {
+            Search::Exact
+        } else {
+            Search::default()
+        }
+    }
+}
+
 /// The planner and its own settings.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Planner {
@@ -256,6 +326,12 @@ pub enum Planner {
     RrtConnect(TreeRequest),
     /// RRT* (`nodes` caps the tree; no L1 sampling).
     RrtStar(TreeRequest),
+    /// Goal-biased q-RRT.
+    QrrtGoal(QuantumGoalRequest),
+    /// q-RRT-Connect.
+    QrrtConnect(QuantumGoalRequest),
+    /// q-RRT* (`nodes` caps the tree, at most 65,535).
+    QrrtStar(QuantumGoalRequest),
 }
 
 impl Planner {
@@ -267,6 +343,9 @@ impl Planner {
             Planner::Qfps(_) => Algo::Qfps,
             Planner::RrtConnect(_) => Algo::RrtConnect,
             Planner::RrtStar(_) => Algo::RrtStar,
+            Planner::QrrtGoal(_) => Algo::QrrtGoal,
+            Planner::QrrtConnect(_) => Algo::QrrtConnect,
+            Planner::QrrtStar(_) => Algo::QrrtStar,
         }
     }
 }
@@ -334,6 +413,7 @@ impl PlanRequest {
         match &mut self.planner {
             Planner::Qrrt(q) => Some(&mut q.tree),
             Planner::Rrt(t) | Planner::RrtConnect(t) | Planner::RrtStar(t) => Some(t),
+            Planner::QrrtGoal(q) | Planner::QrrtConnect(q) | Planner::QrrtStar(q) => Some(&mut q.tree),
             Planner::Qfps(_) => None,
         }
     }
@@ -446,6 +526,10 @@ pub struct PlanReport {
     /// Its parents (`goal_parents[i] < i`; the edge is `reach(child, parent)`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_parents: Option<Vec<u16>>,
+    /// The goal-directed quantum planners' rounds by kind (`grow_start`, `grow_goal`,
+    /// `bridge`), each with its realised reachable share.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rounds: Option<BTreeMap<&'static str, RoundKind>>,
     /// Goal bias in use (classical planners with a goal).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_bias: Option<f32>,
@@ -493,6 +577,37 @@ pub struct PlanReport {
     /// `oracle_calls`). Always 0 with a perfect oracle; with an imperfect one, edges
     /// admitted without a final check can be infeasible.
     pub infeasible_edges: u64,
+}
+
+/// One kind of round of a goal-directed quantum planner.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct RoundKind {
+    /// Databases built.
+    pub rounds: u64,
+    /// Marked entries over all their entries.
+    pub marked: u64,
+    /// Entries (`rounds x 2^n`).
+    pub entries: u64,
+    /// The realised reachable share `marked / entries`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub share: Option<f64>,
+    /// Oracle calls spent (a bridge iterate or check costs 2, SPEC 6).
+    pub oracle_calls: u64,
+    /// Rounds whose measured entry passed its check.
+    pub found: u64,
+}
+
+impl From<KindStats> for RoundKind {
+    fn from(k: KindStats) -> Self {
+        RoundKind {
+            rounds: k.rounds,
+            marked: k.marked,
+            entries: k.entries,
+            share: (k.entries > 0).then(|| k.marked as f64 / k.entries as f64),
+            oracle_calls: k.calls,
+            found: k.found,
+        }
+    }
 }
 
 impl PlanReport {
@@ -561,6 +676,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
     let qubits = match &req.planner {
         Planner::Qrrt(q) => Some(q.qubits),
         Planner::Qfps(q) => Some(q.qubits),
+        Planner::QrrtGoal(q) | Planner::QrrtConnect(q) | Planner::QrrtStar(q) => Some(q.qubits),
         _ => None,
     };
     if let Some(q) = qubits.filter(|&q| q > MAX_PLAN_QUBITS) {
@@ -596,6 +712,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         simplify_seconds: 0.0,
         goal_nodes: None,
         goal_parents: None,
+        rounds: None,
         goal_bias: None,
         range: None,
         rule: None,
@@ -639,7 +756,10 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         Planner::Qrrt(QrrtRequest { tree, .. })
         | Planner::Rrt(tree)
         | Planner::RrtConnect(tree)
-        | Planner::RrtStar(tree) => {
+        | Planner::RrtStar(tree)
+        | Planner::QrrtGoal(QuantumGoalRequest { tree, .. })
+        | Planner::QrrtConnect(QuantumGoalRequest { tree, .. })
+        | Planner::QrrtStar(QuantumGoalRequest { tree, .. }) => {
             let l1_distance = match tree.l1 {
                 L1Request::None => None,
                 L1Request::Distance(d) => Some(d),
@@ -649,7 +769,9 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
                     })?)
                 }
             };
-            if l1_distance.is_some() && matches!(req.planner, Planner::RrtConnect(_) | Planner::RrtStar(_)) {
+            let goal_directed =
+                req.planner.algo().is_classical_tree() || req.planner.algo().is_quantum_goal();
+            if l1_distance.is_some() && goal_directed && req.planner.algo() != Algo::Rrt {
                 return Err(format!(
                     "L1 sampling applies to rrt and qrrt only, not {}",
                     req.planner.algo().name()
@@ -665,9 +787,9 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
             let goal = tree.goal.map(|(point, radius)| Goal { point, radius });
             report.goal = goal.map(|g| pt(g.point));
             let steering = steering_for(&req.planner, tree, w, h);
-            if req.planner.algo().is_classical_tree() {
+            if goal_directed {
                 report.goal_bias =
-                    goal.map(|_| steering.goal_bias).filter(|_| req.planner.algo() != Algo::RrtConnect);
+                    goal.map(|_| steering.goal_bias).filter(|_| !req.planner.algo().is_bidirectional());
                 report.range = Some(steering.range).filter(|r| r.is_finite());
             }
             let env = Environment { concentration, length };
@@ -867,7 +989,8 @@ pub fn steering_for(planner: &Planner, tree: &TreeRequest, width: u32, height: u
     let ompl = Steering::ompl(width, height);
     let default = match planner {
         Planner::RrtConnect(_) => Steering { goal_bias: 0.0, ..ompl },
-        Planner::RrtStar(_) => ompl,
+        Planner::RrtStar(_) | Planner::QrrtGoal(_) | Planner::QrrtStar(_) => ompl,
+        Planner::QrrtConnect(_) => Steering { goal_bias: 0.0, ..ompl },
         Planner::Rrt(t) if t.goal.is_some() => ompl,
         _ => Steering::NONE,
     };
@@ -889,7 +1012,12 @@ fn plan_tree(
     let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d);
     let mut stats = match &req.planner {
         Planner::RrtConnect(_) => connect_trees(oracle, s, req.budget, report, rng, &mut keep_going)?,
-        Planner::RrtStar(_) => grow_star(oracle, s, req.budget, report, rng, &mut keep_going)?,
+        Planner::RrtStar(_) => grow_star(oracle, s, None, req.budget, report, rng, &mut keep_going)?,
+        Planner::QrrtStar(q) => grow_star(oracle, s, Some(q), req.budget, report, rng, &mut keep_going)?,
+        Planner::QrrtGoal(q) => quantum_goal_tree(oracle, q, s, req.budget, report, rng, &mut keep_going)?,
+        Planner::QrrtConnect(q) => {
+            quantum_connect_trees(oracle, q, s, req.budget, report, rng, &mut keep_going)?
+        }
         planner => grow_tree(
             oracle,
             planner,
@@ -969,10 +1097,119 @@ fn connect_trees(
     Ok(stats)
 }
 
-/// RRT*: the tree in host buffers, reordered breadth-first for SPEC 5 (`parents[i] < i`).
+/// The lent buffers of a goal-directed quantum planner with a `2^qubits` database.
+struct GoalBuffers {
+    amps: Vec<Amp>,
+    entries: Vec<BridgeEntry>,
+    mask: Vec<u32>,
+    posteriors: Box<Posteriors>,
+}
+
+impl GoalBuffers {
+    fn new(qubits: u32) -> Self {
+        let n = 1usize << qubits;
+        GoalBuffers {
+            amps: vec![Amp::new(0.0, 0.0); n],
+            entries: vec![BridgeEntry::default(); n],
+            mask: vec![0u32; words_for(n)],
+            posteriors: Box::new(Posteriors::EMPTY),
+        }
+    }
+
+    fn workspace(&mut self) -> Result<GoalWorkspace<'_>, PlanError> {
+        GoalWorkspace::new(&mut self.amps, &mut self.entries, &mut self.mask, &mut self.posteriors)
+    }
+}
+
+/// Goal-biased q-RRT in host buffers.
+fn quantum_goal_tree(
+    oracle: &mut dyn Reachability<Grid = HostLattice>,
+    q: &QuantumGoalRequest,
+    s: &TreeSetup<'_>,
+    budget: Budget,
+    report: &mut PlanReport,
+    rng: &mut Rng,
+    keep_going: &mut dyn FnMut(&PlanStats) -> bool,
+) -> Result<PlanStats, PlanError> {
+    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
+    let (width, height) = (oracle.grid().width(), oracle.grid().height());
+    let mut buffers = crate::trees::TreeBuffers::new(s.tree.nodes, width, height);
+    let mut tree = buffers.tree(s.start)?;
+    let cfg = QgoalConfig {
+        nodes: s.tree.nodes,
+        metric: s.tree.metric,
+        steering: s.steering,
+        design: q.design,
+        search: q.search(),
+        goal,
+        budget,
+    };
+    let mut bufs = GoalBuffers::new(q.qubits);
+    let (stats, kind) = qgoal::plan(oracle, &cfg, bufs.workspace()?, &mut tree, rng, keep_going)?;
+    report.rule = Some(if q.exact { "exact" } else { "adaptive" });
+    report.rounds = Some(BTreeMap::from([("grow_start", RoundKind::from(kind))]));
+    report.nodes = tree.nodes().iter().map(|&p| pt(p)).collect();
+    report.parents = tree.parents().to_vec();
+    if let Some(g) = stats.goal_node {
+        let mut path = vec![Point::default(); tree.len()];
+        let len = tree.path(g, &mut path)?;
+        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
+    }
+    Ok(stats)
+}
+
+/// q-RRT-Connect: both trees in host buffers; the report gets both trees, the joined path and
+/// the rounds by kind.
+fn quantum_connect_trees(
+    oracle: &mut dyn Reachability<Grid = HostLattice>,
+    q: &QuantumGoalRequest,
+    s: &TreeSetup<'_>,
+    budget: Budget,
+    report: &mut PlanReport,
+    rng: &mut Rng,
+    keep_going: &mut dyn FnMut(&PlanStats) -> bool,
+) -> Result<PlanStats, PlanError> {
+    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
+    let (width, height) = (oracle.grid().width(), oracle.grid().height());
+    let mut a = crate::trees::TreeBuffers::new(s.tree.nodes, width, height);
+    let mut b = crate::trees::TreeBuffers::new(s.tree.nodes, width, height);
+    let mut ts = a.tree(s.start)?;
+    let mut tg = b.tree(goal.point)?;
+    let cfg = QconnectConfig {
+        nodes: s.tree.nodes,
+        metric: s.tree.metric,
+        range: s.steering.range,
+        search: q.search(),
+        interleave: q.interleave,
+        budget,
+    };
+    let mut bufs = GoalBuffers::new(q.qubits);
+    let (stats, kinds, joint) =
+        qconnect::plan(oracle, &cfg, bufs.workspace()?, &mut ts, &mut tg, rng, keep_going)?;
+    report.rule = Some(if q.exact { "exact" } else { "adaptive" });
+    report.rounds = Some(BTreeMap::from([
+        ("grow_start", RoundKind::from(kinds.grow_start)),
+        ("grow_goal", RoundKind::from(kinds.grow_goal)),
+        ("bridge", RoundKind::from(kinds.bridge)),
+    ]));
+    report.nodes = ts.nodes().iter().map(|&p| pt(p)).collect();
+    report.parents = ts.parents().to_vec();
+    report.goal_nodes = Some(tg.nodes().iter().map(|&p| pt(p)).collect());
+    report.goal_parents = Some(tg.parents().to_vec());
+    if let Some(j) = joint {
+        let mut path = vec![Point::default(); ts.len() + tg.len()];
+        let len = connect::join_path(&ts, &tg, j, &mut path)?;
+        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
+    }
+    Ok(stats)
+}
+
+/// RRT* (or, with `quantum`, q-RRT*): the tree in host buffers, reordered breadth-first for
+/// SPEC 5 (`parents[i] < i`).
 fn grow_star(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     s: &TreeSetup<'_>,
+    quantum: Option<&QuantumGoalRequest>,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
@@ -995,7 +1232,22 @@ fn grow_star(
     let mut tree = StarTree::new(start, bufs)?;
     let cfg =
         StarConfig { nodes: tree_req.nodes, steering, rewire_factor: star::REWIRE_FACTOR, goal, budget };
-    let mut stats = star::plan(oracle, &cfg, &mut tree, rng, keep_going)?;
+    let mut stats = match quantum {
+        None => star::plan(oracle, &cfg, &mut tree, rng, keep_going)?,
+        Some(q) => {
+            let (w, h) = (oracle.grid().width(), oracle.grid().height());
+            let side = BucketIndex::side_for(w, h, m);
+            let (mut heads, mut next) = (vec![0u32; BucketIndex::buckets_for(w, h, side)], vec![0u32; m]);
+            let mut index = BucketIndex::new(w, h, side, &mut heads, &mut next)?;
+            let qcfg = QstarConfig { star: cfg, search: q.search(), design: q.design };
+            let mut bufs = GoalBuffers::new(q.qubits);
+            let (stats, kind) =
+                qstar::plan(oracle, &qcfg, bufs.workspace()?, &mut tree, Some(&mut index), rng, keep_going)?;
+            report.rule = Some(if q.exact { "exact" } else { "adaptive" });
+            report.rounds = Some(BTreeMap::from([("grow_start", RoundKind::from(kind))]));
+            stats
+        }
+    };
     // Breadth-first order from the root: each parent before its children.
     let (tn, tp) = (tree.nodes(), tree.parents());
     let mut children: Vec<Vec<u16>> = vec![Vec::new(); tn.len()];

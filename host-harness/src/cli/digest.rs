@@ -17,7 +17,7 @@ pub struct DigestArgs {
     /// Which board's workload profile.
     #[arg(long, value_enum)]
     board: BoardArg,
-    /// m4f: also SPEC 6's goal workloads (rrt, connect, star), as the firmware's goal-*
+    /// m4f: also SPEC 6's goal workloads (rrt, connect, star, qconnect), as the firmware's goal-*
     /// variants run them after the board's own.
     #[arg(long, value_delimiter = ',')]
     goal: Vec<GoalArg>,
@@ -31,6 +31,8 @@ enum GoalArg {
     Connect,
     /// RRT*.
     Star,
+    /// q-RRT-Connect.
+    Qconnect,
 }
 
 /// The digest's bytes, collected in memory (the workloads write through a byte sink).
@@ -57,6 +59,7 @@ pub fn run(a: DigestArgs) -> Result<ExitCode, String> {
             rrt: a.goal.contains(&GoalArg::Rrt),
             connect: a.goal.contains(&GoalArg::Connect),
             star: a.goal.contains(&GoalArg::Star),
+            qconnect: a.goal.contains(&GoalArg::Qconnect),
         };
         qrrt_workloads::goal::run_m4f_goal(&mut out, goals)
     });

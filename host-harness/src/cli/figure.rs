@@ -46,6 +46,21 @@ enum FigureCommand {
         #[arg(long, default_value = "out/figures")]
         out: PathBuf,
     },
+    /// When the goal-directed quantum planners pay: per scenario set, qrrt-connect's and
+    /// qrrt-goal's oracle calls over the best RRT-Connect's (qrrt's own or OMPL's), problem by
+    /// problem, against the realised share of their amplified search, with the ideal curve.
+    GoalAdvantage {
+        /// A scenario set: NAME=DIR, DIR a `qrrt scen` output folder with rrt-connect and
+        /// qrrt-connect or qrrt-goal runs (repeat for more sets).
+        #[arg(long = "set", value_parser = named_path, required = true)]
+        sets: Vec<(String, PathBuf)>,
+        /// OMPL's runs of a set: NAME=FILE, FILE JSON lines of bench/ompl/ompl_scen.py.
+        #[arg(long = "ompl", value_parser = named_path)]
+        ompl: Vec<(String, PathBuf)>,
+        /// Output folder.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+    },
     /// Fig. pstarest: share of reachable entries in a fresh 2^n database after an M-node tree,
     /// over random lattices, with p*(r, L) and p2*(r, L, M) marked.
     Pstar {
@@ -102,8 +117,47 @@ enum FigureCommand {
     },
 }
 
+/// `NAME=PATH`.
+fn named_path(s: &str) -> Result<(String, PathBuf), String> {
+    match s.split_once('=') {
+        Some((name, path)) if !name.is_empty() && !path.is_empty() => {
+            Ok((name.to_string(), PathBuf::from(path)))
+        }
+        _ => Err(format!("expected NAME=PATH, got {s:?}")),
+    }
+}
+
 pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
     match a.which {
+        FigureCommand::GoalAdvantage { sets, ompl, out } => {
+            use qrrt_harness::jobs::goal_advantage;
+            for (name, _) in &ompl {
+                if !sets.iter().any(|(s, _)| s == name) {
+                    return Err(format!("--ompl {name}=...: no --set named {name}"));
+                }
+            }
+            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            let mut all_rows = Vec::new();
+            for (name, dir) in &sets {
+                let file = dir.join("results.json");
+                let text = std::fs::read_to_string(&file)
+                    .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+                let results: Vec<qrrt_harness::jobs::scen::ScenResult> =
+                    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+                let mut runs = Vec::new();
+                for (_, f) in ompl.iter().filter(|(s, _)| s == name) {
+                    runs.extend(goal_advantage::read_ompl(f)?);
+                }
+                let (points, rows) = goal_advantage::set_points(name, &results, &runs)?;
+                let svg = out.join(format!("goal_advantage_{name}.svg"));
+                goal_advantage::plot(name, &points, &rows, &svg)?;
+                emitln(&format!("wrote {}", svg.display()))?;
+                all_rows.extend(rows);
+            }
+            let table = goal_advantage::table(&all_rows);
+            super::write_file(&out.join("goal_advantage.md"), table.as_bytes())?;
+            super::emit(&table)?;
+        }
         FigureCommand::Advantage { size, concentrations, cases, map_cases, nodes, qubits, seed, out } => {
             use qrrt_harness::jobs::advantage;
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;

@@ -7,9 +7,12 @@ use clap::{ArgGroup, Args, ValueEnum};
 use qrrt_harness::io::maps;
 use qrrt_harness::io::svg::{self, Edges};
 use qrrt_harness::planning::{
-    self, Algo, L1Request, L1Shape, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule, TreeRequest,
+    self, Algo, L1Request, L1Shape, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule,
+    QuantumGoalRequest, TreeRequest,
 };
+use qrrt_kernel::planner::qconnect::Interleave;
 use qrrt_kernel::planner::qfps::PathCount;
+use qrrt_kernel::planner::qgoal::GoalBiasDesign;
 use qrrt_kernel::planner::{Budget, Metric};
 use qrrt_kernel::{Point, Rng};
 use std::path::PathBuf;
@@ -86,6 +89,43 @@ pub enum L1NearArg {
     Push,
     /// Draw again, and never clamp (the authors' code).
     Redraw,
+}
+
+/// `--bias-design`: where goal-biased q-RRT's goal bias acts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DesignArg {
+    /// With probability b per round, one classical step toward the goal instead of a database.
+    Attempt,
+    /// A share b of each database's entries aims at the goal (costs no call).
+    Entries,
+}
+
+impl From<DesignArg> for GoalBiasDesign {
+    fn from(d: DesignArg) -> Self {
+        match d {
+            DesignArg::Attempt => GoalBiasDesign::Attempt,
+            DesignArg::Entries => GoalBiasDesign::Entries,
+        }
+    }
+}
+
+/// q-RRT-Connect's interleaving from `--bridge-percent` / `--bridge-every` (default: the
+/// kernel's).
+pub fn interleave(percent: Option<u16>, every: Option<u32>) -> Interleave {
+    match (percent, every) {
+        (_, Some(grows)) => Interleave::Every { grows },
+        (Some(percent), None) => Interleave::Balanced { percent },
+        (None, None) => Interleave::default(),
+    }
+}
+
+/// The goal-directed quantum planners take `--rule adaptive` (their default) or `exact`.
+pub fn quantum_goal_exact(rule: Option<RuleArg>) -> Result<bool, String> {
+    match rule {
+        None | Some(RuleArg::Adaptive) => Ok(false),
+        Some(RuleArg::Exact) => Ok(true),
+        Some(_) => Err("qrrt-goal, qrrt-connect and qrrt-star take --rule adaptive (the prior-free posterior) or exact (the true m, a bound)".into()),
+    }
 }
 
 #[derive(Args)]
@@ -194,6 +234,16 @@ pub struct PlanArgs {
     /// rrt: no range limit (the paper's RRT), also with a goal.
     #[arg(long)]
     no_range: bool,
+    /// qrrt-goal: where the goal bias acts [default: attempt].
+    #[arg(long, value_enum)]
+    bias_design: Option<DesignArg>,
+    /// qrrt-connect: run a bridge round whenever the bridge rounds have spent at most this
+    /// percentage of the grow rounds' calls [default: 100].
+    #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
+    bridge_percent: Option<u16>,
+    /// qrrt-connect: a bridge round after every N grow rounds instead.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    bridge_every: Option<u32>,
     /// rrt, qrrt, rrt-connect, rrt-star: simplify the found path (OMPL's PathSimplifier; its
     /// checks are counted in oracle_calls and reported as simplify_oracle_calls).
     #[arg(long, overrides_with = "no_simplify")]
@@ -223,25 +273,46 @@ impl PlanArgs {
     /// Refuse every option given that `self.algo` does not use.
     fn refuse_foreign_options(&self) -> Result<(), String> {
         let algo = self.algo;
-        const TREES: &[Algo] = &[Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::RrtStar];
-        const CLASSICAL: &[Algo] = &[Algo::Rrt, Algo::RrtConnect, Algo::RrtStar];
-        let given: [(&str, bool, &[Algo]); 21] = [
+        const TREES: &[Algo] = &[
+            Algo::Rrt,
+            Algo::Qrrt,
+            Algo::RrtConnect,
+            Algo::RrtStar,
+            Algo::QrrtGoal,
+            Algo::QrrtConnect,
+            Algo::QrrtStar,
+        ];
+        const GOAL_DIRECTED: &[Algo] =
+            &[Algo::Rrt, Algo::RrtConnect, Algo::RrtStar, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar];
+        const QUANTUM: &[Algo] = &[Algo::Qrrt, Algo::Qfps, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar];
+        let given: [(&str, bool, &[Algo]); 24] = [
             ("--nodes", self.nodes.is_some(), TREES),
-            ("--qubits", self.qubits.is_some(), &[Algo::Qrrt, Algo::Qfps]),
-            ("--rule", self.rule.is_some(), &[Algo::Qrrt]),
-            ("--metric", self.metric.is_some(), &[Algo::Rrt, Algo::Qrrt, Algo::RrtConnect]),
-            ("--goal-bias", self.goal_bias.is_some(), &[Algo::Rrt, Algo::RrtStar]),
-            ("--range", self.range.is_some(), CLASSICAL),
-            ("--no-range", self.no_range, &[Algo::Rrt]),
+            ("--qubits", self.qubits.is_some(), QUANTUM),
+            ("--rule", self.rule.is_some(), &[Algo::Qrrt, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar]),
+            (
+                "--metric",
+                self.metric.is_some(),
+                &[Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect],
+            ),
+            (
+                "--goal-bias",
+                self.goal_bias.is_some(),
+                &[Algo::Rrt, Algo::RrtStar, Algo::QrrtGoal, Algo::QrrtStar],
+            ),
+            ("--range", self.range.is_some(), GOAL_DIRECTED),
+            ("--no-range", self.no_range, &[Algo::Rrt, Algo::QrrtGoal, Algo::QrrtConnect]),
+            ("--bias-design", self.bias_design.is_some(), &[Algo::QrrtGoal, Algo::QrrtStar]),
+            ("--bridge-percent", self.bridge_percent.is_some(), &[Algo::QrrtConnect]),
+            ("--bridge-every", self.bridge_every.is_some(), &[Algo::QrrtConnect]),
             ("--simplify", self.simplify, TREES),
-            ("--time-limit", self.time_limit.is_some(), CLASSICAL),
+            ("--time-limit", self.time_limit.is_some(), GOAL_DIRECTED),
             ("--l1-distance", self.l1_distance.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--oracle-budget", self.oracle_budget.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--l1-ball", self.l1_ball, &[Algo::Rrt, Algo::Qrrt]),
             ("--l1-near", self.l1_near.is_some(), &[Algo::Rrt, Algo::Qrrt]),
             ("--no-final-check", self.no_final_check, &[Algo::Qrrt, Algo::Qfps]),
-            ("--max-databases", self.max_databases.is_some(), &[Algo::Qrrt, Algo::Qfps]),
-            ("--max-samples", self.max_samples.is_some(), CLASSICAL),
+            ("--max-databases", self.max_databases.is_some(), QUANTUM),
+            ("--max-samples", self.max_samples.is_some(), &[Algo::Rrt, Algo::RrtConnect, Algo::RrtStar]),
             ("--waypoints", self.waypoints.is_some(), &[Algo::Qfps]),
             ("--deviation", self.deviation.is_some(), &[Algo::Qfps]),
             ("--exact-count", self.exact_count, &[Algo::Qfps]),
@@ -327,6 +398,29 @@ impl PlanArgs {
                     rule: rules[0],
                     final_check: !self.no_final_check,
                 })
+            }
+            Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar => {
+                if self.goal.is_none() {
+                    return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
+                }
+                if self.l1_distance.is_some() || self.oracle_budget.is_some() {
+                    return Err(format!(
+                        "L1 sampling applies to rrt and qrrt only, not {}",
+                        self.algo.name()
+                    ));
+                }
+                let q = QuantumGoalRequest {
+                    qubits: self.qubits.unwrap_or(9),
+                    exact: quantum_goal_exact(self.rule)?,
+                    design: self.bias_design.map(GoalBiasDesign::from).unwrap_or_default(),
+                    interleave: interleave(self.bridge_percent, self.bridge_every),
+                    ..QuantumGoalRequest::new(tree())
+                };
+                match self.algo {
+                    Algo::QrrtGoal => Planner::QrrtGoal(q),
+                    Algo::QrrtStar => Planner::QrrtStar(q),
+                    _ => Planner::QrrtConnect(q),
+                }
             }
             Algo::Qfps => {
                 let goal = self.goal.ok_or("--algo qfps needs --goal x,y")?;

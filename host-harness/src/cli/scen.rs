@@ -79,6 +79,16 @@ pub struct ScenArgs {
     /// the problem and the run.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=10_000))]
     runs: u64,
+    /// qrrt-goal: where the goal bias acts [default: attempt].
+    #[arg(long, value_enum)]
+    bias_design: Option<super::plan::DesignArg>,
+    /// qrrt-connect: a bridge round whenever the bridge rounds have spent at most this
+    /// percentage of the grow rounds' calls [default: 100].
+    #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
+    bridge_percent: Option<u16>,
+    /// qrrt-connect: a bridge round after every N grow rounds instead.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    bridge_every: Option<u32>,
     /// Also write OMPL's benchmark logs into this folder, one experiment per problem
     /// (`<scenario stem>-<index>.log`, for ompl_benchmark_statistics and Planner Arena).
     #[arg(long)]
@@ -92,8 +102,18 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         None => a.file.parent().map(PathBuf::from).unwrap_or_default(),
     };
     // RRT*'s tree keeps child links in u16 with one value reserved: 65,535 nodes at most.
-    if a.algo.contains(&Algo::RrtStar) && a.max_nodes > u64::from(u16::MAX) {
-        return Err(format!("--max-nodes {}: rrt-star holds at most {} nodes", a.max_nodes, u16::MAX));
+    for star in [Algo::RrtStar, Algo::QrrtStar] {
+        if a.algo.contains(&star) && a.max_nodes > u64::from(u16::MAX) {
+            return Err(format!(
+                "--max-nodes {}: {} holds at most {} nodes",
+                a.max_nodes,
+                star.name(),
+                u16::MAX
+            ));
+        }
+    }
+    if a.algo.iter().any(|x| x.is_quantum_goal()) {
+        super::plan::quantum_goal_exact(Some(a.rule))?;
     }
     let (problems, lattices) = scen::load(&a.file, &map_dir)?;
     let mut algos = Vec::new();
@@ -117,6 +137,8 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         simplify_budget: a.max_simplify_calls,
         time_limit: a.time_limit.map(f64::from),
         runs: a.runs as usize,
+        design: a.bias_design.map(Into::into).unwrap_or_default(),
+        interleave: super::plan::interleave(a.bridge_percent, a.bridge_every),
     };
     let mine = scen::shard(&problems, cfg.shard);
     if mine.is_empty() {

@@ -29,6 +29,8 @@
 
 use crate::jobs::scen::{Problem, ScenConfig, ScenResult};
 use crate::planning::Algo;
+use qrrt_kernel::planner::qconnect::Interleave;
+use qrrt_kernel::planner::qgoal::GoalBiasDesign;
 use qrrt_kernel::planner::Status;
 use std::collections::BTreeMap;
 
@@ -95,14 +97,23 @@ fn common_properties(cfg: &ScenConfig, algo: Algo, first: Option<&ScenResult>) -
         if let Some(b) = r.goal_bias {
             v.push(format!("goal_bias = {b}"));
         }
-        if algo.is_classical_tree() {
+        if algo.is_classical_tree() || algo.is_quantum_goal() {
             v.push(format!("range = {}", r.range.map_or("inf".to_string(), |x| x.to_string())));
         }
     }
     match algo {
-        Algo::Qrrt => {
+        Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar => {
             v.push(format!("qubits = {}", cfg.qubits));
             v.push(format!("rule = {}", cfg.rule.name()));
+            if algo == Algo::QrrtConnect {
+                v.push(match cfg.interleave {
+                    Interleave::Balanced { percent } => format!("bridge_percent = {percent}"),
+                    Interleave::Every { grows } => format!("bridge_every = {grows}"),
+                });
+            } else if algo != Algo::Qrrt {
+                let design = if cfg.design == GoalBiasDesign::Entries { "entries" } else { "attempt" };
+                v.push(format!("goal_bias_design = {design}"));
+            }
         }
         Algo::Qfps => v.push(format!("qubits = {}", cfg.qubits)),
         _ => {}
@@ -129,7 +140,7 @@ fn properties(r: &ScenResult) -> Vec<(&'static str, String)> {
         ("goal attempts INTEGER", r.goal_attempts.to_string()),
         (
             "graph motions INTEGER",
-            r.nodes.saturating_sub(if r.planner == "rrt-connect" { 2 } else { 1 }).to_string(),
+            r.nodes.saturating_sub(if r.planner.contains("-connect") { 2 } else { 1 }).to_string(),
         ),
         ("graph states INTEGER", r.nodes.to_string()),
         ("length ratio REAL", opt(r.length_ratio)),
@@ -158,6 +169,16 @@ fn properties(r: &ScenResult) -> Vec<(&'static str, String)> {
         ("time REAL", format!("{}", (r.time_s - r.simplify_time_s).max(0.0))),
         ("valid segment fraction REAL", String::new()),
     ];
+    // The goal-directed quantum planners' realised shares by kind of round.
+    if let Some(shares) = &r.shares {
+        for (kind, name) in [
+            ("bridge", "share bridge REAL"),
+            ("grow_goal", "share grow_goal REAL"),
+            ("grow_start", "share grow_start REAL"),
+        ] {
+            v.push((name, shares.get(kind).map_or(String::new(), |s| format!("{s}"))));
+        }
+    }
     v.sort_by(|a, b| a.0.cmp(b.0));
     v
 }

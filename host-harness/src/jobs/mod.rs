@@ -5,10 +5,12 @@
 //! * [`report`]: every figure group of the paper (`qrrt report`);
 //! * [`growth`]: how cost grows with n, L, M and N (`qrrt bench growth`);
 //! * [`advantage`]: the quantum advantage figure;
+//! * [`goal_advantage`]: the same for the goal-directed quantum planners against RRT-Connect;
 //! * [`scengen`]: scenario files for any map (octile Dijkstra).
 
 pub mod advantage;
 pub mod experiment;
+pub mod goal_advantage;
 pub mod growth;
 pub mod report;
 pub mod scen;

@@ -11,12 +11,16 @@ use crate::agreement::closed_loop_f64;
 use crate::io::maps::{self, HostLattice};
 use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use crate::jobs::experiment::case_seed;
-use crate::planning::{self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule, TreeRequest};
+use crate::planning::{
+    self, Algo, PlanRequest, Planner, QfpsRequest, QrrtRule, QuantumGoalRequest, TreeRequest,
+};
 use crate::reference::curve_length;
 use crate::stats::{mean_se, quartiles};
 use plotters::prelude::*;
 use qrrt_kernel::grid::scen::{scenarios, Scenario};
 use qrrt_kernel::grid::Grid;
+use qrrt_kernel::planner::qconnect::Interleave;
+use qrrt_kernel::planner::qgoal::GoalBiasDesign;
 use qrrt_kernel::planner::{Budget, Status};
 use qrrt_kernel::{Point, Rng};
 use rayon::prelude::*;
@@ -57,13 +61,30 @@ pub struct ScenConfig {
     pub time_limit: Option<f64>,
     /// Runs per problem and planner, each with its own derived seed.
     pub runs: usize,
+    /// Where qrrt-goal's goal bias acts.
+    pub design: GoalBiasDesign,
+    /// When qrrt-connect's bridge rounds run.
+    pub interleave: Interleave,
 }
 
 impl ScenConfig {
     /// The planner's name in results and logs (`rrt`, `qrrt_adaptive`, `qfps`).
     pub fn planner_name(&self, algo: Algo) -> String {
+        let exact = if self.rule == QrrtRule::Exact { "_exact" } else { "" };
         match algo {
             Algo::Qrrt => format!("qrrt_{}", self.rule.name()),
+            Algo::QrrtGoal | Algo::QrrtStar => {
+                let design = if self.design == GoalBiasDesign::Entries { "_entries" } else { "" };
+                format!("{}{design}{exact}", algo.name())
+            }
+            Algo::QrrtConnect => {
+                let schedule = match self.interleave {
+                    i if i == Interleave::default() => String::new(),
+                    Interleave::Balanced { percent } => format!("_b{percent}"),
+                    Interleave::Every { grows } => format!("_e{grows}"),
+                };
+                format!("qrrt-connect{schedule}{exact}")
+            }
             other => other.name().into(),
         }
     }
@@ -83,13 +104,28 @@ impl ScenConfig {
             Algo::Qrrt => {
                 PlanRequest::qrrt(self.max_nodes, self.qubits, self.rule).with_tree(|t| t.goal = goal)
             }
+            Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar => {
+                let t = TreeRequest { nodes: self.max_nodes, goal, ..TreeRequest::default() };
+                let q = QuantumGoalRequest {
+                    qubits: self.qubits,
+                    exact: self.rule == QrrtRule::Exact,
+                    design: self.design,
+                    interleave: self.interleave,
+                    ..QuantumGoalRequest::new(t)
+                };
+                PlanRequest::new(if algo == Algo::QrrtGoal {
+                    Planner::QrrtGoal(q)
+                } else {
+                    Planner::QrrtConnect(q)
+                })
+            }
             Algo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
                 goal: (p.goal, self.goal_radius),
                 qubits: self.qubits,
                 ..QfpsRequest::to(p.goal)
             })),
         };
-        if algo.is_classical_tree() {
+        if algo.is_classical_tree() || algo.is_quantum_goal() {
             req = req.with_tree(|t| {
                 t.goal_bias = self.goal_bias;
                 t.range = self.range;
@@ -242,6 +278,10 @@ pub struct ScenResult {
     pub range: Option<f32>,
     /// Edges the exact reference rejects (always 0 with the perfect oracle).
     pub infeasible_edges: u64,
+    /// The goal-directed quantum planners' realised reachable share by kind of round
+    /// (`grow_start`, `grow_goal`, `bridge`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shares: Option<BTreeMap<String, f64>>,
     /// Planning time in seconds (the only field that differs between runs of the same seed;
     /// not serialised).
     #[serde(skip)]
@@ -331,6 +371,9 @@ pub fn run(
                 goal_bias: report.goal_bias,
                 range: report.range,
                 infeasible_edges: report.infeasible_edges,
+                shares: report.rounds.as_ref().map(|k| {
+                    k.iter().filter_map(|(name, r)| r.share.map(|s| (name.to_string(), s))).collect()
+                }),
                 time_s,
                 simplify_time_s: report.simplify_seconds,
             })
