@@ -4,7 +4,7 @@
 
 use qrrt_harness::agreement::ref_grid;
 use qrrt_harness::io::maps::{self, HostLattice};
-use qrrt_harness::planning::{self, Algo, PlanReport, PlanRequest, Planner, TreeRequest};
+use qrrt_harness::planning::{self, Algo, PlanReport, PlanRequest, Planner, QuantumGoalRequest, TreeRequest};
 use qrrt_harness::reference::{curve_length, paper_closed_loop, RefGrid};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
 use qrrt_kernel::planner::connect::{self, ConnectConfig};
@@ -59,6 +59,16 @@ fn request(algo: Algo, start: Point, goal: Point, seed: u64) -> PlanRequest {
         Algo::Rrt => Planner::Rrt(tree),
         Algo::RrtConnect => Planner::RrtConnect(tree),
         Algo::RrtStar => Planner::RrtStar(TreeRequest { nodes: 600, ..tree }),
+        Algo::QrrtGoal => {
+            Planner::QrrtGoal(QuantumGoalRequest { qubits: 7, ..QuantumGoalRequest::new(tree) })
+        }
+        Algo::QrrtConnect => {
+            Planner::QrrtConnect(QuantumGoalRequest { qubits: 7, ..QuantumGoalRequest::new(tree) })
+        }
+        Algo::QrrtStar => Planner::QrrtStar(QuantumGoalRequest {
+            qubits: 6,
+            ..QuantumGoalRequest::new(TreeRequest { nodes: 600, ..tree })
+        }),
         _ => unreachable!(),
     };
     let mut req = PlanRequest::new(planner);
@@ -86,7 +96,9 @@ fn every_edge_and_path_leg_passes_the_reference_in_its_direction() {
         let lattice = fixture(name);
         let grid = ref_grid(&lattice);
         let (start, goal) = endpoints(&grid);
-        for algo in [Algo::Rrt, Algo::RrtConnect, Algo::RrtStar] {
+        for algo in
+            [Algo::Rrt, Algo::RrtConnect, Algo::RrtStar, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar]
+        {
             for seed in 1..=3 {
                 let req = request(algo, start, goal, seed);
                 let mut rng = Rng::seed_from_u64(seed);
@@ -107,10 +119,11 @@ fn every_edge_and_path_leg_passes_the_reference_in_its_direction() {
     // lattices (thin, winding components) RRT-Connect solves all 6 runs with at most 3,000
     // nodes a tree; RRT and the 600-node RRT* fail some with tree_full (measured: RRT 4 of 6,
     // RRT* 0 of 6), which is allowed, but every edge they made was checked above.
-    for algo in ["rrt", "rrt-connect", "rrt-star"] {
+    for algo in ["rrt", "rrt-connect", "rrt-star", "qrrt-goal", "qrrt-connect", "qrrt-star"] {
         assert_eq!(solved.get(&(algo, true)), Some(&3), "{algo} on the maze: {solved:?}");
     }
     assert_eq!(solved.get(&("rrt-connect", false)), Some(&6), "{solved:?}");
+    assert_eq!(solved.get(&("qrrt-connect", false)), Some(&6), "{solved:?}");
     assert!(edges > 1000, "{edges} edges checked");
 }
 
@@ -177,9 +190,13 @@ fn quantum_planners_never_cross_the_call_budget() {
             PlanRequest::qrrt(400, 8, QrrtRule::Adaptive),
             PlanRequest::qrrt(400, 8, QrrtRule::Reference),
             PlanRequest::new(Planner::Qfps(QfpsRequest::to(goal))),
+            request(Algo::QrrtGoal, start, goal, 9),
+            request(Algo::QrrtConnect, start, goal, 9),
+            request(Algo::QrrtStar, start, goal, 9),
         ];
         for req in &mut reqs {
             req.start = Some(start);
+            req.simplify = false;
             req.budget = Budget { oracle_calls: budget, ..Budget::default() };
             if let Some(t) = req.tree_mut() {
                 t.goal = Some((goal, 2.0));

@@ -120,6 +120,8 @@ fn scenario_run_golden() {
         simplify_budget: 10_000,
         time_limit: None,
         runs: 1,
+        design: Default::default(),
+        interleave: Default::default(),
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));
@@ -151,6 +153,8 @@ fn scenario_run_goal_planners_golden() {
         simplify_budget: 10_000,
         time_limit: None,
         runs: 1,
+        design: Default::default(),
+        interleave: Default::default(),
     };
     let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
     assert!(results.iter().all(|r| r.infeasible_edges == 0));
