@@ -1,6 +1,7 @@
 //! SPEC 6's goal-directed workloads on the M4F lattice (features `goal-rrt`, `goal-connect`,
-//! `goal-star`): RRT with OMPL's goal bias and range, RRT-Connect and RRT*, each followed by
-//! path simplification, from the profile's start to a fixed goal 14 to 18 cells away (4-connected)
+//! `goal-star`, `goal-qconnect`): RRT with OMPL's goal bias and range, RRT-Connect, RRT* and
+//! q-RRT-Connect (a `2^7` database, the prior-free posteriors), each followed by path
+//! simplification, from the profile's start to a fixed goal 14 to 18 cells away (4-connected)
 //! in the same component. Each feature links one planner, so that `firmware/check` can
 //! report the flash each adds; the host (`qrrt digest --board m4f --goal ...`) has them all.
 
@@ -12,7 +13,15 @@ pub const GOAL: Point = Point::new(48.5, 34.5);
 /// Tree capacity of the goal workloads.
 const M: usize = 256;
 /// Their budget.
-#[cfg_attr(not(any(feature = "goal-rrt", feature = "goal-connect", feature = "goal-star")), allow(dead_code))]
+#[cfg_attr(
+    not(any(
+        feature = "goal-rrt",
+        feature = "goal-connect",
+        feature = "goal-star",
+        feature = "goal-qconnect"
+    )),
+    allow(dead_code)
+)]
 const BUDGET: Budget = Budget { databases: 0, samples: 100_000, oracle_calls: 100_000 };
 
 /// Which goal workloads to run (the host picks; the firmware runs what it linked).
@@ -24,6 +33,8 @@ pub struct Goals {
     pub connect: bool,
     /// RRT*.
     pub star: bool,
+    /// q-RRT-Connect.
+    pub qconnect: bool,
 }
 
 impl Goals {
@@ -32,10 +43,19 @@ impl Goals {
         rrt: cfg!(feature = "goal-rrt"),
         connect: cfg!(feature = "goal-connect"),
         star: cfg!(feature = "goal-star"),
+        qconnect: cfg!(feature = "goal-qconnect"),
     };
 }
 
-#[cfg_attr(not(any(feature = "goal-rrt", feature = "goal-connect", feature = "goal-star")), allow(dead_code))]
+#[cfg_attr(
+    not(any(
+        feature = "goal-rrt",
+        feature = "goal-connect",
+        feature = "goal-star",
+        feature = "goal-qconnect"
+    )),
+    allow(dead_code)
+)]
 /// Digest a path and its simplification (every leg `reach(x_i, x_i+1)`).
 fn path_digest<S: Sink, O: Reachability>(
     d: &mut Digest<'_, S>,
@@ -60,7 +80,15 @@ fn path_digest<S: Sink, O: Reachability>(
     Ok(())
 }
 
-#[cfg_attr(not(any(feature = "goal-rrt", feature = "goal-connect", feature = "goal-star")), allow(dead_code))]
+#[cfg_attr(
+    not(any(
+        feature = "goal-rrt",
+        feature = "goal-connect",
+        feature = "goal-star",
+        feature = "goal-qconnect"
+    )),
+    allow(dead_code)
+)]
 fn stats_line<S: Sink>(d: &mut Digest<'_, S>, name: &str, stats: &PlanStats, nodes: usize) {
     d.s(name).s(" status ").s(stats.status.as_str()).s(" nodes").dec(nodes as u64);
     d.s(" calls").dec(stats.oracle_calls).s(" samples").dec(stats.samples);
@@ -130,6 +158,50 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
             d.s("goal-star cost").f32(cost).nl();
             let len = tree.path(g, &mut path)?;
             path_digest(&mut d, &mut oracle, "goal-star", &mut path, len, &mut rng)?;
+        }
+    }
+    #[cfg(feature = "goal-qconnect")]
+    if which.qconnect {
+        use qrrt_kernel::planner::connect::join_path;
+        use qrrt_kernel::planner::qconnect::{self, QconnectConfig};
+        use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, KindStats, Posteriors, Search};
+        use qrrt_kernel::quantum::Amp;
+        const N: usize = 128;
+        let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
+        let mut rng = Rng::seed_from_u64(909);
+        let mut amps = [Amp::new(0.0, 0.0); N];
+        let mut entries = [BridgeEntry::default(); N];
+        let mut mask = [0u32; words_for(N)];
+        let mut posteriors = Posteriors::EMPTY;
+        let ws = GoalWorkspace::new(&mut amps, &mut entries, &mut mask, &mut posteriors)?;
+        let cfg = QconnectConfig {
+            nodes: M,
+            metric: Metric::L2,
+            range: steering.range,
+            search: Search::default(),
+            interleave: Default::default(),
+            budget: Budget { databases: 100_000, ..BUDGET },
+        };
+        let (mut a, mut b) = (Tree::<M>::new(super::M4F.start)?, Tree::<M>::new(GOAL)?);
+        let (plan, ticks) = super::timed(&mut d, |_| {
+            qconnect::plan(&mut oracle, &cfg, ws, &mut a, &mut b, &mut rng, |_| true)
+        });
+        let (stats, kinds, joint) = plan?;
+        stats_line(&mut d, "goal-qconnect", &stats, a.len() + b.len());
+        let kind = |d: &mut Digest<'_, S>, name: &str, k: &KindStats| {
+            d.s("goal-qconnect ").s(name).s(" rounds").dec(k.rounds).s(" marked").dec(k.marked);
+            d.s(" calls").dec(k.calls).s(" found").dec(k.found).nl();
+        };
+        kind(&mut d, "grow_start", &kinds.grow_start);
+        kind(&mut d, "grow_goal", &kinds.grow_goal);
+        kind(&mut d, "bridge", &kinds.bridge);
+        if let Some(j) = joint {
+            let len = join_path(&a, &b, j, &mut path)?;
+            path_digest(&mut d, &mut oracle, "goal-qconnect", &mut path, len, &mut rng)?;
+        }
+        // Board facts (`fw ` lines are not part of the compared digest): the plan's ticks.
+        if d.has_clock() {
+            d.s("fw cost qconnect rounds").dec(stats.databases).s(" ticks").dec(ticks).nl();
         }
     }
     let _ = (which, &mut path, steering, goal);

@@ -61,6 +61,13 @@ pub struct Digest<'a, S: Sink> {
     sink: &'a mut S,
 }
 
+impl<S: Sink> Digest<'_, S> {
+    /// Whether the sink has a clock (the firmware's `icount` build).
+    pub fn has_clock(&mut self) -> bool {
+        self.sink.ticks().is_some()
+    }
+}
+
 impl<'a, S: Sink> Digest<'a, S> {
     /// Write into `sink`.
     pub fn new(sink: &'a mut S) -> Self {
