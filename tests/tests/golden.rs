@@ -167,3 +167,45 @@ fn scenario_run_goal_planners_golden() {
     );
     check_golden(&dir.join("golden/scen-goal-planners-gen-72-r55-s7.csv"), &scen::csv(&results));
 }
+
+/// The same scenarios with issue 21's quantum goal planners: pins goal-biased q-RRT,
+/// q-RRT-Connect's trees and bridges, and q-RRT*'s rewiring (every field but the time), and
+/// checks that each planner ran as itself (its kinds of round).
+#[test]
+fn scenario_run_quantum_goal_planners_golden() {
+    use qrrt_harness::jobs::scen::{self, ScenConfig};
+    use qrrt_harness::planning::{Algo, QrrtRule};
+    let dir = fixtures_dir();
+    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
+    let cfg = ScenConfig {
+        algos: vec![Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar],
+        rule: QrrtRule::Adaptive,
+        qubits: 7,
+        max_nodes: 512,
+        max_oracle_calls: 5_000,
+        goal_radius: 4.0,
+        seed: 3,
+        shard: (1, 1),
+        goal_bias: None,
+        range: None,
+        simplify: true,
+        simplify_budget: 10_000,
+        time_limit: None,
+        runs: 1,
+        design: Default::default(),
+        interleave: Default::default(),
+    };
+    let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
+    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    for r in &results {
+        let kinds: Vec<&str> = r.shares.as_ref().unwrap().keys().map(String::as_str).collect();
+        let want: &[&str] = if r.planner.starts_with("qrrt-connect") {
+            &["bridge", "grow_goal", "grow_start"]
+        } else {
+            &["grow_start"]
+        };
+        assert_eq!(kinds, want, "{}", r.planner);
+        assert!(r.oracle_calls - r.simplify_oracle_calls <= 5_000, "{} over its budget", r.planner);
+    }
+    check_golden(&dir.join("golden/scen-quantum-goal-gen-72-r55-s7.csv"), &scen::csv(&results));
+}

@@ -197,8 +197,8 @@ fn bad_input_is_refused_before_any_work() {
     assert_eq!(try_connect(&cfg, blocked, goal), Err(PlanError::StartBlocked));
     assert_eq!(try_connect(&cfg, start, blocked), Err(PlanError::GoalBlocked));
     assert_eq!(
-        try_connect(&QconnectConfig { nodes: 1, ..cfg }, start, goal),
-        Err(PlanError::NodesOutOfRange { nodes: 1, capacity: 64 })
+        try_connect(&QconnectConfig { nodes: 0, ..cfg }, start, goal),
+        Err(PlanError::NodesOutOfRange { nodes: 0, capacity: 64 })
     );
     assert_eq!(
         try_connect(&QconnectConfig { nodes: 65, ..cfg }, start, goal),
@@ -206,6 +206,8 @@ fn bad_input_is_refused_before_any_work() {
     );
     assert_eq!(try_connect(&QconnectConfig { range: 0.0, ..cfg }, start, goal), Err(PlanError::RangeInvalid));
     assert_eq!(try_connect(&cfg, start, start), Ok(Status::Complete));
+    // A one-node cap is full at once (as RRT-Connect's).
+    assert_eq!(try_connect(&QconnectConfig { nodes: 1, ..cfg }, start, goal), Ok(Status::TreeFull));
     assert_eq!(rng.next_u64(), before.next_u64(), "refusals draw nothing");
     let mut t: Tree<64> = Tree::new(start).unwrap();
     let qcfg = QgoalConfig {

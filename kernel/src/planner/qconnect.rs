@@ -47,9 +47,11 @@ pub enum Interleave {
 }
 
 impl Default for Interleave {
-    /// `Balanced { percent: 100 }` (measured in `docs/results/quantum-goal.md`).
+    /// `Balanced { percent: 25 }`: of 4 to 400 % and fixed periods of 1, 2 and 4 grow rounds,
+    /// the lowest geometric mean over five maps of the median calls against RRT-Connect's
+    /// (`bench/quantum-goal/run`, `docs/results/quantum-goal.md`).
     fn default() -> Self {
-        Interleave::Balanced { percent: 100 }
+        Interleave::Balanced { percent: 25 }
     }
 }
 
@@ -107,7 +109,7 @@ where
     F: FnMut(&PlanStats) -> bool,
 {
     let cap = start_tree.capacity().min(goal_tree.capacity());
-    if cfg.nodes < 2 || cfg.nodes > cap {
+    if cfg.nodes == 0 || cfg.nodes > cap {
         return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: cap });
     }
     if start_tree.len() != 1 || goal_tree.len() != 1 {
@@ -166,10 +168,18 @@ where
                 let b = goal_tree.nodes().get(usize::from(e.goal_parent)).copied();
                 Ok((a.ok_or(OracleError::PointOutside)?, e.point, b.ok_or(OracleError::PointOutside)?))
             };
+            // Each entry's first query is counted by the mask; its second, asked only when the
+            // first passes, here.
+            let mut second = 0u64;
             let m = amp.mark(&mut stats, |i| {
                 let (a, t, b) = legs(i)?;
-                Ok(oracle.reachable(a, t, rng)? && oracle.reachable(t, b, rng)?)
+                if !oracle.reachable(a, t, rng)? {
+                    return Ok(false);
+                }
+                second += 1;
+                oracle.reachable(t, b, rng)
             })?;
+            stats.oracle_evaluations += second;
             let post = &mut posteriors.bridge;
             let outcome = round(
                 &mut amp,

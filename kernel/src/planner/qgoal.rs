@@ -25,11 +25,13 @@ use crate::rng::Rng;
 pub enum GoalBiasDesign {
     /// With probability `goal_bias` per round, instead of a database, one classical step from
     /// the goal's nearest node toward the goal (at most `range`, one call): RRT's goal sample.
-    #[default]
     Attempt,
     /// Each database entry is, with probability `goal_bias`, the goal steered from its nearest
     /// node (those entries are one and the same candidate): the bias costs no call, and when
     /// that step is reachable it holds a share of about `goal_bias` of the marked amplitude.
+    /// The default: fewer median calls than `Attempt` on four of five maps, and a lower
+    /// geometric mean (`bench/quantum-goal/run`, `docs/results/quantum-goal.md`).
+    #[default]
     Entries,
 }
 
