@@ -190,7 +190,12 @@ fn workloads(out: &mut Semihosting) -> bool {
     #[cfg(feature = "board-m0")]
     let r = qrrt_workloads::run_m0(out);
     // SPEC 6's goal workloads, in the variants firmware/check builds to measure their flash.
-    #[cfg(any(feature = "goal-rrt", feature = "goal-connect", feature = "goal-star", feature = "goal-qconnect"))]
+    #[cfg(any(
+        feature = "goal-rrt",
+        feature = "goal-connect",
+        feature = "goal-star",
+        feature = "goal-qconnect"
+    ))]
     let r = r.and_then(|()| qrrt_workloads::goal::run_m4f_goal(out, qrrt_workloads::goal::Goals::BUILT));
     r.is_ok()
 }

@@ -644,6 +644,8 @@ pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<P
         PlanError::GoalBlocked => format!("--goal {g} lies in a blocked cell"),
         PlanError::GoalRadiusInvalid => "--goal-radius must be positive and finite".into(),
         PlanError::GoalMissing => "--algo qfps needs --goal x,y".into(),
+        // The host sizes its trees to the request, so a zero is the only way under.
+        PlanError::NodesOutOfRange { nodes: 0, .. } => "--nodes must be at least 1, got 0".into(),
         PlanError::NodesOutOfRange { nodes, capacity } => {
             format!("--nodes must be in [1, {capacity}], got {nodes}")
         }

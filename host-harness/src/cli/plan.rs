@@ -148,10 +148,11 @@ pub struct PlanArgs {
     /// Planner.
     #[arg(long, value_enum, default_value_t = Algo::Qrrt)]
     algo: Algo,
-    /// rrt, qrrt: target tree size M [default: 11].
+    /// The tree planners: target tree size M (each tree's cap for the goal-directed ones)
+    /// [default: 11].
     #[arg(long)]
     nodes: Option<usize>,
-    /// qrrt, qfps: database qubits n (2^n entries) [default: 9].
+    /// The quantum planners: database qubits n (2^n entries) [default: 9].
     #[arg(long)]
     qubits: Option<u32>,
     /// qrrt: iteration rule (SPEC 3; `l1` is section V-D's Eq. L1) [default: `adaptive` on a
@@ -201,7 +202,7 @@ pub struct PlanArgs {
     /// Draw the lattice, tree, root, goal and path to this SVG file.
     #[arg(long)]
     svg: Option<PathBuf>,
-    /// qrrt, qfps: database budget [default: 100000].
+    /// qrrt, qfps, qrrt-goal, qrrt-connect, qrrt-star: database (round) budget [default: 100000].
     #[arg(long)]
     max_databases: Option<u64>,
     /// rrt: sample budget [default: 10000000].
@@ -222,23 +223,23 @@ pub struct PlanArgs {
     /// Precision bits t of quantum counting (qfps, and qrrt's `counting` rule) [default: 7].
     #[arg(long)]
     counting_bits: Option<u32>,
-    /// rrt, rrt-star: probability that a candidate is the goal itself (SPEC 6) [default with
-    /// --goal: 0.05, OMPL's; without a goal: 0].
+    /// rrt, rrt-star, qrrt-goal, qrrt-star: probability that a candidate is the goal itself
+    /// (SPEC 6) [default with --goal: 0.05, OMPL's; without a goal: 0].
     #[arg(long, value_parser = probability, allow_hyphen_values = true)]
     goal_bias: Option<f32>,
-    /// rrt, rrt-connect, rrt-star: longest step from the nearest node, in cells (SPEC 6)
-    /// [default with --goal, and always for rrt-connect and rrt-star: 0.2 x the map's
-    /// diagonal, OMPL's; rrt without a goal: none].
+    /// rrt, rrt-connect, rrt-star and the quantum goal planners: longest step from the nearest
+    /// node, in cells (SPEC 6) [default with --goal, and always for the others: 0.2 x the
+    /// map's diagonal, OMPL's; rrt without a goal: none].
     #[arg(long, value_parser = positive, conflicts_with = "no_range", allow_hyphen_values = true)]
     range: Option<f32>,
-    /// rrt: no range limit (the paper's RRT), also with a goal.
+    /// rrt, qrrt-goal, qrrt-connect: no range limit (the paper's RRT), also with a goal.
     #[arg(long)]
     no_range: bool,
-    /// qrrt-goal: where the goal bias acts [default: attempt].
+    /// qrrt-goal, qrrt-star: where the goal bias acts [default: entries].
     #[arg(long, value_enum)]
     bias_design: Option<DesignArg>,
     /// qrrt-connect: run a bridge round whenever the bridge rounds have spent at most this
-    /// percentage of the grow rounds' calls [default: 100].
+    /// percentage of the grow rounds' calls [default: 25].
     #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
     bridge_percent: Option<u16>,
     /// qrrt-connect: a bridge round after every N grow rounds instead.
@@ -255,8 +256,8 @@ pub struct PlanArgs {
     /// (both are counted in oracle_calls) [default: 10000].
     #[arg(long, requires = "simplify", value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
     max_simplify_calls: Option<u64>,
-    /// rrt, rrt-connect, rrt-star: wall-clock limit of the planning in seconds (the run then
-    /// ends budget_exhausted, or complete when RRT* has a path).
+    /// The goal-directed planners: wall-clock limit of the planning in seconds (the run then
+    /// ends budget_exhausted, or complete when RRT* or q-RRT* has a path).
     #[arg(long, value_parser = positive, allow_hyphen_values = true)]
     time_limit: Option<f32>,
     /// Imperfect oracle (Proposition 1): probability an unreachable target is tagged reachable.

@@ -30,7 +30,7 @@ pub struct ScenArgs {
     /// Counting precision of `--rule counting`.
     #[arg(long, default_value_t = 7, value_parser = clap::value_parser!(u32).range(1..=16))]
     counting_bits: u32,
-    /// Database qubits n of q-RRT and q-FPS.
+    /// Database qubits n of the quantum planners.
     #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u32).range(1..=16))]
     qubits: u32,
     /// Tree cap: a problem not solved with this many nodes fails (tree_full).
@@ -65,25 +65,25 @@ pub struct ScenArgs {
     /// counted in oracle_calls).
     #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
     max_simplify_calls: u64,
-    /// Goal bias of rrt and rrt-star [default: 0.05, OMPL's].
+    /// Goal bias of rrt, rrt-star, qrrt-goal and qrrt-star [default: 0.05, OMPL's].
     #[arg(long, value_parser = super::args::probability, allow_hyphen_values = true)]
     goal_bias: Option<f32>,
-    /// Range of rrt, rrt-connect and rrt-star, in cells [default: 0.2 x the map's diagonal,
-    /// OMPL's].
+    /// Range of rrt, rrt-connect, rrt-star and the quantum goal planners, in cells [default:
+    /// 0.2 x the map's diagonal, OMPL's].
     #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
     range: Option<f32>,
-    /// Wall-clock limit of each run's planning, in seconds (rrt, rrt-connect, rrt-star).
+    /// Wall-clock limit of each run's planning, in seconds (the goal-directed planners).
     #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
     time_limit: Option<f32>,
     /// Runs per problem and planner, each with its own seed derived from --seed, the planner,
     /// the problem and the run.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=10_000))]
     runs: u64,
-    /// qrrt-goal: where the goal bias acts [default: attempt].
+    /// qrrt-goal, qrrt-star: where the goal bias acts [default: entries].
     #[arg(long, value_enum)]
     bias_design: Option<super::plan::DesignArg>,
     /// qrrt-connect: a bridge round whenever the bridge rounds have spent at most this
-    /// percentage of the grow rounds' calls [default: 100].
+    /// percentage of the grow rounds' calls [default: 25].
     #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
     bridge_percent: Option<u16>,
     /// qrrt-connect: a bridge round after every N grow rounds instead.

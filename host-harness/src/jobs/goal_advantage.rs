@@ -287,3 +287,35 @@ pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Re
         draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ideal ratio: 2 (pi/4 sqrt(1/p) + 1) p / (1 + p_A), below 1 for small bridges and
+    /// above 1 once the bridge share is large (at p_A = 0.1 it crosses near p = 0.2).
+    #[test]
+    fn ideal_ratio_crosses_one_where_the_bridge_share_is_large() {
+        let r = ideal_ratio(1e-4, 0.0);
+        assert!((r - 2.0 * (std::f64::consts::FRAC_PI_4 * 100.0 + 1.0) * 1e-4).abs() < 1e-12);
+        assert!(ideal_ratio(0.15, 0.1) < 1.0 && ideal_ratio(0.25, 0.1) > 1.0);
+        assert!(ideal_ratio(1e-3, 0.5) < ideal_ratio(1e-3, 0.0));
+    }
+
+    #[test]
+    fn ompl_lines_parse_and_other_lines_are_skipped() {
+        let dir = std::env::temp_dir().join(format!("qrrt-goal-adv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("o.jsonl");
+        std::fs::write(
+            &f,
+            "Info: something\n{\"index\": 3, \"planner\": \"RRTConnect\", \"solved\": true, \"checks\": 12, \"time_s\": 0.1}\n",
+        )
+        .unwrap();
+        let runs = read_ompl(&f).unwrap();
+        assert_eq!(runs, vec![OmplRun { index: 3, planner: "RRTConnect".into(), solved: true, checks: 12 }]);
+        std::fs::write(&f, "{\"index\": \"x\"}\n").unwrap();
+        assert!(read_ompl(&f).unwrap_err().contains("line 1"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -113,10 +113,10 @@ impl ScenConfig {
                     interleave: self.interleave,
                     ..QuantumGoalRequest::new(t)
                 };
-                PlanRequest::new(if algo == Algo::QrrtGoal {
-                    Planner::QrrtGoal(q)
-                } else {
-                    Planner::QrrtConnect(q)
+                PlanRequest::new(match algo {
+                    Algo::QrrtGoal => Planner::QrrtGoal(q),
+                    Algo::QrrtStar => Planner::QrrtStar(q),
+                    _ => Planner::QrrtConnect(q),
                 })
             }
             Algo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
