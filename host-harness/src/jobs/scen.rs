@@ -74,7 +74,14 @@ impl ScenConfig {
         match algo {
             Algo::Qrrt => format!("qrrt_{}", self.rule.name()),
             Algo::QrrtGoal | Algo::QrrtStar => {
-                let design = if self.design == GoalBiasDesign::Entries { "_entries" } else { "" };
+                // The default design has no suffix.
+                let design = if self.design == GoalBiasDesign::default() {
+                    ""
+                } else if self.design == GoalBiasDesign::Entries {
+                    "_entries"
+                } else {
+                    "_attempt"
+                };
                 format!("{}{design}{exact}", algo.name())
             }
             Algo::QrrtConnect => {
