@@ -29,7 +29,7 @@ def fmt(v, digits=0):
     return f"{v:,.{digits}f}"
 
 
-def qrrt_rows(out, m, parts=("main", "star")):
+def qrrt_rows(out, m, parts=("main", "star", "qstar")):
     rows = []
     for part in parts:
         d = f"{out}/{m}/qrrt-{part}"
@@ -88,7 +88,18 @@ def main():
     speed = []
     for m in maps:
         rows = ompl_rows(out, m) + qrrt_rows(out, m)
-        order = ["OMPL RRT", "qrrt rrt", "OMPL RRTConnect", "qrrt rrt-connect", "OMPL RRTstar", "qrrt rrt-star", "qrrt qrrt_adaptive"]
+        order = [
+            "OMPL RRT",
+            "qrrt rrt",
+            "OMPL RRTConnect",
+            "qrrt rrt-connect",
+            "OMPL RRTstar",
+            "qrrt rrt-star",
+            "qrrt qrrt_adaptive",
+            "qrrt qrrt-goal",
+            "qrrt qrrt-connect",
+            "qrrt qrrt-star",
+        ]
         for name in order:
             mine = [r for r in rows if r["planner"] == name]
             if not mine:
@@ -103,24 +114,38 @@ def main():
                 f"{sum(1 for r in solved if not r.get('correct', True))} | "
                 f"{fmt(1e3 * med([r['time_s'] for r in mine]), 2)} ms |"
             )
-        for a, b in (("OMPL RRT", "qrrt rrt"), ("OMPL RRTConnect", "qrrt rrt-connect"), ("OMPL RRTstar", "qrrt rrt-star")):
+        for a, b in (
+            ("OMPL RRT", "qrrt rrt"),
+            ("OMPL RRTConnect", "qrrt rrt-connect"),
+            ("OMPL RRTstar", "qrrt rrt-star"),
+            ("OMPL RRT", "qrrt qrrt-goal"),
+            ("OMPL RRTConnect", "qrrt qrrt-connect"),
+            ("OMPL RRTstar", "qrrt qrrt-star"),
+        ):
             ta = {r["index"]: r["time_s"] for r in rows if r["planner"] == a}
             tb = {r["index"]: r["time_s"] for r in rows if r["planner"] == b}
             ratios = [ta[i] / tb[i] for i in ta if i in tb and tb[i] > 0]
-            speed.append(f"| {m} | {b} | {fmt(med(ratios), 1)} | {fmt(min(ratios), 1)} |")
-    lines += ["", "| map | qrrt planner | OMPL's time over qrrt's, median per problem | lowest |", "|---|---|---|---|"] + speed
+            if not ratios:
+                continue
+            speed.append(f"| {m} | {b} ({a.split()[1]}) | {fmt(med(ratios), 2)} | {fmt(min(ratios), 2)} |")
+    lines += ["", "| map | qrrt planner (against OMPL's) | OMPL's time over qrrt's, median per problem | lowest |", "|---|---|---|---|"] + speed
     # The classical planners' checks on the larger sample, with a bootstrap 95 % interval of
     # the ratio of medians (2,000 resamples of the problems, seeded).
     import random
     rng = random.Random(1)
     lines += [
         "",
-        "| map | planners | problems | median checks, OMPL | qrrt | qrrt / OMPL (95 % bootstrap CI) | solved, OMPL | qrrt |",
+        "| map | planners (qrrt vs OMPL) | problems | median checks, OMPL | qrrt | qrrt / OMPL (95 % bootstrap CI) | solved, OMPL | qrrt |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for m in maps:
         rows = ompl_rows(out, m, "ompl-classic") + qrrt_rows(out, m, ("classic",))
-        for a, b in (("OMPL RRT", "qrrt rrt"), ("OMPL RRTConnect", "qrrt rrt-connect")):
+        for a, b in (
+            ("OMPL RRT", "qrrt rrt"),
+            ("OMPL RRTConnect", "qrrt rrt-connect"),
+            ("OMPL RRTConnect", "qrrt qrrt-connect"),
+            ("OMPL RRTConnect", "qrrt qrrt-goal"),
+        ):
             ca = {r["index"]: r for r in rows if r["planner"] == a}
             cb = {r["index"]: r for r in rows if r["planner"] == b}
             keys = sorted(set(ca) & set(cb))
@@ -133,8 +158,11 @@ def main():
             boots.sort()
             lo, hi = boots[49], boots[1949]
             sa, sb = sum(ca[k]["solved"] for k in keys), sum(cb[k]["solved"] for k in keys)
+            if not keys:
+                continue
+            label = f"{b.split()[1]} vs {a.split()[1]}"
             lines.append(
-                f"| {m} | {a.split()[1]} | {len(keys)} | {fmt(statistics.median(va))} | {fmt(statistics.median(vb))} | "
+                f"| {m} | {label} | {len(keys)} | {fmt(statistics.median(va))} | {fmt(statistics.median(vb))} | "
                 f"{ratio:.2f} ({lo:.2f}-{hi:.2f}) | {sa}/{len(keys)} | {sb}/{len(keys)} |"
             )
     text = "\n".join(lines) + "\n"
