@@ -74,7 +74,9 @@ pub struct Budget {
     /// Oracle calls (all planners; SPEC 3 accounting), a hard bound wherever a unit of work
     /// can be priced before it starts: q-RRT and q-FPS start no Grover iterates (and q-FPS no
     /// quantum count) whose calls and final check would cross it, RRT-Connect and RRT* check
-    /// it before every call. What remains is one unit, reported as the run's overrun: RRT's
+    /// it before every call, and goal-biased q-RRT, q-RRT-Connect and q-RRT* price each round
+    /// (`j` calls per iterate and check) and their goal attempts before they start them.
+    /// What remains is one unit, reported as the run's overrun: RRT's
     /// goal attempt after its last sample (1 call), and the quantum count of q-RRT's
     /// `counting` rule (`2^t - 1` calls, priced inside the rule).
     pub oracle_calls: u64,
