@@ -4,7 +4,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use qrrt_kernel::grid::map::{parse_map, write_map};
-use qrrt_kernel::grid::{Grid, Lattice256};
+use qrrt_kernel::grid::Lattice256;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(mut fixed) = Lattice256::new(1, 1) else { return };

@@ -1,17 +1,20 @@
-//! RRT and q-RRT with arbitrary configurations on arbitrary small lattices. Never panics;
-//! parents precede children; budgets hold; with the final check on (or BBHT), every edge is
-//! reachable under the exact oracle.
+//! RRT, q-RRT and q-RRT-Connect with arbitrary configurations on arbitrary small lattices.
+//! Never panics; parents precede children; budgets hold (q-RRT-Connect's exactly); with the
+//! final check on (or BBHT), every edge is reachable under the exact oracle, q-RRT-Connect's
+//! in each tree's direction.
 #![no_main]
 
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
-use qrrt_kernel::grid::{Grid, Lattice32};
+use qrrt_kernel::grid::Lattice32;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
+use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
+use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, Posteriors, Search};
 use qrrt_kernel::planner::qrrt::{self, QrrtBuffers, QrrtConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
 use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
 use qrrt_kernel::planner::{Budget, Goal, Metric, PlanStats, Sampling, Tree, TreeStore};
-use qrrt_kernel::quantum::words_for;
+use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::{Point, Rng};
 
 #[derive(Debug, Arbitrary)]
@@ -101,6 +104,43 @@ fuzz_target!(|input: Input| {
             within(&stats, &budget, 15 + 64 + 1 + 73);
             let checked = input.final_check || strategy == Strategy::Bbht;
             check_tree(&lattice, &tree, checked);
+        }
+    }
+
+    // q-RRT-Connect toward the goal (when there is one): no overrun at all, every edge valid in
+    // its tree's direction, and a connection that is one point in both trees.
+    let Some(g) = goal else { return };
+    let search = if input.rule % 2 == 0 { Search::default() } else { Search::Exact };
+    let interleave = match input.rule % 3 {
+        0 => Interleave::default(),
+        1 => Interleave::Balanced { percent: u16::from(input.r) },
+        _ => Interleave::Every { grows: u32::from(input.r % 5) },
+    };
+    let range = if input.metric_l1 { f32::INFINITY } else { 1.0 + f32::from(input.r % 8) };
+    let cfg = QconnectConfig { nodes, metric, range, search, interleave, budget };
+    let (mut amps, mut entries, mut mask) =
+        ([Amp::new(0.0, 0.0); 32], [BridgeEntry::default(); 32], [0u32; 1]);
+    let mut posteriors = Box::new(Posteriors::EMPTY);
+    let ws = GoalWorkspace::new(&mut amps, &mut entries, &mut mask, &mut posteriors).unwrap();
+    let (Ok(mut a), Ok(mut b)) = (Tree::<16>::new(start), Tree::<16>::new(g.point)) else { return };
+    let mut rng = Rng::seed_from_u64(input.seed);
+    if let Ok((stats, kinds, joint)) =
+        qconnect::plan(&mut oracle, &cfg, ws, &mut a, &mut b, &mut rng, |_| true)
+    {
+        assert!(stats.oracle_calls <= budget.oracle_calls, "{stats:?} over {budget:?}");
+        assert!(stats.databases <= budget.databases);
+        assert_eq!(stats.oracle_calls, kinds.grow_start.calls + kinds.grow_goal.calls + kinds.bridge.calls);
+        let mut exact = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+        for (i, (&n, &p)) in a.nodes().iter().zip(a.parents()).enumerate().skip(1) {
+            assert!((p as usize) < i);
+            assert_eq!(exact.query(a.nodes()[p as usize], n), Ok(true), "start edge {p} -> {i}");
+        }
+        for (i, (&n, &p)) in b.nodes().iter().zip(b.parents()).enumerate().skip(1) {
+            assert!((p as usize) < i);
+            assert_eq!(exact.query(n, b.nodes()[p as usize]), Ok(true), "goal edge {i} -> {p}");
+        }
+        if let Some(j) = joint {
+            assert_eq!(a.nodes()[usize::from(j.start_node)], b.nodes()[usize::from(j.goal_node)]);
         }
     }
 });

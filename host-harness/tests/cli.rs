@@ -353,7 +353,10 @@ fn figures_and_experiment_write_their_files() {
 fn options_that_do_not_apply_are_refused_not_ignored() {
     let map = fixture("gen-32-r30-s1");
     let bad: &[(&[&str], &str)] = &[
-        (&["plan", "--map", &map, "--algo", "rrt", "--rule", "exact"], "--rule applies to --algo qrrt only"),
+        (
+            &["plan", "--map", &map, "--algo", "rrt", "--rule", "exact"],
+            "--rule applies to --algo qrrt or qrrt-goal or qrrt-connect or qrrt-star only, not rrt",
+        ),
         (&["plan", "--map", &map, "--algo", "rrt", "--qubits", "7"], "--qubits applies to"),
         (
             &["plan", "--map", &map, "--algo", "qrrt", "--waypoints", "4"],
