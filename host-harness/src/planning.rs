@@ -622,7 +622,9 @@ pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Poi
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
     let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
-    let (id, _) = comps.largest().ok_or("the map has no free cell to start from")?;
+    let (id, _) = comps
+        .largest()
+        .ok_or("the map has no free cell to start from (every cell is blocked; --start cannot help)")?;
     let (cx, cy) = comps.random_cell(id, rng).map_err(|e| e.to_string())?;
     Ok(Point::new(cx as f32 + 0.5, cy as f32 + 0.5))
 }

@@ -37,7 +37,12 @@ pub fn non_negative(s: &str) -> Result<f32, String> {
 /// A seed: an integer in `[0, 2^64)`.
 pub fn seed(s: &str) -> Result<u64, String> {
     let t = s.trim();
-    if t.starts_with('-') && t.len() > 1 && t[1..].chars().all(|c| c.is_ascii_digit()) {
+    let digits = |d: &str| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit());
+    // `-0` is 0 (issue 27); any other negative integer is refused as negative.
+    if let Some(d) = t.strip_prefix('-').filter(|d| digits(d)) {
+        if d.chars().all(|c| c == '0') {
+            return Ok(0);
+        }
         return Err(format!("a seed must be >= 0, got {s}"));
     }
     t.parse::<u64>().map_err(|_| format!("a seed is an integer in [0, 2^64), got {s:?}"))

@@ -23,7 +23,7 @@ enum BenchCommand {
         #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         cases: u64,
         /// Concentration.
-        #[arg(long, default_value_t = 0.55, value_parser = super::args::probability)]
+        #[arg(long, default_value_t = 0.55, value_parser = super::args::probability, allow_hyphen_values = true)]
         r: f32,
         /// Seed.
         #[arg(long, default_value_t = 7, value_parser = super::args::seed, allow_hyphen_values = true)]

@@ -472,6 +472,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         }
         (None, None) => return Err("give --map FILE or --random L".into()),
     };
+    if args.start.is_none() && lattice.blocked_count() == lattice.cells() {
+        let what = args.map.as_ref().map_or_else(|| "--random".to_string(), |p| p.display().to_string());
+        return Err(format!("{what}: every cell is blocked: there is no free cell to start from"));
+    }
     let req = args.request(concentration)?;
     let models_the_map = matches!(
         args.rule,
@@ -484,6 +488,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
                 | RuleArg::L1
         )
     );
+    let report = planning::run(&lattice, &req, &mut rng)?;
+    // Warnings go out only once the run went ahead: a refusal stays one line (issue 27).
     if args.map.is_some() && models_the_map && args.algo == Algo::Qrrt {
         let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
         let l = ((lattice.width() as f64) * (lattice.height() as f64)).sqrt();
@@ -493,7 +499,6 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
              --rule adaptive needs no such assumption"
         );
     }
-    let report = planning::run(&lattice, &req, &mut rng)?;
     if report.infeasible_edges > 0 {
         eprintln!(
             "qrrt: warning: {} of {} tree edges fail the exact oracle (the imperfect oracle admitted them{})",
