@@ -1,6 +1,6 @@
 //! SPEC 6's goal-directed workloads on the M4F lattice (features `goal-rrt`, `goal-connect`,
 //! `goal-star`, `goal-qconnect`): RRT with OMPL's goal bias and range, RRT-Connect, RRT* and
-//! q-RRT-Connect (a `2^7` database, the prior-free posteriors), each followed by path
+//! q-RRT-Connect (a `2^6` database, the prior-free posteriors), each followed by path
 //! simplification, from the profile's start to a fixed goal 14 to 18 cells away (4-connected)
 //! in the same component. Each feature links one planner, so that `firmware/check` can
 //! report the flash each adds; the host (`qrrt digest --board m4f --goal ...`) has them all.
@@ -166,7 +166,7 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
         use qrrt_kernel::planner::qconnect::{self, QconnectConfig};
         use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, KindStats, Posteriors, Search};
         use qrrt_kernel::quantum::Amp;
-        const N: usize = 128;
+        const N: usize = 64;
         let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
         let mut rng = Rng::seed_from_u64(909);
         let mut amps = [Amp::new(0.0, 0.0); N];
