@@ -234,6 +234,14 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
             emitln(&format!("wrote {}", path.display()))?;
         }
         FigureCommand::L1 { size, concentrations, distances, lattices, pairs, any_free, seed, out } => {
+            // No two cells of an L x L lattice are farther apart than 2 L in L1 (issue 27:
+            // huge distances overflowed the plot).
+            let farthest = 2.0 * size as f32;
+            if let Some(d) = distances.iter().find(|&&d| d > farthest) {
+                return Err(format!(
+                    "--distances {d}: no two points of a {size} x {size} lattice are more than {farthest} apart in L1"
+                ));
+            }
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
             let bar = super::args::progress(
                 (concentrations.len() * distances.len()) as u64,
