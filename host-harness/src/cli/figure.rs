@@ -33,8 +33,9 @@ enum FigureCommand {
         /// Random starts per shared map (0 to 100000; 0 leaves the maps out).
         #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(0..=100_000))]
         map_cases: u64,
-        /// Tree size M (1 to 4096).
-        #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u64).range(1..=4096))]
+        /// Tree size M (2 to 4096: a one-node tree builds no database, so it has no share and
+        /// no advantage).
+        #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u64).range(2..=4096))]
         nodes: u64,
         /// Database qubits n (at most 20).
         #[arg(long, default_value_t = 9, value_parser = clap::value_parser!(u32).range(1..=20))]

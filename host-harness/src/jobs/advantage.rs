@@ -128,15 +128,17 @@ pub fn table(points: &[AdvantagePoint]) -> String {
         "cases", "rule", "share p", "q-RRT calls", "RRT calls", "RRT/q-RRT", "ideal"
     );
     for p in points {
+        // An undefined value (no database, no call) prints as "-", never as NaN.
+        let v = |x: f64, digits: usize| crate::stats::fixed_or(x, digits, "-");
         s.push_str(&format!(
-            "{:<18} {:<10} {:>9.4} {:>12.1} {:>12.1} {:>10.2} {:>10.2}\n",
+            "{:<18} {:<10} {:>9} {:>12} {:>12} {:>10} {:>10}\n",
             p.source,
             p.rule,
-            p.p,
-            p.qrrt_calls,
-            p.rrt_calls,
-            p.ratio,
-            ideal_ratio(p.p)
+            v(p.p, 4),
+            v(p.qrrt_calls, 1),
+            v(p.rrt_calls, 1),
+            v(p.ratio, 2),
+            v(ideal_ratio(p.p), 2)
         ));
     }
     s
