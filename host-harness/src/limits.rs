@@ -59,14 +59,20 @@ pub fn waypoints(waypoints: usize, qubits: u32) -> Result<(), String> {
     )
 }
 
-/// Refuse a Grover run whose preparation would take more than [`MAX_GROVER_WORK`] updates.
+/// The fixed cost of one Grover iterate, in amplitude updates: at `--qubits 1`, 2^32
+/// iterates took about 10 minutes, 140 ns each, about 100 updates (issue 27).
+pub const GROVER_ITERATE_OVERHEAD: u64 = 128;
+
+/// Refuse a Grover run whose preparation would take more than [`MAX_GROVER_WORK`] updates,
+/// each iterate costing `2^n` updates plus its fixed [`GROVER_ITERATE_OVERHEAD`].
 pub fn grover_work(iterations: u32, qubits: u32) -> Result<(), String> {
-    let work = u64::from(iterations).saturating_mul(1u64 << qubits.min(63));
+    let per_iterate = (1u64 << qubits.min(62)).saturating_add(GROVER_ITERATE_OVERHEAD);
+    let work = u64::from(iterations).saturating_mul(per_iterate);
     if work > MAX_GROVER_WORK {
         return Err(format!(
-            "--iterations {iterations} at --qubits {qubits} needs {work} amplitude updates; at most {MAX_GROVER_WORK} \
-             (about 100 s), so at most {} iterations at this size",
-            MAX_GROVER_WORK >> qubits.min(63)
+            "--iterations {iterations} at --qubits {qubits} needs {work} amplitude updates (2^{qubits} + \
+             {GROVER_ITERATE_OVERHEAD} per iterate); at most {MAX_GROVER_WORK} (about 100 s), so at most {} iterations at this size",
+            MAX_GROVER_WORK / per_iterate
         ));
     }
     Ok(())
