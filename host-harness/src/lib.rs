@@ -1,6 +1,6 @@
 //! qrrt host harness: drives the `no_std` kernel from std code.
 //!
-//! * [`reference`]: the independent `f64` reference implementation (the judge);
+//! * [`mod@reference`]: the independent `f64` reference implementation (the judge);
 //! * [`io`]: maps, pairs, plots, output files, run manifests, golden text;
 //! * [`jobs`]: experiment, scen, report, growth, advantage;
 //! * [`stats`]: mean, SE, median, quartiles;

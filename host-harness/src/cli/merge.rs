@@ -18,8 +18,8 @@ pub struct MergeArgs {
     /// The shards' output folders (all N of them, in any order).
     #[arg(required = true)]
     dirs: Vec<PathBuf>,
-    /// Output folder of the merged run [default: out/experiment, out/scen/<scenario file
-    /// name> or out/report].
+    /// Output folder of the merged run [default: out/experiment, out/scen/NAME with NAME the
+    /// scenario file's name, or out/report].
     #[arg(long)]
     out: Option<PathBuf>,
 }

@@ -51,7 +51,7 @@ pub struct ScenArgs {
     /// Master seed.
     #[arg(long, default_value_t = 1, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
-    /// Output folder [default: out/scen/<scenario file name>].
+    /// Output folder [default: out/scen/NAME, NAME the scenario file's name].
     #[arg(long)]
     out: Option<PathBuf>,
     /// Do not simplify the found paths (simplification is on by default: OMPL's

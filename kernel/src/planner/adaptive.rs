@@ -177,7 +177,7 @@ impl Posterior {
     }
 
     /// The `k` that minimises the expected oracle calls per admitted node, `(k + 1) / s(k)`,
-    /// with `s(k)` raised by [`OPTIMISM`] posterior standard deviations (the smallest `k` on
+    /// with `s(k)` raised by `OPTIMISM` (0.5) posterior standard deviations (the smallest `k` on
     /// ties).
     pub fn choose(&self) -> u32 {
         let mut best = (0u32, f32::INFINITY);

@@ -3,7 +3,7 @@
 //!
 //! * [`tree`]: the tree (inline or lent) and nearest-parent search (section IV-A);
 //! * [`spatial`]: the bucket index that makes the search near-constant for large trees;
-//! * [`candidate`]: how candidate points are drawn (Algorithm 2 lines 4-5, section V-D);
+//! * [`mod@candidate`]: how candidate points are drawn (Algorithm 2 lines 4-5, section V-D);
 //! * [`rules`]: fixed-`k` iteration rules (SPEC 3), kept apart from search strategies (BBHT,
 //!   and [`adaptive`], which learns `k` from the final checks);
 //! * `round` (private): the quantum round both quantum planners share: database, phase

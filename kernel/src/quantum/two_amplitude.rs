@@ -5,7 +5,7 @@ use crate::math;
 
 /// The two-amplitude model: for a phase oracle the state stays
 /// `g sum_{marked} |i> + b sum_{unmarked} |i>`, so two numbers (kept in `f64`) describe it
-/// exactly. `O(1)` per iterate; used as a fast path and to cross-check [`StateVector`].
+/// exactly. `O(1)` per iterate; used as a fast path and to cross-check [`super::StateVector`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TwoAmplitude {
     n: f64,
