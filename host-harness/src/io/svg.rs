@@ -1,4 +1,5 @@
-//! SVG pictures of a lattice with a tree, root, goal and path.
+//! SVG pictures of a lattice with a tree (and a bidirectional planner's goal tree), root,
+//! goal and path.
 
 use crate::io::maps::HostLattice;
 use crate::planning::PlanReport;
@@ -92,6 +93,17 @@ pub fn render_shaded(lattice: &HostLattice, report: &PlanReport, edges: Edges, s
         }
     }
     s.push_str("</g>");
+    // A bidirectional planner's goal tree, each edge drawn as the robot drives it: from the
+    // child to its parent (SPEC 6).
+    if let (Some(nodes), Some(parents)) = (&report.goal_nodes, &report.goal_parents) {
+        let _ = write!(s, r##"<g fill="none" stroke="#8e24aa" stroke-width="{stroke:.4}">"##);
+        for (i, &p) in parents.iter().enumerate().skip(1) {
+            if let (Some(&a), Some(&b)) = (nodes.get(i), nodes.get(p as usize)) {
+                let _ = write!(s, r#"<polyline points="{}"/>"#, line(&curve(a, b, edges)));
+            }
+        }
+        s.push_str("</g>");
+    }
     if let Some(path) = &report.path {
         let mut pts = Vec::new();
         for pair in path.windows(2) {
