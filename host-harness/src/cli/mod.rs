@@ -70,6 +70,10 @@ enum Command {
     /// report` into the whole run's folder (byte for byte the unsharded run's, but for the
     /// wall times).
     Merge(merge::MergeArgs),
+    /// The command line itself as JSON (every subcommand and its options, from clap's own
+    /// definitions), for the command-line fuzzer (`host-harness/tests/cli_fuzz.rs`).
+    #[command(hide = true)]
+    CliSpec,
 }
 
 /// Parse, run, and turn every failure into one line on stderr.
@@ -92,6 +96,7 @@ pub fn main() -> ExitCode {
         Command::Scen(a) => scen::run(a),
         Command::Report(a) => report::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::CliSpec => cli_spec(),
     };
     match result {
         Ok(code) => code,
@@ -155,4 +160,38 @@ pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, Str
 /// the error.
 pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
     qrrt_harness::io::output::write_atomic(path, bytes)
+}
+
+/// Every leaf subcommand (its path of names) with its arguments: long name (or the
+/// positional's id), whether it takes a value, and its possible values when they are fixed.
+fn cli_spec() -> Result<ExitCode, String> {
+    use clap::CommandFactory;
+    fn walk(cmd: &clap::Command, path: &mut Vec<String>, out: &mut Vec<serde_json::Value>) {
+        let subs: Vec<&clap::Command> = cmd.get_subcommands().filter(|c| !c.is_hide_set()).collect();
+        if subs.is_empty() {
+            let args: Vec<serde_json::Value> = cmd
+                .get_arguments()
+                .filter(|a| !a.is_hide_set() && a.get_id() != "help" && a.get_id() != "version")
+                .map(|a| {
+                    serde_json::json!({
+                        "long": a.get_long(),
+                        "id": a.get_id().as_str(),
+                        "positional": a.is_positional(),
+                        "takes_value": a.get_action().takes_values(),
+                        "values": a.get_possible_values().iter().map(|v| v.get_name().to_string()).collect::<Vec<_>>(),
+                    })
+                })
+                .collect();
+            out.push(serde_json::json!({ "path": path.clone(), "args": args }));
+        }
+        for sub in subs {
+            path.push(sub.get_name().to_string());
+            walk(sub, path, out);
+            path.pop();
+        }
+    }
+    let mut out = Vec::new();
+    walk(&Cli::command(), &mut Vec::new(), &mut out);
+    emitln(&serde_json::to_string(&out).map_err(|e| e.to_string())?)?;
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,258 @@
+//! The command line fuzzed as an adversarial user would (issue 27): argument vectors built
+//! from clap's own definitions (`qrrt cli-spec`), so every option of every fast subcommand is
+//! covered and new options join by themselves. Values mix valid ones, boundary values and
+//! malformed files. Each run must exit 0, 2, 3 or 4; a refusal (2) is exactly one
+//! `qrrt: error:` line; nothing panics or aborts; a run ends within its time limit under a
+//! 4 GiB address-space limit; no output prints NaN or inf; `--json` output parses. Output
+//! paths stay inside a fresh temporary folder.
+//!
+//! `QRRT_CLI_FUZZ_CASES` (default 400) and `QRRT_CLI_FUZZ_SEED` (default 1) set the campaign;
+//! a longer one: `QRRT_CLI_FUZZ_CASES=20000 cargo test --release -p qrrt-harness --test cli_fuzz`.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// The subcommands fuzzed: the ones whose every run is short on the fixtures. The long
+/// jobs (experiment, scen, report, the benchmarks) have their bounds in tests/bad-inputs.txt.
+const FAST: &[&str] = &[
+    "map stats",
+    "map random",
+    "map scen",
+    "reach",
+    "grover",
+    "theory",
+    "plan",
+    "digest",
+    "figure l1",
+    "figure goal-advantage",
+    "merge",
+];
+
+/// Per-run wall-clock limit.
+const TIME_LIMIT: Duration = Duration::from_secs(30);
+
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 >> 33
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+    fn pick<'a>(&mut self, v: &'a [String]) -> &'a str {
+        &v[self.below(v.len())]
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A value for an option: its fixed values (and one that is not), or a mix of valid,
+/// boundary and malformed values, with files that exist, do not, or are broken.
+fn value(rng: &mut Lcg, name: &str, values: &[String], tmp: &Path) -> String {
+    if !values.is_empty() && rng.below(5) > 0 {
+        return rng.pick(values).to_string();
+    }
+    let fixtures = root().join("fixtures/lattices");
+    let bad = root().join("tests/bad-inputs");
+    let is_out = ["out", "svg", "ompl-log"].contains(&name);
+    if is_out {
+        return tmp.join(format!("o{}", rng.below(4))).display().to_string();
+    }
+    let files: Vec<String> = ["maze.map", "gen-32-r30-s1.map", "empty.map", "blocked.map", "corridor.map"]
+        .iter()
+        .map(|f| fixtures.join(f).display().to_string())
+        .chain(std::fs::read_dir(&bad).map_or_else(
+            |_| Vec::new(),
+            |d| d.filter_map(|e| e.ok()).map(|e| e.path().display().to_string()).collect(),
+        ))
+        .chain([tmp.join("missing").display().to_string(), "/dev/null".into(), "-".into()])
+        .collect();
+    let pool: Vec<String> = [
+        "0",
+        "1",
+        "-1",
+        "-0",
+        "2",
+        "3",
+        "7",
+        "12",
+        "0.5",
+        "0.05",
+        "1e30",
+        "-1e30",
+        "1e-40",
+        "nan",
+        "inf",
+        "-inf",
+        "",
+        "é",
+        "4294967295",
+        "18446744073709551616",
+        "3.5,3.5",
+        "1.5,1.5",
+        "13.5,13.5",
+        "-1,2",
+        "1,2,3,4",
+        "0.5,0.5",
+        "1/2",
+        "0/0",
+        "rrt,qrrt",
+        "x",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain(["y".repeat(300)])
+    .collect();
+    let file_like = ["map", "pairs", "coefficients", "file", "dirs", "set", "ompl"].contains(&name);
+    if file_like && rng.below(4) > 0 {
+        let f = rng.pick(&files).to_string();
+        if name == "set" || name == "ompl" {
+            return format!("s={f}");
+        }
+        return f;
+    }
+    rng.pick(&pool).to_string()
+}
+
+fn run(args: &[String], tmp: &Path) -> (Option<i32>, String, String, Duration) {
+    let exe = env!("CARGO_BIN_EXE_qrrt");
+    // A 4 GiB address-space limit: a run that tries to allocate more aborts and is caught.
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 4194304; exec \"$0\" \"$@\"")
+        .arg(exe)
+        .args(args)
+        .current_dir(tmp)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn qrrt");
+    let (mut out, mut err) = (child.stdout.take().unwrap(), child.stderr.take().unwrap());
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = out.read_to_string(&mut s);
+        s
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = err.read_to_string(&mut s);
+        s
+    });
+    let started = Instant::now();
+    let code = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status.code();
+        }
+        if started.elapsed() > TIME_LIMIT {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let elapsed = started.elapsed();
+    (code, reader.join().unwrap_or_default(), err_reader.join().unwrap_or_default(), elapsed)
+}
+
+fn has_undefined_number(s: &str) -> bool {
+    s.split(|c: char| !(c.is_ascii_alphanumeric() || c == '-' || c == '.'))
+        .any(|w| matches!(w, "NaN" | "nan" | "inf" | "-inf" | "Infinity" | "-Infinity"))
+}
+
+#[test]
+fn every_generated_command_line_keeps_the_contract() {
+    let exe = env!("CARGO_BIN_EXE_qrrt");
+    let spec = Command::new(exe).arg("cli-spec").output().expect("qrrt cli-spec");
+    assert!(spec.status.success());
+    let spec: serde_json::Value = serde_json::from_slice(&spec.stdout).expect("cli-spec JSON");
+    let commands: Vec<&serde_json::Value> = spec
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| {
+            let path: Vec<&str> = c["path"].as_array().unwrap().iter().map(|p| p.as_str().unwrap()).collect();
+            FAST.contains(&path.join(" ").as_str())
+        })
+        .collect();
+    assert_eq!(commands.len(), FAST.len(), "every fast subcommand is in the spec");
+    let cases: usize = std::env::var("QRRT_CLI_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400);
+    let seed: u64 = std::env::var("QRRT_CLI_FUZZ_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
+    let mut rng = Lcg(seed);
+    let tmp = std::env::temp_dir().join(format!("qrrt-cli-fuzz-{}", std::process::id()));
+    let mut failures = Vec::new();
+    let mut codes = std::collections::BTreeMap::new();
+    for case in 0..cases {
+        let _ = std::fs::remove_dir_all(&tmp);
+        std::fs::create_dir_all(&tmp).unwrap();
+        let c = commands[rng.below(commands.len())];
+        let mut args: Vec<String> =
+            c["path"].as_array().unwrap().iter().map(|p| p.as_str().unwrap().into()).collect();
+        let opts = c["args"].as_array().unwrap();
+        // Usually a map for the planners, so that runs get past the first refusal.
+        if args[0] == "plan" && rng.below(4) > 0 {
+            args.push("--map".into());
+            args.push(root().join("fixtures/lattices/maze.map").display().to_string());
+        }
+        for _ in 0..rng.below(5) {
+            let o = &opts[rng.below(opts.len())];
+            let name = o["long"].as_str().unwrap_or(o["id"].as_str().unwrap()).to_string();
+            let values: Vec<String> =
+                o["values"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
+            if !o["positional"].as_bool().unwrap() {
+                args.push(format!("--{name}"));
+            }
+            if o["takes_value"].as_bool().unwrap() {
+                args.push(value(&mut rng, &name, &values, &tmp));
+            }
+        }
+        let (code, out, err, elapsed) = run(&args, &tmp);
+        *codes.entry(code).or_insert(0) += 1;
+        let mut why = Vec::new();
+        match code {
+            Some(0 | 3 | 4) => {}
+            Some(2) => {
+                if err.lines().count() != 1 || !err.starts_with("qrrt: error:") {
+                    why.push(format!("a refusal of {} lines: {err:?}", err.lines().count()));
+                }
+            }
+            Some(c) => why.push(format!("exit {c}")),
+            None => why.push(format!("killed after {elapsed:?} (time limit or signal)")),
+        }
+        if err.contains("panicked") {
+            why.push("a panic".into());
+        }
+        if has_undefined_number(&out) {
+            why.push("NaN or inf in stdout".into());
+        }
+        if args.iter().any(|a| a == "--json") && matches!(code, Some(0 | 3)) {
+            for line in out.lines().filter(|l| l.starts_with('{') || l.starts_with('[')) {
+                if serde_json::from_str::<serde_json::Value>(line).is_err() {
+                    why.push(format!("unparsable JSON line {line:?}"));
+                }
+            }
+        }
+        if !why.is_empty() {
+            failures.push(format!(
+                "case {case}: qrrt {}: {}\n  stderr: {}",
+                args.join(" "),
+                why.join("; "),
+                err.trim()
+            ));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    eprintln!("cli fuzz: {cases} cases, seed {seed}, exit codes {codes:?}");
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} runs broke the contract:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
