@@ -21,6 +21,9 @@ pub const MAX_BUFFER_BYTES: f64 = GIB;
 /// Most amplitude updates one `qrrt grover` preparation may take (`k * 2^n`; about 100 s at
 /// the measured 1.4 ns per amplitude).
 pub const MAX_GROVER_WORK: u64 = 1 << 36;
+/// Most cell visits of one `qrrt map scen` (`--pairs x` the map's cells: one Dijkstra a
+/// pair; about 27 ns a cell measured on den520d, so about a minute).
+pub const MAX_SCEN_WORK: u64 = 1 << 31;
 /// Most shots of one `qrrt grover` run (each is one binary search after one preparation).
 pub const MAX_SHOTS: u64 = 1_000_000_000;
 /// Most cases per concentration of `qrrt experiment` (and of `figure pstar`, `bench plan`).
@@ -73,6 +76,21 @@ pub fn grover_work(iterations: u32, qubits: u32) -> Result<(), String> {
             "--iterations {iterations} at --qubits {qubits} needs {work} amplitude updates (2^{qubits} + \
              {GROVER_ITERATE_OVERHEAD} per iterate); at most {MAX_GROVER_WORK} (about 100 s), so at most {} iterations at this size",
             MAX_GROVER_WORK / per_iterate
+        ));
+    }
+    Ok(())
+}
+
+/// Refuse a `qrrt map scen` whose Dijkstra searches would visit more than [`MAX_SCEN_WORK`]
+/// cells (`pairs x cells`).
+pub fn scen_work(pairs: u64, width: u32, height: u32) -> Result<(), String> {
+    let cells = u64::from(width) * u64::from(height);
+    let work = pairs.saturating_mul(cells);
+    if work > MAX_SCEN_WORK {
+        return Err(format!(
+            "--pairs {pairs} on a {width} x {height} map needs {work} cell visits (one Dijkstra a pair); \
+             at most {MAX_SCEN_WORK} (about a minute), so at most {} pairs on this map",
+            MAX_SCEN_WORK / cells.max(1)
         ));
     }
     Ok(())

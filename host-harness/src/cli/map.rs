@@ -75,6 +75,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, String> {
         }
         MapCommand::Scen { file, pairs, per_bucket, seed, out } => {
             let lattice = maps::load(&file)?;
+            qrrt_harness::limits::scen_work(pairs, lattice.width(), lattice.height())?;
             let name = file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
             let mut rng = Rng::seed_from_u64(seed);
             let text = qrrt_harness::jobs::scengen::generate(
