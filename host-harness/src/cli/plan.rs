@@ -515,11 +515,13 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         emitln(&serde_json::to_string(&report).map_err(|e| e.to_string())?)?;
     } else {
         emitln(&format!(
-            "{} on {}x{}: {} nodes, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}",
+            "{} on {}x{}: {} nodes{}, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}",
             report.algorithm.name(),
             report.map.width,
             report.map.height,
             report.nodes.len(),
+            // A bidirectional planner's goal tree.
+            report.goal_nodes.as_ref().map(|g| format!(" (+ {} in the goal tree)", g.len())).unwrap_or_default(),
             report.oracle_calls,
             report.oracle_evaluations,
             report.databases,
