@@ -147,16 +147,7 @@ where
     B: TreeStore + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    let cap = start_tree.capacity().min(goal_tree.capacity());
-    if cfg.nodes == 0 || cfg.nodes > cap {
-        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: cap });
-    }
-    if start_tree.len() != 1 || goal_tree.len() != 1 {
-        return Err(PlanError::TreeNotFresh);
-    }
-    check_start(oracle.grid(), start_tree.root())?;
-    check_goal(oracle.grid(), &Goal { point: goal_tree.root(), radius: 1.0 })?;
-    Steering { goal_bias: 0.0, range: cfg.range }.check()?;
+    check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
     let mut stats = PlanStats::new();
     if start_tree.root() == goal_tree.root() {
         stats.status = Status::Complete;
@@ -192,6 +183,33 @@ where
     }
     stats.status = Status::BudgetExhausted;
     Ok((stats, None))
+}
+
+/// The checks a two-tree planner (RRT-Connect, q-RRT-Connect) makes before any work: a cap of
+/// `nodes` within both trees' capacity, two fresh trees whose roots are a valid start and a
+/// valid goal, a valid `range`.
+pub(crate) fn check_trees<G, A, B>(
+    grid: &G,
+    nodes: usize,
+    range: f32,
+    start_tree: &A,
+    goal_tree: &B,
+) -> Result<(), PlanError>
+where
+    G: Grid + ?Sized,
+    A: TreeStore + ?Sized,
+    B: TreeStore + ?Sized,
+{
+    let cap = start_tree.capacity().min(goal_tree.capacity());
+    if nodes == 0 || nodes > cap {
+        return Err(PlanError::NodesOutOfRange { nodes, capacity: cap });
+    }
+    if start_tree.len() != 1 || goal_tree.len() != 1 {
+        return Err(PlanError::TreeNotFresh);
+    }
+    check_start(grid, start_tree.root())?;
+    check_goal(grid, &Goal { point: goal_tree.root(), radius: 1.0 })?;
+    Steering { goal_bias: 0.0, range }.check()
 }
 
 /// Write the solution of a [`Connection`] into `out`: the start tree's path from its root to

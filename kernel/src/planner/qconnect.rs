@@ -16,12 +16,14 @@
 //! * **`k`**: one prior-free posterior per kind of round (start grow, goal grow, bridge), or
 //!   the exact-`m` bound ([`Search`]).
 
-use super::connect::Connection;
-use super::qround::{round, BridgeEntry, GoalWorkspace, KindStats, Outcome, Search};
+use super::connect::{check_trees, Connection};
+use super::qround::{
+    fill, round, single_query_round, BridgeEntry, GoalWorkspace, KindStats, Opened, Outcome, Search,
+};
 use super::round::Amplifier;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
-use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use super::{Budget, PlanError, PlanStats, Status};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::{OracleError, Reachability};
@@ -108,22 +110,10 @@ where
     B: TreeStore + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    let cap = start_tree.capacity().min(goal_tree.capacity());
-    if cfg.nodes == 0 || cfg.nodes > cap {
-        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: cap });
-    }
-    if start_tree.len() != 1 || goal_tree.len() != 1 {
-        return Err(PlanError::TreeNotFresh);
-    }
-    check_start(oracle.grid(), start_tree.root())?;
-    check_goal(oracle.grid(), &Goal { point: goal_tree.root(), radius: 1.0 })?;
+    check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
     let steering = Steering { goal_bias: 0.0, range: cfg.range };
-    steering.check()?;
-    let GoalWorkspace { amps, entries, mask, posteriors, qubits } = ws;
-    let n = 1usize << qubits;
-    let have = entries.len();
-    let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
-    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    let Opened { mut amp, entries, posteriors } = ws.open()?;
+    let n = amp.len();
     posteriors.grow_start.init(n);
     posteriors.grow_goal.init(n);
     posteriors.bridge.init(n);
@@ -252,28 +242,14 @@ fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     rng: &mut Rng,
 ) -> Result<Outcome, PlanError> {
     let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    let n = entries.len();
-    for e in entries.iter_mut() {
-        let u = uniform_point(w, h, rng);
-        let parent = tree.nearest(u, cfg.metric);
-        let point = steering.steer(tree.node(parent)?, u, w, h);
-        *e = BridgeEntry { point, parent, goal_parent: 0 };
-    }
-    stats.samples += n as u64;
+    fill(entries, tree.nodes(), |p| tree.nearest(p, cfg.metric), steering, None, (w, h), rng)?;
     let edge = |i: usize| -> Result<(Point, Point), OracleError> {
         let e = entries.get(i).ok_or(OracleError::PointOutside)?;
         let p = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
         Ok(if forward { (p, e.point) } else { (e.point, p) })
     };
-    let m = amp.mark(stats, |i| {
-        let (from, to) = edge(i)?;
-        Ok(from != to && oracle.reachable(from, to, rng)?)
-    })?;
-    let outcome =
-        round(amp, n, m, cfg.search, posterior, 1, cfg.budget.oracle_calls, stats, kind, rng, |i, rng| {
-            let (from, to) = edge(i)?;
-            Ok(from != to && oracle.check(from, to, rng)?)
-        })?;
+    let budget = cfg.budget.oracle_calls;
+    let outcome = single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, edge)?;
     if let Outcome::Found(i) = outcome {
         let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
         tree.push(e.point, e.parent)?;

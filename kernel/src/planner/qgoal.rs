@@ -7,12 +7,10 @@
 //! Once a node lands within the goal radius the goal itself is tried from it, one classical
 //! call (as q-RRT and RRT do); the plan is complete when the exact goal is a node.
 
-use super::qround::{round, GoalWorkspace, KindStats, Outcome, Search};
-use super::round::Amplifier;
+use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Sampling, Status};
-use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
@@ -74,13 +72,9 @@ where
 {
     check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, tree)?;
     cfg.steering.check()?;
-    let GoalWorkspace { amps, entries, mask, posteriors, qubits } = ws;
-    let n = 1usize << qubits;
-    let have = entries.len();
-    let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
-    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    let Opened { mut amp, entries, posteriors } = ws.open()?;
     let posterior = &mut posteriors.grow_start;
-    posterior.init(n);
+    posterior.init(amp.len());
     let mut stats = PlanStats::new();
     let mut kind = KindStats::default();
     if tree.root() == cfg.goal.point {
@@ -114,31 +108,17 @@ where
             continue;
         }
         // Algorithm 2 lines 3-7, with the range (and, by design, goal entries).
-        for e in entries.iter_mut() {
-            let u = if cfg.design == GoalBiasDesign::Entries && bias > 0.0 && rng.chance(bias) {
-                goal
-            } else {
-                uniform_point(w, h, rng)
-            };
-            let parent = tree.nearest(u, cfg.metric);
-            let point = steering.steer(tree.node(parent)?, u, w, h);
-            *e = super::qround::BridgeEntry { point, parent, goal_parent: 0 };
-        }
-        stats.samples += n as u64;
+        let goal_entries = (cfg.design == GoalBiasDesign::Entries).then_some((goal, bias));
+        let nearest = |p: Point| tree.nearest(p, cfg.metric);
+        fill(entries, tree.nodes(), nearest, steering, goal_entries, (w, h), rng)?;
         let edge = |i: usize| -> Result<(Point, Point), OracleError> {
             let e = entries.get(i).ok_or(OracleError::PointOutside)?;
             let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
             Ok((from, e.point))
         };
-        let m = amp.mark(&mut stats, |i| {
-            let (from, to) = edge(i)?;
-            Ok(from != to && oracle.reachable(from, to, rng)?)
-        })?;
-        let outcome =
-            round(&mut amp, n, m, cfg.search, posterior, 1, budget, &mut stats, &mut kind, rng, |i, rng| {
-                let (from, to) = edge(i)?;
-                Ok(from != to && oracle.check(from, to, rng)?)
-            })?;
+        let outcome = single_query_round(
+            oracle, &mut amp, cfg.search, posterior, budget, &mut stats, &mut kind, rng, edge,
+        )?;
         match outcome {
             Outcome::Found(i) => {
                 let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;

@@ -1,13 +1,15 @@
-//! What the goal-directed quantum planners ([`super::qgoal`], [`super::qconnect`]) share: the
-//! lent buffers, the search strategy, per-kind counters, and one amplified round whose oracle
-//! combines `j` reachability queries (SPEC 6: a Grover iterate costs `j` calls, and so does
-//! the final check).
+//! What the goal-directed quantum planners ([`super::qgoal`], [`super::qconnect`],
+//! [`super::qstar`]) share: the lent buffers, the search strategy, per-kind counters, the
+//! steered database, and one amplified round whose oracle combines `j` reachability queries
+//! (SPEC 6: a Grover iterate costs `j` calls, and so does the final check).
 
 use super::adaptive::{AdaptiveConfig, Posterior};
 use super::qrrt::lent_database;
 use super::round::Amplifier;
+use super::steer::Steering;
 use super::{PlanError, PlanStats};
-use crate::oracle::OracleError;
+use crate::grid::sample::uniform_point;
+use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
 use crate::quantum::{Amp, QaaError, MAX_QUBITS};
 use crate::rng::Rng;
@@ -120,6 +122,81 @@ impl<'a> GoalWorkspace<'a> {
     pub fn qubits(&self) -> u32 {
         self.qubits
     }
+}
+
+/// A [`GoalWorkspace`] opened for one plan: the register and mask, the `N` entries in use,
+/// and the posteriors.
+pub(crate) struct Opened<'a> {
+    pub(crate) amp: Amplifier<'a>,
+    pub(crate) entries: &'a mut [BridgeEntry],
+    pub(crate) posteriors: &'a mut Posteriors,
+}
+
+impl<'a> GoalWorkspace<'a> {
+    /// Open the buffers for one plan.
+    pub(crate) fn open(self) -> Result<Opened<'a>, PlanError> {
+        let GoalWorkspace { amps, entries, mask, posteriors, qubits } = self;
+        let n = 1usize << qubits;
+        let have = entries.len();
+        let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
+        let amp = Amplifier::new(amps, mask, qubits)?;
+        Ok(Opened { amp, entries, posteriors })
+    }
+}
+
+/// Fill a database (Algorithm 2 lines 3-7 with SPEC 6's steering): each entry a uniform draw
+/// of the `width x height` map or, with `goal_entries = Some((goal, b))` and probability `b`,
+/// the goal; then steered to at most `steering.range` from its nearest node of `nodes`
+/// (`nearest`), which becomes its parent.
+pub(crate) fn fill<N: Fn(Point) -> u16>(
+    entries: &mut [BridgeEntry],
+    nodes: &[Point],
+    nearest: N,
+    steering: Steering,
+    goal_entries: Option<(Point, f32)>,
+    (width, height): (u32, u32),
+    rng: &mut Rng,
+) -> Result<(), PlanError> {
+    for e in entries.iter_mut() {
+        let u = match goal_entries {
+            Some((goal, bias)) if bias > 0.0 && rng.chance(bias) => goal,
+            _ => uniform_point(width, height, rng),
+        };
+        let parent = nearest(u);
+        let from = nodes.get(usize::from(parent)).copied().ok_or(OracleError::PointOutside)?;
+        *e = BridgeEntry { point: steering.steer(from, u, width, height), parent, goal_parent: 0 };
+    }
+    Ok(())
+}
+
+/// A [`round`] with a one-query oracle: entry `i` is the move `edge(i) = (from, to)`, marked
+/// (and checked, 1 call) when it moves (`from != to`) and the oracle allows it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn single_query_round<O, E>(
+    oracle: &mut O,
+    amp: &mut Amplifier<'_>,
+    search: Search,
+    posterior: &mut Posterior,
+    budget: u64,
+    stats: &mut PlanStats,
+    kind: &mut KindStats,
+    rng: &mut Rng,
+    edge: E,
+) -> Result<Outcome, PlanError>
+where
+    O: Reachability + ?Sized,
+    E: Fn(usize) -> Result<(Point, Point), OracleError>,
+{
+    let n = amp.len();
+    stats.samples += n as u64;
+    let m = amp.mark(stats, |i| {
+        let (from, to) = edge(i)?;
+        Ok(from != to && oracle.reachable(from, to, rng)?)
+    })?;
+    round(amp, n, m, search, posterior, 1, budget, stats, kind, rng, |i, rng| {
+        let (from, to) = edge(i)?;
+        Ok(from != to && oracle.check(from, to, rng)?)
+    })
 }
 
 /// How one round ended.

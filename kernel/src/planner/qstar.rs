@@ -14,13 +14,11 @@
 //! `keep_going` ends it.
 
 use super::qgoal::GoalBiasDesign;
-use super::qround::{round, BridgeEntry, GoalWorkspace, KindStats, Outcome, Search};
-use super::round::Amplifier;
+use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
 use super::spatial::BucketIndex;
 use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
 use super::{PlanError, PlanStats, Status};
-use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
@@ -67,13 +65,9 @@ where
         ix.clear();
         ix.insert(0, tree.nodes().first().copied().unwrap_or_default())?;
     }
-    let GoalWorkspace { amps, entries, mask, posteriors, qubits } = ws;
-    let n = 1usize << qubits;
-    let have = entries.len();
-    let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
-    let mut amp = Amplifier::new(amps, mask, qubits)?;
+    let Opened { mut amp, entries, posteriors } = ws.open()?;
     let posterior = &mut posteriors.grow_start;
-    posterior.init(n);
+    posterior.init(amp.len());
     let mut stats = PlanStats::new();
     let mut kind = KindStats::default();
     let g = sc.goal;
@@ -107,43 +101,18 @@ where
                 }
             }
         } else {
-            for e in entries.iter_mut() {
-                let u = if cfg.design == GoalBiasDesign::Entries && bias > 0.0 && rng.chance(bias) {
-                    g.point
-                } else {
-                    uniform_point(w, h, rng)
-                };
-                let parent = nearest(tree, &index, u);
-                let from = tree.nodes().get(usize::from(parent)).copied().unwrap_or_default();
-                *e = BridgeEntry { point: steering.steer(from, u, w, h), parent, goal_parent: 0 };
-            }
-            stats.samples += n as u64;
+            let goal_entries = (cfg.design == GoalBiasDesign::Entries).then_some((g.point, bias));
+            let near = |p: Point| nearest(tree, &index, p);
+            fill(entries, tree.nodes(), near, steering, goal_entries, (w, h), rng)?;
             let edge = |i: usize| -> Result<(Point, Point), OracleError> {
                 let e = entries.get(i).ok_or(OracleError::PointOutside)?;
                 let from =
                     tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
                 Ok((from, e.point))
             };
-            let m = amp.mark(&mut stats, |i| {
-                let (from, to) = edge(i)?;
-                Ok(from != to && oracle.reachable(from, to, rng)?)
-            })?;
             let budget = sc.budget.oracle_calls;
-            let outcome = round(
-                &mut amp,
-                n,
-                m,
-                cfg.search,
-                posterior,
-                1,
-                budget,
-                &mut stats,
-                &mut kind,
-                rng,
-                |i, rng| {
-                    let (from, to) = edge(i)?;
-                    Ok(from != to && oracle.check(from, to, rng)?)
-                },
+            let outcome = single_query_round(
+                oracle, &mut amp, cfg.search, posterior, budget, &mut stats, &mut kind, rng, edge,
             )?;
             match outcome {
                 Outcome::Found(i) => {

@@ -22,6 +22,11 @@ impl<'b> Amplifier<'b> {
         Ok(Amplifier { state, marked })
     }
 
+    /// Entries of the database `N`.
+    pub(crate) fn len(&self) -> usize {
+        self.state.len()
+    }
+
     /// Build the phase mask: entry `i` is marked iff `tag(i)` (one classical evaluation each,
     /// counted in `oracle_evaluations`, never in `oracle_calls`). Returns `m`.
     pub(crate) fn mark<F>(&mut self, stats: &mut PlanStats, tag: F) -> Result<usize, PlanError>
