@@ -303,6 +303,26 @@ impl QuantumGoalRequest {
         }
     }
 
+    /// The rule's name in reports: `exact` or `adaptive`.
+    pub fn rule_name(&self) -> &'static str {
+        if self.exact {
+            "exact"
+        } else {
+            "adaptive"
+        }
+    }
+
+    /// The planner `algo` (qrrt-goal, qrrt-connect or qrrt-star) with these settings; `None`
+    /// for any other algorithm.
+    pub fn planner(self, algo: Algo) -> Option<Planner> {
+        match algo {
+            Algo::QrrtGoal => Some(Planner::QrrtGoal(self)),
+            Algo::QrrtConnect => Some(Planner::QrrtConnect(self)),
+            Algo::QrrtStar => Some(Planner::QrrtStar(self)),
+            _ => None,
+        }
+    }
+
     /// The kernel's search.
     pub fn search(&self) -> Search {
         if self.exact {
@@ -967,14 +987,43 @@ fn grow_tree(
             rrt::plan_until(oracle, &cfg, &mut tree, rng, keep_going)?
         }
     };
+    tree_into(report, &tree, stats.goal_node)?;
+    Ok(stats)
+}
+
+/// Fill the report's tree and, when the goal joined as `goal_node`, its path.
+fn tree_into<T: TreeStore + ?Sized>(
+    report: &mut PlanReport,
+    tree: &T,
+    goal_node: Option<u16>,
+) -> Result<(), PlanError> {
     report.nodes = tree.nodes().iter().map(|&p| pt(p)).collect();
     report.parents = tree.parents().to_vec();
-    if let Some(g) = stats.goal_node {
+    if let Some(g) = goal_node {
         let mut path = vec![Point::default(); tree.len()];
         let len = tree.path(g, &mut path)?;
         report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
     }
-    Ok(stats)
+    Ok(())
+}
+
+/// Fill the report's start tree, goal tree and, when they met, the joined path.
+fn trees_into<A: TreeStore + ?Sized, B: TreeStore + ?Sized>(
+    report: &mut PlanReport,
+    ts: &A,
+    tg: &B,
+    joint: Option<connect::Connection>,
+) -> Result<(), PlanError> {
+    report.nodes = ts.nodes().iter().map(|&p| pt(p)).collect();
+    report.parents = ts.parents().to_vec();
+    report.goal_nodes = Some(tg.nodes().iter().map(|&p| pt(p)).collect());
+    report.goal_parents = Some(tg.parents().to_vec());
+    if let Some(j) = joint {
+        let mut path = vec![Point::default(); ts.len() + tg.len()];
+        let len = connect::join_path(ts, tg, j, &mut path)?;
+        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
+    }
+    Ok(())
 }
 
 /// The tree planners' common settings, resolved from the request.
@@ -1089,15 +1138,7 @@ fn connect_trees(
     let mut tg = b.tree(goal.point)?;
     let cfg = ConnectConfig { nodes: tree_req.nodes, metric: tree_req.metric, range: steering.range, budget };
     let (stats, joint) = connect::plan(oracle, &cfg, &mut ts, &mut tg, rng, keep_going)?;
-    report.nodes = ts.nodes().iter().map(|&p| pt(p)).collect();
-    report.parents = ts.parents().to_vec();
-    report.goal_nodes = Some(tg.nodes().iter().map(|&p| pt(p)).collect());
-    report.goal_parents = Some(tg.parents().to_vec());
-    if let Some(j) = joint {
-        let mut path = vec![Point::default(); ts.len() + tg.len()];
-        let len = connect::join_path(&ts, &tg, j, &mut path)?;
-        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
-    }
+    trees_into(report, &ts, &tg, joint)?;
     Ok(stats)
 }
 
@@ -1150,15 +1191,9 @@ fn quantum_goal_tree(
     };
     let mut bufs = GoalBuffers::new(q.qubits);
     let (stats, kind) = qgoal::plan(oracle, &cfg, bufs.workspace()?, &mut tree, rng, keep_going)?;
-    report.rule = Some(if q.exact { "exact" } else { "adaptive" });
+    report.rule = Some(q.rule_name());
     report.rounds = Some(BTreeMap::from([("grow_start", RoundKind::from(kind))]));
-    report.nodes = tree.nodes().iter().map(|&p| pt(p)).collect();
-    report.parents = tree.parents().to_vec();
-    if let Some(g) = stats.goal_node {
-        let mut path = vec![Point::default(); tree.len()];
-        let len = tree.path(g, &mut path)?;
-        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
-    }
+    tree_into(report, &tree, stats.goal_node)?;
     Ok(stats)
 }
 
@@ -1190,21 +1225,13 @@ fn quantum_connect_trees(
     let mut bufs = GoalBuffers::new(q.qubits);
     let (stats, kinds, joint) =
         qconnect::plan(oracle, &cfg, bufs.workspace()?, &mut ts, &mut tg, rng, keep_going)?;
-    report.rule = Some(if q.exact { "exact" } else { "adaptive" });
+    report.rule = Some(q.rule_name());
     report.rounds = Some(BTreeMap::from([
         ("grow_start", RoundKind::from(kinds.grow_start)),
         ("grow_goal", RoundKind::from(kinds.grow_goal)),
         ("bridge", RoundKind::from(kinds.bridge)),
     ]));
-    report.nodes = ts.nodes().iter().map(|&p| pt(p)).collect();
-    report.parents = ts.parents().to_vec();
-    report.goal_nodes = Some(tg.nodes().iter().map(|&p| pt(p)).collect());
-    report.goal_parents = Some(tg.parents().to_vec());
-    if let Some(j) = joint {
-        let mut path = vec![Point::default(); ts.len() + tg.len()];
-        let len = connect::join_path(&ts, &tg, j, &mut path)?;
-        report.path = Some(path[..len].iter().map(|&p| pt(p)).collect());
-    }
+    trees_into(report, &ts, &tg, joint)?;
     Ok(stats)
 }
 
@@ -1247,7 +1274,7 @@ fn grow_star(
             let mut bufs = GoalBuffers::new(q.qubits);
             let (stats, kind) =
                 qstar::plan(oracle, &qcfg, bufs.workspace()?, &mut tree, Some(&mut index), rng, keep_going)?;
-            report.rule = Some(if q.exact { "exact" } else { "adaptive" });
+            report.rule = Some(q.rule_name());
             report.rounds = Some(BTreeMap::from([("grow_start", RoundKind::from(kind))]));
             stats
         }

@@ -94,39 +94,61 @@ fn lattice_type_sizes() {
     assert_eq!(host, 8 + (256 * 257usize).div_ceil(32) * 4);
 }
 
+/// The fixture scenarios' run settings every scenario golden shares (seed 3, goal radius 4,
+/// OMPL's goal bias and range, simplification on), with its planners, database and budgets.
+fn fixture_scen(
+    algos: Vec<qrrt_harness::planning::Algo>,
+    qubits: u32,
+    max_nodes: usize,
+    max_oracle_calls: u64,
+) -> qrrt_harness::jobs::scen::ScenConfig {
+    qrrt_harness::jobs::scen::ScenConfig {
+        algos,
+        rule: qrrt_harness::planning::QrrtRule::Adaptive,
+        qubits,
+        max_nodes,
+        max_oracle_calls,
+        goal_radius: 4.0,
+        seed: 3,
+        shard: (1, 1),
+        goal_bias: None,
+        range: None,
+        simplify: true,
+        simplify_budget: 10_000,
+        time_limit: None,
+        runs: 1,
+        design: Default::default(),
+        interleave: Default::default(),
+    }
+}
+
+/// Run `cfg` on the fixture scenarios; every edge passes the exact oracle.
+fn run_fixture_scen(cfg: &qrrt_harness::jobs::scen::ScenConfig) -> Vec<qrrt_harness::jobs::scen::ScenResult> {
+    use qrrt_harness::jobs::scen;
+    let dir = fixtures_dir();
+    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
+    let results = scen::run(cfg, &problems, &maps, &|| {}).unwrap();
+    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    results
+}
+
 /// A scenario run on the fixture scenarios (rrt and adaptive q-RRT), every field but the time:
 /// pins the goal connection, the index-backed trees and the curve lengths.
 #[test]
 fn scenario_run_golden() {
     use qrrt_harness::jobs::scen::{self, ScenConfig};
     use qrrt_harness::planning::Algo;
-    use qrrt_harness::planning::QrrtRule;
-    let dir = fixtures_dir();
-    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
     let cfg = ScenConfig {
-        algos: vec![Algo::Rrt, Algo::Qrrt],
-        rule: QrrtRule::Adaptive,
-        qubits: 8,
-        max_nodes: 1024,
-        max_oracle_calls: 100_000,
-        goal_radius: 4.0,
-        seed: 3,
-        shard: (1, 1),
         // The paper's RRT (no goal bias, no range) and no simplification, as pinned before
         // SPEC 6; scenario_run_goal_planners_golden pins OMPL's settings.
         goal_bias: Some(0.0),
         range: Some(f32::INFINITY),
         simplify: false,
-        simplify_budget: 10_000,
-        time_limit: None,
-        runs: 1,
-        design: Default::default(),
-        interleave: Default::default(),
+        ..fixture_scen(vec![Algo::Rrt, Algo::Qrrt], 8, 1024, 100_000)
     };
-    let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
-    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    let results = run_fixture_scen(&cfg);
     // results.csv holds no wall time, so it is pinned as it is.
-    check_golden(&dir.join("golden/scen-gen-72-r55-s7.csv"), &scen::csv(&results));
+    check_golden(&fixtures_dir().join("golden/scen-gen-72-r55-s7.csv"), &scen::csv(&results));
 }
 
 /// The same scenarios with SPEC 6's planners at OMPL's settings (goal bias 0.05, range 0.2 x
@@ -134,30 +156,10 @@ fn scenario_run_golden() {
 /// RRT*'s rewiring and the simplifier, every field but the time.
 #[test]
 fn scenario_run_goal_planners_golden() {
-    use qrrt_harness::jobs::scen::{self, ScenConfig};
-    use qrrt_harness::planning::{Algo, QrrtRule};
-    let dir = fixtures_dir();
-    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
-    let cfg = ScenConfig {
-        algos: vec![Algo::Rrt, Algo::RrtConnect, Algo::RrtStar],
-        rule: QrrtRule::Adaptive,
-        qubits: 8,
-        max_nodes: 512,
-        max_oracle_calls: 50_000,
-        goal_radius: 4.0,
-        seed: 3,
-        shard: (1, 1),
-        goal_bias: None,
-        range: None,
-        simplify: true,
-        simplify_budget: 10_000,
-        time_limit: None,
-        runs: 1,
-        design: Default::default(),
-        interleave: Default::default(),
-    };
-    let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
-    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    use qrrt_harness::jobs::scen;
+    use qrrt_harness::planning::Algo;
+    let cfg = fixture_scen(vec![Algo::Rrt, Algo::RrtConnect, Algo::RrtStar], 8, 512, 50_000);
+    let results = run_fixture_scen(&cfg);
     // The planning's 50,000 calls, and the simplification's 10,000 beyond them.
     assert!(
         results
@@ -165,7 +167,7 @@ fn scenario_run_goal_planners_golden() {
             .all(|r| r.oracle_calls - r.simplify_oracle_calls <= 50_000 && r.simplify_oracle_calls <= 10_000),
         "a run over its budget"
     );
-    check_golden(&dir.join("golden/scen-goal-planners-gen-72-r55-s7.csv"), &scen::csv(&results));
+    check_golden(&fixtures_dir().join("golden/scen-goal-planners-gen-72-r55-s7.csv"), &scen::csv(&results));
 }
 
 /// The same scenarios with issue 21's quantum goal planners: pins goal-biased q-RRT,
@@ -173,30 +175,10 @@ fn scenario_run_goal_planners_golden() {
 /// checks that each planner ran as itself (its kinds of round).
 #[test]
 fn scenario_run_quantum_goal_planners_golden() {
-    use qrrt_harness::jobs::scen::{self, ScenConfig};
-    use qrrt_harness::planning::{Algo, QrrtRule};
-    let dir = fixtures_dir();
-    let (problems, maps) = scen::load(&dir.join("scen/gen-72-r55-s7.scen"), &dir.join("lattices")).unwrap();
-    let cfg = ScenConfig {
-        algos: vec![Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar],
-        rule: QrrtRule::Adaptive,
-        qubits: 7,
-        max_nodes: 512,
-        max_oracle_calls: 5_000,
-        goal_radius: 4.0,
-        seed: 3,
-        shard: (1, 1),
-        goal_bias: None,
-        range: None,
-        simplify: true,
-        simplify_budget: 10_000,
-        time_limit: None,
-        runs: 1,
-        design: Default::default(),
-        interleave: Default::default(),
-    };
-    let results = scen::run(&cfg, &problems, &maps, &|| {}).unwrap();
-    assert!(results.iter().all(|r| r.infeasible_edges == 0));
+    use qrrt_harness::jobs::scen;
+    use qrrt_harness::planning::Algo;
+    let cfg = fixture_scen(vec![Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar], 7, 512, 5_000);
+    let results = run_fixture_scen(&cfg);
     for r in &results {
         let kinds: Vec<&str> = r.shares.as_ref().unwrap().keys().map(String::as_str).collect();
         let want: &[&str] = if r.planner.starts_with("qrrt-connect") {
@@ -207,5 +189,5 @@ fn scenario_run_quantum_goal_planners_golden() {
         assert_eq!(kinds, want, "{}", r.planner);
         assert!(r.oracle_calls - r.simplify_oracle_calls <= 5_000, "{} over its budget", r.planner);
     }
-    check_golden(&dir.join("golden/scen-quantum-goal-gen-72-r55-s7.csv"), &scen::csv(&results));
+    check_golden(&fixtures_dir().join("golden/scen-quantum-goal-gen-72-r55-s7.csv"), &scen::csv(&results));
 }

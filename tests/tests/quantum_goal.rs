@@ -4,7 +4,7 @@
 //! reference are in `goal_planners.rs`.
 
 use qrrt_harness::io::maps::{self, HostLattice};
-use qrrt_harness::planning::{self, Algo, PlanRequest, Planner, QuantumGoalRequest, TreeRequest};
+use qrrt_harness::planning::{self, Algo, PlanRequest, QuantumGoalRequest, TreeRequest};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
 use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qgoal::{self, GoalBiasDesign, QgoalConfig};
@@ -32,11 +32,7 @@ fn maze_ends(lattice: &HostLattice) -> (Point, Point) {
 fn request(algo: Algo, start: Point, goal: Point, nodes: usize, seed: u64) -> PlanRequest {
     let tree = TreeRequest { nodes, goal: Some((goal, 2.0)), ..TreeRequest::default() };
     let q = QuantumGoalRequest { qubits: 7, ..QuantumGoalRequest::new(tree) };
-    let mut req = PlanRequest::new(match algo {
-        Algo::QrrtGoal => Planner::QrrtGoal(q),
-        Algo::QrrtStar => Planner::QrrtStar(q),
-        _ => Planner::QrrtConnect(q),
-    });
+    let mut req = PlanRequest::new(q.planner(algo).expect("a quantum goal planner"));
     req.start = Some(start);
     req.seed = seed;
     req

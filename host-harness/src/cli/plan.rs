@@ -345,6 +345,18 @@ impl PlanArgs {
         Ok(())
     }
 
+    /// The planners that plan from a start to a goal with SPEC 6's steering (all but rrt and
+    /// the paper's two) need a goal and take no L1 sampling.
+    fn goal_directed_inputs(&self) -> Result<(), String> {
+        if self.goal.is_none() {
+            return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
+        }
+        if self.l1_distance.is_some() || self.oracle_budget.is_some() {
+            return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", self.algo.name()));
+        }
+        Ok(())
+    }
+
     fn request(&self, concentration: Option<f32>) -> Result<PlanRequest, String> {
         let bits = self.counting_bits.unwrap_or(7);
         let tree = || TreeRequest {
@@ -367,15 +379,7 @@ impl PlanArgs {
         let planner = match self.algo {
             Algo::Rrt => Planner::Rrt(tree()),
             Algo::RrtConnect | Algo::RrtStar => {
-                if self.goal.is_none() {
-                    return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
-                }
-                if self.l1_distance.is_some() || self.oracle_budget.is_some() {
-                    return Err(format!(
-                        "L1 sampling applies to rrt and qrrt only, not {}",
-                        self.algo.name()
-                    ));
-                }
+                self.goal_directed_inputs()?;
                 if self.algo == Algo::RrtConnect {
                     Planner::RrtConnect(tree())
                 } else {
@@ -401,15 +405,7 @@ impl PlanArgs {
                 })
             }
             Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar => {
-                if self.goal.is_none() {
-                    return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
-                }
-                if self.l1_distance.is_some() || self.oracle_budget.is_some() {
-                    return Err(format!(
-                        "L1 sampling applies to rrt and qrrt only, not {}",
-                        self.algo.name()
-                    ));
-                }
+                self.goal_directed_inputs()?;
                 let q = QuantumGoalRequest {
                     qubits: self.qubits.unwrap_or(9),
                     exact: quantum_goal_exact(self.rule)?,
@@ -417,11 +413,7 @@ impl PlanArgs {
                     interleave: interleave(self.bridge_percent, self.bridge_every),
                     ..QuantumGoalRequest::new(tree())
                 };
-                match self.algo {
-                    Algo::QrrtGoal => Planner::QrrtGoal(q),
-                    Algo::QrrtStar => Planner::QrrtStar(q),
-                    _ => Planner::QrrtConnect(q),
-                }
+                q.planner(self.algo).ok_or("not a quantum goal planner")?
             }
             Algo::Qfps => {
                 let goal = self.goal.ok_or("--algo qfps needs --goal x,y")?;

@@ -96,7 +96,7 @@ impl ScenConfig {
         }
     }
 
-    fn request(&self, algo: Algo, p: &Problem, seed: u64) -> PlanRequest {
+    fn request(&self, algo: Algo, p: &Problem, seed: u64) -> Result<PlanRequest, String> {
         let goal = Some((p.goal, self.goal_radius));
         let mut req = match algo {
             Algo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
@@ -120,11 +120,7 @@ impl ScenConfig {
                     interleave: self.interleave,
                     ..QuantumGoalRequest::new(t)
                 };
-                PlanRequest::new(match algo {
-                    Algo::QrrtGoal => Planner::QrrtGoal(q),
-                    Algo::QrrtStar => Planner::QrrtStar(q),
-                    _ => Planner::QrrtConnect(q),
-                })
+                PlanRequest::new(q.planner(algo).ok_or("not a quantum goal planner")?)
             }
             Algo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
                 goal: (p.goal, self.goal_radius),
@@ -144,7 +140,7 @@ impl ScenConfig {
         req.start = Some(p.start);
         req.seed = seed;
         req.budget = Budget { oracle_calls: self.max_oracle_calls, ..Budget::default() };
-        req
+        Ok(req)
     }
 }
 
@@ -328,7 +324,7 @@ pub fn run(
             let (p, algo) = (&problems[pi], cfg.algos[ai]);
             let lattice = lattices.get(&p.map).ok_or_else(|| format!("map {} not loaded", p.map))?;
             let seed = run_seed(cfg, ai, p.index, run);
-            let req = cfg.request(algo, p, seed);
+            let req = cfg.request(algo, p, seed)?;
             let mut rng = Rng::seed_from_u64(seed);
             let t = Instant::now();
             let report = planning::run(lattice, &req, &mut rng)
