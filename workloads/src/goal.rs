@@ -13,15 +13,7 @@ pub const GOAL: Point = Point::new(48.5, 34.5);
 /// Tree capacity of the goal workloads.
 const M: usize = 256;
 /// Their budget.
-#[cfg_attr(
-    not(any(
-        feature = "goal-rrt",
-        feature = "goal-connect",
-        feature = "goal-star",
-        feature = "goal-qconnect"
-    )),
-    allow(dead_code)
-)]
+#[cfg_attr(not(feature = "goal"), allow(dead_code))]
 const BUDGET: Budget = Budget { databases: 0, samples: 100_000, oracle_calls: 100_000 };
 
 /// Which goal workloads to run (the host picks; the firmware runs what it linked).
@@ -47,15 +39,7 @@ impl Goals {
     };
 }
 
-#[cfg_attr(
-    not(any(
-        feature = "goal-rrt",
-        feature = "goal-connect",
-        feature = "goal-star",
-        feature = "goal-qconnect"
-    )),
-    allow(dead_code)
-)]
+#[cfg_attr(not(feature = "goal"), allow(dead_code))]
 /// Digest a path and its simplification (every leg `reach(x_i, x_i+1)`).
 fn path_digest<S: Sink, O: Reachability>(
     d: &mut Digest<'_, S>,
@@ -80,15 +64,7 @@ fn path_digest<S: Sink, O: Reachability>(
     Ok(())
 }
 
-#[cfg_attr(
-    not(any(
-        feature = "goal-rrt",
-        feature = "goal-connect",
-        feature = "goal-star",
-        feature = "goal-qconnect"
-    )),
-    allow(dead_code)
-)]
+#[cfg_attr(not(feature = "goal"), allow(dead_code))]
 fn stats_line<S: Sink>(d: &mut Digest<'_, S>, name: &str, stats: &PlanStats, nodes: usize) {
     d.s(name).s(" status ").s(stats.status.as_str()).s(" nodes").dec(nodes as u64);
     d.s(" calls").dec(stats.oracle_calls).s(" samples").dec(stats.samples);
