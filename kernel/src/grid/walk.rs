@@ -31,25 +31,35 @@ struct Axis {
     from: f32,
     to: f32,
     clock: Clock,
+    /// Time of the next crossing, computed once per crossing (`None` when done).
+    next: Option<f32>,
 }
 
 impl Axis {
     fn new(from: f32, to: f32, clock: Clock) -> Self {
         let fp = math::floor(from) as i64;
         let ft = math::floor(to) as i64;
-        if to > from {
+        let mut axis = if to > from {
             // Lines k in (from, to]: floor(from)+1 ..= floor(to); crossing k enters column k.
-            Axis { k: fp + 1, left: (ft - fp) as u32, dir: 1, from, to, clock }
+            Axis { k: fp + 1, left: (ft - fp) as u32, dir: 1, from, to, clock, next: None }
         } else if to < from {
             // Lines k in (to, from]: floor(from) down to floor(to)+1; crossing k enters k-1.
-            Axis { k: fp, left: (fp - ft) as u32, dir: -1, from, to, clock }
+            Axis { k: fp, left: (fp - ft) as u32, dir: -1, from, to, clock, next: None }
         } else {
-            Axis { k: 0, left: 0, dir: 0, from, to, clock }
-        }
+            Axis { k: 0, left: 0, dir: 0, from, to, clock, next: None }
+        };
+        axis.next = axis.time();
+        axis
     }
 
-    /// Time of the next crossing (`None` when done).
+    /// Time of the next crossing (`None` when done), as [`Axis::time`] computed it.
+    #[inline]
     fn next_time(&self) -> Option<f32> {
+        self.next
+    }
+
+    /// Time of crossing line `k` (`None` when no crossing is left).
+    fn time(&self) -> Option<f32> {
         if self.left == 0 {
             return None;
         }
@@ -70,6 +80,7 @@ impl Axis {
     fn advance(&mut self) {
         self.left -= 1;
         self.k += self.dir;
+        self.next = self.time();
     }
 }
 
