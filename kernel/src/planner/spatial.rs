@@ -10,6 +10,17 @@
 //! rings has a computed key of at least `fl((R side)^2)` (L2) or `R side` (L1). The stop is
 //! strict, so a tie with a smaller index beyond the rings is still found, and the result is
 //! the linear scan's exactly: the smallest index among the nodes with the least key.
+//!
+//! The stop uses the query's own gap to each edge of the scanned square, not only `R side`:
+//! a node past the left edge `e` has `x < e <= p.x`, so its computed key is at least
+//! `fl(fl(p.x - e)^2)` by the same monotone rounding, and a query near the middle of its
+//! bucket usually stops after that one bucket.
+//!
+//! The index also keeps the box of occupied buckets. A query skips the rings that cannot
+//! meet the box, scans only the part of each ring inside it, and ends at the last ring that
+//! meets it: the buckets left out are empty, so the answer is the same, and a query far from
+//! a compact tree (q-RRT's databases sample the whole map while the tree grows in one part
+//! of it) costs the rings across the tree, not the empty area between them (issue 25).
 
 use super::tree::{Metric, TreeError};
 use crate::point::Point;
@@ -29,6 +40,32 @@ pub struct BucketIndex<'a> {
     side: u32,
     cols: u32,
     rows: u32,
+    /// Occupied buckets: columns `x0..=x1`, rows `y0..=y1`; empty when `x0 > x1`.
+    occupied: Occupied,
+}
+
+/// The box of buckets that hold a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Occupied {
+    x0: u32,
+    x1: u32,
+    y0: u32,
+    y1: u32,
+}
+
+impl Occupied {
+    const EMPTY: Occupied = Occupied { x0: u32::MAX, x1: 0, y0: u32::MAX, y1: 0 };
+
+    fn is_empty(&self) -> bool {
+        self.x0 > self.x1 || self.y0 > self.y1
+    }
+
+    fn add(&mut self, bx: u32, by: u32) {
+        self.x0 = self.x0.min(bx);
+        self.x1 = self.x1.max(bx);
+        self.y0 = self.y0.min(by);
+        self.y1 = self.y1.max(by);
+    }
 }
 
 impl<'a> BucketIndex<'a> {
@@ -65,7 +102,8 @@ impl<'a> BucketIndex<'a> {
         if heads.len() < need {
             return Err(TreeError::OutputTooShort { need, have: heads.len() });
         }
-        let mut ix = BucketIndex { heads, next, width, height, side, cols: 1, rows: 1 };
+        let mut ix =
+            BucketIndex { heads, next, width, height, side, cols: 1, rows: 1, occupied: Occupied::EMPTY };
         ix.regrid(side);
         Ok(ix)
     }
@@ -86,8 +124,25 @@ impl<'a> BucketIndex<'a> {
         self.clear();
     }
 
+    /// The bucket side that puts about two of `nodes` in a bucket of the cells they span
+    /// (their bounding box of cells, clamped to the lattice): [`BucketIndex::side_for`] of
+    /// that box. A tree that grows in one part of a large map gets buckets sized for that
+    /// part, not for the whole map.
+    pub fn side_for_nodes(&self, nodes: &[Point]) -> u32 {
+        let mut span = Occupied::EMPTY;
+        for &n in nodes {
+            let cx = (crate::math::floor(n.x).max(0.0) as u32).min(self.width - 1);
+            let cy = (crate::math::floor(n.y).max(0.0) as u32).min(self.height - 1);
+            span.add(cx, cy);
+        }
+        if span.is_empty() {
+            return Self::side_for(self.width, self.height, nodes.len());
+        }
+        Self::side_for(span.x1 - span.x0 + 1, span.y1 - span.y0 + 1, nodes.len())
+    }
+
     /// Re-bucket `nodes` (node `i` at index `i`) into `side`-cell buckets, for a tree that has
-    /// grown: [`BucketIndex::side_for`] its current size keeps about two nodes per bucket.
+    /// grown: [`BucketIndex::side_for_nodes`] keeps about two nodes per bucket.
     pub fn rebuild(&mut self, side: u32, nodes: &[Point]) -> Result<(), TreeError> {
         self.regrid(side);
         for (i, &n) in nodes.iter().enumerate() {
@@ -135,6 +190,7 @@ impl<'a> BucketIndex<'a> {
         if let Some(h) = self.heads.get_mut(..used) {
             h.fill(NONE);
         }
+        self.occupied = Occupied::EMPTY;
     }
 
     /// Record node `index` at `p`. [`TreeError::Full`] when `index` is over the links lent.
@@ -145,6 +201,7 @@ impl<'a> BucketIndex<'a> {
         let link = self.next.get_mut(usize::from(index)).ok_or(TreeError::Full)?;
         *link = *head;
         *head = u32::from(index);
+        self.occupied.add(bx, by);
         Ok(())
     }
 
@@ -157,24 +214,59 @@ impl<'a> BucketIndex<'a> {
         }
         let (qx, qy) = self.bucket_of(p);
         let mut best = Best { key: f32::INFINITY, index: None };
-        let reach = self.cols.max(self.rows);
-        for ring in 0..=reach {
+        let o = self.occupied;
+        if o.is_empty() {
+            return 0;
+        }
+        // Rings closer than `first` miss the occupied box, rings past `last` lie outside it.
+        let first =
+            o.x0.saturating_sub(qx)
+                .max(qx.saturating_sub(o.x1))
+                .max(o.y0.saturating_sub(qy))
+                .max(qy.saturating_sub(o.y1));
+        let last = qx
+            .saturating_sub(o.x0)
+            .max(o.x1.saturating_sub(qx))
+            .max(qy.saturating_sub(o.y0))
+            .max(o.y1.saturating_sub(qy));
+        for ring in first..=last {
             self.scan_ring(nodes, p, metric, (qx, qy), ring, &mut best);
-            // Every node outside rings 0..=ring differs from p by more than ring * side on
-            // some axis.
-            let gap = ring.saturating_mul(self.side) as f32;
-            let bound = match metric {
-                Metric::L2 => gap * gap,
-                Metric::L1 => gap,
-            };
-            if best.index.is_some() && best.key < bound {
+            if best.index.is_some() && best.key < self.bound_beyond(p, metric, (qx, qy), ring) {
                 break;
             }
         }
         best.index.unwrap_or(0)
     }
 
-    /// Scan the buckets at Chebyshev distance `ring` from `(qx, qy)`.
+    /// The least key a node outside rings `0..=ring` around bucket `q` can have (`+inf` when
+    /// the rings cover every occupied bucket). Such a node lies past one of the square's
+    /// edges that still has occupied buckets beyond it; past the left edge `e = (qx - ring)
+    /// side`, its `x < e <= p.x`, so its computed `|dx|` is at least `fl(p.x - e)` (rounding
+    /// is monotone), and its key at least `fl(g^2)` (L2) or `g` (L1), where `g` is the
+    /// smallest such edge gap. Edges are whole cells, so `e` is exact in `f32`.
+    fn bound_beyond(&self, p: Point, metric: Metric, q: (u32, u32), ring: u32) -> f32 {
+        let o = self.occupied;
+        let side = self.side as f32;
+        let mut gap = f32::INFINITY;
+        let mut edge = |beyond: bool, g: f32| {
+            if beyond && g < gap {
+                gap = g;
+            }
+        };
+        let (x0, y0) = (q.0.saturating_sub(ring), q.1.saturating_sub(ring));
+        let (x1, y1) = (q.0.saturating_add(ring), q.1.saturating_add(ring));
+        edge(x0 > o.x0, p.x - x0 as f32 * side);
+        edge(y0 > o.y0, p.y - y0 as f32 * side);
+        edge(x1 < o.x1, (x1 as f32 + 1.0) * side - p.x);
+        edge(y1 < o.y1, (y1 as f32 + 1.0) * side - p.y);
+        let gap = if gap > 0.0 { gap } else { 0.0 };
+        match metric {
+            Metric::L2 => gap * gap,
+            Metric::L1 => gap,
+        }
+    }
+
+    /// Scan the occupied buckets at Chebyshev distance `ring` from `(qx, qy)`.
     fn scan_ring(
         &self,
         nodes: &[Point],
@@ -186,9 +278,10 @@ impl<'a> BucketIndex<'a> {
     ) {
         let (qx, qy) = (i64::from(q.0), i64::from(q.1));
         let r = i64::from(ring);
-        let (cols, rows) = (i64::from(self.cols), i64::from(self.rows));
+        let o = self.occupied;
+        let (ox0, ox1, oy0, oy1) = (i64::from(o.x0), i64::from(o.x1), i64::from(o.y0), i64::from(o.y1));
         let mut visit = |bx: i64, by: i64| {
-            if (0..cols).contains(&bx) && (0..rows).contains(&by) {
+            if (ox0..=ox1).contains(&bx) && (oy0..=oy1).contains(&by) {
                 self.scan_bucket(nodes, p, metric, self.slot(bx as u32, by as u32), best);
             }
         };
@@ -196,15 +289,25 @@ impl<'a> BucketIndex<'a> {
             visit(qx, qy);
             return;
         }
-        let (x0, x1) = ((qx - r).max(0), (qx + r).min(cols - 1));
-        for bx in x0..=x1 {
-            visit(bx, qy - r);
-            visit(bx, qy + r);
+        let (x0, x1) = ((qx - r).max(ox0), (qx + r).min(ox1));
+        for (row, on) in
+            [(qy - r, (oy0..=oy1).contains(&(qy - r))), (qy + r, (oy0..=oy1).contains(&(qy + r)))]
+        {
+            if on {
+                for bx in x0..=x1 {
+                    visit(bx, row);
+                }
+            }
         }
-        let (y0, y1) = ((qy - r + 1).max(0), (qy + r - 1).min(rows - 1));
-        for by in y0..=y1 {
-            visit(qx - r, by);
-            visit(qx + r, by);
+        let (y0, y1) = ((qy - r + 1).max(oy0), (qy + r - 1).min(oy1));
+        for (col, on) in
+            [(qx - r, (ox0..=ox1).contains(&(qx - r))), (qx + r, (ox0..=ox1).contains(&(qx + r)))]
+        {
+            if on {
+                for by in y0..=y1 {
+                    visit(col, by);
+                }
+            }
         }
     }
 
@@ -274,5 +377,41 @@ mod tests {
         assert_eq!(idx.nearest(&nodes, Point::new(5.0, 5.0), Metric::L2), 1);
         assert_eq!(idx.insert(16, Point::new(1.0, 1.0)), Err(TreeError::Full));
         assert!(BucketIndex::new(10, 10, 3, &mut [0u32; 15], &mut [0u32; 4]).is_err());
+    }
+
+    #[test]
+    fn a_compact_tree_on_a_large_map_matches_the_scan() {
+        use crate::planner::tree::{LentTree, TreeStore, INDEX_FROM};
+        use crate::rng::Rng;
+        use rand_core::RngCore;
+        let (w, h) = (400u32, 300u32);
+        let cap = 1200;
+        let side = BucketIndex::side_for(w, h, cap);
+        let mut heads = [0u32; 4096];
+        let mut next = [0u32; 1200];
+        let mut nodes = [Point::default(); 1200];
+        let mut parents = [0u16; 1200];
+        let ix = BucketIndex::new(w, h, side, &mut heads, &mut next).unwrap();
+        let mut tree = LentTree::new(Point::new(300.5, 40.5), &mut nodes, &mut parents, Some(ix)).unwrap();
+        let mut rng = Rng::seed_from_u64(25);
+        let mut unit = |rng: &mut Rng| (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        // A tree in a 30 x 20 corner of the map, with nodes on bucket edges and repeated points.
+        for i in 1..cap {
+            let p = if i % 7 == 0 {
+                Point::new(290.0 + (i % 30) as f32, 30.0 + (i % 20) as f32)
+            } else {
+                Point::new(290.0 + 30.0 * unit(&mut rng), 30.0 + 20.0 * unit(&mut rng))
+            };
+            tree.push(p, (i / 2) as u16).unwrap();
+            if i + 1 >= INDEX_FROM && i % 97 == 0 {
+                for _ in 0..40 {
+                    let q = Point::new(w as f32 * unit(&mut rng), h as f32 * unit(&mut rng));
+                    for metric in [Metric::L2, Metric::L1] {
+                        assert_eq!(tree.nearest(q, metric), linear_nearest(tree.nodes(), q, metric), "{q:?}");
+                    }
+                }
+            }
+        }
+        assert!(tree.indexed());
     }
 }

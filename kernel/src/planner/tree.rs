@@ -210,7 +210,8 @@ pub const INDEX_FROM: usize = 128;
 /// A tree in caller-lent slices (up to 65,536 nodes), with an optional [`BucketIndex`].
 ///
 /// The index is built when the tree reaches [`INDEX_FROM`] nodes and rebuilt each time the
-/// tree doubles, with buckets sized for about two nodes each ([`BucketIndex::side_for`]), so a
+/// tree doubles, with buckets sized for about two nodes each in the cells the tree spans
+/// ([`BucketIndex::side_for_nodes`]), so a
 /// query visits a few buckets whatever the tree's capacity; the rebuilds cost `O(1)` per node
 /// amortised.
 #[derive(Debug)]
@@ -286,8 +287,8 @@ impl TreeStore for LentTree<'_> {
         if let Some(ix) = self.index.as_mut() {
             let nodes = self.nodes.get(..self.len).unwrap_or(&[]);
             if self.len >= self.rebuild_at {
-                let (w, h) = ix.size();
-                ix.rebuild(BucketIndex::side_for(w, h, self.len), nodes)?;
+                let side = ix.side_for_nodes(nodes);
+                ix.rebuild(side, nodes)?;
                 self.rebuild_at = self.len.saturating_mul(2);
             } else if self.len > INDEX_FROM {
                 ix.insert(index, node)?;
