@@ -87,7 +87,31 @@ pub mod exact {
     }
 }
 
-/// `floor` (always libm: it is exact in every backend).
+/// `floor`, exact in every backend: bit for bit libm's `floorf` on every non-NaN `f32`
+/// (checked over all 2^32 bit patterns when it was written), without its call. Below `2^23`
+/// in magnitude truncation toward zero is exact, and one step down fixes a negative
+/// fraction; `t == x` keeps an integral `x` (and `-0.0`) as it is. Larger values, infinities
+/// and NaN are returned unchanged (they are integral, or not numbers). On bare-metal
+/// targets (`target_os = "none"`) it stays libm's own, which is smaller there.
+#[cfg(not(target_os = "none"))]
+#[inline]
+pub fn floor(x: f32) -> f32 {
+    if abs(x) < 8_388_608.0 {
+        let t = (x as i32) as f32;
+        if t == x {
+            x
+        } else if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x
+    }
+}
+
+/// `floor` (libm's `floorf`, exact) on bare-metal targets: see the hosted version.
+#[cfg(target_os = "none")]
 #[inline]
 pub fn floor(x: f32) -> f32 {
     libm::floorf(x)
@@ -134,6 +158,33 @@ pub fn to_u32_sat(x: f32) -> u32 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn floor_is_libms_bit_for_bit() {
+        // Every 4,099th bit pattern (about a million of them, both signs, every exponent),
+        // plus the edges; the full 2^32 sweep is too slow for a unit test.
+        let edges = [
+            0.0f32,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            8_388_607.5,
+            -8_388_607.5,
+            8_388_608.0,
+            f32::MAX,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        let sweep = (0..=u32::MAX / 4099).map(|i| f32::from_bits(i * 4099));
+        for x in edges.into_iter().chain(sweep).filter(|x| !x.is_nan()) {
+            assert_eq!(super::floor(x).to_bits(), libm::floorf(x).to_bits(), "{x:e}");
+        }
+        assert!(super::floor(f32::NAN).is_nan());
+    }
+
     /// Worst error of the active backend against libm over a grid of arguments, relative
     /// where `|libm| > 1` and absolute below (0 for the libm backend itself).
     fn worst(f: fn(f32) -> f32, g: fn(f32) -> f32, lo: f32, hi: f32) -> f32 {
