@@ -2,8 +2,11 @@
 
 use crate::io::maps::{self, HostLattice};
 use qrrt_kernel::grid::components::{label_components, max_components};
+use qrrt_kernel::grid::sums::BlockedSums;
 use qrrt_kernel::grid::Grid;
-use qrrt_kernel::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
+use qrrt_kernel::oracle::{
+    ClosedLoop, FastLtiOracle, ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths,
+};
 use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
@@ -817,7 +820,10 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
                 report.range = Some(steering.range).filter(|r| r.is_finite());
             }
             let env = Environment { concentration, length };
-            let perfect = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
+            // The fast-path oracle: LtiOracle's answers, most walks skipped (issue 25).
+            let closed = ClosedLoop::new(&req.system).map_err(|e| e.to_string())?;
+            let mut sums = vec![0u32; BlockedSums::len_for(w, h)];
+            let perfect = FastLtiOracle::new(lattice, closed, &mut sums).map_err(|e| e.to_string())?;
             // Refused before any work: the simplifier compares curve lengths.
             if req.simplify && perfect.closed_loop().method() != qrrt_kernel::oracle::Method::Exact {
                 return Err(explain(

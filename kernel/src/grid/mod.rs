@@ -15,6 +15,7 @@ pub mod lattice;
 pub mod map;
 pub mod sample;
 pub mod scen;
+pub mod sums;
 pub mod walk;
 
 pub use lattice::{words_for, BitGrid, Lattice, Lattice256, Lattice32, Lattice72};

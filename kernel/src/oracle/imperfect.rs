@@ -54,6 +54,14 @@ impl<O: Reachability> Reachability for ImperfectOracle<O> {
     fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
         self.inner.check(p, t, rng)
     }
+    // A screened target is unreachable in truth; its (distorted) evaluation still asks
+    // `reachable`, so the errors and their draws are the same.
+    fn screens_targets(&self) -> bool {
+        self.inner.screens_targets()
+    }
+    fn unreachable_target(&self, t: Point) -> bool {
+        self.inner.unreachable_target(t)
+    }
     fn curve_length(&self, p: Point, t: Point) -> Result<f32, OracleError> {
         self.inner.curve_length(p, t)
     }

@@ -9,6 +9,8 @@
 //! * [`exact`]: the exact crossing-time walk for a diagonal closed loop (the paper's);
 //! * [`conservative`]: the Lyapunov-box method for any other stable closed loop;
 //! * [`LtiOracle`]: the counted perfect oracle on one grid;
+//! * [`FastLtiOracle`]: the same answers with fast paths (a summed-area table of blocked
+//!   cells skips most walks; the host's oracle);
 //! * [`ImperfectOracle`]: Proposition 1's oracle with false-positive and false-negative rates;
 //! * [`SegmentPaths`]: straight-leg path feasibility for q-FPS;
 //! * [`length`]: the length of a closed-loop curve (RRT*'s edge cost, SPEC 6).
@@ -18,12 +20,14 @@
 
 pub mod conservative;
 pub mod exact;
+pub mod fast;
 mod imperfect;
 pub mod length;
 mod lti;
 pub mod paths;
 pub mod system;
 
+pub use fast::{FastLtiOracle, FastPaths};
 pub use imperfect::ImperfectOracle;
 pub use lti::LtiOracle;
 pub use paths::SegmentPaths;
@@ -84,6 +88,22 @@ pub trait Reachability {
     /// [`ImperfectOracle`] asks its inner oracle and draws no error.
     fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
         self.reachable(p, t, rng)
+    }
+    /// Whether [`Reachability::unreachable_target`] can ever answer `true`. The default
+    /// `false` lets a planner skip the screen (and its code) entirely.
+    #[inline]
+    fn screens_targets(&self) -> bool {
+        false
+    }
+    /// A sound early reject, not counted as a call: `true` only when no parent can reach `t`
+    /// (SPEC 2: `t`'s own cell is blocked); q-RRT then skips the nearest-parent search of
+    /// such a draw and asks [`Reachability::reachable`] from the root instead, which must
+    /// answer `false` (cheaply: an oracle that screens should reject such a target before
+    /// any walk). The default never claims it.
+    #[inline]
+    fn unreachable_target(&self, t: Point) -> bool {
+        let _ = t;
+        false
     }
     /// The length of the curve from `p` toward `t` (SPEC 6's edge cost), not counted as a
     /// call. The default is [`OracleError::LengthUnsupported`]; [`LtiOracle`] answers for a

@@ -9,6 +9,7 @@ use super::round::Amplifier;
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
 use super::tree::{Metric, TreeStore};
 use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
+use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::{OracleError, Reachability};
@@ -205,12 +206,25 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
             break;
         }
         stats.databases += 1;
-        // Algorithm 2 lines 3-7: the database.
+        // Algorithm 2 lines 3-7: the database. An oracle that screens targets
+        // ([`Reachability::unreachable_target`]) spares the nearest-parent search of a uniform
+        // draw that no parent reaches: the entry is "lazy", its parent is found only if it is
+        // admitted (the same draws, marks and tree; an oracle that does not screen, such as
+        // [`crate::oracle::LtiOracle`], compiles to the plain loop).
+        let screen = matches!(cfg.sampling, Sampling::Uniform) && oracle.screens_targets();
         for e in entries.iter_mut() {
-            let (point, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng)?;
-            *e = Entry { point, parent };
+            *e = if screen {
+                let point = uniform_point(width, height, rng);
+                let parent =
+                    if oracle.unreachable_target(point) { 0 } else { tree.nearest(point, cfg.metric) };
+                Entry { point, parent }
+            } else {
+                let (point, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng)?;
+                Entry { point, parent }
+            };
         }
         stats.samples += n as u64;
+        // A lazy entry is checked from the root: unreachable from there as from any parent.
         let entry = |i: usize| -> Result<(Point, Point), OracleError> {
             let e = entries.get(i).ok_or(OracleError::PointOutside)?;
             let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
@@ -266,7 +280,12 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
         };
         // Line 16: add to the tree.
         if let Some(i) = measured {
-            let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+            let mut e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+            // Only a run without final checks admits a lazy entry: its parent is the nearest
+            // node now, as at the draw (the tree has not changed since).
+            if screen && oracle.unreachable_target(e.point) {
+                e.parent = tree.nearest(e.point, cfg.metric);
+            }
             if admit(tree, (e.point, e.parent), cfg.nodes, cfg.goal.as_ref(), &mut stats, oracle, rng)? {
                 return Ok(stats);
             }
