@@ -170,5 +170,91 @@ fn planners(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, oracle, nearest, database_fill, grover, born, parse, planners);
+/// A perfect oracle that records the queries a planner asks (to replay them).
+struct Recording<'a> {
+    inner: LtiOracle<'a, maps::HostLattice>,
+    queries: Vec<(Point, Point)>,
+}
+
+impl Reachability for Recording<'_> {
+    type Grid = maps::HostLattice;
+    fn grid(&self) -> &maps::HostLattice {
+        self.inner.grid()
+    }
+    fn reachable(
+        &mut self,
+        p: Point,
+        t: Point,
+        rng: &mut Rng,
+    ) -> Result<bool, qrrt_kernel::oracle::OracleError> {
+        self.queries.push((p, t));
+        self.inner.reachable(p, t, rng)
+    }
+    fn evaluations(&self) -> u64 {
+        self.inner.evaluations()
+    }
+}
+
+/// Issue 25: oracle evaluations per second on one core, the exact walk against the fast
+/// paths, on the queries a q-RRT run (a 2^9 database, BBHT, 600 nodes) really asks, on
+/// ost003d, den520d and Berlin_1_256 (a generated 256 x 256, r = 0.3 lattice without
+/// ../shared). Prints each map's fast-path shares.
+fn oracle_fast_paths(c: &mut Criterion) {
+    use criterion::Throughput;
+    use qrrt_kernel::grid::sums::BlockedSums;
+    use qrrt_kernel::oracle::{ClosedLoop, FastLtiOracle};
+    let mut cases: Vec<(String, maps::HostLattice)> = Vec::new();
+    if let Some(dir) = maps::shared_maps_dir() {
+        for name in ["ost003d", "den520d", "Berlin_1_256"] {
+            if let Ok(l) = maps::load(&dir.join(format!("{name}.map"))) {
+                cases.push((name.to_string(), l));
+            }
+        }
+    }
+    if cases.is_empty() {
+        let (lattice, _) = make_case(256, 0.3, 5).unwrap();
+        cases.push(("generated 256 x 256, r = 0.3".to_string(), lattice));
+    }
+    let mut group = c.benchmark_group("oracle on q-RRT's queries");
+    for (name, lattice) in &cases {
+        let (w, h) = (lattice.width(), lattice.height());
+        // A start near the middle: the free cell nearest to it in index order.
+        let mid = (h / 2) as usize * w as usize + (w / 2) as usize;
+        let i = (mid..lattice.cells()).chain(0..mid).find(|&i| lattice.is_free_index(i)).unwrap();
+        let start = Point::new((i % w as usize) as f32 + 0.5, (i / w as usize) as f32 + 0.5);
+        let mut rec =
+            Recording { inner: LtiOracle::new(lattice, &LtiSystem::PAPER).unwrap(), queries: Vec::new() };
+        let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
+        let mut tree_buffers = TreeBuffers::new(600, w, h);
+        let mut tree = tree_buffers.tree(start).unwrap();
+        let cfg = QrrtConfig { nodes: 600, ..QrrtConfig::default() };
+        qrrt::plan(&mut rec, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(25)).unwrap();
+        let queries = rec.queries;
+        let closed = ClosedLoop::new(&LtiSystem::PAPER).unwrap();
+        let mut sums = vec![0u32; BlockedSums::len_for(w, h)];
+        let mut fast = FastLtiOracle::new(lattice, closed, &mut sums).unwrap();
+        let mut exact = LtiOracle::new(lattice, &LtiSystem::PAPER).unwrap();
+        let agree = queries.iter().all(|&(p, t)| fast.query(p, t) == exact.query(p, t));
+        let f = fast.fast_paths();
+        let n = queries.len() as f64;
+        eprintln!(
+            "{name}: {} queries; target blocked {:.1} %, free box {:.1} %, walks {:.1} %; fast == exact on all: {agree}",
+            queries.len(),
+            100.0 * f.target_blocked as f64 / n,
+            100.0 * f.free_box as f64 / n,
+            100.0 * f.walks as f64 / n
+        );
+        assert!(agree);
+        group.throughput(Throughput::Elements(queries.len() as u64));
+        group.bench_function(format!("{name}: exact walk (LtiOracle)"), |b| {
+            b.iter(|| queries.iter().filter(|&&(p, t)| exact.query(p, t) == Ok(true)).count())
+        });
+        group.bench_function(format!("{name}: fast paths (FastLtiOracle)"), |b| {
+            b.iter(|| queries.iter().filter(|&&(p, t)| fast.query(p, t) == Ok(true)).count())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, oracle, oracle_fast_paths, nearest, database_fill, grover, born, parse, planners);
 criterion_main!(benches);

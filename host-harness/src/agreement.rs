@@ -2,8 +2,9 @@
 
 use crate::io::fixtures::{fixed_pairs, near_pairs};
 use crate::reference::{self, paper_closed_loop, RefGrid};
+use qrrt_kernel::grid::sums::BlockedSums;
 use qrrt_kernel::grid::Grid;
-use qrrt_kernel::oracle::{ClosedLoop, LtiSystem};
+use qrrt_kernel::oracle::{ClosedLoop, FastLtiOracle, FastPaths, LtiSystem, OracleError};
 use qrrt_kernel::Point;
 use rayon::prelude::*;
 
@@ -82,28 +83,85 @@ pub fn compare_oracle<G: Grid + Sync + ?Sized>(
     pairs.extend(near_pairs(lattice, seed.wrapping_add(1), count - count / 2, 8.0));
     pairs
         .par_iter()
-        .map(|&(p, t)| {
-            let r = grid.reach(m64, (p.x as f64, p.y as f64), (t.x as f64, t.y as f64));
-            let mut a = Agreement { pairs: 1, reachable: usize::from(r.reachable), ..Default::default() };
-            let Ok(k) = closed.reachable(lattice, p, t) else {
-                a.kernel_errors = 1;
-                return a;
-            };
-            // A conservative kernel may reject what the reference accepts.
-            let allowed = conservative && !k && r.reachable;
-            if k != r.reachable && !allowed {
-                if r.corner_margin < NEAR_TIE {
-                    a.near_ties = 1;
-                } else {
-                    a.real.push(Disagreement { p, t, kernel: k, corner_margin: r.corner_margin });
-                }
-            }
-            a
-        })
+        .map(|&(p, t)| grade(&grid, m64, conservative, p, t, closed.reachable(lattice, p, t)))
         .reduce(Agreement::default, |mut a, b| {
             a.merge(b);
             a
         })
+}
+
+/// One pair's kernel answer `k` graded against the reference.
+fn grade(
+    grid: &RefGrid,
+    m64: [[f64; 2]; 2],
+    conservative: bool,
+    p: Point,
+    t: Point,
+    k: Result<bool, OracleError>,
+) -> Agreement {
+    let r = grid.reach(m64, (p.x as f64, p.y as f64), (t.x as f64, t.y as f64));
+    let mut a = Agreement { pairs: 1, reachable: usize::from(r.reachable), ..Default::default() };
+    let Ok(k) = k else {
+        a.kernel_errors = 1;
+        return a;
+    };
+    // A conservative kernel may reject what the reference accepts.
+    let allowed = conservative && !k && r.reachable;
+    if k != r.reachable && !allowed {
+        if r.corner_margin < NEAR_TIE {
+            a.near_ties = 1;
+        } else {
+            a.real.push(Disagreement { p, t, kernel: k, corner_margin: r.corner_margin });
+        }
+    }
+    a
+}
+
+/// The fast-path oracle ([`FastLtiOracle`]) on one grid, against the exact oracle and the
+/// reference.
+#[derive(Debug, Clone, Default)]
+pub struct FastAgreement {
+    /// The fast oracle's answers graded against the reference, as [`compare_oracle`] grades
+    /// the exact one's.
+    pub reference: Agreement,
+    /// Pairs on which the fast oracle's result (answer or error) differs from
+    /// [`ClosedLoop::reachable`]'s: each one is a bug.
+    pub exact_mismatches: Vec<(Point, Point)>,
+    /// How the fast oracle answered.
+    pub paths: FastPaths,
+}
+
+/// Compare [`FastLtiOracle`] for `closed` with the exact oracle (result for result) and with
+/// the reference (as [`compare_oracle`] does), on the pairs [`compare_oracle`] draws.
+pub fn compare_fast_oracle<G: Grid + Sync + ?Sized>(
+    lattice: &G,
+    closed: ClosedLoop,
+    m64: [[f64; 2]; 2],
+    seed: u64,
+    count: usize,
+) -> Result<FastAgreement, String> {
+    let grid = ref_grid(lattice);
+    let conservative = closed.method() == qrrt_kernel::oracle::Method::Conservative;
+    let mut pairs = fixed_pairs(lattice, seed, count / 2);
+    pairs.extend(near_pairs(lattice, seed.wrapping_add(1), count - count / 2, 8.0));
+    let mut sums = vec![0u32; BlockedSums::len_for(lattice.width(), lattice.height())];
+    let mut fast = FastLtiOracle::new(lattice, closed, &mut sums).map_err(|e| e.to_string())?;
+    let answers: Vec<_> = pairs.iter().map(|&(p, t)| fast.query(p, t)).collect();
+    let exact_mismatches = pairs
+        .iter()
+        .zip(&answers)
+        .filter(|(&(p, t), &k)| closed.reachable(lattice, p, t) != k)
+        .map(|(&pt, _)| pt)
+        .collect();
+    let reference = pairs
+        .par_iter()
+        .zip(answers.par_iter())
+        .map(|(&(p, t), &k)| grade(&grid, m64, conservative, p, t, k))
+        .reduce(Agreement::default, |mut a, b| {
+            a.merge(b);
+            a
+        });
+    Ok(FastAgreement { reference, exact_mismatches, paths: fast.fast_paths() })
 }
 
 /// A kernel system's closed loop `A - B K` for the reference, in `f64` from its `f32` entries:
