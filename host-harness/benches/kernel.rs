@@ -195,14 +195,24 @@ impl Reachability for Recording<'_> {
     }
 }
 
-/// Issue 25: oracle evaluations per second on one core, the exact walk against the fast
-/// paths, on the queries a q-RRT run (a 2^9 database, BBHT, 600 nodes) really asks, on
-/// ost003d, den520d and Berlin_1_256 (a generated 256 x 256, r = 0.3 lattice without
-/// ../shared). Prints each map's fast-path shares.
-fn oracle_fast_paths(c: &mut Criterion) {
-    use criterion::Throughput;
-    use qrrt_kernel::grid::sums::BlockedSums;
-    use qrrt_kernel::oracle::{ClosedLoop, FastLtiOracle};
+/// A q-RRT run (a 2^9 database, BBHT, 600 nodes, seed 25) from `start`: the queries it asked
+/// and its tree's nodes.
+fn recorded_qrrt_run(lattice: &maps::HostLattice, start: Point) -> (Vec<(Point, Point)>, Vec<Point>) {
+    let (w, h) = (lattice.width(), lattice.height());
+    let mut rec =
+        Recording { inner: LtiOracle::new(lattice, &LtiSystem::PAPER).unwrap(), queries: Vec::new() };
+    let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
+    let mut tree_buffers = TreeBuffers::new(600, w, h);
+    let mut tree = tree_buffers.tree(start).unwrap();
+    let cfg = QrrtConfig { nodes: 600, ..QrrtConfig::default() };
+    qrrt::plan(&mut rec, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(25)).unwrap();
+    let nodes = tree.nodes().to_vec();
+    (rec.queries, nodes)
+}
+
+/// The maps of the issue 25 benches: ost003d, den520d and Berlin_1_256 (a generated 256 x
+/// 256, r = 0.3 lattice without ../shared), each with a start near its middle.
+fn speed_maps() -> Vec<(String, maps::HostLattice, Point)> {
     let mut cases: Vec<(String, maps::HostLattice)> = Vec::new();
     if let Some(dir) = maps::shared_maps_dir() {
         for name in ["ost003d", "den520d", "Berlin_1_256"] {
@@ -215,21 +225,89 @@ fn oracle_fast_paths(c: &mut Criterion) {
         let (lattice, _) = make_case(256, 0.3, 5).unwrap();
         cases.push(("generated 256 x 256, r = 0.3".to_string(), lattice));
     }
-    let mut group = c.benchmark_group("oracle on q-RRT's queries");
-    for (name, lattice) in &cases {
+    cases
+        .into_iter()
+        .map(|(name, lattice)| {
+            let (w, h) = (lattice.width(), lattice.height());
+            // The free cell nearest the middle in index order.
+            let mid = (h / 2) as usize * w as usize + (w / 2) as usize;
+            let i = (mid..lattice.cells()).chain(0..mid).find(|&i| lattice.is_free_index(i)).unwrap();
+            let start = Point::new((i % w as usize) as f32 + 0.5, (i / w as usize) as f32 + 0.5);
+            (name, lattice, start)
+        })
+        .collect()
+}
+
+/// Issue 25 item 2: the bucket index against a k-d tree (kiddo 5, on the host) for the
+/// nearest-parent queries of a q-RRT run: the final 600-node tree of [`recorded_qrrt_run`]
+/// and the run's last 100,000 targets (uniform over the whole map, so most fall far from a
+/// tree that covers a part of it). Prints how often kiddo's nearest differs from the exact
+/// answer (the smallest index among the least keys).
+fn nearest_kd(c: &mut Criterion) {
+    use kiddo::{KdTree, SquaredEuclidean};
+    use qrrt_kernel::planner::tree::linear_nearest;
+    let mut group = c.benchmark_group("nearest parent on q-RRT's queries");
+    for (name, lattice, start) in speed_maps() {
         let (w, h) = (lattice.width(), lattice.height());
-        // A start near the middle: the free cell nearest to it in index order.
-        let mid = (h / 2) as usize * w as usize + (w / 2) as usize;
-        let i = (mid..lattice.cells()).chain(0..mid).find(|&i| lattice.is_free_index(i)).unwrap();
-        let start = Point::new((i % w as usize) as f32 + 0.5, (i / w as usize) as f32 + 0.5);
-        let mut rec =
-            Recording { inner: LtiOracle::new(lattice, &LtiSystem::PAPER).unwrap(), queries: Vec::new() };
-        let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
-        let mut tree_buffers = TreeBuffers::new(600, w, h);
-        let mut tree = tree_buffers.tree(start).unwrap();
-        let cfg = QrrtConfig { nodes: 600, ..QrrtConfig::default() };
-        qrrt::plan(&mut rec, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(25)).unwrap();
-        let queries = rec.queries;
+        let (queries, nodes) = recorded_qrrt_run(&lattice, start);
+        let targets: Vec<Point> = queries.iter().rev().take(100_000).map(|&(_, t)| t).collect();
+        let mut buffers = TreeBuffers::new(nodes.len(), w, h);
+        let mut tree = buffers.tree(nodes[0]).unwrap();
+        let mut kd: KdTree<f32, 2> = KdTree::new();
+        kd.add(&[nodes[0].x, nodes[0].y], 0);
+        for (i, &n) in nodes.iter().enumerate().skip(1) {
+            tree.push(n, 0).unwrap();
+            kd.add(&[n.x, n.y], i as u64);
+        }
+        let (mut other_index, mut farther) = (0usize, 0usize);
+        for &t in &targets {
+            let exact = linear_nearest(&nodes, t, Metric::L2);
+            assert_eq!(tree.nearest(t, Metric::L2), exact);
+            let k = kd.nearest_one::<SquaredEuclidean>(&[t.x, t.y]).item as u16;
+            if k != exact {
+                other_index += 1;
+                farther += usize::from(nodes[usize::from(k)].dist2(t) > nodes[usize::from(exact)].dist2(t));
+            }
+        }
+        eprintln!(
+            "{name}: {} nodes, {} queries; kiddo picks another node {other_index} times ({farther} of them farther by the kernel's key)",
+            nodes.len(),
+            targets.len()
+        );
+        group.throughput(criterion::Throughput::Elements(targets.len() as u64));
+        group.bench_function(format!("{name}: bucket index (exact)"), |b| {
+            b.iter(|| targets.iter().map(|&t| u64::from(tree.nearest(t, Metric::L2))).sum::<u64>())
+        });
+        group.bench_function(format!("{name}: kiddo k-d tree"), |b| {
+            b.iter(|| {
+                targets.iter().map(|&t| kd.nearest_one::<SquaredEuclidean>(&[t.x, t.y]).item).sum::<u64>()
+            })
+        });
+        // Exact with kiddo: its nearest distance, then every node at that distance, least index.
+        let exact_kd = |t: Point| -> u64 {
+            let d = kd.nearest_one::<SquaredEuclidean>(&[t.x, t.y]).distance;
+            kd.within_unsorted::<SquaredEuclidean>(&[t.x, t.y], d).iter().map(|n| n.item).min().unwrap_or(0)
+        };
+        assert!(targets.iter().all(|&t| exact_kd(t) == u64::from(linear_nearest(&nodes, t, Metric::L2))));
+        group.bench_function(format!("{name}: kiddo k-d tree, ties resolved (exact)"), |b| {
+            b.iter(|| targets.iter().map(|&t| exact_kd(t)).sum::<u64>())
+        });
+    }
+    group.finish();
+}
+
+/// Issue 25: oracle evaluations per second on one core, the exact walk against the fast
+/// paths, on the queries a q-RRT run (a 2^9 database, BBHT, 600 nodes) really asks, on
+/// ost003d, den520d and Berlin_1_256 (a generated 256 x 256, r = 0.3 lattice without
+/// ../shared). Prints each map's fast-path shares.
+fn oracle_fast_paths(c: &mut Criterion) {
+    use criterion::Throughput;
+    use qrrt_kernel::grid::sums::BlockedSums;
+    use qrrt_kernel::oracle::{ClosedLoop, FastLtiOracle};
+    let mut group = c.benchmark_group("oracle on q-RRT's queries");
+    for (name, lattice, start) in &speed_maps() {
+        let (w, h) = (lattice.width(), lattice.height());
+        let (queries, _) = recorded_qrrt_run(lattice, *start);
         let closed = ClosedLoop::new(&LtiSystem::PAPER).unwrap();
         let mut sums = vec![0u32; BlockedSums::len_for(w, h)];
         let mut fast = FastLtiOracle::new(lattice, closed, &mut sums).unwrap();
@@ -256,5 +334,16 @@ fn oracle_fast_paths(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, oracle, oracle_fast_paths, nearest, database_fill, grover, born, parse, planners);
+criterion_group!(
+    benches,
+    oracle,
+    oracle_fast_paths,
+    nearest_kd,
+    nearest,
+    database_fill,
+    grover,
+    born,
+    parse,
+    planners
+);
 criterion_main!(benches);

@@ -124,10 +124,13 @@ impl<'a> BucketIndex<'a> {
         self.clear();
     }
 
-    /// The bucket side that puts about two of `nodes` in a bucket of the cells they span
-    /// (their bounding box of cells, clamped to the lattice): [`BucketIndex::side_for`] of
-    /// that box. A tree that grows in one part of a large map gets buckets sized for that
-    /// part, not for the whole map.
+    /// The bucket side that puts about half of one of `nodes` in a bucket of the cells they
+    /// span (their bounding box of cells, clamped to the lattice): [`BucketIndex::side_for`]
+    /// of that box for four times the nodes. A tree that grows in one part of a large map
+    /// gets buckets sized for that part, not for the whole map. With the edge-gap stop, half
+    /// a node per bucket ran q-RRT's scenarios 8-11 % faster than two (Berlin_1_256 and den520d,
+    /// `qrrt scen --shard 1/32`: 8.99 and 2.39 s against 8.31 and 2.12 s; eight per bucket:
+    /// 8.36 and 2.03 s).
     pub fn side_for_nodes(&self, nodes: &[Point]) -> u32 {
         let mut span = Occupied::EMPTY;
         for &n in nodes {
@@ -138,11 +141,11 @@ impl<'a> BucketIndex<'a> {
         if span.is_empty() {
             return Self::side_for(self.width, self.height, nodes.len());
         }
-        Self::side_for(span.x1 - span.x0 + 1, span.y1 - span.y0 + 1, nodes.len())
+        Self::side_for(span.x1 - span.x0 + 1, span.y1 - span.y0 + 1, nodes.len().saturating_mul(4))
     }
 
     /// Re-bucket `nodes` (node `i` at index `i`) into `side`-cell buckets, for a tree that has
-    /// grown: [`BucketIndex::side_for_nodes`] keeps about two nodes per bucket.
+    /// grown: [`BucketIndex::side_for_nodes`] keeps about half a node per bucket.
     pub fn rebuild(&mut self, side: u32, nodes: &[Point]) -> Result<(), TreeError> {
         self.regrid(side);
         for (i, &n) in nodes.iter().enumerate() {

@@ -210,7 +210,7 @@ pub const INDEX_FROM: usize = 128;
 /// A tree in caller-lent slices (up to 65,536 nodes), with an optional [`BucketIndex`].
 ///
 /// The index is built when the tree reaches [`INDEX_FROM`] nodes and rebuilt each time the
-/// tree doubles, with buckets sized for about two nodes each in the cells the tree spans
+/// tree doubles, with buckets sized for about half a node each in the cells the tree spans
 /// ([`BucketIndex::side_for_nodes`]), so a
 /// query visits a few buckets whatever the tree's capacity; the rebuilds cost `O(1)` per node
 /// amortised.
