@@ -386,7 +386,6 @@ mod tests {
     fn a_compact_tree_on_a_large_map_matches_the_scan() {
         use crate::planner::tree::{LentTree, TreeStore, INDEX_FROM};
         use crate::rng::Rng;
-        use rand_core::RngCore;
         let (w, h) = (400u32, 300u32);
         let cap = 1200;
         let side = BucketIndex::side_for(w, h, cap);
@@ -397,7 +396,7 @@ mod tests {
         let ix = BucketIndex::new(w, h, side, &mut heads, &mut next).unwrap();
         let mut tree = LentTree::new(Point::new(300.5, 40.5), &mut nodes, &mut parents, Some(ix)).unwrap();
         let mut rng = Rng::seed_from_u64(25);
-        let mut unit = |rng: &mut Rng| (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        let unit = |rng: &mut Rng| rng.unit_f32();
         // A tree in a 30 x 20 corner of the map, with nodes on bucket edges and repeated points.
         for i in 1..cap {
             let p = if i % 7 == 0 {
