@@ -147,6 +147,23 @@ fn num(x: f32) -> serde_json::Value {
     x.to_string().parse::<f64>().map(serde_json::Value::from).unwrap_or(serde_json::Value::Null)
 }
 
+/// A theory refusal that names the equation and the arguments it was asked at (issue 27),
+/// then the kernel's reason.
+fn refusal(equation: &str, arguments: &str, err: theory::TheoryError) -> String {
+    format!("{equation} at {arguments}: {err}")
+}
+
+/// `x` in a short form: scientific notation below 1e-4 and from 1e6 on (Display writes a
+/// subnormal with 40 zeros).
+fn compact(x: f32) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// `qrrt theory --qubits n --marked m`. A value outside its equation's domain is `null`, with
 /// the reason in `notes`.
 pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, String> {
@@ -158,13 +175,14 @@ pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, St
         return Err(format!("--marked must be in [1, 2^{qubits} = {n}], got {marked}"));
     }
     let (nf, mf) = (n as f32, marked as f32);
-    let e = |r: Result<f32, theory::TheoryError>| r.map(num).map_err(|e| e.to_string());
-    let i_max = theory::i_max(nf, mf).map_err(|e| e.to_string())?;
+    let at = format!("N = {n}, m = {marked}");
+    let e = |eq: &str, r: Result<f32, theory::TheoryError>| r.map(num).map_err(|err| refusal(eq, &at, err));
+    let i_max = theory::i_max(nf, mf).map_err(|err| refusal("Eq. imax", &at, err))?;
     let fraction = marked as f64 / n as f64;
     let mut notes = Vec::new();
     // The paper fitted its linear P^(E) over m/N in (0.04, 0.75) only.
     let p_e_linear = if fraction > 0.04 && fraction < 0.75 {
-        e(theory::p_e_linear(mf / nf))?
+        e("the linear fit of Eq. ThmPE", theory::p_e_linear(mf / nf))?
     } else {
         notes.push(format!(
             "p_e_linear: the paper's linear fit of Eq. ThmPE holds for m/N in (0.04, 0.75); m/N = {fraction} is outside"
@@ -177,9 +195,9 @@ pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, St
         "marked": marked,
         "fraction": fraction,
         "i_max": i_max,
-        "i_max_exact": e(theory::i_max_exact(nf, mf))?,
-        "p_success_at_i_max": e(theory::success_probability(nf, mf, i_max))?,
-        "p_e": e(theory::p_e(nf, mf))?,
+        "i_max_exact": e("Eq. imaxexact", theory::i_max_exact(nf, mf))?,
+        "p_success_at_i_max": e("Eq. Ec", theory::success_probability(nf, mf, i_max))?,
+        "p_e": e("Theorem 1, Eq. ThmPE", theory::p_e(nf, mf))?,
         "p_e_linear": p_e_linear,
         "classical_expected_calls": n as f64 / marked as f64 / 2.0,
         "notes": notes,
@@ -201,7 +219,8 @@ pub fn theory_lattice(
     if size.is_nan() || size <= 0.0 {
         return Err(format!("--size must be positive, got {size}"));
     }
-    let e = |r: Result<f32, theory::TheoryError>| r.map(num).map_err(|e| e.to_string());
+    let at = format!("r = {}, L = {}", compact(r), compact(size));
+    let e = |eq: &str, r: Result<f32, theory::TheoryError>| r.map(num).map_err(|err| refusal(eq, &at, err));
     let mut notes: Vec<String> = Vec::new();
     // Eq. pstar is a fitted logistic model of a share: above 1 it is no probability.
     let share = |notes: &mut Vec<String>, name: &str, value: f32, what: &str| -> serde_json::Value {
@@ -214,8 +233,10 @@ pub fn theory_lattice(
             serde_json::Value::Null
         }
     };
-    let p_star_f = theory::p_star(r, size, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
-    let p_star_ref_f = theory::p_star(r, size, PStarCoefficients::REFERENCE).map_err(|e| e.to_string())?;
+    let p_star_f =
+        theory::p_star(r, size, PStarCoefficients::PAPER).map_err(|err| refusal("Eq. pstar", &at, err))?;
+    let p_star_ref_f = theory::p_star(r, size, PStarCoefficients::REFERENCE)
+        .map_err(|err| refusal("Eq. pstar (the code's coefficients)", &at, err))?;
     let p_star = share(&mut notes, "p_star", p_star_f, "Eq. pstar (paper coefficients)");
     let p_star_ref =
         share(&mut notes, "p_star_reference", p_star_ref_f, "Eq. pstar (the code's coefficients)");
@@ -236,11 +257,14 @@ pub fn theory_lattice(
         "iterations_reference": iters(p_star_ref_f),
         // Eq. (imax) and Theorem 1's P(E) for a database whose marked share is p*.
         "i_max": iters(p_star_f),
-        "p_e": if valid(p_star_f) { e(theory::p_e(1.0, p_star_f))? } else { serde_json::Value::Null },
+        "p_e": if valid(p_star_f) { e("Theorem 1, Eq. ThmPE at m/N = p*", theory::p_e(1.0, p_star_f))? } else { serde_json::Value::Null },
     });
     if r > 0.0 {
-        out["p_e_lim"] = serde_json::json!(e(theory::p_e_lim(r))?);
-        out["p_g_lim"] = serde_json::json!(e(theory::p_g_lim(r, q, v))?);
+        out["p_e_lim"] = serde_json::json!(e("Theorem 1, Eq. ThmPEupper", theory::p_e_lim(r))?);
+        out["p_g_lim"] = serde_json::json!(e(
+            &format!("Proposition 1, Eq. limG (q = {q}, v = {v})"),
+            theory::p_g_lim(r, q, v)
+        )?);
         out["q"] = num(q);
         out["v"] = num(v);
         notes.push(format!(
@@ -250,19 +274,29 @@ pub fn theory_lattice(
     }
     if let Some(m) = nodes {
         out["nodes"] = serde_json::json!(m);
-        let p2 = theory::p2_star(r, size, m, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
-        let p2_ref = theory::p2_star(r, size, m, PStarCoefficients::REFERENCE).map_err(|e| e.to_string())?;
+        let at_m = format!("{at}, M = {m}");
+        let p2 = theory::p2_star(r, size, m, PStarCoefficients::PAPER)
+            .map_err(|err| refusal("Theorem 2 (p2*)", &at_m, err))?;
+        let p2_ref = theory::p2_star(r, size, m, PStarCoefficients::REFERENCE)
+            .map_err(|err| refusal("Theorem 2 (p2*, the code's coefficients)", &at_m, err))?;
         out["p2_star"] = share(&mut notes, "p2_star", p2, "Theorem 2 (paper coefficients)");
         out["p2_star_reference"] =
             share(&mut notes, "p2_star_reference", p2_ref, "Theorem 2 (the code's coefficients)");
         if r > 0.0 {
-            out["p_f_bound"] = serde_json::json!(e(theory::p_f_bound(r, m))?);
-            out["p_fstar_bound"] = serde_json::json!(e(theory::p_fstar_bound(r, q, v, m))?);
+            out["p_f_bound"] = serde_json::json!(e(
+                &format!("Theorem 1, Eq. ThmAtLeastOnce (M = {m})"),
+                theory::p_f_bound(r, m)
+            )?);
+            out["p_fstar_bound"] = serde_json::json!(e(
+                &format!("Proposition 1, Eqs. Fstar1-2 (M = {m}, q = {q}, v = {v})"),
+                theory::p_fstar_bound(r, q, v, m)
+            )?);
         }
     }
     if let Some(nx) = oracle_budget {
         out["oracle_budget"] = num(nx);
-        out["l1_distance"] = serde_json::json!(e(theory::l1_distance(r, nx))?);
+        out["l1_distance"] =
+            serde_json::json!(e(&format!("Eq. L1inverse (N_X = {})", compact(nx)), theory::l1_distance(r, nx))?);
     }
     out["notes"] = serde_json::json!(notes);
     Ok(out)

@@ -116,7 +116,12 @@ pub fn p_e_lim(r: f32) -> Result<f32, TheoryError> {
         return Err(TheoryError::Undefined);
     }
     let s = math::sin((PI / 2.0 * math::sqrt(1.0 / r) + 1.0) * math::asin(math::sqrt(r)));
-    Ok(1.0 - s * s)
+    let value = 1.0 - s * s;
+    // A subnormal r overflows 1/r: the angle is infinite and the sine NaN. No value in f32.
+    if value.is_nan() {
+        return Err(TheoryError::Undefined);
+    }
+    Ok(value)
 }
 
 /// Theorem 1, Eq. (ThmAtLeastOnce): `P(F) <= 1 - (1 - P(E_lim))^M` for a tree of `M` nodes;
