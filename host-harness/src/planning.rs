@@ -487,7 +487,7 @@ pub fn status_name<S: Serializer>(s: &Status, ser: S) -> Result<S::Ok, S::Error>
 /// Read a status back from its SPEC 5 spelling.
 pub fn status_from_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Status, D::Error> {
     let name = <String as serde::Deserialize>::deserialize(d)?;
-    [Status::Complete, Status::TreeFull, Status::BudgetExhausted]
+    [Status::Complete, Status::TreeFull, Status::BudgetExhausted, Status::GoalUnreachable]
         .into_iter()
         .find(|s| s.as_str() == name)
         .ok_or_else(|| serde::de::Error::custom(format!("unknown status {name:?}")))
@@ -640,6 +640,20 @@ impl PlanReport {
     }
 }
 
+/// Whether `start` and `goal` lie in free cells of two different 4-connected components
+/// (then no curve joins them: [`Status::GoalUnreachable`]). Points off the map or in blocked
+/// cells are `false` here: the planners refuse them with their own messages.
+pub fn separated<G: Grid + ?Sized>(lattice: &G, start: Point, goal: Point) -> Result<bool, String> {
+    let (Ok(s), Ok(g)) = (lattice.cell_of(start), lattice.cell_of(goal)) else { return Ok(false) };
+    let mut labels = vec![0u32; lattice.cells()];
+    let mut sizes = vec![0u32; max_components(lattice.cells())];
+    let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+    Ok(match (comps.label(s.0, s.1), comps.label(g.0, g.1)) {
+        (Some(a), Some(b)) => a != b,
+        _ => false,
+    })
+}
+
 /// The default start: the centre of a uniformly random cell of the largest component.
 pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Point, String> {
     let mut labels = vec![0u32; lattice.cells()];
@@ -757,6 +771,28 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         reachable_share: None,
         calls_per_node: None,
     };
+    // A goal outside the start's 4-connected component: no planner can reach it, so every
+    // planner stops at once, before any oracle call (issue 27).
+    let goal_point = match &req.planner {
+        Planner::Qfps(q) => Some(q.goal.0),
+        Planner::Qrrt(QrrtRequest { tree, .. })
+        | Planner::Rrt(tree)
+        | Planner::RrtConnect(tree)
+        | Planner::RrtStar(tree)
+        | Planner::QrrtGoal(QuantumGoalRequest { tree, .. })
+        | Planner::QrrtConnect(QuantumGoalRequest { tree, .. })
+        | Planner::QrrtStar(QuantumGoalRequest { tree, .. }) => tree.goal.map(|(g, _)| g),
+    };
+    if let Some(goal) = goal_point {
+        if separated(lattice, start, goal)? {
+            report.goal = Some(pt(goal));
+            report.nodes = vec![pt(start)];
+            report.parents = vec![0];
+            report.path = Some(Vec::new());
+            report.status = Status::GoalUnreachable;
+            return Ok(report);
+        }
+    }
     let imperfect = req.false_positive > 0.0 || req.false_negative > 0.0;
     let rates = |e: qrrt_kernel::oracle::OracleError| e.to_string();
     let stats = match &req.planner {

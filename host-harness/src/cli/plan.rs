@@ -507,7 +507,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         emitln(&serde_json::to_string(&report).map_err(|e| e.to_string())?)?;
     } else {
         emitln(&format!(
-            "{} on {}x{}: {} nodes{}, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}",
+            "{} on {}x{}: {} nodes{}, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}{}",
             report.algorithm.name(),
             report.map.width,
             report.map.height,
@@ -519,6 +519,11 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
             report.databases,
             report.failed_final_checks,
             report.status.as_str(),
+            if report.status == qrrt_kernel::planner::Status::GoalUnreachable {
+                " (the goal lies outside the start's 4-connected component: no planner can reach it)"
+            } else {
+                ""
+            },
             report.path.as_ref().map(|p| format!(", path of {} nodes", p.len())).unwrap_or_default(),
             report.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
         ))?;

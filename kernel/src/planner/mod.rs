@@ -99,6 +99,12 @@ pub enum Status {
     TreeFull,
     /// A budget ran out; the partial tree is kept.
     BudgetExhausted,
+    /// The goal's cell lies outside the start's 4-connected component, so no planner can
+    /// reach it: a curve only enters free cells, and consecutive cells share an edge (a
+    /// corner crossing enters both side cells, SPEC 2). Decided from the map's components
+    /// before any oracle call, by a caller that holds them ([`crate::grid::components`]);
+    /// the planners here never set it themselves (issue 27).
+    GoalUnreachable,
 }
 
 impl Status {
@@ -108,6 +114,7 @@ impl Status {
             Status::Complete => "complete",
             Status::TreeFull => "tree_full",
             Status::BudgetExhausted => "budget_exhausted",
+            Status::GoalUnreachable => "goal_unreachable",
         }
     }
 }
