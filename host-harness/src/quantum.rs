@@ -295,8 +295,10 @@ pub fn theory_lattice(
     }
     if let Some(nx) = oracle_budget {
         out["oracle_budget"] = num(nx);
-        out["l1_distance"] =
-            serde_json::json!(e(&format!("Eq. L1inverse (N_X = {})", compact(nx)), theory::l1_distance(r, nx))?);
+        out["l1_distance"] = serde_json::json!(e(
+            &format!("Eq. L1inverse (N_X = {})", compact(nx)),
+            theory::l1_distance(r, nx)
+        )?);
     }
     out["notes"] = serde_json::json!(notes);
     Ok(out)

@@ -20,14 +20,16 @@ pub struct TreeBuffers {
 
 impl TreeBuffers {
     /// Buffers for a tree of `capacity` nodes (at most [`MAX_NODES`]) on a `width x height`
-    /// map; the index is sized so that a full tree puts about two nodes in a bucket.
+    /// map; the index starts with buckets for about two nodes each of a full tree spread over
+    /// the map, and its heads hold four buckets per node, so that the rebuilds of a crowded
+    /// tree get half a node per bucket ([`BucketIndex::rebuild_for`]).
     pub fn new(capacity: usize, width: u32, height: u32) -> Self {
         let capacity = capacity.clamp(1, MAX_NODES);
         let side = BucketIndex::side_for(width, height, capacity);
         TreeBuffers {
             nodes: vec![Point::default(); capacity],
             parents: vec![0; capacity],
-            heads: vec![0; BucketIndex::buckets_for(width, height, side)],
+            heads: vec![0; BucketIndex::buckets_for(width, height, side).max(4 * capacity)],
             next: vec![0; capacity],
             size: (width, height),
             side,

@@ -1,12 +1,16 @@
 //! A uniform-bucket spatial index for the nearest-parent search (paper section IV-A) of large
 //! trees, in caller-lent storage.
 //!
-//! The lattice is cut into square buckets of `side x side` cells; each bucket holds a linked
-//! list of the nodes whose cell lies in it. A query scans the query's bucket, then rings of
+//! The lattice is cut into square buckets; each bucket holds a linked list of the nodes that
+//! lie in it. Bucket sides are whole multiples of 1/256 cell ([`SUB`]), so a tree whose nodes
+//! crowd into a few cells (a one-cell component) still gets about half a node per bucket; a
+//! crowded tree's buckets cover only the region around it, and nodes beyond that region go to
+//! the edge buckets (the bounds below hold for them: they lie beyond those buckets' inner
+//! edges). A query scans the query's bucket, then rings of
 //! buckets around it (Chebyshev distance 1, 2, ...), and stops after ring `R` once the best key
 //! is below the smallest key any node outside the rings can have: such a node differs from the
 //! query by more than `R * side` on some axis. The bound is exact in `f32`: bucket edges are
-//! whole cells, `R * side` is an integer, and rounding is monotone, so a node beyond the
+//! multiples of 1/256 below `2^16` cells, exact in `f32`, and rounding is monotone, so a node beyond the
 //! rings has a computed key of at least `fl((R side)^2)` (L2) or `R side` (L1). The stop is
 //! strict, so a tie with a smaller index beyond the rings is still found, and the result is
 //! the linear scan's exactly: the smallest index among the nodes with the least key.
@@ -28,6 +32,9 @@ use crate::point::Point;
 /// "No node" in the bucket heads and links.
 const NONE: u32 = u32::MAX;
 
+/// Sub-cell units per cell: bucket sides and origins are whole units.
+pub const SUB: u32 = 256;
+
 /// A bucket grid over a `width x height` lattice, with lent heads (one per bucket) and links
 /// (one per node).
 #[derive(Debug)]
@@ -37,7 +44,10 @@ pub struct BucketIndex<'a> {
     next: &'a mut [u32],
     width: u32,
     height: u32,
+    /// Bucket side, in 1/[`SUB`] cells.
     side: u32,
+    /// The grid's lower corner, in 1/[`SUB`] cells.
+    origin: (u32, u32),
     cols: u32,
     rows: u32,
     /// Occupied buckets: columns `x0..=x1`, rows `y0..=y1`; empty when `x0 > x1`.
@@ -95,63 +105,106 @@ impl<'a> BucketIndex<'a> {
         heads: &'a mut [u32],
         next: &'a mut [u32],
     ) -> Result<Self, TreeError> {
-        if width == 0 || height == 0 || side == 0 {
+        if width == 0
+            || height == 0
+            || side == 0
+            || width > u32::from(u16::MAX)
+            || height > u32::from(u16::MAX)
+        {
             return Err(TreeError::BadCapacity);
         }
         let need = Self::buckets_for(width, height, side);
         if heads.len() < need {
             return Err(TreeError::OutputTooShort { need, have: heads.len() });
         }
-        let mut ix =
-            BucketIndex { heads, next, width, height, side, cols: 1, rows: 1, occupied: Occupied::EMPTY };
-        ix.regrid(side);
+        let mut ix = BucketIndex {
+            heads,
+            next,
+            width,
+            height,
+            side: 1,
+            origin: (0, 0),
+            cols: 1,
+            rows: 1,
+            occupied: Occupied::EMPTY,
+        };
+        ix.regrid(side.saturating_mul(SUB), (0, 0), (width * SUB, height * SUB));
         Ok(ix)
     }
 
-    /// Use `side`-cell buckets (or the finest coarser side the lent heads hold) and empty
-    /// them.
-    fn regrid(&mut self, side: u32) {
+    /// Cover the region at `origin` of `extent` (both in 1/[`SUB`] cells) with buckets of
+    /// `side` units, or of the finest coarser side the lent heads hold, and empty them.
+    fn regrid(&mut self, side: u32, origin: (u32, u32), extent: (u32, u32)) {
+        let (ew, eh) = (extent.0.max(1), extent.1.max(1));
+        let buckets = |s: u32| (ew.div_ceil(s) as usize).saturating_mul(eh.div_ceil(s) as usize);
         let mut side = side.max(1);
-        // A side of max(W, H) needs 1 bucket, which `new` checked the heads hold, so this
-        // stops within max(W, H) steps.
-        let top = self.width.max(self.height);
-        while side < top && Self::buckets_for(self.width, self.height, side) > self.heads.len() {
-            side += 1;
+        // A side of max(extent) needs 1 bucket, which `new` checked the heads hold; the side
+        // grows by at least an eighth a step, so this ends within a few hundred steps.
+        let top = ew.max(eh);
+        while side < top && buckets(side) > self.heads.len() {
+            side = side.saturating_add((side / 8).max(1));
         }
         self.side = side;
-        self.cols = self.width.div_ceil(side);
-        self.rows = self.height.div_ceil(side);
+        self.origin = origin;
+        self.cols = ew.div_ceil(side);
+        self.rows = eh.div_ceil(side);
         self.clear();
     }
 
-    /// The bucket side that puts about half of one of `nodes` in a bucket of the cells they
-    /// span (their bounding box of cells, clamped to the lattice): [`BucketIndex::side_for`]
-    /// of that box for four times the nodes. A tree that grows in one part of a large map
-    /// gets buckets sized for that part, not for the whole map. With the edge-gap stop, half
-    /// a node per bucket ran q-RRT's scenarios 8-11 % faster than two (Berlin_1_256 and den520d,
-    /// `qrrt scen --shard 1/32`: 8.99 and 2.39 s against 8.31 and 2.12 s; eight per bucket:
-    /// 8.36 and 2.03 s).
-    pub fn side_for_nodes(&self, nodes: &[Point]) -> u32 {
-        let mut span = Occupied::EMPTY;
-        for &n in nodes {
-            let cx = (crate::math::floor(n.x).max(0.0) as u32).min(self.width - 1);
-            let cy = (crate::math::floor(n.y).max(0.0) as u32).min(self.height - 1);
-            span.add(cx, cy);
-        }
-        if span.is_empty() {
-            return Self::side_for(self.width, self.height, nodes.len());
-        }
-        Self::side_for(span.x1 - span.x0 + 1, span.y1 - span.y0 + 1, nodes.len().saturating_mul(4))
+    /// Re-bucket `nodes` (node `i` at index `i`) into `side`-cell buckets over the whole
+    /// lattice.
+    pub fn rebuild(&mut self, side: u32, nodes: &[Point]) -> Result<(), TreeError> {
+        self.regrid(side.saturating_mul(SUB), (0, 0), (self.width * SUB, self.height * SUB));
+        self.insert_all(nodes)
     }
 
-    /// Re-bucket `nodes` (node `i` at index `i`) into `side`-cell buckets, for a tree that has
-    /// grown: [`BucketIndex::side_for_nodes`] keeps about half a node per bucket.
-    pub fn rebuild(&mut self, side: u32, nodes: &[Point]) -> Result<(), TreeError> {
-        self.regrid(side);
+    /// Re-bucket `nodes` (node `i` at index `i`) for a tree that has grown: about half a node
+    /// per bucket of the box the nodes span (in 1/[`SUB`] cells), over the whole lattice when
+    /// the lent heads hold that many buckets, else over the box widened by half its size on
+    /// each side. With the edge-gap stop, half a node per bucket ran q-RRT's scenarios 8-11 %
+    /// faster than two (Berlin_1_256 and den520d, `qrrt scen --shard 1/32`: 8.99 and 2.39 s
+    /// against 8.31 and 2.12 s; eight per bucket: 8.36 and 2.03 s). Nodes that crowd into one
+    /// cell get sub-cell buckets, so a query's cost stays near constant (issue 27).
+    pub fn rebuild_for(&mut self, nodes: &[Point]) -> Result<(), TreeError> {
+        let (wu, hu) = (self.width * SUB, self.height * SUB);
+        let mut span = Occupied::EMPTY;
+        for &n in nodes {
+            let (ux, uy) = (Self::unit(n.x).min(wu - 1), Self::unit(n.y).min(hu - 1));
+            span.add(ux, uy);
+        }
+        if span.is_empty() {
+            return self.rebuild(Self::side_for(self.width, self.height, nodes.len()), nodes);
+        }
+        let (sw, sh) = (span.x1 - span.x0 + 1, span.y1 - span.y0 + 1);
+        let per_bucket = f64::from(sw) * f64::from(sh) / (4.0 * nodes.len().max(1) as f64);
+        let side = (crate::math::exact::sqrt(per_bucket as f32) as u32).max(1);
+        let whole = (wu.div_ceil(side) as usize).saturating_mul(hu.div_ceil(side) as usize);
+        if whole <= self.heads.len() {
+            self.regrid(side, (0, 0), (wu, hu));
+        } else {
+            let (mx, my) = (sw / 2 + 1, sh / 2 + 1);
+            let (x0, y0) = (span.x0.saturating_sub(mx), span.y0.saturating_sub(my));
+            let (x1, y1) = (span.x1.saturating_add(mx).min(wu - 1), span.y1.saturating_add(my).min(hu - 1));
+            self.regrid(side, (x0, y0), (x1 - x0 + 1, y1 - y0 + 1));
+        }
+        self.insert_all(nodes)
+    }
+
+    fn insert_all(&mut self, nodes: &[Point]) -> Result<(), TreeError> {
         for (i, &n) in nodes.iter().enumerate() {
             self.insert(i as u16, n)?;
         }
         Ok(())
+    }
+
+    /// `floor(x * SUB)` as a unit index, 0 below the map (and for NaN: `as` saturates).
+    fn unit(x: f32) -> u32 {
+        crate::math::floor(x * SUB as f32).max(0.0) as u32
+    }
+
+    /// The position in cells of unit `u` (exact: `u < 2^24`, and 1/[`SUB`] is a power of two).
+    fn cells(u: u32) -> f32 {
+        u as f32 * (1.0 / SUB as f32)
     }
 
     /// The lattice size `(W, H)` the index covers.
@@ -159,8 +212,8 @@ impl<'a> BucketIndex<'a> {
         (self.width, self.height)
     }
 
-    /// The bucket side in cells.
-    pub fn side(&self) -> u32 {
+    /// The bucket side in 1/[`SUB`] cells.
+    pub fn side_units(&self) -> u32 {
         self.side
     }
 
@@ -177,10 +230,10 @@ impl<'a> BucketIndex<'a> {
     /// The bucket of `p`, clamped into the grid (a point off the map, or not finite, goes to
     /// the nearest edge bucket; the search bound still holds for it, see the module doc).
     fn bucket_of(&self, p: Point) -> (u32, u32) {
-        // `as` saturates (NaN -> 0), and floor keeps cell edges whole.
-        let cx = crate::math::floor(p.x).max(0.0) as u32;
-        let cy = crate::math::floor(p.y).max(0.0) as u32;
-        ((cx / self.side).min(self.cols - 1), (cy / self.side).min(self.rows - 1))
+        // `as` saturates (NaN -> 0), and floor keeps bucket edges whole units.
+        let ux = Self::unit(p.x).saturating_sub(self.origin.0);
+        let uy = Self::unit(p.y).saturating_sub(self.origin.1);
+        ((ux / self.side).min(self.cols - 1), (uy / self.side).min(self.rows - 1))
     }
 
     fn slot(&self, bx: u32, by: u32) -> usize {
@@ -242,31 +295,58 @@ impl<'a> BucketIndex<'a> {
     }
 
     /// The least key a node outside rings `0..=ring` around bucket `q` can have (`+inf` when
-    /// the rings cover every occupied bucket). Such a node lies past one of the square's
-    /// edges that still has occupied buckets beyond it; past the left edge `e = (qx - ring)
-    /// side`, its `x < e <= p.x`, so its computed `|dx|` is at least `fl(p.x - e)` (rounding
-    /// is monotone), and its key at least `fl(g^2)` (L2) or `g` (L1), where `g` is the
-    /// smallest such edge gap. Edges are whole cells, so `e` is exact in `f32`.
+    /// the rings cover every occupied bucket). The occupied box minus the scanned square is at
+    /// most four rectangles of buckets (left, right, below, above); a node in one lies in that
+    /// rectangle's span of cells (an edge bucket's span is open toward the map's edge: nodes
+    /// beyond the covered region go there), so its computed `|dx|` and `|dy|` are at least
+    /// `fl` of the point's gaps to the span (rounding is monotone), and its key at least
+    /// `fl(dx^2 + dy^2)` (L2) or `fl(dx + dy)` (L1) of those gaps. Span edges are whole units
+    /// below `2^24`, exact in `f32`.
     fn bound_beyond(&self, p: Point, metric: Metric, q: (u32, u32), ring: u32) -> f32 {
         let o = self.occupied;
-        let side = self.side as f32;
-        let mut gap = f32::INFINITY;
-        let mut edge = |beyond: bool, g: f32| {
-            if beyond && g < gap {
-                gap = g;
+        // The square's columns inside the box (for the rectangles below and above it).
+        let (x0, x1) = (q.0.saturating_sub(ring).max(o.x0), q.0.saturating_add(ring).min(o.x1));
+        let (sx0, sx1) = (q.0.saturating_sub(ring), q.0.saturating_add(ring));
+        let (sy0, sy1) = (q.1.saturating_sub(ring), q.1.saturating_add(ring));
+        // The gap from `v` to the cells of buckets `a..=b` on one axis.
+        let gap = |v: f32, a: u32, b: u32, origin: u32, last: u32| -> f32 {
+            let lo = if a == 0 { f32::NEG_INFINITY } else { Self::cells(origin + a * self.side) };
+            let hi = if b >= last { f32::INFINITY } else { Self::cells(origin + (b + 1) * self.side) };
+            if v < lo {
+                lo - v
+            } else if v > hi {
+                v - hi
+            } else {
+                0.0
             }
         };
-        let (x0, y0) = (q.0.saturating_sub(ring), q.1.saturating_sub(ring));
-        let (x1, y1) = (q.0.saturating_add(ring), q.1.saturating_add(ring));
-        edge(x0 > o.x0, p.x - x0 as f32 * side);
-        edge(y0 > o.y0, p.y - y0 as f32 * side);
-        edge(x1 < o.x1, (x1 as f32 + 1.0) * side - p.x);
-        edge(y1 < o.y1, (y1 as f32 + 1.0) * side - p.y);
-        let gap = if gap > 0.0 { gap } else { 0.0 };
-        match metric {
-            Metric::L2 => gap * gap,
-            Metric::L1 => gap,
+        let gx = |a: u32, b: u32| gap(p.x, a, b, self.origin.0, self.cols - 1);
+        let gy = |a: u32, b: u32| gap(p.y, a, b, self.origin.1, self.rows - 1);
+        let key = |dx: f32, dy: f32| match metric {
+            Metric::L2 => dx * dx + dy * dy,
+            Metric::L1 => dx + dy,
+        };
+        let mut bound = f32::INFINITY;
+        let mut offer = |k: f32| {
+            if k < bound {
+                bound = k;
+            }
+        };
+        if sx0 > o.x0 {
+            offer(key(gx(o.x0, sx0 - 1), gy(o.y0, o.y1)));
         }
+        if sx1 < o.x1 {
+            offer(key(gx(sx1 + 1, o.x1), gy(o.y0, o.y1)));
+        }
+        if x0 <= x1 {
+            if sy0 > o.y0 {
+                offer(key(gx(x0, x1), gy(o.y0, sy0 - 1)));
+            }
+            if sy1 < o.y1 {
+                offer(key(gx(x0, x1), gy(sy1 + 1, o.y1)));
+            }
+        }
+        bound
     }
 
     /// Scan the occupied buckets at Chebyshev distance `ring` from `(qx, qy)`.
@@ -380,6 +460,52 @@ mod tests {
         assert_eq!(idx.nearest(&nodes, Point::new(5.0, 5.0), Metric::L2), 1);
         assert_eq!(idx.insert(16, Point::new(1.0, 1.0)), Err(TreeError::Full));
         assert!(BucketIndex::new(10, 10, 3, &mut [0u32; 15], &mut [0u32; 4]).is_err());
+    }
+
+    #[test]
+    fn a_tree_crowded_into_one_cell_gets_sub_cell_buckets_and_matches_the_scan() {
+        use crate::planner::tree::{LentTree, TreeStore, INDEX_FROM};
+        use crate::rng::Rng;
+        let (w, h) = (9u32, 9u32);
+        let cap = 3000;
+        let mut heads = [0u32; 8192];
+        let mut next = [0u32; 3000];
+        let mut nodes = [Point::default(); 3000];
+        let mut parents = [0u16; 3000];
+        let ix = BucketIndex::new(w, h, 1, &mut heads, &mut next).unwrap();
+        let mut tree = LentTree::new(Point::new(4.5, 3.5), &mut nodes, &mut parents, Some(ix)).unwrap();
+        let mut rng = Rng::seed_from_u64(27);
+        for i in 1..cap {
+            // All in cell (4, 3); every 5th node repeats an earlier point, every 7th sits on a
+            // 1/64 grid (bucket edges); the last hundred stray into cell (5, 3), beyond the
+            // region the index covered at its last rebuild.
+            let p = if i % 5 == 0 {
+                tree.nodes()[i / 2]
+            } else if i % 7 == 0 {
+                Point::new(4.0 + (i % 64) as f32 / 64.0, 3.0 + ((i / 64) % 64) as f32 / 64.0)
+            } else if i > cap - 100 {
+                Point::new(5.0 + rng.unit_f32(), 3.0 + rng.unit_f32())
+            } else {
+                Point::new(4.0 + rng.unit_f32(), 3.0 + rng.unit_f32())
+            };
+            tree.push(p, 0).unwrap();
+            if i + 1 >= INDEX_FROM && i % 61 == 0 {
+                for _ in 0..30 {
+                    let near = Point::new(4.0 + rng.unit_f32(), 3.0 + rng.unit_f32());
+                    let far = Point::new(9.0 * rng.unit_f32(), 9.0 * rng.unit_f32());
+                    for q in [near, far] {
+                        for metric in [Metric::L2, Metric::L1] {
+                            assert_eq!(
+                                tree.nearest(q, metric),
+                                linear_nearest(tree.nodes(), q, metric),
+                                "{q:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(tree.indexed());
     }
 
     #[test]

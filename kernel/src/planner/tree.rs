@@ -211,7 +211,7 @@ pub const INDEX_FROM: usize = 128;
 ///
 /// The index is built when the tree reaches [`INDEX_FROM`] nodes and rebuilt each time the
 /// tree doubles, with buckets sized for about half a node each in the cells the tree spans
-/// ([`BucketIndex::side_for_nodes`]), so a
+/// ([`BucketIndex::rebuild_for`]), so a
 /// query visits a few buckets whatever the tree's capacity; the rebuilds cost `O(1)` per node
 /// amortised.
 #[derive(Debug)]
@@ -287,8 +287,7 @@ impl TreeStore for LentTree<'_> {
         if let Some(ix) = self.index.as_mut() {
             let nodes = self.nodes.get(..self.len).unwrap_or(&[]);
             if self.len >= self.rebuild_at {
-                let side = ix.side_for_nodes(nodes);
-                ix.rebuild(side, nodes)?;
+                ix.rebuild_for(nodes)?;
                 self.rebuild_at = self.len.saturating_mul(2);
             } else if self.len > INDEX_FROM {
                 ix.insert(index, node)?;
