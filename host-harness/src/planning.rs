@@ -733,6 +733,16 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         return Err(format!("--concentration must be in [0, 1], got {concentration}"));
     }
     let length = ((w as f64) * (h as f64)).sqrt() as f32;
+    // Caller's Eq. pstar coefficients must give a probability here, or no k follows from them
+    // (issue 27: all zeros gave p* = 0 and an unbounded iteration count).
+    if let Planner::Qrrt(QrrtRequest { rule: QrrtRule::Fitted(Some(c)), .. }) = &req.planner {
+        let p = theory::p_star(concentration, length, *c).unwrap_or(f32::NAN);
+        if !(p > 0.0 && p <= 1.0) {
+            return Err(format!(
+                "--coefficients: Eq. pstar with these coefficients gives p* = {p} at r = {concentration}, L = {length}, outside (0, 1]: no iteration count follows from it"
+            ));
+        }
+    }
     let mut report = PlanReport {
         algorithm: req.planner.algo(),
         map: MapSize { width: w, height: h },
