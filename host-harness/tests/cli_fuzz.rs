@@ -1,12 +1,14 @@
 //! The command line fuzzed as an adversarial user would (issue 27): argument vectors built
 //! from clap's own definitions (`qrrt cli-spec`), so every option of every fast subcommand is
-//! covered and new options join by themselves. Values mix valid ones, boundary values and
+//! covered and new options join by themselves; the long subcommands are fuzzed too, with the
+//! options that set their amount of work pinned small. Values mix valid ones, boundary values and
 //! malformed files. Each run must exit 0, 2, 3 or 4; a refusal (2) is exactly one
 //! `qrrt: error:` line; nothing panics or aborts; a run ends within its time limit under a
 //! 4 GiB address-space limit; no output prints NaN or inf; `--json` output parses. Output
 //! paths stay inside a fresh temporary folder.
 //!
-//! `QRRT_CLI_FUZZ_CASES` (default 400) and `QRRT_CLI_FUZZ_SEED` (default 1) set the campaign;
+//! `QRRT_CLI_FUZZ_CASES` (default 400), `QRRT_CLI_FUZZ_LONG_CASES` (default 60) and
+//! `QRRT_CLI_FUZZ_SEED` (default 1) set the campaign;
 //! a longer one: `QRRT_CLI_FUZZ_CASES=20000 cargo test --release -p qrrt-harness --test cli_fuzz`.
 
 use std::io::Read;
@@ -166,34 +168,111 @@ fn has_undefined_number(s: &str) -> bool {
         .any(|w| matches!(w, "NaN" | "nan" | "inf" | "-inf" | "Infinity" | "-Infinity"))
 }
 
+/// The long subcommands, each with the options that set its amount of work pinned to small
+/// values (and left out of the fuzzing); every other option is fuzzed as for the fast ones.
+/// `bench growth` and `report` are left out: even their quick forms take minutes, and their
+/// bounds are rows of tests/bad-inputs.txt and tests of their own.
+fn long_pins() -> Vec<(&'static str, Vec<String>)> {
+    let r = root();
+    let scen = r.join("fixtures/scen/gen-72-r55-s7.scen").display().to_string();
+    let maps = r.join("fixtures/lattices").display().to_string();
+    let v = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    vec![
+        ("validate", v(&["--pairs", "200", "--map-pairs", "50"])),
+        (
+            "experiment",
+            v(&["--cases", "1", "--concentrations", "0.5", "--size", "16", "--nodes", "4", "--qubits", "6"]),
+        ),
+        (
+            "figure advantage",
+            v(&[
+                "--cases",
+                "1",
+                "--map-cases",
+                "0",
+                "--concentrations",
+                "0.5",
+                "--size",
+                "16",
+                "--nodes",
+                "3",
+                "--qubits",
+                "6",
+            ]),
+        ),
+        ("figure pstar", v(&["--cases", "2", "--size", "16", "--nodes", "3", "--qubits", "6"])),
+        ("bench plan", v(&["--cases", "1"])),
+        ("bench grover", v(&["--qubits", "10", "--reps", "1", "--batch", "1"])),
+        ("bench workload", Vec::new()),
+        ("bench nearest", v(&["--side", "64", "--queries", "100"])),
+        (
+            "scen",
+            vec![
+                scen,
+                "--map-dir".into(),
+                maps,
+                "--max-nodes".into(),
+                "256".into(),
+                "--qubits".into(),
+                "6".into(),
+                "--runs".into(),
+                "1".into(),
+                "--max-oracle-calls".into(),
+                "5000".into(),
+                "--max-simplify-calls".into(),
+                "200".into(),
+            ],
+        ),
+    ]
+}
+
 #[test]
 fn every_generated_command_line_keeps_the_contract() {
+    let cases: usize = std::env::var("QRRT_CLI_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400);
+    let pins: Vec<(&str, Vec<String>)> = FAST.iter().map(|&c| (c, Vec::new())).collect();
+    campaign(&pins, cases, "fast");
+}
+
+#[test]
+fn the_long_subcommands_keep_the_contract_with_their_work_pinned() {
+    let cases: usize =
+        std::env::var("QRRT_CLI_FUZZ_LONG_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(60);
+    campaign(&long_pins(), cases, "long");
+}
+
+/// Run `cases` generated command lines over the subcommands of `pins` (each with its pinned
+/// arguments first; pinned options and positionals are not fuzzed) and check the contract.
+fn campaign(pins: &[(&str, Vec<String>)], cases: usize, what: &str) {
     let exe = env!("CARGO_BIN_EXE_qrrt");
     let spec = Command::new(exe).arg("cli-spec").output().expect("qrrt cli-spec");
     assert!(spec.status.success());
     let spec: serde_json::Value = serde_json::from_slice(&spec.stdout).expect("cli-spec JSON");
-    let commands: Vec<&serde_json::Value> = spec
+    let commands: Vec<(&serde_json::Value, &Vec<String>)> = spec
         .as_array()
         .unwrap()
         .iter()
-        .filter(|c| {
+        .filter_map(|c| {
             let path: Vec<&str> = c["path"].as_array().unwrap().iter().map(|p| p.as_str().unwrap()).collect();
-            FAST.contains(&path.join(" ").as_str())
+            let path = path.join(" ");
+            pins.iter().find(|(name, _)| *name == path).map(|(_, pinned)| (c, pinned))
         })
         .collect();
-    assert_eq!(commands.len(), FAST.len(), "every fast subcommand is in the spec");
-    let cases: usize = std::env::var("QRRT_CLI_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400);
+    assert_eq!(commands.len(), pins.len(), "every {what} subcommand is in the spec");
     let seed: u64 = std::env::var("QRRT_CLI_FUZZ_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
     let mut rng = Lcg(seed);
-    let tmp = std::env::temp_dir().join(format!("qrrt-cli-fuzz-{}", std::process::id()));
+    let tmp = std::env::temp_dir().join(format!("qrrt-cli-fuzz-{what}-{}", std::process::id()));
     let mut failures = Vec::new();
     let mut codes = std::collections::BTreeMap::new();
     for case in 0..cases {
         let _ = std::fs::remove_dir_all(&tmp);
         std::fs::create_dir_all(&tmp).unwrap();
-        let c = commands[rng.below(commands.len())];
+        let (c, pinned) = commands[rng.below(commands.len())];
         let mut args: Vec<String> =
             c["path"].as_array().unwrap().iter().map(|p| p.as_str().unwrap().into()).collect();
+        args.extend(pinned.iter().cloned());
+        let is_pinned = |name: &str, positional: bool| {
+            (positional && !pinned.is_empty()) || pinned.iter().any(|a| a == &format!("--{name}"))
+        };
         let opts = c["args"].as_array().unwrap();
         // Usually a map for the planners, so that runs get past the first refusal.
         if args[0] == "plan" && rng.below(4) > 0 {
@@ -203,9 +282,13 @@ fn every_generated_command_line_keeps_the_contract() {
         for _ in 0..rng.below(5) {
             let o = &opts[rng.below(opts.len())];
             let name = o["long"].as_str().unwrap_or(o["id"].as_str().unwrap()).to_string();
+            let positional = o["positional"].as_bool().unwrap();
+            if is_pinned(&name, positional) {
+                continue;
+            }
             let values: Vec<String> =
                 o["values"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
-            if !o["positional"].as_bool().unwrap() {
+            if !positional {
                 args.push(format!("--{name}"));
             }
             if o["takes_value"].as_bool().unwrap() {
@@ -248,7 +331,7 @@ fn every_generated_command_line_keeps_the_contract() {
         }
     }
     let _ = std::fs::remove_dir_all(&tmp);
-    eprintln!("cli fuzz: {cases} cases, seed {seed}, exit codes {codes:?}");
+    eprintln!("cli fuzz ({what}): {cases} cases, seed {seed}, exit codes {codes:?}");
     assert!(
         failures.is_empty(),
         "{} of {cases} runs broke the contract:\n{}",

@@ -24,6 +24,20 @@ pub fn positive(s: &str) -> Result<f32, String> {
     }
 }
 
+/// Most seconds `--time-limit` takes (about 31.7 years): a `Duration` holds it, where 1e30
+/// seconds panicked in `Duration::from_secs_f32` (issue 27's fuzzer found it).
+pub const MAX_TIME_LIMIT: f32 = 1e9;
+
+/// A wall-clock limit in seconds: positive, finite, at most [`MAX_TIME_LIMIT`].
+pub fn seconds(s: &str) -> Result<f32, String> {
+    let v = positive(s)?;
+    if v <= MAX_TIME_LIMIT {
+        Ok(v)
+    } else {
+        Err(format!("at most {MAX_TIME_LIMIT:e} seconds, got {s}"))
+    }
+}
+
 /// A non-negative, finite number.
 pub fn non_negative(s: &str) -> Result<f32, String> {
     let v: f32 = s.trim().parse().map_err(|_| format!("expected a number >= 0, got {s:?}"))?;

@@ -258,7 +258,7 @@ pub struct PlanArgs {
     max_simplify_calls: Option<u64>,
     /// The goal-directed planners: wall-clock limit of the planning in seconds (the run then
     /// ends budget_exhausted, or complete when RRT* or q-RRT* has a path).
-    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::args::seconds, allow_hyphen_values = true)]
     time_limit: Option<f32>,
     /// Imperfect oracle (Proposition 1): probability an unreachable target is tagged reachable.
     #[arg(long, default_value_t = 0.0, value_parser = probability)]

@@ -73,7 +73,7 @@ pub struct ScenArgs {
     #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
     range: Option<f32>,
     /// Wall-clock limit of each run's planning, in seconds (the goal-directed planners).
-    #[arg(long, value_parser = super::args::positive, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::args::seconds, allow_hyphen_values = true)]
     time_limit: Option<f32>,
     /// Runs per problem and planner, each with its own seed derived from --seed, the planner,
     /// the problem and the run.

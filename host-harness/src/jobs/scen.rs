@@ -136,7 +136,13 @@ impl ScenConfig {
         }
         req.simplify = self.simplify && algo != Algo::Qfps;
         req.simplify_budget = self.simplify_budget;
-        req.time_limit = self.time_limit.map(std::time::Duration::from_secs_f64);
+        req.time_limit = match self.time_limit {
+            None => None,
+            Some(t) => Some(
+                std::time::Duration::try_from_secs_f64(t)
+                    .map_err(|_| format!("a time limit of {t} s is not a duration (at most about 1.8e19 s)"))?,
+            ),
+        };
         req.start = Some(p.start);
         req.seed = seed;
         req.budget = Budget { oracle_calls: self.max_oracle_calls, ..Budget::default() };
