@@ -640,20 +640,6 @@ impl PlanReport {
     }
 }
 
-/// Whether `start` and `goal` lie in free cells of two different 4-connected components
-/// (then no curve joins them: [`Status::GoalUnreachable`]). Points off the map or in blocked
-/// cells are `false` here: the planners refuse them with their own messages.
-pub fn separated<G: Grid + ?Sized>(lattice: &G, start: Point, goal: Point) -> Result<bool, String> {
-    let (Ok(s), Ok(g)) = (lattice.cell_of(start), lattice.cell_of(goal)) else { return Ok(false) };
-    let mut labels = vec![0u32; lattice.cells()];
-    let mut sizes = vec![0u32; max_components(lattice.cells())];
-    let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
-    Ok(match (comps.label(s.0, s.1), comps.label(g.0, g.1)) {
-        (Some(a), Some(b)) => a != b,
-        _ => false,
-    })
-}
-
 /// The default start: the centre of a uniformly random cell of the largest component.
 pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Point, String> {
     let mut labels = vec![0u32; lattice.cells()];
@@ -709,6 +695,57 @@ pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<P
 
 /// Run one plan on `lattice` with the run's generator.
 pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<PlanReport, String> {
+    run_prepared(lattice, &MapPrep::new(lattice)?, req, rng)
+}
+
+/// What every plan on one map computes from the map alone: its 4-connected components (for
+/// [`Status::GoalUnreachable`]) and the summed-area table of its blocked cells (for
+/// [`FastLtiOracle`]). Jobs that plan many times on one map make it once ([`run_prepared`]).
+#[derive(Debug, Clone)]
+pub struct MapPrep {
+    size: (u32, u32),
+    labels: Vec<u32>,
+    sums: Vec<u32>,
+}
+
+impl MapPrep {
+    /// The components and the table of `lattice`.
+    pub fn new<G: Grid + ?Sized>(lattice: &G) -> Result<Self, String> {
+        let mut labels = vec![0u32; lattice.cells()];
+        let mut sizes = vec![0u32; max_components(lattice.cells())];
+        label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+        let mut sums = vec![0u32; BlockedSums::len_for(lattice.width(), lattice.height())];
+        BlockedSums::build(lattice, &mut sums).map_err(|e| e.to_string())?;
+        Ok(MapPrep { size: (lattice.width(), lattice.height()), labels, sums })
+    }
+
+    /// Whether `start` and `goal` lie in free cells of two different 4-connected components
+    /// (then no curve joins them). Points off the map or in blocked cells are `false` here:
+    /// the planners refuse them with their own messages.
+    pub fn separated(&self, start: Point, goal: Point) -> bool {
+        let label = |p: Point| -> Option<u32> {
+            let (w, h) = self.size;
+            let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < w as f32 && p.y < h as f32;
+            let i = (p.y as usize).checked_mul(w as usize)?.checked_add(p.x as usize)?;
+            self.labels
+                .get(i)
+                .copied()
+                .filter(|&l| inside && l != qrrt_kernel::grid::components::NO_COMPONENT)
+        };
+        matches!((label(start), label(goal)), (Some(a), Some(b)) if a != b)
+    }
+}
+
+/// [`run`] with the map's [`MapPrep`] made beforehand (it must be `lattice`'s).
+pub fn run_prepared(
+    lattice: &HostLattice,
+    prep: &MapPrep,
+    req: &PlanRequest,
+    rng: &mut Rng,
+) -> Result<PlanReport, String> {
+    if prep.size != (lattice.width(), lattice.height()) {
+        return Err("internal: a map preparation of another size".into());
+    }
     for (name, v) in [("--false-positive", req.false_positive), ("--false-negative", req.false_negative)] {
         if !(0.0..=1.0).contains(&v) {
             return Err(format!("{name} must be in [0, 1], got {v}"));
@@ -794,7 +831,7 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
         | Planner::QrrtStar(QuantumGoalRequest { tree, .. }) => tree.goal.map(|(g, _)| g),
     };
     if let Some(goal) = goal_point {
-        if separated(lattice, start, goal)? {
+        if prep.separated(start, goal) {
             report.goal = Some(pt(goal));
             report.nodes = vec![pt(start)];
             report.parents = vec![0];
@@ -868,8 +905,8 @@ pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<Pl
             let env = Environment { concentration, length };
             // The fast-path oracle: LtiOracle's answers, most walks skipped (issue 25).
             let closed = ClosedLoop::new(&req.system).map_err(|e| e.to_string())?;
-            let mut sums = vec![0u32; BlockedSums::len_for(w, h)];
-            let perfect = FastLtiOracle::new(lattice, closed, &mut sums).map_err(|e| e.to_string())?;
+            let sums = BlockedSums::from_table(w, h, &prep.sums).map_err(|e| e.to_string())?;
+            let perfect = FastLtiOracle::with_sums(lattice, closed, sums).map_err(|e| e.to_string())?;
             // Refused before any work: the simplifier compares curve lengths.
             if req.simplify && perfect.closed_loop().method() != qrrt_kernel::oracle::Method::Exact {
                 return Err(explain(

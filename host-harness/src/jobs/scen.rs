@@ -136,13 +136,13 @@ impl ScenConfig {
         }
         req.simplify = self.simplify && algo != Algo::Qfps;
         req.simplify_budget = self.simplify_budget;
-        req.time_limit = match self.time_limit {
-            None => None,
-            Some(t) => Some(
-                std::time::Duration::try_from_secs_f64(t)
-                    .map_err(|_| format!("a time limit of {t} s is not a duration (at most about 1.8e19 s)"))?,
-            ),
-        };
+        req.time_limit =
+            match self.time_limit {
+                None => None,
+                Some(t) => Some(std::time::Duration::try_from_secs_f64(t).map_err(|_| {
+                    format!("a time limit of {t} s is not a duration (at most about 1.8e19 s)")
+                })?),
+            };
         req.start = Some(p.start);
         req.seed = seed;
         req.budget = Budget { oracle_calls: self.max_oracle_calls, ..Budget::default() };
@@ -325,6 +325,11 @@ pub fn run(
         .flat_map(|p| (0..cfg.algos.len()).flat_map(move |a| (0..runs).map(move |k| (p, a, k))))
         .collect();
     let closed_loop = closed_loop_f64(&qrrt_kernel::oracle::LtiSystem::PAPER);
+    // Each map's components and summed-area table, once (not once per run).
+    let preps: BTreeMap<&String, planning::MapPrep> = lattices
+        .iter()
+        .map(|(name, l)| planning::MapPrep::new(l).map(|p| (name, p)))
+        .collect::<Result<_, String>>()?;
     jobs.par_iter()
         .map(|&(pi, ai, run)| {
             let (p, algo) = (&problems[pi], cfg.algos[ai]);
@@ -333,7 +338,8 @@ pub fn run(
             let req = cfg.request(algo, p, seed)?;
             let mut rng = Rng::seed_from_u64(seed);
             let t = Instant::now();
-            let report = planning::run(lattice, &req, &mut rng)
+            let prep = preps.get(&p.map).ok_or_else(|| format!("map {} not prepared", p.map))?;
+            let report = planning::run_prepared(lattice, prep, &req, &mut rng)
                 .map_err(|e| format!("line {} ({}): {e}", p.line, cfg.planner_name(algo)))?;
             let time_s = t.elapsed().as_secs_f64();
             let solved = report.is_complete()

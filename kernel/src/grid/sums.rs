@@ -47,6 +47,15 @@ impl<'a> BlockedSums<'a> {
         Ok(BlockedSums { sums: table, width, height })
     }
 
+    /// A table that [`BlockedSums::build`] wrote earlier for a `width x height` grid, read
+    /// again (to share one table between many oracles on the same grid). Only the length is
+    /// checked ([`GridError::BufferTooSmall`]): a table of another grid gives wrong counts.
+    pub fn from_table(width: u32, height: u32, table: &'a [u32]) -> Result<Self, GridError> {
+        let need = Self::len_for(width, height);
+        let sums = table.get(..need).ok_or(GridError::BufferTooSmall { need, have: table.len() })?;
+        Ok(BlockedSums { sums, width, height })
+    }
+
     /// The blocked cells in columns `x0..=x1`, rows `y0..=y1` (clamped to the grid; an empty
     /// or reversed box counts 0).
     pub fn blocked_in(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> u32 {

@@ -59,6 +59,18 @@ impl<'a, G: Grid + ?Sized> FastLtiOracle<'a, G> {
         Ok(FastLtiOracle { grid, sums, closed, evaluations: 0, paths: FastPaths::default() })
     }
 
+    /// An oracle over a table already built for `grid` ([`BlockedSums::from_table`]); a table
+    /// of another size is [`GridError::TooLarge`].
+    pub fn with_sums(grid: &'a G, closed: ClosedLoop, sums: BlockedSums<'a>) -> Result<Self, GridError> {
+        if sums.size() != (grid.width(), grid.height()) {
+            return Err(GridError::TooLarge {
+                need: grid.cells(),
+                have: sums.size().0 as usize * sums.size().1 as usize,
+            });
+        }
+        Ok(FastLtiOracle { grid, sums, closed, evaluations: 0, paths: FastPaths::default() })
+    }
+
     /// The closed loop in use.
     pub fn closed_loop(&self) -> &ClosedLoop {
         &self.closed
