@@ -176,7 +176,7 @@ impl<'a> BucketIndex<'a> {
             return self.rebuild(Self::side_for(self.width, self.height, nodes.len()), nodes);
         }
         let (sw, sh) = (span.x1 - span.x0 + 1, span.y1 - span.y0 + 1);
-        let per_bucket = f64::from(sw) * f64::from(sh) / (4.0 * nodes.len().max(1) as f64);
+        let per_bucket = f64::from(sw) * f64::from(sh) / (2.0 * nodes.len().max(1) as f64);
         let side = (crate::math::exact::sqrt(per_bucket as f32) as u32).max(1);
         let whole = (wu.div_ceil(side) as usize).saturating_mul(hu.div_ceil(side) as usize);
         if whole <= self.heads.len() {
@@ -287,11 +287,46 @@ impl<'a> BucketIndex<'a> {
             .max(o.y1.saturating_sub(qy));
         for ring in first..=last {
             self.scan_ring(nodes, p, metric, (qx, qy), ring, &mut best);
-            if best.index.is_some() && best.key < self.bound_beyond(p, metric, (qx, qy), ring) {
+            // The cheap bound first (the nearest square edge with occupied buckets beyond it);
+            // the rectangles' bound is at least as large, so asking it only when the cheap one
+            // does not stop the search stops at the same ring.
+            if best.index.is_some()
+                && (best.key < self.edge_bound(p, metric, (qx, qy), ring)
+                    || best.key < self.bound_beyond(p, metric, (qx, qy), ring))
+            {
                 break;
             }
         }
         best.index.unwrap_or(0)
+    }
+
+    /// A lower bound on the key of a node outside rings `0..=ring` around bucket `q`: the
+    /// query's gap to the nearest edge of the scanned square that has occupied buckets beyond
+    /// it (such a node lies past that edge, so its `|dx|` or `|dy|` is at least the gap;
+    /// monotone rounding makes the bound exact in `f32`). Never above
+    /// [`BucketIndex::bound_beyond`].
+    fn edge_bound(&self, p: Point, metric: Metric, q: (u32, u32), ring: u32) -> f32 {
+        let o = self.occupied;
+        let (sx0, sx1) = (q.0.saturating_sub(ring), q.0.saturating_add(ring));
+        let (sy0, sy1) = (q.1.saturating_sub(ring), q.1.saturating_add(ring));
+        let mut gap = f32::INFINITY;
+        if sx0 > o.x0 {
+            gap = gap.min(p.x - Self::cells(self.origin.0 + sx0 * self.side));
+        }
+        if sy0 > o.y0 {
+            gap = gap.min(p.y - Self::cells(self.origin.1 + sy0 * self.side));
+        }
+        if sx1 < o.x1 {
+            gap = gap.min(Self::cells(self.origin.0 + (sx1 + 1) * self.side) - p.x);
+        }
+        if sy1 < o.y1 {
+            gap = gap.min(Self::cells(self.origin.1 + (sy1 + 1) * self.side) - p.y);
+        }
+        let gap = if gap > 0.0 { gap } else { 0.0 };
+        match metric {
+            Metric::L2 => gap * gap,
+            Metric::L1 => gap,
+        }
     }
 
     /// The least key a node outside rings `0..=ring` around bucket `q` can have (`+inf` when
