@@ -233,7 +233,14 @@ fn a_slurm_job_array_merges_into_the_unsharded_run() {
     let job = sbatch(&args);
     let job = job.split(';').next().unwrap().to_string();
     let merge = format!("{qrrt_bin} merge {}/shard-* --out {}/merged", out.display(), out.display());
-    sbatch(&["--wait".into(), format!("--dependency=afterok:{job}"), "--wrap".into(), merge]);
+    // If a shard fails, the merge is cancelled instead of waiting for ever.
+    sbatch(&[
+        "--wait".into(),
+        format!("--dependency=afterok:{job}"),
+        "--kill-on-invalid-dep=yes".into(),
+        "--wrap".into(),
+        merge,
+    ]);
     assert_same(&dir, &out.join("merged"));
 }
 
