@@ -31,37 +31,45 @@ struct Axis {
     from: f32,
     to: f32,
     clock: Clock,
-    /// Time of the next crossing, computed once per crossing (`None` when done).
-    next: Option<f32>,
+    /// Time of the next crossing, computed at most once per crossing and only when asked
+    /// (a walk that stops at a blocked cell never pays for the crossing after it).
+    next: f32,
+    /// Whether `next` holds the time of crossing `k`.
+    cached: bool,
 }
 
 impl Axis {
     fn new(from: f32, to: f32, clock: Clock) -> Self {
         let fp = math::floor(from) as i64;
         let ft = math::floor(to) as i64;
-        let mut axis = if to > from {
+        if to > from {
             // Lines k in (from, to]: floor(from)+1 ..= floor(to); crossing k enters column k.
-            Axis { k: fp + 1, left: (ft - fp) as u32, dir: 1, from, to, clock, next: None }
+            Axis { k: fp + 1, left: (ft - fp) as u32, dir: 1, from, to, clock, next: 0.0, cached: false }
         } else if to < from {
             // Lines k in (to, from]: floor(from) down to floor(to)+1; crossing k enters k-1.
-            Axis { k: fp, left: (fp - ft) as u32, dir: -1, from, to, clock, next: None }
+            Axis { k: fp, left: (fp - ft) as u32, dir: -1, from, to, clock, next: 0.0, cached: false }
         } else {
-            Axis { k: 0, left: 0, dir: 0, from, to, clock, next: None }
-        };
-        axis.next = axis.time();
-        axis
+            Axis { k: 0, left: 0, dir: 0, from, to, clock, next: 0.0, cached: false }
+        }
     }
 
     /// Time of the next crossing (`None` when done), as [`Axis::time`] computed it.
-    #[inline]
-    fn next_time(&self) -> Option<f32> {
-        self.next
-    }
-
-    /// Time of crossing line `k` (`None` when no crossing is left).
-    fn time(&self) -> Option<f32> {
+    #[inline(never)]
+    fn next_time(&mut self) -> Option<f32> {
         if self.left == 0 {
             return None;
+        }
+        if !self.cached {
+            self.next = self.time();
+            self.cached = true;
+        }
+        Some(self.next)
+    }
+
+    /// Time of crossing line `k` (unused when no crossing is left).
+    fn time(&self) -> f32 {
+        if self.left == 0 {
+            return f32::INFINITY;
         }
         let k = self.k as f32;
         match self.clock {
@@ -69,18 +77,18 @@ impl Axis {
                 let ratio = (k - self.to) / (self.from - self.to);
                 if ratio <= 0.0 {
                     // The line is the target itself: reached only at s = inf.
-                    return Some(f32::INFINITY);
+                    return f32::INFINITY;
                 }
-                Some(math::exact::ln(ratio) / lambda)
+                math::exact::ln(ratio) / lambda
             }
-            Clock::Linear => Some((k - self.from) / (self.to - self.from)),
+            Clock::Linear => (k - self.from) / (self.to - self.from),
         }
     }
 
     fn advance(&mut self) {
         self.left -= 1;
         self.k += self.dir;
-        self.next = self.time();
+        self.cached = false;
     }
 }
 
