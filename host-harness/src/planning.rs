@@ -840,6 +840,27 @@ pub fn run_prepared(
             return Ok(report);
         }
     }
+    // RRT and q-RRT with a one-node tree and a goal (issue 22: they failed with "the tree is
+    // full"): the start is the whole result when it is the goal, else there is no room for it.
+    if let (Some(goal), Planner::Rrt(tree) | Planner::Qrrt(QrrtRequest { tree, .. })) =
+        (goal_point, &req.planner)
+    {
+        if tree.nodes == 1 && lattice.point_is_free(start) {
+            if goal != start {
+                return Err(format!(
+                    "--nodes 1 leaves no room for the goal: the tree holds only the start; with --goal {},{}, give --nodes 2 or more",
+                    goal.x, goal.y
+                ));
+            }
+            report.goal = Some(pt(goal));
+            report.nodes = vec![pt(start)];
+            report.parents = vec![0];
+            report.path = Some(vec![pt(start)]);
+            report.path_length = Some(0.0);
+            report.status = Status::Complete;
+            return Ok(report);
+        }
+    }
     let imperfect = req.false_positive > 0.0 || req.false_negative > 0.0;
     let rates = |e: qrrt_kernel::oracle::OracleError| e.to_string();
     let stats = match &req.planner {
