@@ -79,8 +79,7 @@ pub fn compare_oracle<G: Grid + Sync + ?Sized>(
 ) -> Agreement {
     let grid = ref_grid(lattice);
     let conservative = closed.method() == qrrt_kernel::oracle::Method::Conservative;
-    let mut pairs = fixed_pairs(lattice, seed, count / 2);
-    pairs.extend(near_pairs(lattice, seed.wrapping_add(1), count - count / 2, 8.0));
+    let pairs = comparison_pairs(lattice, seed, count);
     pairs
         .par_iter()
         .map(|&(p, t)| grade(&grid, m64, conservative, p, t, closed.reachable(lattice, p, t)))
@@ -88,6 +87,14 @@ pub fn compare_oracle<G: Grid + Sync + ?Sized>(
             a.merge(b);
             a
         })
+}
+
+/// The pairs a comparison draws from `seed`: half with uniform targets ([`fixed_pairs`]),
+/// half with targets within 8 cells of the parent ([`near_pairs`]).
+fn comparison_pairs<G: Grid + ?Sized>(lattice: &G, seed: u64, count: usize) -> Vec<(Point, Point)> {
+    let mut pairs = fixed_pairs(lattice, seed, count / 2);
+    pairs.extend(near_pairs(lattice, seed.wrapping_add(1), count - count / 2, 8.0));
+    pairs
 }
 
 /// One pair's kernel answer `k` graded against the reference.
@@ -142,8 +149,7 @@ pub fn compare_fast_oracle<G: Grid + Sync + ?Sized>(
 ) -> Result<FastAgreement, String> {
     let grid = ref_grid(lattice);
     let conservative = closed.method() == qrrt_kernel::oracle::Method::Conservative;
-    let mut pairs = fixed_pairs(lattice, seed, count / 2);
-    pairs.extend(near_pairs(lattice, seed.wrapping_add(1), count - count / 2, 8.0));
+    let pairs = comparison_pairs(lattice, seed, count);
     let mut sums = vec![0u32; BlockedSums::len_for(lattice.width(), lattice.height())];
     let mut fast = FastLtiOracle::new(lattice, closed, &mut sums).map_err(|e| e.to_string())?;
     let answers: Vec<_> = pairs.iter().map(|&(p, t)| fast.query(p, t)).collect();

@@ -431,7 +431,17 @@ impl PlanRequest {
         PlanRequest::new(Planner::Rrt(TreeRequest { nodes, ..TreeRequest::default() }))
     }
 
-    /// The tree settings of an RRT or q-RRT request.
+    /// The tree settings of a tree planner's request (`None` for q-FPS).
+    pub fn tree(&self) -> Option<&TreeRequest> {
+        match &self.planner {
+            Planner::Qrrt(q) => Some(&q.tree),
+            Planner::Rrt(t) | Planner::RrtConnect(t) | Planner::RrtStar(t) => Some(t),
+            Planner::QrrtGoal(q) | Planner::QrrtConnect(q) | Planner::QrrtStar(q) => Some(&q.tree),
+            Planner::Qfps(_) => None,
+        }
+    }
+
+    /// The tree settings, mutably (see [`PlanRequest::tree`]).
     pub fn tree_mut(&mut self) -> Option<&mut TreeRequest> {
         match &mut self.planner {
             Planner::Qrrt(q) => Some(&mut q.tree),
@@ -652,6 +662,18 @@ pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Poi
     Ok(Point::new(cx as f32 + 0.5, cy as f32 + 0.5))
 }
 
+/// End a plan before any oracle call with the start as the whole tree: `complete` (the start
+/// is the goal; the path is the start, of length 0) or with an empty path.
+fn end_at_start(report: &mut PlanReport, start: Point, goal: Point, status: Status) {
+    let complete = status == Status::Complete;
+    report.goal = Some(pt(goal));
+    report.nodes = vec![pt(start)];
+    report.parents = vec![0];
+    report.path = Some(if complete { vec![pt(start)] } else { Vec::new() });
+    report.path_length = complete.then_some(0.0);
+    report.status = status;
+}
+
 fn pt(p: Point) -> [f32; 2] {
     [p.x, p.y]
 }
@@ -822,21 +844,11 @@ pub fn run_prepared(
     // planner stops at once, before any oracle call (issue 27).
     let goal_point = match &req.planner {
         Planner::Qfps(q) => Some(q.goal.0),
-        Planner::Qrrt(QrrtRequest { tree, .. })
-        | Planner::Rrt(tree)
-        | Planner::RrtConnect(tree)
-        | Planner::RrtStar(tree)
-        | Planner::QrrtGoal(QuantumGoalRequest { tree, .. })
-        | Planner::QrrtConnect(QuantumGoalRequest { tree, .. })
-        | Planner::QrrtStar(QuantumGoalRequest { tree, .. }) => tree.goal.map(|(g, _)| g),
+        _ => req.tree().and_then(|t| t.goal.map(|(g, _)| g)),
     };
     if let Some(goal) = goal_point {
         if prep.separated(start, goal) {
-            report.goal = Some(pt(goal));
-            report.nodes = vec![pt(start)];
-            report.parents = vec![0];
-            report.path = Some(Vec::new());
-            report.status = Status::GoalUnreachable;
+            end_at_start(&mut report, start, goal, Status::GoalUnreachable);
             return Ok(report);
         }
     }
@@ -852,12 +864,7 @@ pub fn run_prepared(
                     goal.x, goal.y
                 ));
             }
-            report.goal = Some(pt(goal));
-            report.nodes = vec![pt(start)];
-            report.parents = vec![0];
-            report.path = Some(vec![pt(start)]);
-            report.path_length = Some(0.0);
-            report.status = Status::Complete;
+            end_at_start(&mut report, start, goal, Status::Complete);
             return Ok(report);
         }
     }
