@@ -300,6 +300,13 @@ impl<'a> BucketIndex<'a> {
         best.index.unwrap_or(0)
     }
 
+    /// The lower edge, in cells, of bucket column or row `b` on an axis whose grid starts at
+    /// unit `origin` (exact: below 2^24 units).
+    #[inline]
+    fn edge(&self, origin: u32, b: u32) -> f32 {
+        Self::cells(origin + b * self.side)
+    }
+
     /// A lower bound on the key of a node outside rings `0..=ring` around bucket `q`: the
     /// query's gap to the nearest edge of the scanned square that has occupied buckets beyond
     /// it (such a node lies past that edge, so its `|dx|` or `|dy|` is at least the gap;
@@ -307,20 +314,19 @@ impl<'a> BucketIndex<'a> {
     /// [`BucketIndex::bound_beyond`].
     fn edge_bound(&self, p: Point, metric: Metric, q: (u32, u32), ring: u32) -> f32 {
         let o = self.occupied;
-        let (sx0, sx1) = (q.0.saturating_sub(ring), q.0.saturating_add(ring));
-        let (sy0, sy1) = (q.1.saturating_sub(ring), q.1.saturating_add(ring));
+        let (sx0, sx1, sy0, sy1) = square(q, ring);
         let mut gap = f32::INFINITY;
         if sx0 > o.x0 {
-            gap = gap.min(p.x - Self::cells(self.origin.0 + sx0 * self.side));
+            gap = gap.min(p.x - self.edge(self.origin.0, sx0));
         }
         if sy0 > o.y0 {
-            gap = gap.min(p.y - Self::cells(self.origin.1 + sy0 * self.side));
+            gap = gap.min(p.y - self.edge(self.origin.1, sy0));
         }
         if sx1 < o.x1 {
-            gap = gap.min(Self::cells(self.origin.0 + (sx1 + 1) * self.side) - p.x);
+            gap = gap.min(self.edge(self.origin.0, sx1 + 1) - p.x);
         }
         if sy1 < o.y1 {
-            gap = gap.min(Self::cells(self.origin.1 + (sy1 + 1) * self.side) - p.y);
+            gap = gap.min(self.edge(self.origin.1, sy1 + 1) - p.y);
         }
         let gap = if gap > 0.0 { gap } else { 0.0 };
         match metric {
@@ -341,12 +347,11 @@ impl<'a> BucketIndex<'a> {
         let o = self.occupied;
         // The square's columns inside the box (for the rectangles below and above it).
         let (x0, x1) = (q.0.saturating_sub(ring).max(o.x0), q.0.saturating_add(ring).min(o.x1));
-        let (sx0, sx1) = (q.0.saturating_sub(ring), q.0.saturating_add(ring));
-        let (sy0, sy1) = (q.1.saturating_sub(ring), q.1.saturating_add(ring));
+        let (sx0, sx1, sy0, sy1) = square(q, ring);
         // The gap from `v` to the cells of buckets `a..=b` on one axis.
         let gap = |v: f32, a: u32, b: u32, origin: u32, last: u32| -> f32 {
-            let lo = if a == 0 { f32::NEG_INFINITY } else { Self::cells(origin + a * self.side) };
-            let hi = if b >= last { f32::INFINITY } else { Self::cells(origin + (b + 1) * self.side) };
+            let lo = if a == 0 { f32::NEG_INFINITY } else { self.edge(origin, a) };
+            let hi = if b >= last { f32::INFINITY } else { self.edge(origin, b + 1) };
             if v < lo {
                 lo - v
             } else if v > hi {
@@ -442,6 +447,12 @@ impl<'a> BucketIndex<'a> {
             i = self.next.get(i as usize).copied().unwrap_or(NONE);
         }
     }
+}
+
+/// The bucket columns `x0..=x1` and rows `y0..=y1` of the square of rings `0..=ring` around
+/// bucket `q` (unclipped, saturating).
+fn square(q: (u32, u32), ring: u32) -> (u32, u32, u32, u32) {
+    (q.0.saturating_sub(ring), q.0.saturating_add(ring), q.1.saturating_sub(ring), q.1.saturating_add(ring))
 }
 
 /// The best node so far: least key, then smallest index.
