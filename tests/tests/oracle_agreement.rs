@@ -37,6 +37,31 @@ fn report(what: &str, a: &Agreement) {
     );
 }
 
+/// The reference writes out its own copy of the paper's matrices (it shares no kernel code);
+/// the two copies must hold the same numbers, and their closed loops the same `diag(-2.7, -4)`.
+#[test]
+fn reference_matrices_equal_the_kernels() {
+    use qrrt_harness::reference::{paper_closed_loop, PAPER_A, PAPER_B, PAPER_K};
+    use qrrt_kernel::oracle::LtiSystem;
+    let kernel = LtiSystem::PAPER;
+    let widen = |m: [[f32; 2]; 2]| m.map(|row| row.map(f64::from));
+    // Each kernel entry against the reference's rounded to f32: a typo in either copy fails.
+    for (name, k, r) in [("A", kernel.a, PAPER_A), ("B", kernel.b, PAPER_B), ("K", kernel.k, PAPER_K)] {
+        assert_eq!(k, r.map(|row| row.map(|v| v as f32)), "{name}: kernel and reference differ");
+    }
+    let (k, r) = (widen(kernel.closed_loop()), paper_closed_loop());
+    for i in 0..2 {
+        for j in 0..2 {
+            assert!(
+                (k[i][j] - r[i][j]).abs() < 1e-6,
+                "A - B K [{i}][{j}]: kernel {} reference {}",
+                k[i][j],
+                r[i][j]
+            );
+        }
+    }
+}
+
 #[test]
 fn exact_oracle_agrees_with_reference() {
     let (closed, m64) = paper().unwrap();

@@ -1,7 +1,9 @@
 //! Exact, corner-conservative cell walks along curves that are monotone on each axis.
 //!
-//! Used by the LTI oracle for a diagonal closed loop (each axis `x(s) = t + e^{lambda s}(p - t)`)
-//! and by q-FPS for straight path legs (`x(u) = a + u (b - a)`). The cells entered are found by
+//! The walk knows grids, not dynamics: a [`Clock`] says when an axis crosses a grid line. The
+//! grid layer has the straight segment's clock ([`Linear`], q-FPS's path legs,
+//! `x(u) = a + u (b - a)`); the oracle layer has the LTI closed loop's
+//! (`crate::oracle::exact`, `x(s) = t + e^{lambda s}(p - t)`). The cells entered are found by
 //! merging the grid-line crossing times of the two axes in order; a crossing of both axes at
 //! the same time passes through a grid corner and enters both side cells (consistent with
 //! 4-connectivity). A crossing exactly at the end point (`s = inf` for the LTI curve, `u = 1`
@@ -11,17 +13,27 @@ use super::{Cell, Grid, GridError};
 use crate::math;
 use crate::point::Point;
 
-/// How crossing times are computed on one axis.
+/// When one monotone axis, moving from `from` to `to`, crosses the grid line `k` (a line
+/// strictly between them or equal to `to`). Times must increase with each line crossed, so
+/// that merging two axes' times gives the order in which the curve enters cells.
+pub trait Clock: Copy {
+    /// The time of crossing line `k`; `+inf` when the line is only reached in the limit.
+    fn time(self, k: f32, from: f32, to: f32) -> f32;
+}
+
+/// The straight segment's clock: `u = (k - a) / (b - a)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Clock {
-    /// `s = ln((k - t) / (p - t)) / lambda` (closed-loop rate `lambda < 0`).
-    Lti(f32),
-    /// `u = (k - a) / (b - a)` (a straight segment).
-    Linear,
+pub struct Linear;
+
+impl Clock for Linear {
+    #[inline]
+    fn time(self, k: f32, from: f32, to: f32) -> f32 {
+        (k - from) / (to - from)
+    }
 }
 
 /// Grid-line crossings of one monotone axis, generated lazily in time order.
-struct Axis {
+struct Axis<C: Clock> {
     /// Next grid line to cross.
     k: i64,
     /// Number of crossings left.
@@ -30,7 +42,7 @@ struct Axis {
     dir: i64,
     from: f32,
     to: f32,
-    clock: Clock,
+    clock: C,
     /// Time of the next crossing, computed at most once per crossing and only when asked
     /// (a walk that stops at a blocked cell never pays for the crossing after it).
     next: f32,
@@ -38,8 +50,8 @@ struct Axis {
     cached: bool,
 }
 
-impl Axis {
-    fn new(from: f32, to: f32, clock: Clock) -> Self {
+impl<C: Clock> Axis<C> {
+    fn new(from: f32, to: f32, clock: C) -> Self {
         let fp = math::floor(from) as i64;
         let ft = math::floor(to) as i64;
         if to > from {
@@ -71,18 +83,7 @@ impl Axis {
         if self.left == 0 {
             return f32::INFINITY;
         }
-        let k = self.k as f32;
-        match self.clock {
-            Clock::Lti(lambda) => {
-                let ratio = (k - self.to) / (self.from - self.to);
-                if ratio <= 0.0 {
-                    // The line is the target itself: reached only at s = inf.
-                    return f32::INFINITY;
-                }
-                math::exact::ln(ratio) / lambda
-            }
-            Clock::Linear => (k - self.from) / (self.to - self.from),
-        }
+        self.clock.time(self.k as f32, self.from, self.to)
     }
 
     fn advance(&mut self) {
@@ -96,10 +97,10 @@ impl Axis {
 /// `start` (the cell of `p`) is. Each iteration consumes at least one crossing, and there are
 /// at most `W + H` of them, so the loop's budget is never the reason it ends.
 #[inline]
-pub(crate) fn free_walk<G: Grid + ?Sized>(
+pub(crate) fn free_walk<G: Grid + ?Sized, C: Clock>(
     grid: &G,
-    clock_x: Clock,
-    clock_y: Clock,
+    clock_x: C,
+    clock_y: C,
     p: Point,
     t: Point,
     start: Cell,
@@ -154,7 +155,7 @@ pub fn segment_free<G: Grid + ?Sized>(grid: &G, a: Point, b: Point) -> Result<bo
     if !grid.is_free(i64::from(start.0), i64::from(start.1)) {
         return Ok(false);
     }
-    Ok(free_walk(grid, Clock::Linear, Clock::Linear, a, b, start))
+    Ok(free_walk(grid, Linear, Linear, a, b, start))
 }
 
 #[cfg(test)]

@@ -10,8 +10,7 @@
 //! corner-conservative walk). Checking one path is one oracle evaluation (mask building) or
 //! one oracle call (final check).
 
-use super::qrrt::lent_database;
-use super::round::Amplifier;
+use super::round::{lent_database, Amplifier};
 use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;

@@ -4,8 +4,7 @@
 //! (SPEC 6: a Grover iterate costs `j` calls, and so does the final check).
 
 use super::adaptive::{AdaptiveConfig, Posterior};
-use super::qrrt::lent_database;
-use super::round::Amplifier;
+use super::round::{lent_database, Amplifier};
 use super::steer::Steering;
 use super::{PlanError, PlanStats};
 use crate::grid::sample::uniform_point;

@@ -5,7 +5,7 @@
 
 use super::adaptive::Posterior;
 use super::candidate::{candidate, Sampling};
-use super::round::Amplifier;
+use super::round::{lent_database, Amplifier};
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
 use super::tree::{Metric, TreeStore};
 use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
@@ -104,23 +104,6 @@ impl<'a> QrrtWorkspace<'a> {
     pub fn qubits(&self) -> u32 {
         self.qubits
     }
-}
-
-/// Check lent amplitudes and mask words for one database: `amps.len()` a power of two up to
-/// `2^MAX_QUBITS`, and [`words_for`] that many mask words. Returns the qubits.
-pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, PlanError> {
-    let len = amps.len();
-    if !len.is_power_of_two() {
-        return Err(PlanError::WorkspaceNotPowerOfTwo { len });
-    }
-    let qubits = len.trailing_zeros();
-    if qubits > MAX_QUBITS {
-        return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
-    }
-    if mask.len() < words_for(len) {
-        return Err(PlanError::WorkspaceTooSmall { need: words_for(len), have: mask.len() });
-    }
-    Ok(qubits)
 }
 
 /// Owned q-RRT buffers for a database of `N` entries (`N` a power of two, `MW =

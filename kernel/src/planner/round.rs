@@ -1,12 +1,30 @@
-//! The quantum round q-RRT and q-FPS share (Algorithm 2 lines 8-16, Algorithm 1 lines 5-13):
+//! The quantum round q-RRT and q-FPS share (Algorithm 2 lines 8-16, Algorithm 1 lines 5-13)
+//! and the check of the buffers every quantum planner lends it (`lent_database`):
 //! a phase mask over the database, `W|0>`, `k` Grover iterates, a Born-rule measurement, and
 //! the final classical check of the measured entry.
 
 use super::{PlanError, PlanStats};
 use crate::oracle::OracleError;
 use crate::quantum::bbht::{self, SearchStatus};
-use crate::quantum::{Amp, MarkedSet, StateVector};
+use crate::quantum::{words_for, Amp, MarkedSet, QaaError, StateVector, MAX_QUBITS};
 use crate::rng::Rng;
+
+/// Check lent amplitudes and mask words for one database: `amps.len()` a power of two up to
+/// `2^MAX_QUBITS`, and [`words_for`] that many mask words. Returns the qubits.
+pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, PlanError> {
+    let len = amps.len();
+    if !len.is_power_of_two() {
+        return Err(PlanError::WorkspaceNotPowerOfTwo { len });
+    }
+    let qubits = len.trailing_zeros();
+    if qubits > MAX_QUBITS {
+        return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
+    }
+    if mask.len() < words_for(len) {
+        return Err(PlanError::WorkspaceTooSmall { need: words_for(len), have: mask.len() });
+    }
+    Ok(qubits)
+}
 
 /// The register and phase mask of one planner run, reused for every database.
 pub(crate) struct Amplifier<'b> {
