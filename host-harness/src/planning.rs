@@ -26,7 +26,7 @@ use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
 use qrrt_kernel::theory::PStarCoefficients;
 use qrrt_kernel::{Point, Rng};
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Serialize, Serializer};
 use std::collections::BTreeMap;
 
 /// Tree capacity of the host build (`--nodes` may not exceed it).
@@ -39,7 +39,7 @@ pub const SIMPLIFY_ROOM: usize = 4096;
 pub const MAX_PLAN_QUBITS: u32 = 20;
 
 /// The planner to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Algo {
     /// q-RRT (Algorithm 2).

@@ -166,7 +166,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
 /// `qrrt merge` both end here, so a merged run's files are the unsharded run's.
 pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let rows = experiment::summarize(results, &manifest.concentrations);
+    let rows = experiment::summarize(results, &manifest.config.concentrations);
     emit(&experiment::table(&rows))?;
     write_file(&out.join("run.json"), to_json(manifest)?.as_bytes())?;
     write_file(&out.join("results.json"), to_json(results)?.as_bytes())?;

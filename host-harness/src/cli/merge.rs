@@ -88,11 +88,11 @@ pub fn run(a: MergeArgs) -> Result<ExitCode, String> {
     let (manifest, results) = shard::merge(parts)?;
     emitln(&format!(
         "merged {n} shards: L = {}, M = {}, rules {}, {} cases per r, seed {}",
-        manifest.size,
-        manifest.nodes,
-        manifest.rules.join(","),
-        manifest.cases,
-        manifest.seed
+        manifest.config.size,
+        manifest.config.nodes,
+        manifest.config.rules.iter().map(|r| r.name()).collect::<Vec<_>>().join(","),
+        manifest.config.cases,
+        manifest.config.seed
     ))?;
     super::experiment::write_outputs(&out, &manifest, &results)?;
     Ok(ExitCode::SUCCESS)

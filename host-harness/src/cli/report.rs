@@ -36,7 +36,7 @@ pub struct ReportArgs {
 /// Write `report.json` and `README.md` of a (whole or shard) report, print the checks, and
 /// give exit status 4 when one fails.
 pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, String> {
-    let cfg = ReportConfig { scale: manifest.scale, seed: manifest.seed };
+    let cfg = manifest.config;
     write_file(&out.join("report.json"), super::to_json(manifest)?.as_bytes())?;
     write_file(&out.join("README.md"), report::readme(&cfg, &manifest.entries).as_bytes())?;
     let checks: Vec<_> = manifest.entries.iter().flat_map(|e| &e.checks).collect();
@@ -99,13 +99,6 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
         start.elapsed().as_secs_f64(),
         pool.current_num_threads()
     ))?;
-    let manifest = ReportManifest {
-        kind: "report".into(),
-        scale: cfg.scale,
-        seed: cfg.seed,
-        shard: a.shard,
-        figures,
-        entries,
-    };
+    let manifest = ReportManifest { kind: "report".into(), config: cfg, shard: a.shard, figures, entries };
     finish(&a.out, &manifest)
 }

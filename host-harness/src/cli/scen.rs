@@ -160,25 +160,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
     bar.finish_and_clear();
     let results = results?;
     let secs = t.elapsed().as_secs_f64();
-    let manifest = ScenManifest {
-        kind: "scen".into(),
-        file: a.file.display().to_string(),
-        stem: stem.clone(),
-        problems: problems.len(),
-        planners: cfg.algos.iter().map(|&x| cfg.planner_name(x)).collect(),
-        qubits: cfg.qubits,
-        max_nodes: cfg.max_nodes,
-        max_oracle_calls: cfg.max_oracle_calls,
-        goal_radius: cfg.goal_radius,
-        seed: cfg.seed,
-        shard: cfg.shard,
-        goal_bias: cfg.goal_bias,
-        range: cfg.range,
-        simplify: cfg.simplify,
-        simplify_budget: cfg.simplify_budget,
-        time_limit: cfg.time_limit,
-        runs: cfg.runs,
-    };
+    let manifest = ScenManifest::of(a.file.display().to_string(), stem.clone(), problems.len(), &cfg);
     emitln(&format!(
         "{} ({secs:.1} s on {} threads)",
         summary_header(&manifest, mine.len()),
@@ -224,13 +206,13 @@ fn summary_header(m: &ScenManifest, runs: usize) -> String {
         "{}: {runs} of {} problems (shard {}/{}), {}, max {} nodes, {} oracle calls, goal radius {}, seed {}",
         m.file,
         m.problems,
-        m.shard.0,
-        m.shard.1,
+        m.config.shard.0,
+        m.config.shard.1,
         m.planners.join(", "),
-        m.max_nodes,
-        m.max_oracle_calls,
-        m.goal_radius,
-        m.seed
+        m.config.max_nodes,
+        m.config.max_oracle_calls,
+        m.config.goal_radius,
+        m.config.seed
     )
 }
 

@@ -6,11 +6,13 @@
 //! * [`plot`]: the helpers every figure shares;
 //! * [`svg`]: map and tree drawings;
 //! * [`shard`]: run manifests and `qrrt merge`;
+//! * [`names`]: how settings are spelled in the manifests;
 //! * [`ompl`]: OMPL's benchmark logs, one experiment per problem;
 //! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
 
 pub mod fixtures;
 pub mod maps;
+pub mod names;
 pub mod ompl;
 pub mod output;
 pub mod pairs;

@@ -10,67 +10,28 @@
 //! equal the unsharded run's byte for byte.
 
 use crate::jobs::experiment::{CaseResult, ExperimentConfig};
-use qrrt_kernel::grid::generate::Generator;
-use qrrt_kernel::planner::Metric;
+use crate::jobs::scen::ScenConfig;
 use serde::{Deserialize, Serialize};
 
-/// What a run of `qrrt experiment` was asked to do: everything its results depend on.
+/// What a run of `qrrt experiment` was asked to do: its kind and its whole configuration,
+/// serialised by the config itself (the fields of [`ExperimentConfig`], flattened).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
     /// Always `experiment` (other kinds of run may follow).
     pub kind: String,
-    /// Lattice side `L`.
-    pub size: u32,
-    /// Tree size `M`.
-    pub nodes: usize,
-    /// Database qubits.
-    pub qubits: Vec<u32>,
-    /// q-RRT rule names.
-    pub rules: Vec<String>,
-    /// Concentrations, in run order.
-    pub concentrations: Vec<f32>,
-    /// Cases per concentration.
-    pub cases: usize,
-    /// Master seed.
-    pub seed: u64,
-    /// Whether classical RRT ran.
-    pub rrt: bool,
-    /// Nearest-parent metric (`l2` or `l1`).
-    pub metric: String,
-    /// Random-lattice model (`exact`, `bernoulli` or `authors`).
-    pub generator: String,
-    /// `[K, N]`: shard `K` of `N` (`[1, 1]` for a whole run).
-    pub shard: (usize, usize),
+    /// Everything the results depend on, `shard` last (`[K, N]`, `[1, 1]` for a whole run).
+    #[serde(flatten)]
+    pub config: ExperimentConfig,
 }
 
 impl Manifest {
     /// The manifest of a run of `cfg`.
     pub fn of(cfg: &ExperimentConfig) -> Manifest {
-        Manifest {
-            kind: "experiment".into(),
-            size: cfg.size,
-            nodes: cfg.nodes,
-            qubits: cfg.qubits.clone(),
-            rules: cfg.rules.iter().map(|r| r.name().to_string()).collect(),
-            concentrations: cfg.concentrations.clone(),
-            cases: cfg.cases,
-            seed: cfg.seed,
-            rrt: cfg.rrt,
-            metric: match cfg.metric {
-                Metric::L1 => "l1".into(),
-                _ => "l2".into(),
-            },
-            generator: match cfg.generator {
-                Generator::Exact => "exact".into(),
-                Generator::Bernoulli => "bernoulli".into(),
-                Generator::Authors => "authors".into(),
-            },
-            shard: cfg.shard,
-        }
+        Manifest { kind: "experiment".into(), config: cfg.clone() }
     }
 
     fn whole(&self) -> Manifest {
-        Manifest { shard: (1, 1), ..self.clone() }
+        Manifest { config: ExperimentConfig { shard: (1, 1), ..self.config.clone() }, ..self.clone() }
     }
 }
 
@@ -157,11 +118,14 @@ pub fn check_cover(shards: &[(String, bool, (usize, usize))]) -> Result<usize, S
 pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
     let first = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
     let whole = first.manifest.whole();
-    let cover: Vec<_> =
-        parts.iter().map(|p| (p.name.clone(), p.manifest.whole() == whole, p.manifest.shard)).collect();
+    let cover: Vec<_> = parts
+        .iter()
+        .map(|p| (p.name.clone(), p.manifest.whole() == whole, p.manifest.config.shard))
+        .collect();
     check_cover(&cover)?;
     let index = |c: &CaseResult| -> Result<(usize, usize), String> {
         let ri = whole
+            .config
             .concentrations
             .iter()
             .position(|&r| r == c.r)
@@ -170,10 +134,10 @@ pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
     };
     let mut keyed = Vec::new();
     for p in parts {
-        let (k, n) = p.manifest.shard;
+        let (k, n) = p.manifest.config.shard;
         for c in p.results {
             let (ri, case) = index(&c)?;
-            if (ri * whole.cases + case) % n != k - 1 {
+            if (ri * whole.config.cases + case) % n != k - 1 {
                 return Err(format!(
                     "{}: case {case} at r = {} belongs to another shard than {k}/{n}",
                     p.name, c.r
@@ -187,7 +151,8 @@ pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
     Ok((whole, keyed.into_iter().map(|(_, c)| c).collect()))
 }
 
-/// What a run of `qrrt scen` was asked to do: everything its results depend on.
+/// What a run of `qrrt scen` was asked to do: the file, its planners' names, and the whole
+/// configuration, serialised by the config itself (the fields of [`ScenConfig`], flattened).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenManifest {
     /// Always `scen`.
@@ -198,46 +163,23 @@ pub struct ScenManifest {
     pub stem: String,
     /// Problems in the file (all shards).
     pub problems: usize,
-    /// Planner names, in report order.
+    /// Planner names, in report order ([`ScenConfig::planner_name`]).
     pub planners: Vec<String>,
-    /// Database qubits.
-    pub qubits: u32,
-    /// Tree cap.
-    pub max_nodes: usize,
-    /// Oracle-call budget per run.
-    pub max_oracle_calls: u64,
-    /// Goal radius.
-    pub goal_radius: f32,
-    /// Master seed.
-    pub seed: u64,
-    /// `[K, N]`.
-    pub shard: (usize, usize),
-    /// Goal bias given (`None`: OMPL's default).
-    #[serde(default)]
-    pub goal_bias: Option<f32>,
-    /// Range given (`None`: OMPL's default).
-    #[serde(default)]
-    pub range: Option<f32>,
-    /// Whether paths were simplified.
-    #[serde(default)]
-    pub simplify: bool,
-    /// Oracle calls each simplification could spend.
-    #[serde(default = "ten_thousand")]
-    pub simplify_budget: u64,
-    /// Time limit per run, in seconds.
-    #[serde(default)]
-    pub time_limit: Option<f64>,
-    /// Runs per problem and planner.
-    #[serde(default = "one")]
-    pub runs: usize,
+    /// Everything the results depend on (`shard`: `[K, N]`).
+    #[serde(flatten)]
+    pub config: ScenConfig,
 }
 
-fn one() -> usize {
-    1
-}
+impl ScenManifest {
+    /// The manifest of a run of `config` on `file` (stem `stem`, `problems` problems).
+    pub fn of(file: String, stem: String, problems: usize, config: &ScenConfig) -> ScenManifest {
+        let planners = config.algos.iter().map(|&x| config.planner_name(x)).collect();
+        ScenManifest { kind: "scen".into(), file, stem, problems, planners, config: config.clone() }
+    }
 
-fn ten_thousand() -> u64 {
-    10_000
+    fn whole(&self) -> ScenManifest {
+        ScenManifest { config: ScenConfig { shard: (1, 1), ..self.config.clone() }, ..self.clone() }
+    }
 }
 
 /// Read a `qrrt scen` shard's folder: its name, `run.json`, and `results.json` with the times
@@ -256,15 +198,13 @@ pub fn merge_scen(
     parts: Vec<(String, ScenManifest, Vec<crate::jobs::scen::ScenResult>)>,
 ) -> Result<(ScenManifest, Vec<crate::jobs::scen::ScenResult>), String> {
     let (_, first, _) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
-    let whole = ScenManifest { shard: (1, 1), ..first.clone() };
-    let cover: Vec<_> = parts
-        .iter()
-        .map(|(name, m, _)| (name.clone(), ScenManifest { shard: (1, 1), ..m.clone() } == whole, m.shard))
-        .collect();
+    let whole = first.whole();
+    let cover: Vec<_> =
+        parts.iter().map(|(name, m, _)| (name.clone(), m.whole() == whole, m.config.shard)).collect();
     check_cover(&cover)?;
     let mut keyed = Vec::new();
     for (name, m, results) in parts {
-        let (k, n) = m.shard;
+        let (k, n) = m.config.shard;
         for r in results {
             let planner = whole.planners.iter().position(|p| *p == r.planner).ok_or_else(|| {
                 format!("{name}: a run of planner {} which the run does not name", r.planner)

@@ -15,8 +15,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Experiment settings (defaults: the paper's configuration).
-#[derive(Debug, Clone)]
+/// Experiment settings (defaults: the paper's configuration). Serialised as they are into a
+/// run's `run.json` ([`crate::io::shard::Manifest`]), so the manifest holds every setting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExperimentConfig {
     /// Lattice side `L`.
     pub size: u32,
@@ -36,8 +37,10 @@ pub struct ExperimentConfig {
     pub rrt: bool,
     /// Nearest-parent metric of both planners: the paper states Euclidean (`L2`, the
     /// default), the authors' code used `L1`.
+    #[serde(with = "crate::io::names::metric")]
     pub metric: qrrt_kernel::planner::Metric,
     /// Random-lattice model (SPEC 1): `exact` by default, `authors` for the authors' code.
+    #[serde(with = "crate::io::names::generator")]
     pub generator: Generator,
     /// Run only the cases with `job % n == k - 1` (`(k, n)`, 1-based `k`), where `job` counts
     /// the (concentration, case) pairs in order; `(1, 1)` runs them all. Seeds depend on the

@@ -29,8 +29,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// What a scenario run does.
-#[derive(Debug, Clone)]
+/// What a scenario run does. Serialised as it is into the run's `run.json`
+/// ([`crate::io::shard::ScenManifest`]), so the manifest holds every setting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenConfig {
     /// Planners, in report order.
     pub algos: Vec<Algo>,
@@ -62,8 +63,10 @@ pub struct ScenConfig {
     /// Runs per problem and planner, each with its own derived seed.
     pub runs: usize,
     /// Where qrrt-goal's goal bias acts.
+    #[serde(with = "crate::io::names::design")]
     pub design: GoalBiasDesign,
     /// When qrrt-connect's bridge rounds run.
+    #[serde(with = "crate::io::names::interleave")]
     pub interleave: Interleave,
 }
 

@@ -42,8 +42,8 @@ impl Scale {
     }
 }
 
-/// What the whole report was asked to do.
-#[derive(Debug, Clone, Copy)]
+/// What the whole report was asked to do (serialised as it is into `report.json`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ReportConfig {
     /// Sample sizes.
     pub scale: Scale,
@@ -198,10 +198,9 @@ pub fn readme(cfg: &ReportConfig, entries: &[Entry]) -> String {
 pub struct ReportManifest {
     /// Always `report`.
     pub kind: String,
-    /// Sample sizes.
-    pub scale: Scale,
-    /// Master seed.
-    pub seed: u64,
+    /// The report's settings (`scale`, `seed`), flattened.
+    #[serde(flatten)]
+    pub config: ReportConfig,
     /// `[K, N]`: shard `K` of `N` (`[1, 1]` for a whole report).
     pub shard: (usize, usize),
     /// The figure groups asked for (before sharding), in report order.
@@ -226,13 +225,7 @@ pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, Str
     let (_, first) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
     let cover: Vec<_> = parts
         .iter()
-        .map(|(name, m)| {
-            (
-                name.clone(),
-                (m.scale, m.seed, &m.figures) == (first.scale, first.seed, &first.figures),
-                m.shard,
-            )
-        })
+        .map(|(name, m)| (name.clone(), (m.config, &m.figures) == (first.config, &first.figures), m.shard))
         .collect();
     let n = crate::io::shard::check_cover(&cover)?;
     let mut entries = Vec::new();

@@ -1,0 +1,218 @@
+//! How settings are spelled in run manifests (`run.json`): the CLI's names, so a manifest
+//! reads like the command that made it, and losslessly, so two runs with different settings
+//! never have equal manifests.
+//!
+//! * [`metric`]: `l2` or `l1`;
+//! * [`generator`]: `exact`, `bernoulli` or `authors`;
+//! * [`design`]: qrrt-goal's goal-bias design, `entries` or `attempt`;
+//! * [`interleave`]: qrrt-connect's bridge rounds, `balanced:P` (`--bridge-percent P`) or
+//!   `every:G` (`--bridge-every G`);
+//! * [`QrrtRule`]: its name (`reference`, `adaptive`, ...), with the settings a name alone
+//!   would lose after a colon: `counting:8` (precision bits), `fitted:a,b,c,d,f` (coefficients
+//!   given with `--coefficients FILE`; the built-in fit is plain `fitted`).
+
+use crate::planning::QrrtRule;
+use qrrt_kernel::theory::PStarCoefficients;
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// `Metric` as `l2` or `l1` (serde `with`).
+pub mod metric {
+    use qrrt_kernel::planner::Metric;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Write the metric's name.
+    pub fn serialize<S: Serializer>(m: &Metric, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(match m {
+            Metric::L1 => "l1",
+            Metric::L2 => "l2",
+        })
+    }
+
+    /// Read a metric's name.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Metric, D::Error> {
+        match String::deserialize(d)?.as_str() {
+            "l2" => Ok(Metric::L2),
+            "l1" => Ok(Metric::L1),
+            other => Err(D::Error::custom(format!("unknown metric {other:?} (l2 or l1)"))),
+        }
+    }
+}
+
+/// `Generator` as `exact`, `bernoulli` or `authors` (serde `with`).
+pub mod generator {
+    use qrrt_kernel::grid::generate::Generator;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Write the model's name.
+    pub fn serialize<S: Serializer>(g: &Generator, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(match g {
+            Generator::Exact => "exact",
+            Generator::Bernoulli => "bernoulli",
+            Generator::Authors => "authors",
+        })
+    }
+
+    /// Read a model's name.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Generator, D::Error> {
+        match String::deserialize(d)?.as_str() {
+            "exact" => Ok(Generator::Exact),
+            "bernoulli" => Ok(Generator::Bernoulli),
+            "authors" => Ok(Generator::Authors),
+            other => Err(D::Error::custom(format!(
+                "unknown lattice model {other:?} (exact, bernoulli or authors)"
+            ))),
+        }
+    }
+}
+
+/// `GoalBiasDesign` as `entries` or `attempt` (serde `with`).
+pub mod design {
+    use qrrt_kernel::planner::qgoal::GoalBiasDesign;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Write the design's name.
+    pub fn serialize<S: Serializer>(g: &GoalBiasDesign, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(match g {
+            GoalBiasDesign::Entries => "entries",
+            GoalBiasDesign::Attempt => "attempt",
+        })
+    }
+
+    /// Read a design's name.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<GoalBiasDesign, D::Error> {
+        match String::deserialize(d)?.as_str() {
+            "entries" => Ok(GoalBiasDesign::Entries),
+            "attempt" => Ok(GoalBiasDesign::Attempt),
+            other => {
+                Err(D::Error::custom(format!("unknown goal-bias design {other:?} (entries or attempt)")))
+            }
+        }
+    }
+}
+
+/// `Interleave` as `balanced:P` or `every:G` (serde `with`).
+pub mod interleave {
+    use qrrt_kernel::planner::qconnect::Interleave;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Write the schedule.
+    pub fn serialize<S: Serializer>(i: &Interleave, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&match i {
+            Interleave::Balanced { percent } => format!("balanced:{percent}"),
+            Interleave::Every { grows } => format!("every:{grows}"),
+        })
+    }
+
+    /// Read a schedule.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Interleave, D::Error> {
+        let text = String::deserialize(d)?;
+        let bad = || D::Error::custom(format!("unknown bridge schedule {text:?} (balanced:P or every:G)"));
+        match text.split_once(':') {
+            Some(("balanced", p)) => {
+                p.parse().map(|percent| Interleave::Balanced { percent }).map_err(|_| bad())
+            }
+            Some(("every", g)) => g.parse().map(|grows| Interleave::Every { grows }).map_err(|_| bad()),
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl QrrtRule {
+    /// The manifest spelling: the name, then `:` and what the name leaves out, if anything.
+    pub fn spelling(self) -> String {
+        match self {
+            QrrtRule::Counting { bits } => format!("counting:{bits}"),
+            QrrtRule::Fitted(Some(c)) => format!("fitted:{},{},{},{},{}", c.a, c.b, c.c, c.d, c.f),
+            other => other.name().to_string(),
+        }
+    }
+
+    /// Read a manifest spelling back ([`QrrtRule::spelling`]).
+    pub fn from_spelling(text: &str) -> Result<QrrtRule, String> {
+        let (name, detail) = match text.split_once(':') {
+            Some((n, d)) => (n, Some(d)),
+            None => (text, None),
+        };
+        let simple = [
+            QrrtRule::Paper,
+            QrrtRule::Reference,
+            QrrtRule::PrintedLine10,
+            QrrtRule::P2,
+            QrrtRule::Fitted(None),
+            QrrtRule::Exact,
+            QrrtRule::Bbht,
+            QrrtRule::L1,
+            QrrtRule::Adaptive,
+        ];
+        match (name, detail) {
+            ("counting", Some(bits)) => bits
+                .parse()
+                .map(|bits| QrrtRule::Counting { bits })
+                .map_err(|_| format!("rule {text:?}: bad bits")),
+            ("fitted", Some(list)) => {
+                let v: Vec<f32> = list
+                    .split(',')
+                    .map(str::parse)
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("rule {text:?}: the coefficients are not numbers"))?;
+                match v.as_slice() {
+                    &[a, b, c, d, f] => Ok(QrrtRule::Fitted(Some(PStarCoefficients { a, b, c, d, f }))),
+                    _ => Err(format!("rule {text:?}: needs 5 coefficients")),
+                }
+            }
+            (_, None) => {
+                simple.into_iter().find(|r| r.name() == name).ok_or_else(|| format!("unknown rule {text:?}"))
+            }
+            _ => Err(format!("unknown rule {text:?}")),
+        }
+    }
+}
+
+impl Serialize for QrrtRule {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.spelling())
+    }
+}
+
+impl<'de> Deserialize<'de> for QrrtRule {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<QrrtRule, D::Error> {
+        QrrtRule::from_spelling(&String::deserialize(d)?).map_err(D::Error::custom)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_rule_reads_back_as_itself() {
+        let c = PStarCoefficients { a: -0.1597, b: -54.59, c: 0.3212, d: 1.195, f: 0.9542 };
+        let rules = [
+            QrrtRule::Paper,
+            QrrtRule::Reference,
+            QrrtRule::PrintedLine10,
+            QrrtRule::P2,
+            QrrtRule::Fitted(None),
+            QrrtRule::Fitted(Some(c)),
+            QrrtRule::Exact,
+            QrrtRule::Counting { bits: 7 },
+            QrrtRule::Bbht,
+            QrrtRule::L1,
+            QrrtRule::Adaptive,
+        ];
+        for r in rules {
+            let json = serde_json::to_string(&r).unwrap();
+            assert_eq!(serde_json::from_str::<QrrtRule>(&json).unwrap(), r, "{json}");
+        }
+        // The names a run of the defaults writes are the CLI's.
+        assert_eq!(serde_json::to_string(&QrrtRule::Reference).unwrap(), "\"reference\"");
+        assert!(QrrtRule::from_spelling("counting").is_err());
+        assert!(QrrtRule::from_spelling("fitted:1,2").is_err());
+        assert!(QrrtRule::from_spelling("nonsense").is_err());
+    }
+}
