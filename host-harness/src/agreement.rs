@@ -146,12 +146,12 @@ pub fn compare_fast_oracle<G: Grid + Sync + ?Sized>(
     m64: [[f64; 2]; 2],
     seed: u64,
     count: usize,
-) -> Result<FastAgreement, String> {
+) -> Result<FastAgreement, qrrt_kernel::Error> {
     let grid = ref_grid(lattice);
     let conservative = closed.method() == qrrt_kernel::oracle::Method::Conservative;
     let pairs = comparison_pairs(lattice, seed, count);
     let mut sums = vec![0u32; BlockedSums::len_for(lattice.width(), lattice.height())];
-    let mut fast = FastLtiOracle::new(lattice, closed, &mut sums).map_err(|e| e.to_string())?;
+    let mut fast = FastLtiOracle::new(lattice, closed, &mut sums)?;
     let answers: Vec<_> = pairs.iter().map(|&(p, t)| fast.query(p, t)).collect();
     let exact_mismatches = pairs
         .iter()

@@ -6,6 +6,33 @@
 //! * [`stats`]: mean, SE, median, quartiles;
 //! * [`planning`]: one plan request, its dispatch to the kernel's planners, its SPEC 5 report.
 
+//!
+//! Errors: each module of the library has its own error type (`thiserror`), whose messages are
+//! the one-line messages the CLI prints. Kernel errors come in through
+//! `qrrt_kernel::Error` with their own messages ([`from_kernel!`]); context (which flag, which
+//! file) is added where it is known, and the CLI (`src/cli/`) prints the message as it is.
+
+/// `From` every kernel error type for a harness error type that has a
+/// `Kernel(qrrt_kernel::Error)` variant, so `?` works on kernel results.
+#[macro_export]
+macro_rules! from_kernel {
+    ($t:ty) => {
+        $crate::from_kernel!(@each $t;
+            qrrt_kernel::grid::GridError, qrrt_kernel::grid::map::MapError,
+            qrrt_kernel::grid::scen::ScenError, qrrt_kernel::oracle::SystemError,
+            qrrt_kernel::oracle::OracleError, qrrt_kernel::quantum::QaaError,
+            qrrt_kernel::theory::TheoryError, qrrt_kernel::planner::PlanError,
+            qrrt_kernel::planner::TreeError, qrrt_kernel::rng::RngError);
+    };
+    (@each $t:ty; $($k:ty),*) => {$(
+        impl From<$k> for $t {
+            fn from(e: $k) -> Self {
+                <$t>::from(qrrt_kernel::Error::from(e))
+            }
+        }
+    )*};
+}
+
 pub mod agreement;
 pub mod io;
 pub mod jobs;

@@ -31,6 +31,55 @@ pub const MAX_CASES: u64 = 100_000;
 /// Most oracle pairs per lattice of `qrrt validate` and `figure l1`.
 pub const MAX_PAIRS: u64 = 10_000_000;
 
+/// A run refused before it starts: what it would need, the flag, and the limit.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LimitError {
+    /// One buffer over [`MAX_BUFFER_BYTES`].
+    #[error("{flag} {value} needs {} of {what}; at most {} per buffer", bytes(*.need), bytes(MAX_BUFFER_BYTES))]
+    Buffer {
+        /// The flag.
+        flag: String,
+        /// Its value.
+        value: String,
+        /// Bytes needed.
+        need: f64,
+        /// What the buffer holds.
+        what: String,
+    },
+    /// A Grover preparation over [`MAX_GROVER_WORK`].
+    #[error(
+        "--iterations {iterations} at --qubits {qubits} needs {work} amplitude updates (2^{qubits} + \
+         {GROVER_ITERATE_OVERHEAD} per iterate); at most {MAX_GROVER_WORK} (about 100 s), so at most {most} iterations at this size"
+    )]
+    GroverWork {
+        /// Iterates asked for.
+        iterations: u32,
+        /// Qubits.
+        qubits: u32,
+        /// Amplitude updates needed.
+        work: u64,
+        /// Iterates allowed at this size.
+        most: u64,
+    },
+    /// A `qrrt map scen` over [`MAX_SCEN_WORK`].
+    #[error(
+        "--pairs {pairs} on a {width} x {height} map needs {work} cell visits (one Dijkstra a pair); \
+         at most {MAX_SCEN_WORK} (about a minute), so at most {most} pairs on this map"
+    )]
+    ScenWork {
+        /// Pairs asked for.
+        pairs: u64,
+        /// Map width.
+        width: u32,
+        /// Map height.
+        height: u32,
+        /// Cell visits needed.
+        work: u64,
+        /// Pairs allowed on this map.
+        most: u64,
+    },
+}
+
 /// Refuse a buffer of `count` items of `size` bytes over [`MAX_BUFFER_BYTES`].
 pub fn buffer(
     flag: &str,
@@ -38,20 +87,21 @@ pub fn buffer(
     count: f64,
     size: usize,
     what: &str,
-) -> Result<(), String> {
+) -> Result<(), LimitError> {
     let need = count * size as f64;
     if need > MAX_BUFFER_BYTES {
-        return Err(format!(
-            "{flag} {value} needs {} of {what}; at most {} per buffer",
-            bytes(need),
-            bytes(MAX_BUFFER_BYTES)
-        ));
+        return Err(LimitError::Buffer {
+            flag: flag.into(),
+            value: value.to_string(),
+            need,
+            what: what.into(),
+        });
     }
     Ok(())
 }
 
 /// Refuse q-FPS waypoint storage over the limit: `2^qubits * waypoints` points.
-pub fn waypoints(waypoints: usize, qubits: u32) -> Result<(), String> {
+pub fn waypoints(waypoints: usize, qubits: u32) -> Result<(), LimitError> {
     let count = (1u64 << qubits.min(63)) as f64 * waypoints as f64;
     buffer(
         "--waypoints",
@@ -68,30 +118,22 @@ pub const GROVER_ITERATE_OVERHEAD: u64 = 128;
 
 /// Refuse a Grover run whose preparation would take more than [`MAX_GROVER_WORK`] updates,
 /// each iterate costing `2^n` updates plus its fixed [`GROVER_ITERATE_OVERHEAD`].
-pub fn grover_work(iterations: u32, qubits: u32) -> Result<(), String> {
+pub fn grover_work(iterations: u32, qubits: u32) -> Result<(), LimitError> {
     let per_iterate = (1u64 << qubits.min(62)).saturating_add(GROVER_ITERATE_OVERHEAD);
     let work = u64::from(iterations).saturating_mul(per_iterate);
     if work > MAX_GROVER_WORK {
-        return Err(format!(
-            "--iterations {iterations} at --qubits {qubits} needs {work} amplitude updates (2^{qubits} + \
-             {GROVER_ITERATE_OVERHEAD} per iterate); at most {MAX_GROVER_WORK} (about 100 s), so at most {} iterations at this size",
-            MAX_GROVER_WORK / per_iterate
-        ));
+        return Err(LimitError::GroverWork { iterations, qubits, work, most: MAX_GROVER_WORK / per_iterate });
     }
     Ok(())
 }
 
 /// Refuse a `qrrt map scen` whose Dijkstra searches would visit more than [`MAX_SCEN_WORK`]
 /// cells (`pairs x cells`).
-pub fn scen_work(pairs: u64, width: u32, height: u32) -> Result<(), String> {
+pub fn scen_work(pairs: u64, width: u32, height: u32) -> Result<(), LimitError> {
     let cells = u64::from(width) * u64::from(height);
     let work = pairs.saturating_mul(cells);
     if work > MAX_SCEN_WORK {
-        return Err(format!(
-            "--pairs {pairs} on a {width} x {height} map needs {work} cell visits (one Dijkstra a pair); \
-             at most {MAX_SCEN_WORK} (about a minute), so at most {} pairs on this map",
-            MAX_SCEN_WORK / cells.max(1)
-        ));
+        return Err(LimitError::ScenWork { pairs, width, height, work, most: MAX_SCEN_WORK / cells.max(1) });
     }
     Ok(())
 }

@@ -650,15 +650,92 @@ impl PlanReport {
     }
 }
 
+/// Why a plan request was refused or failed; each message names the flag to change.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanningError {
+    /// A rate flag outside [0, 1].
+    #[error("{flag} must be in [0, 1], got {value}")]
+    Rate {
+        /// `--false-positive`, `--false-negative` or `--concentration`.
+        flag: &'static str,
+        /// Its value.
+        value: f32,
+    },
+    /// A database larger than the host's.
+    #[error("--qubits must be at most {MAX_PLAN_QUBITS}, got {0}")]
+    TooManyQubits(u32),
+    /// Caller coefficients that give no probability here.
+    #[error("--coefficients: Eq. pstar with these coefficients gives p* = {p} at r = {concentration}, L = {length}, outside (0, 1]: no iteration count follows from it")]
+    Coefficients {
+        /// The p* they give.
+        p: f32,
+        /// The concentration.
+        concentration: f32,
+        /// The characteristic length.
+        length: f32,
+    },
+    /// A one-node tree with a goal elsewhere.
+    #[error("--nodes 1 leaves no room for the goal: the tree holds only the start; with --goal {},{}, give --nodes 2 or more", .0.x, .0.y)]
+    NoRoomForGoal(Point),
+    /// `--a/--b/--k` with q-FPS.
+    #[error("q-FPS checks straight path legs, not LTI curves: --a/--b/--k apply to rrt and qrrt only")]
+    QfpsSystem,
+    /// An oracle budget that gives no L1 distance.
+    #[error("--oracle-budget {budget} gives no positive L1 distance at r = {concentration}")]
+    OracleBudget {
+        /// `N_X`.
+        budget: f32,
+        /// The concentration.
+        concentration: f32,
+    },
+    /// L1 sampling with a planner that has none.
+    #[error("L1 sampling applies to rrt and qrrt only, not {0}")]
+    L1Planner(&'static str),
+    /// A map without free cells.
+    #[error("the map has no free cell to start from (every cell is blocked; --start cannot help)")]
+    NoFreeCell,
+    /// A [`MapPrep`] of another map (a caller's mistake, not the user's).
+    #[error("internal: a map preparation of another size")]
+    OtherPrep,
+    /// A report whose parent index lies outside its tree (a planner's mistake).
+    #[error("a parent index outside the {0}")]
+    ParentOutside(&'static str),
+    /// The random lattice could not be made.
+    #[error("cannot make a {size} x {size} lattice: {source}")]
+    Lattice {
+        /// Its side.
+        size: u32,
+        /// Why.
+        source: qrrt_kernel::grid::GridError,
+    },
+    /// A planner's typed error, with the message that names the flag ([`explain`]).
+    #[error("{message}")]
+    Plan {
+        /// The kernel's error.
+        error: PlanError,
+        /// What to change.
+        message: String,
+    },
+    /// A limit on the run's size.
+    #[error(transparent)]
+    Limit(#[from] crate::limits::LimitError),
+    /// A map that could not be made or read.
+    #[error(transparent)]
+    Map(#[from] maps::MapFileError),
+    /// Another kernel error, with its own message.
+    #[error(transparent)]
+    Kernel(#[from] qrrt_kernel::Error),
+}
+
+crate::from_kernel!(PlanningError);
+
 /// The default start: the centre of a uniformly random cell of the largest component.
-pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Point, String> {
+pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Point, PlanningError> {
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
-    let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
-    let (id, _) = comps
-        .largest()
-        .ok_or("the map has no free cell to start from (every cell is blocked; --start cannot help)")?;
-    let (cx, cy) = comps.random_cell(id, rng).map_err(|e| e.to_string())?;
+    let comps = label_components(lattice, &mut labels, &mut sizes)?;
+    let (id, _) = comps.largest().ok_or(PlanningError::NoFreeCell)?;
+    let (cx, cy) = comps.random_cell(id, rng)?;
     Ok(Point::new(cx as f32 + 0.5, cy as f32 + 0.5))
 }
 
@@ -678,9 +755,14 @@ fn pt(p: Point) -> [f32; 2] {
     [p.x, p.y]
 }
 
-/// A kernel plan error as a message that names the option the user gave (a plain mapping
-/// from the typed error; nothing is inferred).
-pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<Point>) -> String {
+/// A kernel plan error with the message that names the option the user gave
+/// ([`PlanningError::Plan`]).
+pub fn explain(error: PlanError, lattice: &HostLattice, start: Point, goal: Option<Point>) -> PlanningError {
+    PlanningError::Plan { error, message: explain_message(error, lattice, start, goal) }
+}
+
+/// The message of [`explain`]: a plain mapping from the typed error; nothing is inferred.
+pub fn explain_message(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<Point>) -> String {
     let (w, h) = (lattice.width(), lattice.height());
     let at = |p: Point| format!("{},{}", p.x, p.y);
     let g = goal.map(at).unwrap_or_default();
@@ -716,7 +798,7 @@ pub fn explain(e: PlanError, lattice: &HostLattice, start: Point, goal: Option<P
 }
 
 /// Run one plan on `lattice` with the run's generator.
-pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<PlanReport, String> {
+pub fn run(lattice: &HostLattice, req: &PlanRequest, rng: &mut Rng) -> Result<PlanReport, PlanningError> {
     run_prepared(lattice, &MapPrep::new(lattice)?, req, rng)
 }
 
@@ -732,12 +814,12 @@ pub struct MapPrep {
 
 impl MapPrep {
     /// The components and the table of `lattice`.
-    pub fn new<G: Grid + ?Sized>(lattice: &G) -> Result<Self, String> {
+    pub fn new<G: Grid + ?Sized>(lattice: &G) -> Result<Self, PlanningError> {
         let mut labels = vec![0u32; lattice.cells()];
         let mut sizes = vec![0u32; max_components(lattice.cells())];
-        label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+        label_components(lattice, &mut labels, &mut sizes)?;
         let mut sums = vec![0u32; BlockedSums::len_for(lattice.width(), lattice.height())];
-        BlockedSums::build(lattice, &mut sums).map_err(|e| e.to_string())?;
+        BlockedSums::build(lattice, &mut sums)?;
         Ok(MapPrep { size: (lattice.width(), lattice.height()), labels, sums })
     }
 
@@ -764,13 +846,14 @@ pub fn run_prepared(
     prep: &MapPrep,
     req: &PlanRequest,
     rng: &mut Rng,
-) -> Result<PlanReport, String> {
+) -> Result<PlanReport, PlanningError> {
     if prep.size != (lattice.width(), lattice.height()) {
-        return Err("internal: a map preparation of another size".into());
+        return Err(PlanningError::OtherPrep);
     }
-    for (name, v) in [("--false-positive", req.false_positive), ("--false-negative", req.false_negative)] {
-        if !(0.0..=1.0).contains(&v) {
-            return Err(format!("{name} must be in [0, 1], got {v}"));
+    for (flag, value) in [("--false-positive", req.false_positive), ("--false-negative", req.false_negative)]
+    {
+        if !(0.0..=1.0).contains(&value) {
+            return Err(PlanningError::Rate { flag, value });
         }
     }
     let qubits = match &req.planner {
@@ -780,7 +863,7 @@ pub fn run_prepared(
         _ => None,
     };
     if let Some(q) = qubits.filter(|&q| q > MAX_PLAN_QUBITS) {
-        return Err(format!("--qubits must be at most {MAX_PLAN_QUBITS}, got {q}"));
+        return Err(PlanningError::TooManyQubits(q));
     }
     let (w, h) = (lattice.width(), lattice.height());
     let start = match req.start {
@@ -789,7 +872,7 @@ pub fn run_prepared(
     };
     let concentration = req.concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
     if !(0.0..=1.0).contains(&concentration) {
-        return Err(format!("--concentration must be in [0, 1], got {concentration}"));
+        return Err(PlanningError::Rate { flag: "--concentration", value: concentration });
     }
     let length = ((w as f64) * (h as f64)).sqrt() as f32;
     // Caller's Eq. pstar coefficients must give a probability here, or no k follows from them
@@ -797,9 +880,7 @@ pub fn run_prepared(
     if let Planner::Qrrt(QrrtRequest { rule: QrrtRule::Fitted(Some(c)), .. }) = &req.planner {
         let p = theory::p_star(concentration, length, *c).unwrap_or(f32::NAN);
         if !(p > 0.0 && p <= 1.0) {
-            return Err(format!(
-                "--coefficients: Eq. pstar with these coefficients gives p* = {p} at r = {concentration}, L = {length}, outside (0, 1]: no iteration count follows from it"
-            ));
+            return Err(PlanningError::Coefficients { p, concentration, length });
         }
     }
     let mut report = PlanReport {
@@ -859,32 +940,24 @@ pub fn run_prepared(
     {
         if tree.nodes == 1 && lattice.point_is_free(start) {
             if goal != start {
-                return Err(format!(
-                    "--nodes 1 leaves no room for the goal: the tree holds only the start; with --goal {},{}, give --nodes 2 or more",
-                    goal.x, goal.y
-                ));
+                return Err(PlanningError::NoRoomForGoal(goal));
             }
             end_at_start(&mut report, start, goal, Status::Complete);
             return Ok(report);
         }
     }
     let imperfect = req.false_positive > 0.0 || req.false_negative > 0.0;
-    let rates = |e: qrrt_kernel::oracle::OracleError| e.to_string();
     let stats = match &req.planner {
         Planner::Qfps(q) => {
             crate::limits::waypoints(q.waypoints, q.qubits)?;
             if req.system != LtiSystem::PAPER {
-                return Err(
-                    "q-FPS checks straight path legs, not LTI curves: --a/--b/--k apply to rrt and qrrt only"
-                        .into(),
-                );
+                return Err(PlanningError::QfpsSystem);
             }
             let goal = Goal { point: q.goal.0, radius: q.goal.1 };
             report.goal = Some(pt(goal.point));
             let mut exact = SegmentPaths::new(lattice);
             if imperfect {
-                let mut noisy =
-                    ImperfectOracle::new(exact, req.false_positive, req.false_negative).map_err(rates)?;
+                let mut noisy = ImperfectOracle::new(exact, req.false_positive, req.false_negative)?;
                 find_path(&mut noisy, q, start, goal, req.budget, &mut report, rng)
             } else {
                 find_path(&mut exact, q, start, goal, req.budget, &mut report, rng)
@@ -901,19 +974,15 @@ pub fn run_prepared(
             let l1_distance = match tree.l1 {
                 L1Request::None => None,
                 L1Request::Distance(d) => Some(d),
-                L1Request::OracleBudget(nx) => {
-                    Some(theory::l1_distance(concentration, nx).map_err(|_| {
-                        format!("--oracle-budget {nx} gives no positive L1 distance at r = {concentration}")
-                    })?)
-                }
+                L1Request::OracleBudget(nx) => Some(
+                    theory::l1_distance(concentration, nx)
+                        .map_err(|_| PlanningError::OracleBudget { budget: nx, concentration })?,
+                ),
             };
             let goal_directed =
                 req.planner.algo().is_classical_tree() || req.planner.algo().is_quantum_goal();
             if l1_distance.is_some() && goal_directed && req.planner.algo() != Algo::Rrt {
-                return Err(format!(
-                    "L1 sampling applies to rrt and qrrt only, not {}",
-                    req.planner.algo().name()
-                ));
+                return Err(PlanningError::L1Planner(req.planner.algo().name()));
             }
             report.l1_distance = l1_distance;
             let sampling = match (l1_distance, tree.l1_shape) {
@@ -932,9 +1001,9 @@ pub fn run_prepared(
             }
             let env = Environment { concentration, length };
             // The fast-path oracle: LtiOracle's answers, most walks skipped (issue 25).
-            let closed = ClosedLoop::new(&req.system).map_err(|e| e.to_string())?;
-            let sums = BlockedSums::from_table(w, h, &prep.sums).map_err(|e| e.to_string())?;
-            let perfect = FastLtiOracle::with_sums(lattice, closed, sums).map_err(|e| e.to_string())?;
+            let closed = ClosedLoop::new(&req.system)?;
+            let sums = BlockedSums::from_table(w, h, &prep.sums)?;
+            let perfect = FastLtiOracle::with_sums(lattice, closed, sums)?;
             // Refused before any work: the simplifier compares curve lengths.
             if req.simplify && perfect.closed_loop().method() != qrrt_kernel::oracle::Method::Exact {
                 return Err(explain(
@@ -949,8 +1018,7 @@ pub fn run_prepared(
                         report: &mut PlanReport,
                         rng: &mut Rng| { plan_tree(oracle, req, &setup, report, rng) };
             if imperfect {
-                let mut noisy =
-                    ImperfectOracle::new(perfect, req.false_positive, req.false_negative).map_err(rates)?;
+                let mut noisy = ImperfectOracle::new(perfect, req.false_positive, req.false_negative)?;
                 grow(&mut noisy, &mut report, rng)
             } else {
                 let mut perfect = perfect;
@@ -990,18 +1058,28 @@ pub fn run_prepared(
 
 /// Count the report's edges that the exact oracle rejects (or cannot decide): LTI curves for
 /// the tree planners, straight legs for q-FPS.
-fn infeasible_edges(lattice: &HostLattice, req: &PlanRequest, report: &PlanReport) -> Result<u64, String> {
+fn infeasible_edges(
+    lattice: &HostLattice,
+    req: &PlanRequest,
+    report: &PlanReport,
+) -> Result<u64, PlanningError> {
     let p = |v: [f32; 2]| Point::new(v[0], v[1]);
-    let mut exact = LtiOracle::new(lattice, &req.system).map_err(|e| e.to_string())?;
+    let mut exact = LtiOracle::new(lattice, &req.system)?;
     let mut bad = 0;
     // (from, to) of every edge in the direction the robot drives it (SPEC 6).
     let mut legs: Vec<([f32; 2], [f32; 2])> = Vec::new();
     for (&node, &parent) in report.nodes.iter().zip(&report.parents).skip(1) {
-        legs.push((*report.nodes.get(usize::from(parent)).ok_or("a parent index outside the tree")?, node));
+        legs.push((
+            *report.nodes.get(usize::from(parent)).ok_or(PlanningError::ParentOutside("tree"))?,
+            node,
+        ));
     }
     if let (Some(nodes), Some(parents)) = (&report.goal_nodes, &report.goal_parents) {
         for (&node, &parent) in nodes.iter().zip(parents).skip(1) {
-            legs.push((node, *nodes.get(usize::from(parent)).ok_or("a parent index outside the goal tree")?));
+            legs.push((
+                node,
+                *nodes.get(usize::from(parent)).ok_or(PlanningError::ParentOutside("goal tree"))?,
+            ));
         }
     }
     // The raw path is made of tree edges; the simplified one has legs of its own.
@@ -1428,18 +1506,18 @@ pub fn random_lattice(
     r: f32,
     generator: qrrt_kernel::grid::generate::Generator,
     rng: &mut Rng,
-) -> Result<HostLattice, String> {
+) -> Result<HostLattice, PlanningError> {
     if !(0.0..=1.0).contains(&r) {
-        return Err(format!("--concentration must be in [0, 1], got {r}"));
+        return Err(PlanningError::Rate { flag: "--concentration", value: r });
     }
     let mut lattice = maps::lattice(size.max(1), size.max(1))?;
     qrrt_kernel::grid::generate::random_lattice(&mut lattice, size, size, r, generator, rng)
-        .map_err(|e| format!("cannot make a {size} x {size} lattice: {e}"))?;
+        .map_err(|source| PlanningError::Lattice { size, source })?;
     Ok(lattice)
 }
 
 /// Shortcut used by tests and benchmarks: load the lattice, plan, report.
-pub fn plan_on_map(path: &std::path::Path, req: &PlanRequest) -> Result<PlanReport, String> {
+pub fn plan_on_map(path: &std::path::Path, req: &PlanRequest) -> Result<PlanReport, PlanningError> {
     let lattice = maps::load(path)?;
     let mut rng = Rng::seed_from_u64(req.seed);
     run(&lattice, req, &mut rng)

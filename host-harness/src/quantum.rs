@@ -22,16 +22,81 @@ pub enum Iterations {
 }
 
 impl std::str::FromStr for Iterations {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = QuantumError;
+    fn from_str(s: &str) -> Result<Self, QuantumError> {
         if s == "optimal" {
             return Ok(Iterations::Optimal);
         }
-        s.parse::<u32>()
-            .map(Iterations::Fixed)
-            .map_err(|_| format!("--iterations must be an integer or `optimal`, got {s:?}"))
+        s.parse::<u32>().map(Iterations::Fixed).map_err(|_| QuantumError::Iterations(s.to_string()))
     }
 }
+
+/// Why a Grover run, a bandwidth measurement or a theory query was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum QuantumError {
+    /// `--iterations` neither a count nor `optimal`.
+    #[error("--iterations must be an integer or `optimal`, got {0:?}")]
+    Iterations(String),
+    /// A database over the host's capacity.
+    #[error("--qubits {0} is over this build's capacity of {HOST_MAX_QUBITS}")]
+    OverCapacity(u32),
+    /// A bandwidth measurement over the host's capacity.
+    #[error("--qubits {0} is over {HOST_MAX_QUBITS}")]
+    BandwidthOver(u32),
+    /// A theory database over `2^62`.
+    #[error("--qubits {0} is too large (at most 62)")]
+    TheoryQubits(u32),
+    /// More marked entries than the database holds.
+    #[error("--marked {marked} exceeds the database size 2^{qubits} = {n}")]
+    MarkedOver {
+        /// `m`.
+        marked: u64,
+        /// `n`.
+        qubits: u32,
+        /// `2^n`.
+        n: u64,
+    },
+    /// A theory `m` outside `[1, 2^n]`.
+    #[error("--marked must be in [1, 2^{qubits} = {n}], got {marked}")]
+    MarkedRange {
+        /// `m`.
+        marked: u64,
+        /// `n`.
+        qubits: u32,
+        /// `2^n`.
+        n: u64,
+    },
+    /// `--iterations optimal` without a marked entry.
+    #[error("--iterations optimal needs --marked >= 1")]
+    OptimalNeedsMarked,
+    /// Too many shots.
+    #[error("--shots {0}: at most {max} per run", max = crate::limits::MAX_SHOTS)]
+    Shots(u64),
+    /// A concentration outside [0, 1].
+    #[error("--concentration must be in [0, 1], got {0}")]
+    Concentration(f32),
+    /// A size that is not positive.
+    #[error("--size must be positive, got {0}")]
+    Size(f32),
+    /// An equation outside its domain (issue 27): the equation, its arguments, the reason.
+    #[error("{equation} at {arguments}: {source}")]
+    Refusal {
+        /// The equation's name.
+        equation: String,
+        /// The arguments it was asked at.
+        arguments: String,
+        /// The kernel's reason.
+        source: theory::TheoryError,
+    },
+    /// A run over the work limit.
+    #[error(transparent)]
+    Limit(#[from] crate::limits::LimitError),
+    /// A kernel error, with its own message.
+    #[error(transparent)]
+    Kernel(#[from] qrrt_kernel::Error),
+}
+
+crate::from_kernel!(QuantumError);
 
 /// What `qrrt grover --json` prints.
 #[derive(Debug, Serialize)]
@@ -79,44 +144,44 @@ pub fn grover(
     shots: u64,
     seed: u64,
     progress: &dyn Fn(u64, u64),
-) -> Result<GroverReport, String> {
+) -> Result<GroverReport, QuantumError> {
     if qubits > HOST_MAX_QUBITS.min(MAX_QUBITS) {
-        return Err(format!("--qubits {qubits} is over this build's capacity of {HOST_MAX_QUBITS}"));
+        return Err(QuantumError::OverCapacity(qubits));
     }
     let n = 1u64 << qubits;
     if marked > n {
-        return Err(format!("--marked {marked} exceeds the database size 2^{qubits} = {n}"));
+        return Err(QuantumError::MarkedOver { marked, qubits, n });
     }
     let k = match iterations {
         Iterations::Fixed(k) => k,
-        Iterations::Optimal if marked == 0 => return Err("--iterations optimal needs --marked >= 1".into()),
-        Iterations::Optimal => theory::i_max(n as f32, marked as f32).map_err(|e| e.to_string())?,
+        Iterations::Optimal if marked == 0 => return Err(QuantumError::OptimalNeedsMarked),
+        Iterations::Optimal => theory::i_max(n as f32, marked as f32)?,
     };
     crate::limits::grover_work(k, qubits)?;
     if shots > crate::limits::MAX_SHOTS {
-        return Err(format!("--shots {shots}: at most {} per run", crate::limits::MAX_SHOTS));
+        return Err(QuantumError::Shots(shots));
     }
     let mut rng = Rng::seed_from_u64(seed);
     let mut words = vec![0u32; words_for(n as usize)];
-    let mut set = MarkedSet::new(&mut words, n as usize).map_err(|e| e.to_string())?;
+    let mut set = MarkedSet::new(&mut words, n as usize)?;
     for j in (n - marked)..n {
-        let t = rng.below(j + 1).map_err(|e| e.to_string())? as usize;
+        let t = rng.below(j + 1)? as usize;
         let pick = if set.contains(t) { j as usize } else { t };
-        set.insert(pick).map_err(|e| e.to_string())?;
+        set.insert(pick)?;
     }
     let mut buf = vec![Amp::new(0.0, 0.0); n as usize];
-    let mut state = StateVector::new(&mut buf, qubits).map_err(|e| e.to_string())?;
+    let mut state = StateVector::new(&mut buf, qubits)?;
     const SHOT_CHUNK: u64 = 1 << 20;
     let total = u64::from(k) + shots.div_ceil(SHOT_CHUNK);
     let t = std::time::Instant::now();
-    state.grover_observed(&set, k, |j| progress(u64::from(j), total)).map_err(|e| e.to_string())?;
+    state.grover_observed(&set, k, |j| progress(u64::from(j), total))?;
     let iterate_seconds = t.elapsed().as_secs_f64();
-    let p = state.probability(&set).map_err(|e| e.to_string())?;
+    let p = state.probability(&set)?;
     let norm = state.norm_sqr();
     let mut hits = 0u64;
     if shots > 0 {
         let mut cum = vec![0.0f64; n as usize];
-        let sampler = BornSampler::new(&state, &mut cum).map_err(|e| e.to_string())?;
+        let sampler = BornSampler::new(&state, &mut cum)?;
         for s in 0..shots {
             hits += u64::from(set.contains(sampler.sample(&mut rng)));
             if (s + 1) % SHOT_CHUNK == 0 {
@@ -149,8 +214,8 @@ fn num(x: f32) -> serde_json::Value {
 
 /// A theory refusal that names the equation and the arguments it was asked at (issue 27),
 /// then the kernel's reason.
-fn refusal(equation: &str, arguments: &str, err: theory::TheoryError) -> String {
-    format!("{equation} at {arguments}: {err}")
+fn refusal(equation: &str, arguments: &str, source: theory::TheoryError) -> QuantumError {
+    QuantumError::Refusal { equation: equation.into(), arguments: arguments.into(), source }
 }
 
 /// `x` in a short form: scientific notation below 1e-4 and from 1e6 on (Display writes a
@@ -166,13 +231,13 @@ fn compact(x: f32) -> String {
 
 /// `qrrt theory --qubits n --marked m`. A value outside its equation's domain is `null`, with
 /// the reason in `notes`.
-pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, String> {
+pub fn theory_database(qubits: u32, marked: u64) -> Result<serde_json::Value, QuantumError> {
     if qubits > 62 {
-        return Err(format!("--qubits {qubits} is too large (at most 62)"));
+        return Err(QuantumError::TheoryQubits(qubits));
     }
     let n = 1u64 << qubits;
     if marked == 0 || marked > n {
-        return Err(format!("--marked must be in [1, 2^{qubits} = {n}], got {marked}"));
+        return Err(QuantumError::MarkedRange { marked, qubits, n });
     }
     let (nf, mf) = (n as f32, marked as f32);
     let at = format!("N = {n}, m = {marked}");
@@ -212,12 +277,12 @@ pub fn theory_lattice(
     q: f32,
     v: f32,
     oracle_budget: Option<f32>,
-) -> Result<serde_json::Value, String> {
+) -> Result<serde_json::Value, QuantumError> {
     if !(0.0..=1.0).contains(&r) {
-        return Err(format!("--concentration must be in [0, 1], got {r}"));
+        return Err(QuantumError::Concentration(r));
     }
     if size.is_nan() || size <= 0.0 {
-        return Err(format!("--size must be positive, got {size}"));
+        return Err(QuantumError::Size(size));
     }
     let at = format!("r = {}, L = {}", compact(r), compact(size));
     let e = |eq: &str, r: Result<f32, theory::TheoryError>| r.map(num).map_err(|err| refusal(eq, &at, err));
@@ -342,21 +407,21 @@ pub struct BandwidthReport {
 
 /// Time one Grover iterate on `2^qubits` amplitudes against a `memcpy` of the same buffer,
 /// interleaving the measurements `reps` times and taking medians.
-pub fn bandwidth(qubits: u32, reps: usize, batch: u32) -> Result<BandwidthReport, String> {
+pub fn bandwidth(qubits: u32, reps: usize, batch: u32) -> Result<BandwidthReport, QuantumError> {
     if qubits > HOST_MAX_QUBITS {
-        return Err(format!("--qubits {qubits} is over {HOST_MAX_QUBITS}"));
+        return Err(QuantumError::BandwidthOver(qubits));
     }
     let n = 1usize << qubits;
     let mut words = vec![0u32; words_for(n)];
-    let mut set = MarkedSet::new(&mut words, n).map_err(|e| e.to_string())?;
+    let mut set = MarkedSet::new(&mut words, n)?;
     let mut rng = Rng::seed_from_u64(1);
     for _ in 0..(n / 8).max(1) {
-        let i = rng.below(n as u64).map_err(|e| e.to_string())? as usize;
-        set.insert(i).map_err(|e| e.to_string())?;
+        let i = rng.below(n as u64)? as usize;
+        set.insert(i)?;
     }
     let mut buf = vec![Amp::new(0.0, 0.0); n];
     let mut copy = vec![Amp::new(1.0, 0.0); n];
-    let mut state = StateVector::new(&mut buf, qubits).map_err(|e| e.to_string())?;
+    let mut state = StateVector::new(&mut buf, qubits)?;
     let (mut tc, mut ti, mut tg, mut tb) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..reps.max(1) {
         let t = Instant::now();
@@ -365,13 +430,13 @@ pub fn bandwidth(qubits: u32, reps: usize, batch: u32) -> Result<BandwidthReport
         std::hint::black_box(&copy);
         state.uniform();
         let t = Instant::now();
-        state.grover(&set, 1).map_err(|e| e.to_string())?;
+        state.grover(&set, 1)?;
         ti.push(t.elapsed().as_secs_f64());
         let t = Instant::now();
-        state.grover(&set, 1).map_err(|e| e.to_string())?;
+        state.grover(&set, 1)?;
         tg.push(t.elapsed().as_secs_f64());
         let t = Instant::now();
-        state.grover(&set, batch).map_err(|e| e.to_string())?;
+        state.grover(&set, batch)?;
         tb.push(t.elapsed().as_secs_f64() / f64::from(batch.max(1)));
     }
     let (c, i, g, b) = (median(tc), median(ti), median(tg), median(tb));

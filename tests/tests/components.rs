@@ -91,7 +91,7 @@ fn parser_errors_name_the_line() {
         ("type octile\nheight 2\nwidth 2\nheight 2\nmap\n..\n..\n", 4, "twice"),
     ];
     for (text, line, needle) in cases {
-        let err = maps::parse(text.as_bytes()).unwrap_err();
+        let err = maps::parse(text.as_bytes()).unwrap_err().to_string();
         assert!(err.starts_with(&format!("line {line}:")), "{text:?}: {err}");
         assert!(err.contains(needle), "{text:?}: {err}");
     }

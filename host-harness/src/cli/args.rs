@@ -1,5 +1,6 @@
 //! Value parsers and argument groups shared by several subcommands.
 
+use super::Failure;
 use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::oracle::LtiSystem;
 use qrrt_kernel::Point;
@@ -160,10 +161,10 @@ pub fn shard(s: &str) -> Result<(usize, usize), String> {
 
 /// Eq. (pstar) coefficients from a JSON file `{"a": .., "b": .., "c": .., "d": .., "f": ..}`
 /// (what `qrrt report` writes to `lti_coefficients.json`), for `--rule fitted`.
-pub fn load_coefficients(path: &std::path::Path) -> Result<qrrt_kernel::theory::PStarCoefficients, String> {
+pub fn load_coefficients(path: &std::path::Path) -> Result<qrrt_kernel::theory::PStarCoefficients, Failure> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    let get = |k: &str| -> Result<f32, String> {
+    let get = |k: &str| -> Result<f32, Failure> {
         let x = v.get(k).and_then(serde_json::Value::as_f64).ok_or_else(|| {
             format!(
                 "{}: needs a number \"{k}\" (the file holds a, b, c, d and f of Eq. pstar)",
@@ -173,7 +174,7 @@ pub fn load_coefficients(path: &std::path::Path) -> Result<qrrt_kernel::theory::
         if x.is_finite() {
             Ok(x as f32)
         } else {
-            Err(format!("{}: \"{k}\" is not finite", path.display()))
+            Err(format!("{}: \"{k}\" is not finite", path.display()).into())
         }
     };
     Ok(qrrt_kernel::theory::PStarCoefficients {
@@ -190,7 +191,7 @@ pub fn load_coefficients(path: &std::path::Path) -> Result<qrrt_kernel::theory::
 pub fn with_coefficients(
     rules: &mut [qrrt_harness::planning::QrrtRule],
     file: Option<&std::path::Path>,
-) -> Result<(), String> {
+) -> Result<(), Failure> {
     use qrrt_harness::planning::QrrtRule;
     let Some(path) = file else { return Ok(()) };
     if !rules.iter().any(|r| matches!(r, QrrtRule::Fitted(_))) {
@@ -204,9 +205,9 @@ pub fn with_coefficients(
 }
 
 /// A worker pool of `jobs` threads (`None`: one per core), for `--jobs`.
-pub fn pool(jobs: Option<u64>) -> Result<rayon::ThreadPool, String> {
-    rayon::ThreadPoolBuilder::new()
+pub fn pool(jobs: Option<u64>) -> Result<rayon::ThreadPool, Failure> {
+    Ok(rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.unwrap_or(0) as usize)
         .build()
-        .map_err(|e| format!("cannot start worker threads: {e}"))
+        .map_err(|e| format!("cannot start worker threads: {e}"))?)
 }

@@ -2,6 +2,7 @@
 //! baseline measured in the same run.
 
 use super::emitln;
+use super::Failure;
 use clap::{Args, Subcommand};
 use qrrt_harness::jobs::experiment::{case_seed, make_case, run_planner};
 use qrrt_harness::planning::{PlanRequest, QrrtRule};
@@ -96,6 +97,7 @@ const NEAREST_SIZES: [usize; 7] = [16, 64, 256, 1024, 4096, 16384, 65536];
 mod instr {
     //! The counted workloads: each `instr_*` function is the whole measured work (setup is
     //! outside it), not inlined, so callgrind's `--toggle-collect=*instr_*` counts it alone.
+    use crate::cli::Failure;
     use qrrt_harness::io::maps::HostLattice;
     use qrrt_harness::jobs::experiment::make_case;
     use qrrt_kernel::grid::sample::uniform_point;
@@ -109,27 +111,25 @@ mod instr {
     use qrrt_kernel::{Point, Rng};
 
     /// The paper's lattice and start (seed 7).
-    pub fn case() -> Result<(HostLattice, Point), String> {
-        make_case(72, 0.55, 7)
+    pub fn case() -> Result<(HostLattice, Point), Failure> {
+        Ok(make_case(72, 0.55, 7)?)
     }
 
     #[inline(never)]
-    pub fn instr_qrrt_paper(lattice: &HostLattice, start: Point) -> Result<PlanStats, String> {
+    pub fn instr_qrrt_paper(lattice: &HostLattice, start: Point) -> Result<PlanStats, Failure> {
         let env = Environment { concentration: 0.55, length: 72.0 };
         let cfg = QrrtConfig::paper(env);
         let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
-        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
-        let mut tree = Tree::<11>::new(start).map_err(|e| e.to_string())?;
-        qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(8))
-            .map_err(|e| e.to_string())
+        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
+        let mut tree = Tree::<11>::new(start)?;
+        Ok(qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(8))?)
     }
 
     #[inline(never)]
-    pub fn instr_rrt(lattice: &HostLattice, start: Point) -> Result<PlanStats, String> {
-        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
-        let mut tree = Tree::<11>::new(start).map_err(|e| e.to_string())?;
-        rrt::plan(&mut oracle, &RrtConfig::paper(), &mut tree, &mut Rng::seed_from_u64(9))
-            .map_err(|e| e.to_string())
+    pub fn instr_rrt(lattice: &HostLattice, start: Point) -> Result<PlanStats, Failure> {
+        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
+        let mut tree = Tree::<11>::new(start)?;
+        Ok(rrt::plan(&mut oracle, &RrtConfig::paper(), &mut tree, &mut Rng::seed_from_u64(9))?)
     }
 
     /// 1,000 (parent, target) pairs: parents at free-cell centres, targets uniform or within
@@ -162,30 +162,30 @@ mod instr {
     }
 
     #[inline(never)]
-    pub fn instr_oracle_1000(lattice: &HostLattice, pairs: &[(Point, Point)]) -> Result<usize, String> {
-        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+    pub fn instr_oracle_1000(lattice: &HostLattice, pairs: &[(Point, Point)]) -> Result<usize, Failure> {
+        let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
         let mut rng = Rng::seed_from_u64(11);
         let mut yes = 0;
         for &(p, t) in pairs {
-            yes += usize::from(oracle.reachable(p, t, &mut rng).map_err(|e| e.to_string())?);
+            yes += usize::from(oracle.reachable(p, t, &mut rng)?);
         }
         Ok(yes)
     }
 
     #[inline(never)]
-    pub fn instr_grover_16(buf: &mut [Amp], words: &mut [u32]) -> Result<f32, String> {
+    pub fn instr_grover_16(buf: &mut [Amp], words: &mut [u32]) -> Result<f32, Failure> {
         let n = 1usize << 16;
-        let mut set = MarkedSet::new(words, n).map_err(|e| e.to_string())?;
+        let mut set = MarkedSet::new(words, n)?;
         for i in 0..5 {
-            set.insert((i * 9973) % n).map_err(|e| e.to_string())?;
+            set.insert((i * 9973) % n)?;
         }
-        let mut sv = StateVector::new(buf, 16).map_err(|e| e.to_string())?;
-        sv.grover(&set, 4).map_err(|e| e.to_string())?;
-        sv.probability(&set).map_err(|e| e.to_string())
+        let mut sv = StateVector::new(buf, 16)?;
+        sv.grover(&set, 4)?;
+        Ok(sv.probability(&set)?)
     }
 }
 
-fn bench_growth(quick: bool, out: &std::path::Path) -> Result<(), String> {
+fn bench_growth(quick: bool, out: &std::path::Path) -> Result<(), Failure> {
     use qrrt_harness::jobs::growth;
     let cfg = if quick { growth::GrowthConfig::quick() } else { growth::GrowthConfig::full() };
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
@@ -207,13 +207,13 @@ fn bench_growth(quick: bool, out: &std::path::Path) -> Result<(), String> {
     );
     emitln(&format!("{head}{table}"))?;
     super::write_file(&out.join("growth.txt"), format!("{head}{table}").as_bytes())?;
-    let json = serde_json::to_string_pretty(&series).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&series)?;
     super::write_file(&out.join("growth.json"), json.as_bytes())?;
     let files = growth::plot(&series, out)?;
     emitln(&format!("wrote {}/growth.txt, growth.json, {}", out.display(), files.join(", ")))
 }
 
-fn bench_workload(name: WorkloadArg) -> Result<(), String> {
+fn bench_workload(name: WorkloadArg) -> Result<(), Failure> {
     let (lattice, start) = instr::case()?;
     let line = match name {
         WorkloadArg::QrrtPaper => {
@@ -244,7 +244,7 @@ fn bench_workload(name: WorkloadArg) -> Result<(), String> {
     emitln(&line)
 }
 
-fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
+fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), Failure> {
     use qrrt_kernel::grid::sample::uniform_point;
     use qrrt_kernel::planner::tree::linear_nearest;
     use qrrt_kernel::planner::{Metric, TreeStore};
@@ -264,10 +264,10 @@ fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
         // Buffers for the largest tree, as in a run that grows a tree toward 65,536 nodes: the
         // index is sized for the capacity, not for the M nodes it holds now.
         let mut buffers = qrrt_harness::trees::TreeBuffers::new(NEAREST_SIZES[6], side, side);
-        let mut tree = buffers.tree(uniform_point(side, side, &mut rng)).map_err(|e| e.to_string())?;
+        let mut tree = buffers.tree(uniform_point(side, side, &mut rng))?;
         for i in 1..m {
             let parent = (i / 2) as u16;
-            tree.push(uniform_point(side, side, &mut rng), parent).map_err(|e| e.to_string())?;
+            tree.push(uniform_point(side, side, &mut rng), parent)?;
         }
         let qs: Vec<_> = (0..queries).map(|_| uniform_point(side, side, &mut rng)).collect();
         // Interleave the two, three rounds each, and keep the fastest round of each.
@@ -290,7 +290,7 @@ fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
         ))?;
         rows.push((m as f64, ns_scan, ns_index));
         if !agree {
-            return Err(format!("the index and the scan disagree at M = {m}"));
+            return Err(format!("the index and the scan disagree at M = {m}").into());
         }
     }
     // The exponent of the least-squares power law over the sizes from `from` on.
@@ -312,7 +312,7 @@ fn bench_nearest(side: u32, queries: usize, seed: u64) -> Result<(), String> {
     ))
 }
 
-fn bench_plan(cases: usize, r: f32, seed: u64) -> Result<(), String> {
+fn bench_plan(cases: usize, r: f32, seed: u64) -> Result<(), Failure> {
     let q = PlanRequest::qrrt(11, 9, QrrtRule::Reference);
     let c = PlanRequest::rrt(11);
     let (mut tq, mut tc, mut calls_q, mut calls_c) = (Vec::new(), Vec::new(), 0u64, 0u64);
@@ -346,7 +346,7 @@ fn bench_plan(cases: usize, r: f32, seed: u64) -> Result<(), String> {
     emitln(&format!("  q-RRT / RRT time ratio {:.2}", mq / mc))
 }
 
-fn bench_grover(qubits: u32, reps: usize, batch: u32) -> Result<(), String> {
+fn bench_grover(qubits: u32, reps: usize, batch: u32) -> Result<(), Failure> {
     let r = quantum::bandwidth(qubits, reps, batch)?;
     emitln(&format!(
         "grover iterate, n = {} ({} MiB of Complex<f32>), medians of {reps} interleaved runs:",
@@ -374,10 +374,10 @@ fn bench_grover(qubits: u32, reps: usize, batch: u32) -> Result<(), String> {
         "  (bandwidth = bytes read + written per second: memcpy and the iterate after W|0> move 2 x buffer,\n   \
          an arbitrary-state iterate 3 x buffer: one read pass for the signed sum, one read-modify-write pass)",
     )?;
-    emitln(&serde_json::to_string(&r).map_err(|e| e.to_string())?)
+    emitln(&serde_json::to_string(&r)?)
 }
 
-pub fn run(a: BenchArgs) -> Result<ExitCode, String> {
+pub fn run(a: BenchArgs) -> Result<ExitCode, Failure> {
     match a.command {
         BenchCommand::Plan { cases, r, seed } => bench_plan(cases as usize, r, seed)?,
         BenchCommand::Grover { qubits, reps, batch } => bench_grover(qubits, reps as usize, batch)?,

@@ -1,6 +1,7 @@
 //! `qrrt digest --board m4f|m0`: the firmware workloads' digest computed on the host.
 
 use super::emit;
+use super::Failure;
 use clap::{Args, ValueEnum};
 use std::process::ExitCode;
 
@@ -44,7 +45,7 @@ impl qrrt_workloads::Sink for DigestBuffer {
     }
 }
 
-pub fn run(a: DigestArgs) -> Result<ExitCode, String> {
+pub fn run(a: DigestArgs) -> Result<ExitCode, Failure> {
     let mut out = DigestBuffer(Vec::new());
     let r = match a.board {
         BoardArg::M4f => qrrt_workloads::run_m4f(&mut out),

@@ -2,6 +2,7 @@
 
 use super::args::GeneratorArg;
 use super::plan::{MetricArg, RuleArg};
+use super::Failure;
 use super::{emit, emitln, to_json, write_file};
 use clap::{Args, ValueEnum};
 use qrrt_harness::io::shard::Manifest;
@@ -12,7 +13,7 @@ use std::process::ExitCode;
 
 /// A q-RRT rule for the experiment: any of `qrrt plan`'s except `l1`, which needs an L1
 /// distance (use `qrrt plan` for section V-D's variant).
-fn experiment_rule(s: &str) -> Result<RuleArg, String> {
+fn experiment_rule(s: &str) -> Result<RuleArg, Failure> {
     match RuleArg::from_str(s, true)? {
         RuleArg::L1 => Err("the l1 rule needs an L1 distance; use `qrrt plan --rule l1`".into()),
         rule => Ok(rule),
@@ -74,7 +75,7 @@ pub struct ExperimentArgs {
 }
 
 /// `qrrt experiment --maps ...`: the rules compared on real maps.
-fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, String> {
+fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Failure> {
     let mut paths = Vec::new();
     for p in &a.maps {
         if p.as_os_str() == "shared" {
@@ -108,15 +109,15 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Stri
         rayon::current_num_threads()
     ))?;
     emit(&experiment::maps_table(&results))?;
-    let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&results)?;
     write_file(&out.join("maps.json"), json.as_bytes())?;
     emitln(&format!("wrote {}/maps.json", out.display()))?;
     Ok(ExitCode::SUCCESS)
 }
 
-pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
+pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
     if let Some(q) = a.qubits.iter().find(|&&q| q > MAX_PLAN_QUBITS) {
-        return Err(format!("--qubits {q} is over {MAX_PLAN_QUBITS}"));
+        return Err(format!("--qubits {q} is over {MAX_PLAN_QUBITS}").into());
     }
     let mut rules: Vec<_> = a.rule.iter().map(|r| r.rule(7)).collect();
     super::args::with_coefficients(&mut rules, a.coefficients.as_deref())?;
@@ -164,7 +165,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, String> {
 /// Print the table and write a run's folder: `run.json`, `results.json`, `timings.json`,
 /// `summary.csv`, `timing.csv` and (when cases ran) the two figures. `qrrt experiment` and
 /// `qrrt merge` both end here, so a merged run's files are the unsharded run's.
-pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) -> Result<(), String> {
+pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) -> Result<(), Failure> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let rows = experiment::summarize(results, &manifest.config.concentrations);
     emit(&experiment::table(&rows))?;

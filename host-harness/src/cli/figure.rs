@@ -3,6 +3,7 @@
 
 use super::args::probability;
 use super::emitln;
+use super::Failure;
 use clap::{Args, Subcommand};
 use qrrt_harness::jobs::experiment;
 use qrrt_kernel::theory::{self, PStarCoefficients};
@@ -119,22 +120,22 @@ enum FigureCommand {
 }
 
 /// `NAME=PATH`.
-fn named_path(s: &str) -> Result<(String, PathBuf), String> {
+fn named_path(s: &str) -> Result<(String, PathBuf), Failure> {
     match s.split_once('=') {
         Some((name, path)) if !name.is_empty() && !path.is_empty() => {
             Ok((name.to_string(), PathBuf::from(path)))
         }
-        _ => Err(format!("expected NAME=PATH, got {s:?}")),
+        _ => Err(format!("expected NAME=PATH, got {s:?}").into()),
     }
 }
 
-pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
+pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
     match a.which {
         FigureCommand::GoalAdvantage { sets, ompl, out } => {
             use qrrt_harness::jobs::goal_advantage;
             for (name, _) in &ompl {
                 if !sets.iter().any(|(s, _)| s == name) {
-                    return Err(format!("--ompl {name}=...: no --set named {name}"));
+                    return Err(format!("--ompl {name}=...: no --set named {name}").into());
                 }
             }
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
@@ -193,7 +194,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
                 advantage::breakeven()
             ))?;
             super::emit(&advantage::table(&points))?;
-            let json = serde_json::to_string_pretty(&points).map_err(|e| e.to_string())?;
+            let json = serde_json::to_string_pretty(&points)?;
             super::write_file(&out.join("advantage.json"), json.as_bytes())?;
             let path = out.join("advantage.svg");
             advantage::plot(&points, &path)?;
@@ -213,9 +214,8 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
             )?;
             bar.finish_and_clear();
             let l = size as f32;
-            let p1 = theory::p_star(concentration, l, PStarCoefficients::PAPER).map_err(|e| e.to_string())?;
-            let p2 = theory::p2_star(concentration, l, nodes, PStarCoefficients::PAPER)
-                .map_err(|e| e.to_string())?;
+            let p1 = theory::p_star(concentration, l, PStarCoefficients::PAPER)?;
+            let p2 = theory::p2_star(concentration, l, nodes, PStarCoefficients::PAPER)?;
             let mean = shares.iter().sum::<f64>() / shares.len().max(1) as f64;
             let above = shares.iter().filter(|&&s| s > f64::from(p2)).count();
             emitln(&format!(
@@ -241,7 +241,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
             if let Some(d) = distances.iter().find(|&&d| d > farthest) {
                 return Err(format!(
                     "--distances {d}: no two points of a {size} x {size} lattice are more than {farthest} apart in L1"
-                ));
+                ).into());
             }
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
             let bar = super::args::progress(
@@ -261,7 +261,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, String> {
             bar.finish_and_clear();
             emitln("    r     D   same component   LTI reachable   Eq. L1")?;
             for (r, d, reach, conn) in &rows {
-                let model = theory::l1_connectivity(*r, *d).map_err(|e| e.to_string())?;
+                let model = theory::l1_connectivity(*r, *d)?;
                 // Eq. L1 grows with D for r < 0.392 and passes 1: no share there.
                 let model =
                     if model <= 1.0 { format!("{model:8.4}") } else { "     > 1 (outside the fit)".into() };

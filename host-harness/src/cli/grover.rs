@@ -1,6 +1,7 @@
 //! `qrrt grover`: one Grover run on the f32 state vector, with shots.
 
 use super::emitln;
+use super::Failure;
 use clap::Args;
 use qrrt_harness::quantum::{self, Iterations};
 use std::process::ExitCode;
@@ -27,7 +28,7 @@ pub struct GroverArgs {
     json: bool,
 }
 
-pub fn run(a: GroverArgs) -> Result<ExitCode, String> {
+pub fn run(a: GroverArgs) -> Result<ExitCode, Failure> {
     let bar = super::args::progress(0, "grover (iterates, then shots in 2^20s)");
     let r = quantum::grover(a.qubits, a.marked, a.iterations, a.shots, a.seed, &|done, total| {
         bar.set_length(total);
@@ -35,7 +36,7 @@ pub fn run(a: GroverArgs) -> Result<ExitCode, String> {
     })?;
     bar.finish_and_clear();
     if a.json {
-        emitln(&serde_json::to_string(&r).map_err(|e| e.to_string())?)?;
+        emitln(&serde_json::to_string(&r)?)?;
     } else {
         emitln(&format!(
             "n={} m={} k={}: P(marked) theory {:.6}, f32 state vector {:.6}, measured {}/{} = {:.4}; {} oracle calls per shot",

@@ -1,6 +1,7 @@
 //! `qrrt map stats FILE`, `qrrt map random ...` and `qrrt map scen FILE ...`.
 
 use super::args::{probability, GeneratorArg};
+use super::Failure;
 use super::{emitln, write_file};
 use clap::{Args, Subcommand};
 use qrrt_harness::io::maps;
@@ -60,11 +61,11 @@ enum MapCommand {
     },
 }
 
-pub fn run(args: MapArgs) -> Result<ExitCode, String> {
+pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
     match args.command {
         MapCommand::Stats { file } => {
             let lattice = maps::load(&file)?;
-            emitln(&serde_json::to_string(&maps::stats(&lattice)).map_err(|e| e.to_string())?)?;
+            emitln(&serde_json::to_string(&maps::stats(&lattice))?)?;
         }
         MapCommand::Random { size, concentration, seed, generator, out } => {
             let mut lattice = maps::lattice(size.max(1), size.max(1))?;

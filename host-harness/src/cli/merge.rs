@@ -7,6 +7,7 @@
 //! run's).
 
 use super::emitln;
+use super::Failure;
 use clap::Args;
 use qrrt_harness::io::shard;
 use qrrt_harness::jobs::report::{self, ReportManifest};
@@ -26,7 +27,7 @@ pub struct MergeArgs {
 
 /// Merge report shards: check their manifests, copy every file but the manifest and README,
 /// and write the whole report's.
-fn run_report(a: &MergeArgs) -> Result<ExitCode, String> {
+fn run_report(a: &MergeArgs) -> Result<ExitCode, Failure> {
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/report"));
     let mut parts = Vec::new();
     for d in &a.dirs {
@@ -56,7 +57,7 @@ fn run_report(a: &MergeArgs) -> Result<ExitCode, String> {
 /// Merge `qrrt scen` shards: check their manifests, put the runs back in (problem, planner)
 /// order, and write the whole run's folder (all but the OMPL log, which needs the run's
 /// wall-clock header: run the scenarios unsharded for one).
-fn run_scen(a: &MergeArgs) -> Result<ExitCode, String> {
+fn run_scen(a: &MergeArgs) -> Result<ExitCode, Failure> {
     let parts = a.dirs.iter().map(|d| shard::read_scen_part(d)).collect::<Result<Vec<_>, _>>()?;
     let n = parts.len();
     let (manifest, results) = shard::merge_scen(parts)?;
@@ -75,7 +76,7 @@ fn kind(dir: &std::path::Path) -> String {
         .unwrap_or_else(|| "experiment".into())
 }
 
-pub fn run(a: MergeArgs) -> Result<ExitCode, String> {
+pub fn run(a: MergeArgs) -> Result<ExitCode, Failure> {
     if a.dirs.first().is_some_and(|d| d.join("report.json").is_file()) {
         return run_report(&a);
     }

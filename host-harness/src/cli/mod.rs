@@ -135,36 +135,41 @@ fn clap_error(e: clap::Error) -> ExitCode {
     }
 }
 
+/// A failure at the CLI edge: a library error or a refusal of the CLI's own, printed as its
+/// one-line message (`qrrt: error: ...`, exit status 2). The library's errors are typed
+/// (`thiserror`, one per module); here they only become text.
+pub(crate) type Failure = Box<dyn std::error::Error + Send + Sync>;
+
 /// Write `text` to stdout. A closed pipe (`qrrt ... | head`) is not an error: the reader has
 /// what it wanted.
-pub(crate) fn emit(text: &str) -> Result<(), String> {
+pub(crate) fn emit(text: &str) -> Result<(), Failure> {
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(format!("cannot write to standard output: {e}")),
+        Err(e) => Err(format!("cannot write to standard output: {e}").into()),
     }
 }
 
 /// [`emit`] with a newline.
-pub(crate) fn emitln(text: &str) -> Result<(), String> {
+pub(crate) fn emitln(text: &str) -> Result<(), Failure> {
     emit(&format!("{text}\n"))
 }
 
 /// Pretty JSON of a value, or the serialiser's error as a message.
-pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, String> {
-    serde_json::to_string_pretty(v).map_err(|e| e.to_string())
+pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, Failure> {
+    Ok(serde_json::to_string_pretty(v)?)
 }
 
 /// Write a file atomically (a temporary file in the same folder, then a rename), naming it in
 /// the error.
-pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
-    qrrt_harness::io::output::write_atomic(path, bytes)
+pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), Failure> {
+    Ok(qrrt_harness::io::output::write_atomic(path, bytes)?)
 }
 
 /// Every leaf subcommand (its path of names) with its arguments: long name (or the
 /// positional's id), whether it takes a value, and its possible values when they are fixed.
-fn cli_spec() -> Result<ExitCode, String> {
+fn cli_spec() -> Result<ExitCode, Failure> {
     use clap::CommandFactory;
     fn walk(cmd: &clap::Command, path: &mut Vec<String>, out: &mut Vec<serde_json::Value>) {
         let subs: Vec<&clap::Command> = cmd.get_subcommands().filter(|c| !c.is_hide_set()).collect();
@@ -192,6 +197,6 @@ fn cli_spec() -> Result<ExitCode, String> {
     }
     let mut out = Vec::new();
     walk(&Cli::command(), &mut Vec::new(), &mut out);
-    emitln(&serde_json::to_string(&out).map_err(|e| e.to_string())?)?;
+    emitln(&serde_json::to_string(&out)?)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -2,6 +2,7 @@
 //! Every option belongs to the planners it applies to; giving it to another is refused.
 
 use super::args::{non_negative, point, positive, probability, GeneratorArg, SystemArgs};
+use super::Failure;
 use super::{emitln, write_file};
 use clap::{ArgGroup, Args, ValueEnum};
 use qrrt_harness::io::maps;
@@ -120,7 +121,7 @@ pub fn interleave(percent: Option<u16>, every: Option<u32>) -> Interleave {
 }
 
 /// The goal-directed quantum planners take `--rule adaptive` (their default) or `exact`.
-pub fn quantum_goal_exact(rule: Option<RuleArg>) -> Result<bool, String> {
+pub fn quantum_goal_exact(rule: Option<RuleArg>) -> Result<bool, Failure> {
     match rule {
         None | Some(RuleArg::Adaptive) => Ok(false),
         Some(RuleArg::Exact) => Ok(true),
@@ -272,7 +273,7 @@ pub struct PlanArgs {
 
 impl PlanArgs {
     /// Refuse every option given that `self.algo` does not use.
-    fn refuse_foreign_options(&self) -> Result<(), String> {
+    fn refuse_foreign_options(&self) -> Result<(), Failure> {
         let algo = self.algo;
         const TREES: &[Algo] = &[
             Algo::Rrt,
@@ -327,14 +328,16 @@ impl PlanArgs {
                     "{flag} applies to --algo {} only, not {}",
                     names.join(" or "),
                     algo.name()
-                ));
+                )
+                .into());
             }
         }
         for (flag, is_given) in [("--l1-ball", self.l1_ball), ("--l1-near", self.l1_near.is_some())] {
             if is_given && self.l1_distance.is_none() && self.oracle_budget.is_none() {
                 return Err(format!(
                     "{flag} without an L1 distance has no effect: give --l1-distance D or --oracle-budget NX"
-                ));
+                )
+                .into());
             }
         }
         let counting =
@@ -347,17 +350,17 @@ impl PlanArgs {
 
     /// The planners that plan from a start to a goal with SPEC 6's steering (all but rrt and
     /// the paper's two) need a goal and take no L1 sampling.
-    fn goal_directed_inputs(&self) -> Result<(), String> {
+    fn goal_directed_inputs(&self) -> Result<(), Failure> {
         if self.goal.is_none() {
-            return Err(format!("--algo {} needs --goal x,y", self.algo.name()));
+            return Err(format!("--algo {} needs --goal x,y", self.algo.name()).into());
         }
         if self.l1_distance.is_some() || self.oracle_budget.is_some() {
-            return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", self.algo.name()));
+            return Err(format!("L1 sampling applies to rrt and qrrt only, not {}", self.algo.name()).into());
         }
         Ok(())
     }
 
-    fn request(&self, concentration: Option<f32>) -> Result<PlanRequest, String> {
+    fn request(&self, concentration: Option<f32>) -> Result<PlanRequest, Failure> {
         let bits = self.counting_bits.unwrap_or(7);
         let tree = || TreeRequest {
             nodes: self.nodes.unwrap_or(11),
@@ -449,7 +452,7 @@ impl PlanArgs {
     }
 }
 
-pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
+pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
     args.refuse_foreign_options()?;
     let mut rng = Rng::seed_from_u64(args.seed);
     let (lattice, concentration) = match (&args.map, args.random) {
@@ -457,7 +460,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         (None, Some(size)) => {
             let r = args.concentration.ok_or("--random needs --concentration r")?;
             if size == 0 || size > maps::HOST_MAX_SIDE {
-                return Err(format!("--random {size}: the side must be in [1, {}]", maps::HOST_MAX_SIDE));
+                return Err(
+                    format!("--random {size}: the side must be in [1, {}]", maps::HOST_MAX_SIDE).into()
+                );
             }
             let generator = args.generator.unwrap_or(GeneratorArg::Exact).into();
             (planning::random_lattice(size, r, generator, &mut rng)?, Some(r))
@@ -466,7 +471,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
     };
     if args.start.is_none() && lattice.blocked_count() == lattice.cells() {
         let what = args.map.as_ref().map_or_else(|| "--random".to_string(), |p| p.display().to_string());
-        return Err(format!("{what}: every cell is blocked: there is no free cell to start from"));
+        return Err(format!("{what}: every cell is blocked: there is no free cell to start from").into());
     }
     let req = args.request(concentration)?;
     let models_the_map = matches!(
@@ -504,7 +509,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, String> {
         write_file(path, svg::render(&lattice, &report, edges).as_bytes())?;
     }
     if args.json {
-        emitln(&serde_json::to_string(&report).map_err(|e| e.to_string())?)?;
+        emitln(&serde_json::to_string(&report)?)?;
     } else {
         emitln(&format!(
             "{} on {}x{}: {} nodes{}, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}{}",

@@ -2,6 +2,7 @@
 
 use super::args::SystemArgs;
 use super::emit;
+use super::Failure;
 use clap::Args;
 use qrrt_harness::io::maps;
 use qrrt_harness::io::pairs::PairLine;
@@ -24,7 +25,7 @@ pub struct ReachArgs {
     system: SystemArgs,
 }
 
-pub fn run(args: ReachArgs) -> Result<ExitCode, String> {
+pub fn run(args: ReachArgs) -> Result<ExitCode, Failure> {
     let lattice = maps::load(&args.map)?;
     let pairs = &args.pairs;
     let (bytes, source) = if pairs.as_os_str() == "-" {
@@ -37,7 +38,7 @@ pub fn run(args: ReachArgs) -> Result<ExitCode, String> {
         (bytes, pairs.display().to_string())
     };
     let parsed = qrrt_harness::io::pairs::parse(&bytes, &source)?;
-    let mut oracle = LtiOracle::new(&lattice, &args.system.system()).map_err(|e| e.to_string())?;
+    let mut oracle = LtiOracle::new(&lattice, &args.system.system())?;
     let (w, h) = (lattice.width(), lattice.height());
     let mut out = String::with_capacity(parsed.len() * 2);
     for (i, line) in parsed.into_iter().enumerate() {

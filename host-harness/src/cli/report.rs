@@ -1,6 +1,7 @@
 //! `qrrt report`: every figure of the paper into one folder with a README.md comparing the
 //! paper's numbers with ours. Exit status 4 when one of those comparisons fails.
 
+use super::Failure;
 use super::{emitln, write_file};
 use clap::Args;
 use qrrt_harness::jobs::report::{self, ReportConfig, ReportManifest, Scale, GROUPS};
@@ -35,7 +36,7 @@ pub struct ReportArgs {
 
 /// Write `report.json` and `README.md` of a (whole or shard) report, print the checks, and
 /// give exit status 4 when one fails.
-pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, String> {
+pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, Failure> {
     let cfg = manifest.config;
     write_file(&out.join("report.json"), super::to_json(manifest)?.as_bytes())?;
     write_file(&out.join("README.md"), report::readme(&cfg, &manifest.entries).as_bytes())?;
@@ -59,7 +60,7 @@ pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, String>
     Ok(if failed > 0 { ExitCode::from(4) } else { ExitCode::SUCCESS })
 }
 
-pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
+pub fn run(a: ReportArgs) -> Result<ExitCode, Failure> {
     for f in &a.only {
         report::group(f).map_err(|e| format!("--only {f}: {e}"))?;
     }
@@ -75,7 +76,8 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, String> {
             a.shard.0,
             a.shard.1,
             figures.len()
-        ));
+        )
+        .into());
     }
     let cfg = ReportConfig { scale: if a.quick { Scale::Quick } else { Scale::Full }, seed: a.seed };
     std::fs::create_dir_all(&a.out).map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;

@@ -2,6 +2,7 @@
 //! a summary by bucket, plots and (optionally) OMPL's benchmark log.
 
 use super::plan::RuleArg;
+use super::Failure;
 use super::{emit, emitln, to_json, write_file};
 use clap::Args;
 use qrrt_harness::io::ompl::{self, LogHeader};
@@ -13,7 +14,7 @@ use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
 /// The defaults are measured: with them the whole ost003d-random-1.scen (1,000 problems,
-/// rrt and qrrt) finishes in under 10 minutes on 2 cores (README, "Scenarios").
+/// rrt and qrrt) finishes in under 10 minutes on 2 cores (docs/maps.md, "Moving AI scenarios").
 #[derive(Args)]
 pub struct ScenArgs {
     /// A Moving AI scenario file (version 1).
@@ -95,7 +96,7 @@ pub struct ScenArgs {
     ompl_log: Option<PathBuf>,
 }
 
-pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
+pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
     let stem = a.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scen".into());
     let map_dir = match &a.map_dir {
         Some(d) => d.clone(),
@@ -109,7 +110,8 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
                 a.max_nodes,
                 star.name(),
                 u16::MAX
-            ));
+            )
+            .into());
         }
     }
     if a.algo.iter().any(|x| x.is_quantum_goal()) {
@@ -147,7 +149,8 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
             a.shard.0,
             a.shard.1,
             problems.len()
-        ));
+        )
+        .into());
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&stem));
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
@@ -194,7 +197,9 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, String> {
         ))?;
     }
     if infeasible > 0 {
-        return Err(format!("{infeasible} tree edges failed the f64 reference: a bug, please report it"));
+        return Err(
+            format!("{infeasible} tree edges failed the f64 reference: a bug, please report it").into()
+        );
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -220,7 +225,7 @@ fn summary_header(m: &ScenManifest, runs: usize) -> String {
 /// `summary.txt` (by 10 buckets and by bucket), `results.json`, `results.csv`,
 /// `timings.json` and the two plots. `qrrt scen` and `qrrt merge` both end here, so a merged
 /// run's files are the unsharded run's. Returns the infeasible edges.
-pub fn write_outputs(out: &Path, m: &ScenManifest, results: &[ScenResult]) -> Result<u64, String> {
+pub fn write_outputs(out: &Path, m: &ScenManifest, results: &[ScenResult]) -> Result<u64, Failure> {
     let rows = scen::summarize(results, 1);
     let grouped = scen::summarize(results, 10);
     emit(&scen::table(&grouped, true))?;

@@ -1,6 +1,7 @@
 //! `qrrt theory`: the paper's closed forms for a database or for a lattice.
 
 use super::emitln;
+use super::Failure;
 use clap::{ArgGroup, Args};
 use qrrt_harness::quantum;
 use std::process::ExitCode;
@@ -34,7 +35,7 @@ pub struct TheoryArgs {
     oracle_budget: Option<f32>,
 }
 
-pub fn run(a: TheoryArgs) -> Result<ExitCode, String> {
+pub fn run(a: TheoryArgs) -> Result<ExitCode, Failure> {
     let value = match (a.qubits, a.marked, a.concentration, a.size) {
         (Some(n), Some(m), _, _) => quantum::theory_database(n, m)?,
         (_, _, Some(r), Some(l)) => quantum::theory_lattice(r, l, a.nodes, a.q, a.v, a.oracle_budget)?,

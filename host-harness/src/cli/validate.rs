@@ -1,6 +1,7 @@
 //! `qrrt validate`: the kernel oracle against the f64 reference.
 
 use super::emitln;
+use super::Failure;
 use clap::Args;
 use qrrt_harness::agreement;
 use qrrt_harness::io::maps;
@@ -32,7 +33,7 @@ fn line(name: &str, a: &agreement::Agreement) -> String {
     )
 }
 
-pub fn run(args: ValidateArgs) -> Result<ExitCode, String> {
+pub fn run(args: ValidateArgs) -> Result<ExitCode, Failure> {
     let (closed, m64) = agreement::paper().ok_or("paper system rejected")?;
     let mut total = agreement::Agreement::default();
     let mut rng = Rng::seed_from_u64(args.seed);
@@ -43,7 +44,7 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode, String> {
     for &l in &sizes {
         let mut lattice = maps::lattice(l, l)?;
         for &r in &rs {
-            random_lattice(&mut lattice, l, l, r, Generator::Exact, &mut rng).map_err(|e| e.to_string())?;
+            random_lattice(&mut lattice, l, l, r, Generator::Exact, &mut rng)?;
             let seed = args.seed ^ u64::from(l) << 8 ^ (r * 100.0) as u64;
             let a = agreement::compare_oracle(&lattice, closed, m64, seed, args.pairs as usize);
             bar.suspend(|| emitln(&line(&format!("L={l:3} r={r:.2}"), &a)))?;
@@ -74,6 +75,7 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode, String> {
             "{} real disagreements and {} kernel errors between kernel and reference",
             total.real.len(),
             total.kernel_errors
-        ))
+        )
+        .into())
     }
 }

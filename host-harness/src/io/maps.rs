@@ -1,10 +1,60 @@
 //! Map files on the host: read into lent host storage sized to the map, write, summarise.
 
 use qrrt_kernel::grid::components::{label_components, max_components, Components};
-use qrrt_kernel::grid::map::{parse_header, parse_map, write_map};
-use qrrt_kernel::grid::{words_for, BitGrid, Grid};
+use qrrt_kernel::grid::map::{parse_header, parse_map, write_map, MapError};
+use qrrt_kernel::grid::{words_for, BitGrid, Grid, GridError};
+use qrrt_kernel::rng::RngError;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why a map could not be read, made or drawn from; each message is one line.
+#[derive(Debug, thiserror::Error)]
+pub enum MapFileError {
+    /// Wider or taller than [`HOST_MAX_SIDE`].
+    #[error("a {width} x {height} map is larger than the host's capacity of {HOST_MAX_SIDE} x {HOST_MAX_SIDE} cells")]
+    TooLarge {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+    },
+    /// The kernel refused the lattice.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// The map text is malformed.
+    #[error(transparent)]
+    Map(#[from] MapError),
+    /// The file could not be read.
+    #[error("cannot read map {}: {source}", .path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A problem inside a named file.
+    #[error("{}: {source}", .path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// The problem.
+        source: Box<MapFileError>,
+    },
+    /// A problem at a line of the map text.
+    #[error("line {line}: {source}")]
+    AtLine {
+        /// 1-based line.
+        line: u32,
+        /// The problem.
+        source: Box<MapFileError>,
+    },
+    /// The generator refused a draw.
+    #[error(transparent)]
+    Rng(#[from] RngError),
+    /// A draw from a map without free cells.
+    #[error("no free cell to draw from")]
+    NoFreeCell,
+}
 
 /// The host's lattice: the kernel's [`BitGrid`] over a `Vec` sized to the map (the kernel
 /// stays fixed-capacity; the host lends it as much storage as a map needs).
@@ -17,28 +67,26 @@ pub const HOST_MAX_SIDE: u32 = 4096;
 pub const HOST_MAX_CELLS: usize = (HOST_MAX_SIDE as usize) * (HOST_MAX_SIDE as usize);
 
 /// A `width x height` host lattice with every cell free.
-pub fn lattice(width: u32, height: u32) -> Result<HostLattice, String> {
+pub fn lattice(width: u32, height: u32) -> Result<HostLattice, MapFileError> {
     let cells = width as usize * height as usize;
     if width > HOST_MAX_SIDE || height > HOST_MAX_SIDE {
-        return Err(format!(
-            "a {width} x {height} map is larger than the host's capacity of {HOST_MAX_SIDE} x {HOST_MAX_SIDE} cells"
-        ));
+        return Err(MapFileError::TooLarge { width, height });
     }
-    BitGrid::with_storage(vec![0u32; words_for(cells)], width, height).map_err(|e| e.to_string())
+    Ok(BitGrid::with_storage(vec![0u32; words_for(cells)], width, height)?)
 }
 
 /// Read a `.map` file; the error is one line naming the file and the problem.
-pub fn load(path: &Path) -> Result<HostLattice, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read map {}: {e}", path.display()))?;
-    parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+pub fn load(path: &Path) -> Result<HostLattice, MapFileError> {
+    let bytes = std::fs::read(path).map_err(|source| MapFileError::Read { path: path.into(), source })?;
+    parse(&bytes).map_err(|e| MapFileError::InFile { path: path.into(), source: Box::new(e) })
 }
 
 /// Parse map bytes into a host lattice of exactly the map's size (up to [`HOST_MAX_CELLS`]).
-pub fn parse(bytes: &[u8]) -> Result<HostLattice, String> {
-    let header = parse_header(bytes).map_err(|e| e.to_string())?;
-    let mut lattice =
-        lattice(header.width, header.height).map_err(|e| format!("line {}: {e}", header.map_line()))?;
-    parse_map(bytes, &mut lattice).map_err(|e| e.to_string())?;
+pub fn parse(bytes: &[u8]) -> Result<HostLattice, MapFileError> {
+    let header = parse_header(bytes)?;
+    let mut lattice = lattice(header.width, header.height)
+        .map_err(|e| MapFileError::AtLine { line: header.map_line(), source: Box::new(e) })?;
+    parse_map(bytes, &mut lattice)?;
     Ok(lattice)
 }
 
@@ -88,9 +136,9 @@ impl FreeCells {
     pub fn random_point(
         &self,
         rng: &mut qrrt_kernel::Rng,
-    ) -> Result<(qrrt_kernel::Point, (u32, u32)), String> {
-        let i = rng.below(self.0.len() as u64).map_err(|e| e.to_string())? as usize;
-        let cell = self.0.get(i).copied().ok_or("no free cell to draw from")?;
+    ) -> Result<(qrrt_kernel::Point, (u32, u32)), MapFileError> {
+        let i = rng.below(self.0.len() as u64)? as usize;
+        let cell = self.0.get(i).copied().ok_or(MapFileError::NoFreeCell)?;
         Ok((qrrt_kernel::grid::sample::point_in_cell(cell, rng), cell))
     }
 }

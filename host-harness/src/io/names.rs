@@ -122,6 +122,16 @@ pub mod interleave {
     }
 }
 
+/// A rule spelling that names no rule: the text and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("rule {text:?}: {why}")]
+pub struct RuleSpellingError {
+    /// The spelling.
+    pub text: String,
+    /// What is wrong with it.
+    pub why: &'static str,
+}
+
 impl QrrtRule {
     /// The manifest spelling: the name, then `:` and what the name leaves out, if anything.
     pub fn spelling(self) -> String {
@@ -133,7 +143,8 @@ impl QrrtRule {
     }
 
     /// Read a manifest spelling back ([`QrrtRule::spelling`]).
-    pub fn from_spelling(text: &str) -> Result<QrrtRule, String> {
+    pub fn from_spelling(text: &str) -> Result<QrrtRule, RuleSpellingError> {
+        let bad = |why: &'static str| RuleSpellingError { text: text.to_string(), why };
         let (name, detail) = match text.split_once(':') {
             Some((n, d)) => (n, Some(d)),
             None => (text, None),
@@ -150,25 +161,22 @@ impl QrrtRule {
             QrrtRule::Adaptive,
         ];
         match (name, detail) {
-            ("counting", Some(bits)) => bits
-                .parse()
-                .map(|bits| QrrtRule::Counting { bits })
-                .map_err(|_| format!("rule {text:?}: bad bits")),
+            ("counting", Some(bits)) => {
+                bits.parse().map(|bits| QrrtRule::Counting { bits }).map_err(|_| bad("bad bits"))
+            }
             ("fitted", Some(list)) => {
                 let v: Vec<f32> = list
                     .split(',')
                     .map(str::parse)
                     .collect::<Result<_, _>>()
-                    .map_err(|_| format!("rule {text:?}: the coefficients are not numbers"))?;
+                    .map_err(|_| bad("the coefficients are not numbers"))?;
                 match v.as_slice() {
                     &[a, b, c, d, f] => Ok(QrrtRule::Fitted(Some(PStarCoefficients { a, b, c, d, f }))),
-                    _ => Err(format!("rule {text:?}: needs 5 coefficients")),
+                    _ => Err(bad("needs 5 coefficients")),
                 }
             }
-            (_, None) => {
-                simple.into_iter().find(|r| r.name() == name).ok_or_else(|| format!("unknown rule {text:?}"))
-            }
-            _ => Err(format!("unknown rule {text:?}")),
+            (_, None) => simple.into_iter().find(|r| r.name() == name).ok_or_else(|| bad("unknown rule")),
+            _ => Err(bad("unknown rule")),
         }
     }
 }

@@ -16,22 +16,84 @@ use std::path::{Path, PathBuf};
 /// Links followed at most before the path is refused (the kernel's own limit is 40).
 const MAX_LINKS: usize = 40;
 
+/// Why an output could not be written; every message names the path.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    /// The path is a folder.
+    #[error("cannot write {}: it is a folder", .path.display())]
+    Folder {
+        /// The path.
+        path: PathBuf,
+    },
+    /// Writing, creating or renaming failed.
+    #[error("cannot write {}: {source}", .path.display())]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Writing a link's target failed.
+    #[error("cannot write {} (the target of {}): {source}", .target.display(), .path.display())]
+    Target {
+        /// The target written.
+        target: PathBuf,
+        /// The link given.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A link could not be resolved.
+    #[error("cannot resolve the link {}: {source}", .path.display())]
+    Resolve {
+        /// The link.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A link could not be read.
+    #[error("cannot read the link {}: {source}", .path.display())]
+    ReadLink {
+        /// The link.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Too many links in a row.
+    #[error("cannot write {}: more than {MAX_LINKS} symbolic links in a row", .path.display())]
+    LinkLoop {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// The folder of a new file does not exist.
+    #[error("cannot write {}: the folder {} does not exist", .path.display(), .dir.display())]
+    NoFolder {
+        /// The file.
+        path: PathBuf,
+        /// Its folder.
+        dir: PathBuf,
+    },
+    /// Standard output failed (a closed pipe is not a failure).
+    #[error("cannot write to standard output: {0}")]
+    Stdout(std::io::Error),
+}
+
 /// Write `bytes` to `path` by the rules of this module. The error names the file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     if path.as_os_str() == "-" {
         return write_stdout(bytes);
     }
     // The kernel follows the links (also /proc's magic ones, as /dev/stdout is).
     match std::fs::metadata(path) {
-        Ok(m) if m.is_dir() => Err(format!("cannot write {}: it is a folder", path.display())),
+        Ok(m) if m.is_dir() => Err(WriteError::Folder { path: path.into() }),
         Ok(m) if !m.is_file() => {
-            write_in_place(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+            write_in_place(path, bytes).map_err(|source| WriteError::Io { path: path.into(), source })
         }
         Ok(_) => {
             let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
             let target = if is_link {
                 std::fs::canonicalize(path)
-                    .map_err(|e| format!("cannot resolve the link {}: {e}", path.display()))?
+                    .map_err(|source| WriteError::Resolve { path: path.into(), source })?
             } else {
                 path.to_path_buf()
             };
@@ -42,42 +104,38 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
             let target = resolve(path)?;
             let dir = folder_of(&target);
             if !dir.is_dir() {
-                return Err(format!(
-                    "cannot write {}: the folder {} does not exist",
-                    target.display(),
-                    dir.display()
-                ));
+                return Err(WriteError::NoFolder { path: target, dir });
             }
             replace(&target, bytes).map_err(|e| fail(path, &target, e))
         }
-        Err(e) => Err(format!("cannot write {}: {e}", path.display())),
+        Err(source) => Err(WriteError::Io { path: path.into(), source }),
     }
 }
 
 /// The error of a write to `target`, reached from `path`.
-fn fail(path: &Path, target: &Path, e: std::io::Error) -> String {
+fn fail(path: &Path, target: &Path, source: std::io::Error) -> WriteError {
     if target == path {
-        format!("cannot write {}: {e}", path.display())
+        WriteError::Io { path: path.into(), source }
     } else {
-        format!("cannot write {} (the target of {}): {e}", target.display(), path.display())
+        WriteError::Target { target: target.into(), path: path.into(), source }
     }
 }
 
 /// The path a chain of symbolic links leads to (the path itself when it is none); a link's
 /// relative target is taken from the link's folder. A dangling link leads to its target.
-fn resolve(path: &Path) -> Result<PathBuf, String> {
+fn resolve(path: &Path) -> Result<PathBuf, WriteError> {
     let mut p = path.to_path_buf();
     for _ in 0..MAX_LINKS {
         match std::fs::symlink_metadata(&p) {
             Ok(m) if m.file_type().is_symlink() => {
                 let to = std::fs::read_link(&p)
-                    .map_err(|e| format!("cannot read the link {}: {e}", p.display()))?;
+                    .map_err(|source| WriteError::ReadLink { path: p.clone(), source })?;
                 p = if to.is_absolute() { to } else { folder_of(&p).join(to) };
             }
             _ => return Ok(p),
         }
     }
-    Err(format!("cannot write {}: more than {MAX_LINKS} symbolic links in a row", path.display()))
+    Err(WriteError::LinkLoop { path: path.into() })
 }
 
 fn folder_of(path: &Path) -> PathBuf {
@@ -108,10 +166,10 @@ fn write_in_place(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// `-`: standard output; a closed pipe ends the output quietly, as for every other output.
-fn write_stdout(bytes: &[u8]) -> Result<(), String> {
+fn write_stdout(bytes: &[u8]) -> Result<(), WriteError> {
     let mut out = std::io::stdout().lock();
     match out.write_all(bytes).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != ErrorKind::BrokenPipe => Err(format!("cannot write to standard output: {e}")),
+        Err(e) if e.kind() != ErrorKind::BrokenPipe => Err(WriteError::Stdout(e)),
         _ => Ok(()),
     }
 }

@@ -11,9 +11,38 @@ pub enum PairLine {
     Skip,
 }
 
+/// A pairs line that does not parse: `source:line: problem`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{source_name}:{line}: {problem}")]
+pub struct PairsError {
+    /// The file name or `-`.
+    pub source_name: String,
+    /// 1-based line.
+    pub line: usize,
+    /// What is wrong with it.
+    pub problem: PairsProblem,
+}
+
+/// What is wrong with a pairs line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PairsProblem {
+    /// Not UTF-8 (1-based column of the first invalid byte).
+    #[error("not UTF-8 text (invalid byte at column {0})")]
+    NotUtf8(usize),
+    /// Not 4 fields.
+    #[error("expected 4 comma-separated numbers px,py,tx,ty, found {0}")]
+    Fields(usize),
+    /// A field that is not a number.
+    #[error("bad number {0:?}")]
+    BadNumber(String),
+    /// A field that is not finite.
+    #[error("number {0:?} is not finite")]
+    NotFinite(String),
+}
+
 /// Parse pairs text given as bytes (a file or standard input). Errors name `source`, the
 /// 1-based line and the problem: not UTF-8, not 4 fields, a bad or non-finite number.
-pub fn parse(bytes: &[u8], source: &str) -> Result<Vec<PairLine>, String> {
+pub fn parse(bytes: &[u8], source: &str) -> Result<Vec<PairLine>, PairsError> {
     let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
     if body.is_empty() {
         return Ok(Vec::new());
@@ -21,10 +50,9 @@ pub fn parse(bytes: &[u8], source: &str) -> Result<Vec<PairLine>, String> {
     let mut out = Vec::new();
     for (i, raw) in body.split(|&b| b == b'\n').enumerate() {
         let n = i + 1;
+        let err = |problem| PairsError { source_name: source.to_string(), line: n, problem };
         let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
-        let line = std::str::from_utf8(raw).map_err(|e| {
-            format!("{source}:{n}: not UTF-8 text (invalid byte at column {})", e.valid_up_to() + 1)
-        })?;
+        let line = std::str::from_utf8(raw).map_err(|e| err(PairsProblem::NotUtf8(e.valid_up_to() + 1)))?;
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             out.push(PairLine::Skip);
@@ -32,16 +60,13 @@ pub fn parse(bytes: &[u8], source: &str) -> Result<Vec<PairLine>, String> {
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         if fields.len() != 4 {
-            return Err(format!(
-                "{source}:{n}: expected 4 comma-separated numbers px,py,tx,ty, found {}",
-                fields.len()
-            ));
+            return Err(err(PairsProblem::Fields(fields.len())));
         }
         let mut v = [0f32; 4];
         for (slot, f) in v.iter_mut().zip(&fields) {
-            *slot = f.parse::<f32>().map_err(|_| format!("{source}:{n}: bad number {f:?}"))?;
+            *slot = f.parse::<f32>().map_err(|_| err(PairsProblem::BadNumber(f.to_string())))?;
             if !slot.is_finite() {
-                return Err(format!("{source}:{n}: number {f:?} is not finite"));
+                return Err(err(PairsProblem::NotFinite(f.to_string())));
             }
         }
         out.push(PairLine::Query(v));
@@ -59,8 +84,8 @@ mod tests {
         assert_eq!(v.len(), 4);
         assert_eq!(v[1], PairLine::Skip);
         assert_eq!(v[3], PairLine::Query([5.0, 6.0, 7.0, 8.0]));
-        assert!(parse(b"1,2,3,4\n1,2,\xff,4\n", "p").unwrap_err().starts_with("p:2: not UTF-8"));
-        assert!(parse(b"1,2,3\n", "p").unwrap_err().contains("p:1: expected 4"));
-        assert!(parse(b"1,2,3,inf\n", "p").unwrap_err().contains("not finite"));
+        assert!(parse(b"1,2,3,4\n1,2,\xff,4\n", "p").unwrap_err().to_string().starts_with("p:2: not UTF-8"));
+        assert!(parse(b"1,2,3\n", "p").unwrap_err().to_string().contains("p:1: expected 4"));
+        assert!(parse(b"1,2,3,inf\n", "p").unwrap_err().to_string().contains("not finite"));
     }
 }

@@ -3,6 +3,23 @@
 
 use plotters::prelude::*;
 
+/// Why a figure could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// plotters refused to draw (its message).
+    #[error("{0}")]
+    Draw(String),
+    /// The SVG file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::output::WriteError),
+}
+
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
+    fn from(e: DrawingAreaErrorKind<E>) -> Self {
+        PlotError::Draw(e.to_string())
+    }
+}
+
 /// The series colours of every figure, in order.
 pub const PALETTE: [RGBColor; 6] = [
     RGBColor(30, 136, 229),
@@ -21,17 +38,15 @@ pub fn draw_series<'a, CT>(
     label: &str,
     color: RGBColor,
     radius: i32,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
 {
-    let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
     chart
-        .draw_series(LineSeries::new(line.to_vec(), color.stroke_width(2)))
-        .map_err(e)?
+        .draw_series(LineSeries::new(line.to_vec(), color.stroke_width(2)))?
         .label(label)
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-    chart.draw_series(line.iter().map(|&p| Circle::new(p, radius, color.filled()))).map_err(e)?;
+    chart.draw_series(line.iter().map(|&p| Circle::new(p, radius, color.filled())))?;
     Ok(())
 }
 
@@ -39,30 +54,29 @@ where
 pub fn draw_legend<'a, CT>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
     position: SeriesLabelPosition,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
 {
-    chart
+    Ok(chart
         .configure_series_labels()
         .position(position)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
-        .draw()
-        .map_err(|e| e.to_string())
+        .draw()?)
 }
 
 /// Draw on a white SVG canvas of `size` pixels and write it to `path` atomically.
-pub fn write_svg<F>(path: &std::path::Path, size: (u32, u32), draw: F) -> Result<(), String>
+pub fn write_svg<F>(path: &std::path::Path, size: (u32, u32), draw: F) -> Result<(), PlotError>
 where
-    F: FnOnce(&DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<(), String>,
+    F: FnOnce(&DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<(), PlotError>,
 {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE)?;
         draw(&root)?;
-        root.present().map_err(|e| e.to_string())?;
+        root.present()?;
     }
-    crate::io::output::write_atomic(path, svg.as_bytes())
+    Ok(crate::io::output::write_atomic(path, svg.as_bytes())?)
 }

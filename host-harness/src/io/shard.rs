@@ -12,6 +12,127 @@
 use crate::jobs::experiment::{CaseResult, ExperimentConfig};
 use crate::jobs::scen::ScenConfig;
 use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Why run folders could not be read or merged; each message names the folder or file.
+#[derive(Debug, thiserror::Error)]
+pub enum ShardError {
+    /// A file could not be read.
+    #[error("cannot read {}: {source}", .path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A file is not the JSON it should be.
+    #[error("{}: {source}", .path.display())]
+    Json {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// `timings.json` and `results.json` differ in length.
+    #[error("{}: timings.json has {times} times for {results} results", .dir.display())]
+    Timings {
+        /// The folder.
+        dir: PathBuf,
+        /// Times in `timings.json`.
+        times: usize,
+        /// Results in `results.json`.
+        results: usize,
+    },
+    /// A run of another kind than `qrrt merge` was asked to merge.
+    #[error("{}: a run of kind {kind:?}; qrrt merge reads experiment runs", .dir.display())]
+    Kind {
+        /// The folder.
+        dir: PathBuf,
+        /// Its kind.
+        kind: String,
+    },
+    /// No folders given.
+    #[error("qrrt merge: give the folders of the shards")]
+    NoFolders,
+    /// A folder of another run.
+    #[error("{name} is a shard of another run than {first} (its settings differ)")]
+    OtherRun {
+        /// The folder.
+        name: String,
+        /// The first folder.
+        first: String,
+    },
+    /// A shard of another split.
+    #[error("{name}: shard {k}/{of} does not fit shards of {n}")]
+    DoesNotFit {
+        /// The folder.
+        name: String,
+        /// Its shard.
+        k: usize,
+        /// Its shard count.
+        of: usize,
+        /// The first folder's shard count.
+        n: usize,
+    },
+    /// A shard given twice.
+    #[error("shard {k}/{n} is given twice ({name})")]
+    Twice {
+        /// The shard.
+        k: usize,
+        /// Of how many.
+        n: usize,
+        /// The second folder holding it.
+        name: String,
+    },
+    /// A shard not given.
+    #[error("shard {k}/{n} is missing")]
+    Missing {
+        /// The shard.
+        k: usize,
+        /// Of how many.
+        n: usize,
+    },
+    /// A case at a concentration the run does not sweep.
+    #[error("a case at r = {r} which the run does not sweep")]
+    Unswept {
+        /// Its concentration.
+        r: f32,
+    },
+    /// A case in the wrong shard's folder.
+    #[error("{name}: case {case} at r = {r} belongs to another shard than {k}/{n}")]
+    CaseElsewhere {
+        /// The folder.
+        name: String,
+        /// The case.
+        case: usize,
+        /// Its concentration.
+        r: f32,
+        /// The folder's shard.
+        k: usize,
+        /// Of how many.
+        n: usize,
+    },
+    /// A result of a planner the run does not name.
+    #[error("{name}: a run of planner {planner} which the run does not name")]
+    UnknownPlanner {
+        /// The folder.
+        name: String,
+        /// The planner.
+        planner: String,
+    },
+    /// A problem in the wrong shard's folder.
+    #[error("{name}: problem {index} belongs to another shard than {k}/{n}")]
+    ProblemElsewhere {
+        /// The folder.
+        name: String,
+        /// The problem's index.
+        index: usize,
+        /// The folder's shard.
+        k: usize,
+        /// Of how many.
+        n: usize,
+    },
+}
 
 /// What a run of `qrrt experiment` was asked to do: its kind and its whole configuration,
 /// serialised by the config itself (the fields of [`ExperimentConfig`], flattened).
@@ -47,10 +168,13 @@ pub struct Part {
 }
 
 /// Read `dir/file` as JSON; errors name the file.
-pub fn read_json<T: serde::de::DeserializeOwned>(dir: &std::path::Path, file: &str) -> Result<T, String> {
+pub fn read_json<T: serde::de::DeserializeOwned>(dir: &std::path::Path, file: &str) -> Result<T, ShardError> {
     let path = dir.join(file);
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(source) => return Err(ShardError::Read { path, source }),
+    };
+    serde_json::from_str(&text).map_err(|source| ShardError::Json { path, source })
 }
 
 /// Read a run folder's `results.json` and put back the wall times of its `timings.json`
@@ -58,16 +182,11 @@ pub fn read_json<T: serde::de::DeserializeOwned>(dir: &std::path::Path, file: &s
 pub fn read_timed<T: serde::de::DeserializeOwned>(
     dir: &std::path::Path,
     set_time: fn(&mut T, f64),
-) -> Result<Vec<T>, String> {
+) -> Result<Vec<T>, ShardError> {
     let mut results: Vec<T> = read_json(dir, "results.json")?;
     let seconds: Vec<f64> = read_json(dir, "timings.json")?;
     if seconds.len() != results.len() {
-        return Err(format!(
-            "{}: timings.json has {} times for {} results",
-            dir.display(),
-            seconds.len(),
-            results.len()
-        ));
+        return Err(ShardError::Timings { dir: dir.into(), times: seconds.len(), results: results.len() });
     }
     for (r, s) in results.iter_mut().zip(seconds) {
         set_time(r, s);
@@ -76,14 +195,10 @@ pub fn read_timed<T: serde::de::DeserializeOwned>(
 }
 
 /// Read a shard's folder: `run.json`, `results.json` and `timings.json`.
-pub fn read_part(dir: &std::path::Path) -> Result<Part, String> {
+pub fn read_part(dir: &std::path::Path) -> Result<Part, ShardError> {
     let manifest: Manifest = read_json(dir, "run.json")?;
     if manifest.kind != "experiment" {
-        return Err(format!(
-            "{}: a run of kind {:?}; qrrt merge reads experiment runs",
-            dir.display(),
-            manifest.kind
-        ));
+        return Err(ShardError::Kind { dir: dir.into(), kind: manifest.kind });
     }
     let results = read_timed(dir, |c: &mut CaseResult, s| c.seconds = s)?;
     Ok(Part { name: dir.display().to_string(), manifest, results })
@@ -92,44 +207,46 @@ pub fn read_part(dir: &std::path::Path) -> Result<Part, String> {
 /// Check that the folders `(name, same, (k, n))` are the `n` shards of one run: each says
 /// whether its settings equal the first folder's, and each shard comes once. Errors name the
 /// folder that does not fit. Returns `n`.
-pub fn check_cover(shards: &[(String, bool, (usize, usize))]) -> Result<usize, String> {
-    let (first, _, (_, n)) = shards.first().ok_or("qrrt merge: give the folders of the shards")?;
-    let mut seen = vec![false; *n];
+pub fn check_cover(shards: &[(String, bool, (usize, usize))]) -> Result<usize, ShardError> {
+    let (first, _, (_, n)) = shards.first().ok_or(ShardError::NoFolders)?;
+    let n = *n;
+    let mut seen = vec![false; n];
     for (name, same, (k, pn)) in shards {
+        let (k, of) = (*k, *pn);
         if !same {
-            return Err(format!("{name} is a shard of another run than {first} (its settings differ)"));
+            return Err(ShardError::OtherRun { name: name.clone(), first: first.clone() });
         }
-        if pn != n || *k == 0 || k > n {
-            return Err(format!("{name}: shard {k}/{pn} does not fit shards of {n}"));
-        }
-        if std::mem::replace(&mut seen[k - 1], true) {
-            return Err(format!("shard {k}/{n} is given twice ({name})"));
+        let Some(slot) = seen.get_mut(k.wrapping_sub(1)).filter(|_| of == n) else {
+            return Err(ShardError::DoesNotFit { name: name.clone(), k, of, n });
+        };
+        if std::mem::replace(slot, true) {
+            return Err(ShardError::Twice { k, n, name: name.clone() });
         }
     }
     if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(format!("shard {}/{n} is missing", k + 1));
+        return Err(ShardError::Missing { k: k + 1, n });
     }
-    Ok(*n)
+    Ok(n)
 }
 
 /// Merge the `N` shards of one run into the whole run: the same manifest (but `[1, 1]`) and
 /// the cases in the order the whole run makes them. Errors name what does not fit: a folder
 /// of another run, a shard missing or given twice, a case of the wrong shard.
-pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
-    let first = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
+pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), ShardError> {
+    let first = parts.first().ok_or(ShardError::NoFolders)?;
     let whole = first.manifest.whole();
     let cover: Vec<_> = parts
         .iter()
         .map(|p| (p.name.clone(), p.manifest.whole() == whole, p.manifest.config.shard))
         .collect();
     check_cover(&cover)?;
-    let index = |c: &CaseResult| -> Result<(usize, usize), String> {
+    let index = |c: &CaseResult| -> Result<(usize, usize), ShardError> {
         let ri = whole
             .config
             .concentrations
             .iter()
             .position(|&r| r == c.r)
-            .ok_or_else(|| format!("a case at r = {} which the run does not sweep", c.r))?;
+            .ok_or(ShardError::Unswept { r: c.r })?;
         Ok((ri, c.case))
     };
     let mut keyed = Vec::new();
@@ -138,10 +255,7 @@ pub fn merge(parts: Vec<Part>) -> Result<(Manifest, Vec<CaseResult>), String> {
         for c in p.results {
             let (ri, case) = index(&c)?;
             if (ri * whole.config.cases + case) % n != k - 1 {
-                return Err(format!(
-                    "{}: case {case} at r = {} belongs to another shard than {k}/{n}",
-                    p.name, c.r
-                ));
+                return Err(ShardError::CaseElsewhere { name: p.name, case, r: c.r, k, n });
             }
             keyed.push(((ri, case), c));
         }
@@ -186,7 +300,7 @@ impl ScenManifest {
 /// of `timings.json`.
 pub fn read_scen_part(
     dir: &std::path::Path,
-) -> Result<(String, ScenManifest, Vec<crate::jobs::scen::ScenResult>), String> {
+) -> Result<(String, ScenManifest, Vec<crate::jobs::scen::ScenResult>), ShardError> {
     let manifest: ScenManifest = read_json(dir, "run.json")?;
     let results = read_timed(dir, |r: &mut crate::jobs::scen::ScenResult, s| r.time_s = s)?;
     Ok((dir.display().to_string(), manifest, results))
@@ -196,8 +310,8 @@ pub fn read_scen_part(
 /// The results come back in the whole run's order, (problem, planner).
 pub fn merge_scen(
     parts: Vec<(String, ScenManifest, Vec<crate::jobs::scen::ScenResult>)>,
-) -> Result<(ScenManifest, Vec<crate::jobs::scen::ScenResult>), String> {
-    let (_, first, _) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
+) -> Result<(ScenManifest, Vec<crate::jobs::scen::ScenResult>), ShardError> {
+    let (_, first, _) = parts.first().ok_or(ShardError::NoFolders)?;
     let whole = first.whole();
     let cover: Vec<_> =
         parts.iter().map(|(name, m, _)| (name.clone(), m.whole() == whole, m.config.shard)).collect();
@@ -206,14 +320,11 @@ pub fn merge_scen(
     for (name, m, results) in parts {
         let (k, n) = m.config.shard;
         for r in results {
-            let planner = whole.planners.iter().position(|p| *p == r.planner).ok_or_else(|| {
-                format!("{name}: a run of planner {} which the run does not name", r.planner)
-            })?;
+            let Some(planner) = whole.planners.iter().position(|p| *p == r.planner) else {
+                return Err(ShardError::UnknownPlanner { name, planner: r.planner });
+            };
             if r.problem.index % n != k - 1 {
-                return Err(format!(
-                    "{name}: problem {} belongs to another shard than {k}/{n}",
-                    r.problem.index
-                ));
+                return Err(ShardError::ProblemElsewhere { name, index: r.problem.index, k, n });
             }
             keyed.push(((r.problem.index, planner, r.run), r));
         }

@@ -62,12 +62,23 @@ fn point(
     AdvantagePoint { source, random, rule, p: mean_se(&shares).0, qrrt_calls: q, rrt_calls: c, ratio: c / q }
 }
 
+/// Why the advantage figure failed.
+#[derive(Debug, thiserror::Error)]
+pub enum AdvantageError {
+    /// Its experiments.
+    #[error(transparent)]
+    Experiment(#[from] experiment::ExperimentError),
+    /// Its figure.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+}
+
 /// Points on random `L x L` lattices at each concentration (`cfg.rules` are replaced by
 /// [`RULES`]; RRT always runs).
 pub fn random_points(
     cfg: &ExperimentConfig,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<AdvantagePoint>, String> {
+) -> Result<Vec<AdvantagePoint>, AdvantageError> {
     let cfg = ExperimentConfig { rules: RULES.to_vec(), rrt: true, ..cfg.clone() };
     let results = experiment::run(&cfg, tick)?;
     let mut out = Vec::new();
@@ -93,7 +104,7 @@ pub fn map_points(
     maps: &[(String, HostLattice)],
     cfg: &ExperimentConfig,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<AdvantagePoint>, String> {
+) -> Result<Vec<AdvantagePoint>, AdvantageError> {
     let cfg = ExperimentConfig { rules: RULES.to_vec(), rrt: true, ..cfg.clone() };
     let results = experiment::run_maps(maps, &cfg, tick)?;
     let mut out = Vec::new();
@@ -146,7 +157,7 @@ pub fn table(points: &[AdvantagePoint]) -> String {
 
 /// The figure: the ratio against p on log axes, one colour per rule (circles: random lattices,
 /// triangles: maps), the ideal curve, and the break-even share.
-pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), String> {
+pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), AdvantageError> {
     let finite: Vec<&AdvantagePoint> = points
         .iter()
         .filter(|p| p.p.is_finite() && p.p > 0.0 && p.ratio.is_finite() && p.ratio > 0.0)
@@ -155,7 +166,7 @@ pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), Str
     let rmin = finite.iter().map(|p| p.ratio).fold(1.0f64, f64::min).min(0.1) * 0.8;
     let rmax = finite.iter().map(|p| p.ratio).fold(1.0f64, f64::max).max(ideal_ratio(pmin)) * 1.3;
     crate::io::plot::write_svg(path, (820, 520), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let mut chart = ChartBuilder::on(root)
             .caption(
                 "RRT calls / q-RRT calls against the reachable share (circles: random lattices, triangles: maps)",
@@ -227,5 +238,6 @@ pub fn plot(points: &[AdvantagePoint], path: &std::path::Path) -> Result<(), Str
             .draw()
             .map_err(e)?;
         Ok(())
-    })
+    })?;
+    Ok(())
 }

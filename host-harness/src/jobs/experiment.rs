@@ -15,6 +15,28 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+/// Why an experiment (or one of its figures) failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// A case's plan.
+    #[error(transparent)]
+    Planning(#[from] planning::PlanningError),
+    /// A map or a draw from it.
+    #[error(transparent)]
+    Map(#[from] crate::io::maps::MapFileError),
+    /// A figure.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+    /// A lattice without free cells.
+    #[error("no free cell")]
+    NoFreeCell,
+    /// A kernel error, with its own message.
+    #[error(transparent)]
+    Kernel(#[from] qrrt_kernel::Error),
+}
+
+crate::from_kernel!(ExperimentError);
+
 /// Experiment settings (defaults: the paper's configuration). Serialised as they are into a
 /// run's `run.json` ([`crate::io::shard::Manifest`]), so the manifest holds every setting.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -114,7 +136,7 @@ pub fn case_seed(master: u64, ri: usize, case: usize) -> u64 {
 }
 
 /// The lattice (SPEC 1 `exact` model) and start of one case.
-pub fn make_case(size: u32, r: f32, seed: u64) -> Result<(HostLattice, Point), String> {
+pub fn make_case(size: u32, r: f32, seed: u64) -> Result<(HostLattice, Point), ExperimentError> {
     make_case_with(size, r, Generator::Exact, seed)
 }
 
@@ -124,7 +146,7 @@ pub fn make_case_with(
     r: f32,
     generator: Generator,
     seed: u64,
-) -> Result<(HostLattice, Point), String> {
+) -> Result<(HostLattice, Point), ExperimentError> {
     let mut rng = Rng::seed_from_u64(seed);
     let lattice = planning::random_lattice(size, r, generator, &mut rng)?;
     let start = planning::default_start(&lattice, &mut rng)?;
@@ -138,7 +160,7 @@ pub fn run_planner(
     r: f32,
     req: &PlanRequest,
     seed: u64,
-) -> Result<(planning::PlanReport, f64), String> {
+) -> Result<(planning::PlanReport, f64), ExperimentError> {
     let req = PlanRequest { start: Some(start), concentration: Some(r), seed, ..req.clone() };
     let mut rng = Rng::seed_from_u64(seed);
     let t = Instant::now();
@@ -159,9 +181,9 @@ pub fn shard_jobs(cfg: &ExperimentConfig) -> Vec<(usize, usize)> {
 
 /// All runs of the experiment (of its shard), in parallel over cases; `tick` is called once
 /// per case.
-pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseResult>, String> {
+pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseResult>, ExperimentError> {
     let jobs = shard_jobs(cfg);
-    let results: Result<Vec<Vec<CaseResult>>, String> = jobs
+    let results: Result<Vec<Vec<CaseResult>>, ExperimentError> = jobs
         .par_iter()
         .map(|&(ri, case)| {
             let r = cfg.concentrations[ri];
@@ -420,7 +442,7 @@ pub fn plot(
     title: &str,
     y_desc: &str,
     value: fn(&SummaryRow) -> (f64, f64),
-) -> Result<(), String> {
+) -> Result<(), ExperimentError> {
     let pts: Vec<&SummaryRow> = rows.iter().filter(|r| !r.r.is_nan()).collect();
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for r in &pts {
@@ -437,7 +459,7 @@ pub fn plot(
     let (rmin, rmax) =
         pts.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), r| (a.min(r.r), b.max(r.r)));
     crate::io::plot::write_svg(path, (720, 440), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let mut chart = ChartBuilder::on(root)
             .caption(format!("{title} (bars: 95 % CI)"), ("sans-serif", 18))
             .margin(12)
@@ -478,7 +500,8 @@ pub fn plot(
                 .map_err(e)?;
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
-    })
+    })?;
+    Ok(())
 }
 
 /// Section V-A (Fig. pstarest): the share of reachable entries in one fresh `2^n` database
@@ -491,7 +514,7 @@ pub fn pstar_shares(
     cases: usize,
     seed: u64,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, ExperimentError> {
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
     use qrrt_kernel::planner::{candidate, Metric, Sampling, Tree, TreeStore};
     (0..cases)
@@ -502,11 +525,11 @@ pub fn pstar_shares(
             // Grow the tree with q-RRT (reference rule), then rebuild it for sampling.
             let req = PlanRequest::qrrt(nodes, 9, QrrtRule::Reference);
             let (report, _) = run_planner(&lattice, start, r, &req, s.wrapping_add(1))?;
-            let mut tree: Tree<64> = Tree::new(start).map_err(|e| e.to_string())?;
+            let mut tree: Tree<64> = Tree::new(start)?;
             for (n, &p) in report.nodes.iter().zip(&report.parents).skip(1) {
-                tree.push(Point::new(n[0], n[1]), p).map_err(|e| e.to_string())?;
+                tree.push(Point::new(n[0], n[1]), p)?;
             }
-            let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+            let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
             let mut rng = Rng::seed_from_u64(s.wrapping_add(2));
             let n = 1usize << qubits;
             let mut good = 0usize;
@@ -518,10 +541,9 @@ pub fn pstar_shares(
                     lattice.width(),
                     lattice.height(),
                     &mut rng,
-                )
-                .map_err(|e| e.to_string())?;
+                )?;
                 let from = tree.nodes()[parent as usize];
-                good += usize::from(oracle.reachable(from, t, &mut rng).map_err(|e| e.to_string())?);
+                good += usize::from(oracle.reachable(from, t, &mut rng)?);
             }
             tick();
             Ok(good as f64 / n as f64)
@@ -544,7 +566,7 @@ pub fn l1_connectivity(
     any_free: bool,
     seed: u64,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<(f32, f32, f64, f64)>, String> {
+) -> Result<Vec<(f32, f32, f64, f64)>, ExperimentError> {
     use qrrt_kernel::grid::components::{label_components, max_components};
     use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
     let jobs: Vec<(usize, usize)> =
@@ -558,11 +580,11 @@ pub fn l1_connectivity(
                 let (lattice, _) = make_case(size, r, s)?;
                 let mut labels = vec![0u32; lattice.cells()];
                 let mut sizes = vec![0u32; max_components(lattice.cells())];
-                let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
-                let (largest, _) = comps.largest().ok_or("no free cell")?;
+                let comps = label_components(&lattice, &mut labels, &mut sizes)?;
+                let (largest, _) = comps.largest().ok_or(ExperimentError::NoFreeCell)?;
                 let free = any_free
                     .then(|| crate::io::maps::FreeCells::of(&comps, lattice.width(), lattice.height()));
-                let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+                let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
                 let mut rng = Rng::seed_from_u64(s ^ (di as u64) << 40);
                 let (w, h) = (lattice.width() as f32, lattice.height() as f32);
                 for _ in 0..pairs {
@@ -571,7 +593,7 @@ pub fn l1_connectivity(
                             let (p, cell) = free.random_point(&mut rng)?;
                             (p, comps.label(cell.0, cell.1).unwrap_or(largest))
                         }
-                        None => (comps.random_point(largest, &mut rng).map_err(|e| e.to_string())?, largest),
+                        None => (comps.random_point(largest, &mut rng)?, largest),
                     };
                     // Uniform on the L1 sphere: a uniform point of the diamond's perimeter.
                     let u = rng.unit_f32() * 4.0;
@@ -588,7 +610,7 @@ pub fn l1_connectivity(
                         continue;
                     }
                     let t = Point::new(tx, ty);
-                    reach += usize::from(oracle.query(Point::new(px, py), t).map_err(|e| e.to_string())?);
+                    reach += usize::from(oracle.query(Point::new(px, py), t)?);
                     conn += usize::from(comps.label(tx as u32, ty as u32) == Some(id));
                 }
             }
@@ -605,7 +627,7 @@ pub fn plot_pstar(
     p2_star: f64,
     path: &std::path::Path,
     title: &str,
-) -> Result<(), String> {
+) -> Result<(), ExperimentError> {
     let bins = 20usize;
     let hi = shares.iter().copied().fold(p2_star.max(p_star), f64::max) * 1.1;
     let width = hi / bins as f64;
@@ -616,7 +638,7 @@ pub fn plot_pstar(
     }
     let top = counts.iter().copied().max().unwrap_or(1) as f64 * 1.15;
     crate::io::plot::write_svg(path, (720, 440), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", 18))
             .margin(12)
@@ -655,13 +677,14 @@ pub fn plot_pstar(
             .draw()
             .map_err(e)?;
         Ok(())
-    })
+    })?;
+    Ok(())
 }
 
 /// Measured L1 connectivity and reachability against Eq. (L1) (Fig. L1Connectivity).
-pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<(), String> {
+pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<(), ExperimentError> {
     crate::io::plot::write_svg(path, (760, 480), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let dmax = rows.iter().map(|r| r.1 as f64).fold(1.0, f64::max);
         let mut chart = ChartBuilder::on(root)
         .caption(
@@ -713,7 +736,8 @@ pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<
             .draw()
             .map_err(e)?;
         Ok(())
-    })
+    })?;
+    Ok(())
 }
 
 /// One planner run on a real map (`qrrt experiment --maps`).
@@ -746,10 +770,10 @@ pub fn run_maps(
     maps: &[(String, HostLattice)],
     cfg: &ExperimentConfig,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<MapCaseResult>, String> {
+) -> Result<Vec<MapCaseResult>, ExperimentError> {
     let jobs: Vec<(usize, usize)> =
         (0..maps.len()).flat_map(|mi| (0..cfg.cases).map(move |c| (mi, c))).collect();
-    let results: Result<Vec<Vec<MapCaseResult>>, String> = jobs
+    let results: Result<Vec<Vec<MapCaseResult>>, ExperimentError> = jobs
         .par_iter()
         .map(|&(mi, case)| {
             let (name, lattice) = &maps[mi];

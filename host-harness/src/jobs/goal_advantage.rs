@@ -35,14 +35,51 @@ pub struct OmplRun {
     pub checks: u64,
 }
 
+/// Why the goal-advantage figure failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GoalAdvantageError {
+    /// A log could not be read.
+    #[error("cannot read {}: {source}", .path.display())]
+    Read {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A log line is not the JSON it should be.
+    #[error("{}: line {line}: {source}", .path.display())]
+    Json {
+        /// The file.
+        path: std::path::PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// A set whose runs do not fit (the message says how).
+    #[error("set {set}: {problem}")]
+    Set {
+        /// The set's name.
+        set: String,
+        /// What does not fit.
+        problem: String,
+    },
+    /// Its figure.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+}
+
 /// Read the OMPL runs of a JSON-lines file (lines that are not JSON objects are skipped).
-pub fn read_ompl(path: &Path) -> Result<Vec<OmplRun>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+pub fn read_ompl(path: &Path) -> Result<Vec<OmplRun>, GoalAdvantageError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| GoalAdvantageError::Read { path: path.into(), source })?;
     let mut runs = Vec::new();
     for (i, line) in text.lines().enumerate().filter(|(_, l)| l.starts_with('{')) {
-        runs.push(
-            serde_json::from_str(line).map_err(|e| format!("{}: line {}: {e}", path.display(), i + 1))?,
-        );
+        runs.push(serde_json::from_str(line).map_err(|source| GoalAdvantageError::Json {
+            path: path.into(),
+            line: i + 1,
+            source,
+        })?);
     }
     Ok(runs)
 }
@@ -101,7 +138,7 @@ pub fn set_points(
     set: &str,
     results: &[ScenResult],
     ompl: &[OmplRun],
-) -> Result<(Vec<GoalPoint>, Vec<SetRow>), String> {
+) -> Result<(Vec<GoalPoint>, Vec<SetRow>), GoalAdvantageError> {
     // Baselines: problem -> (planning checks, solved) of each run.
     let mut ours: BTreeMap<usize, Vec<(f64, bool)>> = BTreeMap::new();
     for r in results.iter().filter(|r| r.planner == "rrt-connect") {
@@ -127,9 +164,11 @@ pub fn set_points(
         (Some(_), _) => ("qrrt rrt-connect", &ours),
         (None, Some(_)) => ("OMPL RRTConnect", &theirs),
         (None, None) => {
-            return Err(format!(
-                "set {set}: no RRT-Connect runs (qrrt's rrt-connect or OMPL's RRTConnect) on the quantum planners' problems"
-            ))
+            return Err(GoalAdvantageError::Set {
+                set: set.to_string(),
+                problem: "no RRT-Connect runs (qrrt's rrt-connect or OMPL's RRTConnect) on the quantum planners' problems"
+                    .into(),
+            })
         }
     };
     let mut by_planner: BTreeMap<&str, Vec<&ScenResult>> = BTreeMap::new();
@@ -139,7 +178,10 @@ pub fn set_points(
         by_planner.entry(&r.planner).or_default().push(r);
     }
     if by_planner.is_empty() {
-        return Err(format!("set {set}: no qrrt-connect or qrrt-goal runs"));
+        return Err(GoalAdvantageError::Set {
+            set: set.to_string(),
+            problem: "no qrrt-connect or qrrt-goal runs".into(),
+        });
     }
     let (mut points, mut rows) = (Vec::new(), Vec::new());
     for (planner, runs) in by_planner {
@@ -223,7 +265,7 @@ pub fn table(rows: &[SetRow]) -> String {
 
 /// Plot one set's points (log-log) with the ideal curve at the set's median `p_A` and the
 /// break-even line.
-pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Result<(), String> {
+pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Result<(), GoalAdvantageError> {
     let p_a = rows
         .iter()
         .find(|r| r.planner.starts_with("qrrt-connect"))
@@ -235,7 +277,7 @@ pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Re
     let (y0, y1) = (1e-2f64, 1e2f64);
     let clamp = |v: f64, lo: f64, hi: f64| v.clamp(lo, hi);
     write_svg(path, (900, 600), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let mut chart = ChartBuilder::on(root)
             .caption(
                 format!("{set}: quantum planners' calls over {baseline}'s, per problem"),
@@ -285,7 +327,8 @@ pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Re
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
-    })
+    })?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -315,7 +358,7 @@ mod tests {
         let runs = read_ompl(&f).unwrap();
         assert_eq!(runs, vec![OmplRun { index: 3, planner: "RRTConnect".into(), solved: true, checks: 12 }]);
         std::fs::write(&f, "{\"index\": \"x\"}\n").unwrap();
-        assert!(read_ompl(&f).unwrap_err().contains("line 1"));
+        assert!(read_ompl(&f).unwrap_err().to_string().contains("line 1"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -81,6 +81,22 @@ fn series(name: &str, x_name: &str, y_name: &str, expected: &str, points: Vec<Gr
     }
 }
 
+/// Why a growth measurement failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GrowthError {
+    /// A case's lattice or start.
+    #[error(transparent)]
+    Experiment(#[from] crate::jobs::experiment::ExperimentError),
+    /// A figure.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+    /// A kernel error, with its own message.
+    #[error(transparent)]
+    Kernel(#[from] qrrt_kernel::Error),
+}
+
+crate::from_kernel!(GrowthError);
+
 /// One q-RRT (`reference` rule, the paper's r and L model) or RRT case, timed.
 fn plan_case(
     size: u32,
@@ -88,11 +104,11 @@ fn plan_case(
     nodes: usize,
     qubits: Option<u32>,
     seed: u64,
-) -> Result<(f64, PlanStats), String> {
+) -> Result<(f64, PlanStats), GrowthError> {
     let (lattice, start) = make_case(size, r, seed)?;
-    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
     let mut buffers = TreeBuffers::new(nodes, size, size);
-    let mut tree = buffers.tree(start).map_err(|e| e.to_string())?;
+    let mut tree = buffers.tree(start)?;
     let mut rng = Rng::seed_from_u64(seed.wrapping_add(1));
     let budget = qrrt_kernel::planner::Budget {
         databases: 1_000_000,
@@ -104,7 +120,7 @@ fn plan_case(
             let n = 1usize << q;
             let (mut amps, mut entries, mut mask) =
                 (vec![Amp::new(0.0, 0.0); n], vec![Entry::default(); n], vec![0u32; words_for(n)]);
-            let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask).map_err(|e| e.to_string())?;
+            let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask)?;
             let env = Environment { concentration: r, length: size as f32 };
             let cfg = QrrtConfig {
                 nodes,
@@ -113,13 +129,13 @@ fn plan_case(
                 ..QrrtConfig::paper(env)
             };
             let t = Instant::now();
-            let s = qrrt::plan(&mut oracle, &cfg, ws, &mut tree, &mut rng).map_err(|e| e.to_string())?;
+            let s = qrrt::plan(&mut oracle, &cfg, ws, &mut tree, &mut rng)?;
             Ok((t.elapsed().as_secs_f64(), s))
         }
         None => {
             let cfg = RrtConfig { nodes, budget, ..RrtConfig::paper() };
             let t = Instant::now();
-            let s = rrt::plan(&mut oracle, &cfg, &mut tree, &mut rng).map_err(|e| e.to_string())?;
+            let s = rrt::plan(&mut oracle, &cfg, &mut tree, &mut rng)?;
             Ok((t.elapsed().as_secs_f64(), s))
         }
     }
@@ -133,7 +149,7 @@ fn cases(
     qubits: Option<u32>,
     cases: usize,
     seed: u64,
-) -> Result<(f64, f64, f64), String> {
+) -> Result<(f64, f64, f64), GrowthError> {
     let (mut times, mut evals, mut calls) = (Vec::new(), 0.0, 0.0);
     for c in 0..cases {
         let (t, s) = plan_case(size, r, nodes, qubits, case_seed(seed, size as usize, c))?;
@@ -146,18 +162,18 @@ fn cases(
 }
 
 /// Median seconds per Grover iterate on an arbitrary state of `2^n` amplitudes.
-fn grover_iterate(n: u32, reps: usize) -> Result<f64, String> {
+fn grover_iterate(n: u32, reps: usize) -> Result<f64, GrowthError> {
     let big = 1usize << n;
     let mut words = vec![0u32; words_for(big)];
-    let mut set = MarkedSet::new(&mut words, big).map_err(|e| e.to_string())?;
-    set.insert(big / 3).map_err(|e| e.to_string())?;
+    let mut set = MarkedSet::new(&mut words, big)?;
+    set.insert(big / 3)?;
     let mut buf = vec![Amp::new(0.0, 0.0); big];
-    let mut sv = StateVector::new(&mut buf, n).map_err(|e| e.to_string())?;
-    sv.grover(&set, 1).map_err(|e| e.to_string())?;
+    let mut sv = StateVector::new(&mut buf, n)?;
+    sv.grover(&set, 1)?;
     let mut t = Vec::new();
     for _ in 0..reps.max(1) {
         let s = Instant::now();
-        sv.grover(&set, 1).map_err(|e| e.to_string())?;
+        sv.grover(&set, 1)?;
         t.push(s.elapsed().as_secs_f64());
     }
     Ok(median(t))
@@ -207,7 +223,7 @@ impl GrowthConfig {
 }
 
 /// Every series; `tick(label)` is called before each point.
-pub fn run(cfg: &GrowthConfig, tick: &dyn Fn(&str)) -> Result<Vec<Series>, String> {
+pub fn run(cfg: &GrowthConfig, tick: &dyn Fn(&str)) -> Result<Vec<Series>, GrowthError> {
     let r = 0.55;
     let mut out = Vec::new();
     // n: the paper's L = 72, M = 11.
@@ -324,7 +340,7 @@ pub fn table(series: &[Series]) -> String {
 }
 
 /// One log-log plot per series group (by x axis), into `dir`.
-pub fn plot(series: &[Series], dir: &std::path::Path) -> Result<Vec<String>, String> {
+pub fn plot(series: &[Series], dir: &std::path::Path) -> Result<Vec<String>, GrowthError> {
     let mut written = Vec::new();
     let mut groups: Vec<(&str, &str, Vec<&Series>)> = Vec::new();
     for s in series {
@@ -344,7 +360,7 @@ pub fn plot(series: &[Series], dir: &std::path::Path) -> Result<Vec<String>, Str
         let (x0, x1) = pts.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.x), b.max(p.x)));
         let (y0, y1) = pts.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.y), b.max(p.y)));
         write_svg(&dir.join(&file), (720, 440), |root| {
-            let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+            let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
             let mut chart = ChartBuilder::on(root)
                 .caption(format!("{y_name} against {x_name} (log-log)"), ("sans-serif", 20))
                 .margin(12)

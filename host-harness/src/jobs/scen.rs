@@ -29,6 +29,101 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Why a scenario run failed; messages name the scenario file and line.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenError {
+    /// The scenario file could not be read.
+    #[error("cannot read {}: {source}", .path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A line of it does not parse.
+    #[error("{}: {source}", .path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The kernel's parse error (it names the line).
+        source: qrrt_kernel::grid::scen::ScenError,
+    },
+    /// A problem's map could not be read.
+    #[error("{}: line {line}: map {name}: {source} (give the maps' folder with --map-dir)", .path.display())]
+    Map {
+        /// The scenario file.
+        path: PathBuf,
+        /// Its line.
+        line: u32,
+        /// The map's name.
+        name: String,
+        /// Why.
+        source: Box<maps::MapFileError>,
+    },
+    /// A problem whose map name or size does not match the map.
+    #[error("{}: {source} (map {name} is {width} x {height})", .path.display())]
+    MapSize {
+        /// The scenario file.
+        path: PathBuf,
+        /// The kernel's check (it names the line).
+        source: qrrt_kernel::grid::scen::ScenError,
+        /// The map's name.
+        name: String,
+        /// Its width.
+        width: u32,
+        /// Its height.
+        height: u32,
+    },
+    /// A start or goal in a blocked cell.
+    #[error("{}: line {line}: the {what} cell ({}, {}) is blocked on {name}", .path.display(), .cell.0, .cell.1)]
+    Blocked {
+        /// The scenario file.
+        path: PathBuf,
+        /// Its line.
+        line: u32,
+        /// `start` or `goal`.
+        what: &'static str,
+        /// The cell.
+        cell: (u32, u32),
+        /// The map's name.
+        name: String,
+    },
+    /// A file without problems.
+    #[error("{}: no scenarios after the version line", .path.display())]
+    Empty {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A time limit too long for a `Duration`.
+    #[error("a time limit of {0} s is not a duration (at most about 1.8e19 s)")]
+    TimeLimit(f64),
+    /// One run's plan, with its line and planner.
+    #[error("line {line} ({planner}): {source}")]
+    Run {
+        /// The problem's line.
+        line: u32,
+        /// The planner's name.
+        planner: String,
+        /// Why.
+        source: planning::PlanningError,
+    },
+    /// A map's preparation.
+    #[error(transparent)]
+    Planning(#[from] planning::PlanningError),
+    /// A figure.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+    /// A map the run did not load (a caller's mistake).
+    #[error("map {0} not loaded")]
+    NotLoaded(String),
+    /// A map the run did not prepare (a caller's mistake).
+    #[error("map {0} not prepared")]
+    NotPrepared(String),
+    /// A planner that is not a quantum goal planner asked for as one (a caller's mistake).
+    #[error("not a quantum goal planner")]
+    NotQuantumGoal,
+}
+
 /// What a scenario run does. Serialised as it is into the run's `run.json`
 /// ([`crate::io::shard::ScenManifest`]), so the manifest holds every setting.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -99,7 +194,7 @@ impl ScenConfig {
         }
     }
 
-    fn request(&self, algo: Algo, p: &Problem, seed: u64) -> Result<PlanRequest, String> {
+    fn request(&self, algo: Algo, p: &Problem, seed: u64) -> Result<PlanRequest, ScenError> {
         let goal = Some((p.goal, self.goal_radius));
         let mut req = match algo {
             Algo::Rrt => PlanRequest::rrt(self.max_nodes).with_tree(|t| t.goal = goal),
@@ -123,7 +218,7 @@ impl ScenConfig {
                     interleave: self.interleave,
                     ..QuantumGoalRequest::new(t)
                 };
-                PlanRequest::new(q.planner(algo).ok_or("not a quantum goal planner")?)
+                PlanRequest::new(q.planner(algo).ok_or(ScenError::NotQuantumGoal)?)
             }
             Algo::Qfps => PlanRequest::new(Planner::Qfps(QfpsRequest {
                 goal: (p.goal, self.goal_radius),
@@ -139,13 +234,10 @@ impl ScenConfig {
         }
         req.simplify = self.simplify && algo != Algo::Qfps;
         req.simplify_budget = self.simplify_budget;
-        req.time_limit =
-            match self.time_limit {
-                None => None,
-                Some(t) => Some(std::time::Duration::try_from_secs_f64(t).map_err(|_| {
-                    format!("a time limit of {t} s is not a duration (at most about 1.8e19 s)")
-                })?),
-            };
+        req.time_limit = match self.time_limit {
+            None => None,
+            Some(t) => Some(std::time::Duration::try_from_secs_f64(t).map_err(|_| ScenError::TimeLimit(t))?),
+        };
         req.start = Some(p.start);
         req.seed = seed;
         req.budget = Budget { oracle_calls: self.max_oracle_calls, ..Budget::default() };
@@ -186,35 +278,36 @@ fn point_back<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Point, D::Error>
 /// The problems of `scen` and their maps, loaded from `map_dir`. Every map is read once; a
 /// problem whose map name or size does not match its map, or whose start or goal cell is
 /// blocked, is an error naming the line.
-pub fn load(scen: &Path, map_dir: &Path) -> Result<(Vec<Problem>, BTreeMap<String, HostLattice>), String> {
-    let bytes = std::fs::read(scen).map_err(|e| format!("cannot read {}: {e}", scen.display()))?;
+pub fn load(scen: &Path, map_dir: &Path) -> Result<(Vec<Problem>, BTreeMap<String, HostLattice>), ScenError> {
+    let bytes = std::fs::read(scen).map_err(|source| ScenError::Read { path: scen.into(), source })?;
     let mut problems = Vec::new();
     let mut lattices: BTreeMap<String, HostLattice> = BTreeMap::new();
     for (index, s) in scenarios(&bytes).enumerate() {
-        let s: Scenario<'_> = s.map_err(|e| format!("{}: {e}", scen.display()))?;
+        let s: Scenario<'_> = s.map_err(|source| ScenError::Parse { path: scen.into(), source })?;
         let name = String::from_utf8_lossy(s.map_name()).into_owned();
         if !lattices.contains_key(&name) {
             let path: PathBuf = map_dir.join(&name);
-            let lattice = maps::load(&path).map_err(|e| {
-                format!(
-                    "{}: line {}: map {name}: {e} (give the maps' folder with --map-dir)",
-                    scen.display(),
-                    s.line
-                )
+            let lattice = maps::load(&path).map_err(|e| ScenError::Map {
+                path: scen.into(),
+                line: s.line,
+                name: name.clone(),
+                source: Box::new(e),
             })?;
             lattices.insert(name.clone(), lattice);
         }
-        let lattice = lattices.get(&name).ok_or("map cache")?;
-        s.check_map(name.as_bytes(), lattice.width(), lattice.height()).map_err(|e| {
-            format!("{}: {e} (map {name} is {} x {})", scen.display(), lattice.width(), lattice.height())
+        let lattice = lattices.get(&name).ok_or_else(|| ScenError::NotLoaded(name.clone()))?;
+        s.check_map(name.as_bytes(), lattice.width(), lattice.height()).map_err(|source| {
+            ScenError::MapSize {
+                path: scen.into(),
+                source,
+                name: name.clone(),
+                width: lattice.width(),
+                height: lattice.height(),
+            }
         })?;
         for (what, (x, y)) in [("start", s.start), ("goal", s.goal)] {
             if !lattice.is_free(i64::from(x), i64::from(y)) {
-                return Err(format!(
-                    "{}: line {}: the {what} cell ({x}, {y}) is blocked on {name}",
-                    scen.display(),
-                    s.line
-                ));
+                return Err(ScenError::Blocked { path: scen.into(), line: s.line, what, cell: (x, y), name });
             }
         }
         problems.push(Problem {
@@ -228,7 +321,7 @@ pub fn load(scen: &Path, map_dir: &Path) -> Result<(Vec<Problem>, BTreeMap<Strin
         });
     }
     if problems.is_empty() {
-        return Err(format!("{}: no scenarios after the version line", scen.display()));
+        return Err(ScenError::Empty { path: scen.into() });
     }
     Ok((problems, lattices))
 }
@@ -322,7 +415,7 @@ pub fn run(
     problems: &[Problem],
     lattices: &BTreeMap<String, HostLattice>,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<ScenResult>, String> {
+) -> Result<Vec<ScenResult>, ScenError> {
     let runs = cfg.runs.max(1);
     let jobs: Vec<(usize, usize, usize)> = (0..problems.len())
         .flat_map(|p| (0..cfg.algos.len()).flat_map(move |a| (0..runs).map(move |k| (p, a, k))))
@@ -332,18 +425,18 @@ pub fn run(
     let preps: BTreeMap<&String, planning::MapPrep> = lattices
         .iter()
         .map(|(name, l)| planning::MapPrep::new(l).map(|p| (name, p)))
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, planning::PlanningError>>()?;
     jobs.par_iter()
         .map(|&(pi, ai, run)| {
             let (p, algo) = (&problems[pi], cfg.algos[ai]);
-            let lattice = lattices.get(&p.map).ok_or_else(|| format!("map {} not loaded", p.map))?;
+            let lattice = lattices.get(&p.map).ok_or_else(|| ScenError::NotLoaded(p.map.clone()))?;
             let seed = run_seed(cfg, ai, p.index, run);
             let req = cfg.request(algo, p, seed)?;
             let mut rng = Rng::seed_from_u64(seed);
             let t = Instant::now();
-            let prep = preps.get(&p.map).ok_or_else(|| format!("map {} not prepared", p.map))?;
+            let prep = preps.get(&p.map).ok_or_else(|| ScenError::NotPrepared(p.map.clone()))?;
             let report = planning::run_prepared(lattice, prep, &req, &mut rng)
-                .map_err(|e| format!("line {} ({}): {e}", p.line, cfg.planner_name(algo)))?;
+                .map_err(|source| ScenError::Run { line: p.line, planner: cfg.planner_name(algo), source })?;
             let time_s = t.elapsed().as_secs_f64();
             let solved = report.is_complete()
                 && report.path.as_ref().and_then(|path| path.last()) == Some(&[p.goal.x, p.goal.y]);
@@ -560,7 +653,7 @@ pub fn plot(
     y_desc: &str,
     log: bool,
     value: fn(&BucketRow) -> f64,
-) -> Result<(), String> {
+) -> Result<(), crate::io::plot::PlotError> {
     let pts: Vec<&BucketRow> = rows.iter().filter(|r| r.bucket != u32::MAX).collect();
     let (bmin, bmax) = pts.iter().fold((u32::MAX, 0), |(a, b), r| (a.min(r.bucket), b.max(r.bucket)));
     let x_range = f64::from(bmin.min(bmax)) - 0.5..f64::from(bmax) + 0.5;
@@ -571,7 +664,7 @@ pub fn plot(
     names.sort();
     names.dedup();
     write_svg(path, (760, 440), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let mut builder = ChartBuilder::on(root);
         builder.caption(title, ("sans-serif", 20)).margin(12).x_label_area_size(36).y_label_area_size(64);
         if log {
@@ -583,7 +676,8 @@ pub fn plot(
             let mut chart = builder.build_cartesian_2d(x_range.clone(), 0.0..(hi * 1.05)).map_err(e)?;
             draw_lines(&mut chart, y_desc, &pts, &names, log, value, SeriesLabelPosition::LowerLeft)
         }
-    })
+    })?;
+    Ok(())
 }
 
 /// The bucket axis and grid, one line per planner with its points, and the legend.
@@ -596,7 +690,7 @@ fn draw_lines<'a, Y>(
     log: bool,
     value: fn(&BucketRow) -> f64,
     legend: SeriesLabelPosition,
-) -> Result<(), String>
+) -> Result<(), crate::io::plot::PlotError>
 where
     Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
 {
@@ -605,8 +699,7 @@ where
         .x_desc("bucket (optimal length / 4)")
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_desc(y_desc)
-        .draw()
-        .map_err(|e| e.to_string())?;
+        .draw()?;
     for (i, name) in names.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let line: Vec<(f64, f64)> = pts

@@ -61,6 +61,23 @@ pub fn octile_distances(lattice: &HostLattice, start: (u32, u32)) -> Vec<f64> {
     dist
 }
 
+/// Why a scenario file could not be generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScengenError {
+    /// Every cell is blocked.
+    #[error("the map has no free cell")]
+    NoFreeCell,
+    /// No two free cells are connected.
+    #[error("the largest component has fewer than 2 cells")]
+    TooSmall,
+    /// Two cells of one component without a path (a bug in the search).
+    #[error("cells {0:?} and {1:?} of one component are not connected: a bug")]
+    NotConnected((u32, u32), (u32, u32)),
+    /// The generator refused a draw.
+    #[error(transparent)]
+    Rng(#[from] qrrt_kernel::rng::RngError),
+}
+
 /// A `.scen` text for `lattice` (named `map_name` in it): `pairs` random pairs of free cells
 /// of the largest component (the run's generator), each kept while its bucket holds fewer than
 /// `per_bucket` problems; sorted by bucket, then by draw order.
@@ -70,13 +87,13 @@ pub fn generate(
     pairs: usize,
     per_bucket: usize,
     rng: &mut Rng,
-) -> Result<String, String> {
+) -> Result<String, ScengenError> {
     let (labels, sizes) = crate::io::maps::components(lattice);
     let largest = sizes.iter().enumerate().max_by_key(|&(_, &s)| s).map(|(i, _)| i as u32);
-    let largest = largest.ok_or("the map has no free cell")?;
+    let largest = largest.ok_or(ScengenError::NoFreeCell)?;
     let cells: Vec<u32> = (0..labels.len() as u32).filter(|&c| labels[c as usize] == largest).collect();
     if cells.len() < 2 {
-        return Err("the largest component has fewer than 2 cells".into());
+        return Err(ScengenError::TooSmall);
     }
     let w = lattice.width();
     // (bucket, draw, start, goal, optimal length)
@@ -84,8 +101,8 @@ pub fn generate(
     let mut kept: Vec<Kept> = Vec::new();
     let mut per: std::collections::BTreeMap<u32, usize> = Default::default();
     for draw in 0..pairs {
-        let pick = |rng: &mut Rng| -> Result<(u32, u32), String> {
-            let i = rng.below(cells.len() as u64).map_err(|e| e.to_string())? as usize;
+        let pick = |rng: &mut Rng| -> Result<(u32, u32), ScengenError> {
+            let i = rng.below(cells.len() as u64)? as usize;
             Ok((cells[i] % w, cells[i] / w))
         };
         let (s, g) = (pick(rng)?, pick(rng)?);
@@ -94,7 +111,7 @@ pub fn generate(
         }
         let d = octile_distances(lattice, s)[(g.1 * w + g.0) as usize];
         if !d.is_finite() {
-            return Err(format!("cells {s:?} and {g:?} of one component are not connected: a bug"));
+            return Err(ScengenError::NotConnected(s, g));
         }
         let bucket = (d / 4.0).floor() as u32;
         let n = per.entry(bucket).or_default();

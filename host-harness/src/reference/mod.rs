@@ -37,36 +37,67 @@ pub struct RefReach {
     pub corner_margin: f64,
 }
 
+/// Why the reference could not read a map (its own reader, written apart from the kernel's).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RefMapError {
+    /// The header never reaches `map`.
+    #[error("no `map` line")]
+    NoMapLine,
+    /// A header value that is not a number.
+    #[error("{0}")]
+    Number(#[from] std::num::ParseIntError),
+    /// No `width` line.
+    #[error("no width")]
+    NoWidth,
+    /// No `height` line.
+    #[error("no height")]
+    NoHeight,
+    /// Fewer rows than `height`.
+    #[error("row {0} missing")]
+    RowMissing(usize),
+    /// A row of another length than `width`.
+    #[error("row {0} has the wrong length")]
+    RowLength(usize),
+    /// A character that is no cell.
+    #[error("bad cell {cell:?} in row {row}")]
+    BadCell {
+        /// The character.
+        cell: char,
+        /// Its row.
+        row: usize,
+    },
+}
+
 impl RefGrid {
     /// Read a Moving AI map: header lines until `map`, then `height` rows.
-    pub fn parse(text: &str) -> Result<RefGrid, String> {
+    pub fn parse(text: &str) -> Result<RefGrid, RefMapError> {
         let mut lines = text.lines();
         let mut width = None;
         let mut height = None;
         loop {
-            let line = lines.next().ok_or("no `map` line")?.trim();
+            let line = lines.next().ok_or(RefMapError::NoMapLine)?.trim();
             if line == "map" {
                 break;
             }
             let mut parts = line.split_whitespace();
             match (parts.next(), parts.next()) {
-                (Some("width"), Some(v)) => width = Some(v.parse::<usize>().map_err(|e| e.to_string())?),
-                (Some("height"), Some(v)) => height = Some(v.parse::<usize>().map_err(|e| e.to_string())?),
+                (Some("width"), Some(v)) => width = Some(v.parse::<usize>()?),
+                (Some("height"), Some(v)) => height = Some(v.parse::<usize>()?),
                 _ => {}
             }
         }
-        let (width, height) = (width.ok_or("no width")?, height.ok_or("no height")?);
+        let (width, height) = (width.ok_or(RefMapError::NoWidth)?, height.ok_or(RefMapError::NoHeight)?);
         let mut blocked = Vec::with_capacity(width * height);
         for y in 0..height {
-            let row = lines.next().ok_or(format!("row {y} missing"))?;
+            let row = lines.next().ok_or(RefMapError::RowMissing(y))?;
             if row.chars().count() != width {
-                return Err(format!("row {y} has the wrong length"));
+                return Err(RefMapError::RowLength(y));
             }
             for c in row.chars() {
                 blocked.push(match c {
                     '.' | 'G' | 'S' => false,
                     '@' | 'O' | 'T' | 'W' => true,
-                    other => return Err(format!("bad cell {other:?} in row {y}")),
+                    cell => return Err(RefMapError::BadCell { cell, row: y }),
                 });
             }
         }

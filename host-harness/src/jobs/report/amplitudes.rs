@@ -2,6 +2,7 @@
 //! the amplitude of a marked and of an unmarked entry and the probability of measuring a
 //! marked one after `k = 0 ... 2 i_max` Grover iterates, from the kernel's state vector.
 
+use super::ReportError;
 use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use plotters::prelude::*;
 use qrrt_kernel::quantum::{words_for, Amp, MarkedSet, StateVector};
@@ -12,40 +13,41 @@ pub type Row = (u32, f64, f64, f64);
 
 /// The curve for `2^qubits` entries with `marked` random marked entries, `k` from 0 to
 /// `2 i_max`.
-pub fn curve(qubits: u32, marked: usize, seed: u64) -> Result<(u32, Vec<Row>), String> {
+pub fn curve(qubits: u32, marked: usize, seed: u64) -> Result<(u32, Vec<Row>), ReportError> {
     let n = 1usize << qubits;
     let mut rng = Rng::seed_from_u64(seed);
     let mut words = vec![0u32; words_for(n)];
-    let mut set = MarkedSet::new(&mut words, n).map_err(|e| e.to_string())?;
+    let mut set = MarkedSet::new(&mut words, n)?;
     while set.count() < marked {
-        set.insert(rng.below(n as u64).map_err(|e| e.to_string())? as usize).map_err(|e| e.to_string())?;
+        set.insert(rng.below(n as u64)? as usize)?;
     }
-    let i_max = theory::i_max(n as f32, marked as f32).map_err(|e| e.to_string())?;
-    let first_marked = (0..n).find(|&i| set.contains(i)).ok_or("no marked entry")?;
-    let first_unmarked = (0..n).find(|&i| !set.contains(i)).ok_or("no unmarked entry")?;
+    let i_max = theory::i_max(n as f32, marked as f32)?;
+    let first_marked = (0..n).find(|&i| set.contains(i)).ok_or(ReportError::Missing("a marked entry"))?;
+    let first_unmarked =
+        (0..n).find(|&i| !set.contains(i)).ok_or(ReportError::Missing("an unmarked entry"))?;
     let mut buf = vec![Amp::new(0.0, 0.0); n];
-    let mut state = StateVector::new(&mut buf, qubits).map_err(|e| e.to_string())?;
+    let mut state = StateVector::new(&mut buf, qubits)?;
     state.uniform();
     let mut rows = Vec::new();
     for k in 0..=2 * i_max {
         if k > 0 {
-            state.grover(&set, 1).map_err(|e| e.to_string())?;
+            state.grover(&set, 1)?;
         }
         let a = state.amplitudes();
         let amp = |i: usize| a.get(i).map_or(f64::NAN, |x| f64::from(x.re));
-        let p = f64::from(state.probability(&set).map_err(|e| e.to_string())?);
+        let p = f64::from(state.probability(&set)?);
         rows.push((k, amp(first_marked), amp(first_unmarked), p));
     }
     Ok((i_max, rows))
 }
 
 /// The figure group.
-pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::Entry, String> {
+pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::Entry, ReportError> {
     let (i_max, rows) = curve(10, 5, cfg.seed)?;
     let at = |k: u32| rows.iter().find(|r| r.0 == k).map_or(f64::NAN, |r| r.3);
     let p11 = at(11);
     write_svg(&out.join("amplitudes.svg"), (760, 460), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let kmax = f64::from(2 * i_max);
         let mut chart = ChartBuilder::on(root)
             .caption(
@@ -75,7 +77,7 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
         csv += &format!("{},{:.6},{:.6},{:.6}\n", r.0, r.1, r.2, r.3);
     }
     crate::io::output::write_atomic(&out.join("amplitudes.csv"), csv.as_bytes())?;
-    let exact = theory::success_probability(1024.0, 5.0, 11).map_err(|e| e.to_string())?;
+    let exact = theory::success_probability(1024.0, 5.0, 11)?;
     Ok(super::Entry {
         figure: "fig:amplitudes".into(),
         title: "Amplitudes under repeated Grover iterates (section II example)".into(),

@@ -1,6 +1,7 @@
 //! Fig. environment (section IV): a random lattice with its largest component shaded and a
 //! q-RRT tree grown from a random start in it, drawn with the real LTI curves.
 
+use super::ReportError;
 use crate::jobs::experiment::{case_seed, make_case, run_planner};
 use crate::planning::{PlanRequest, QrrtRule};
 use qrrt_kernel::grid::components::{label_components, max_components};
@@ -13,13 +14,13 @@ pub const R: f32 = 0.5;
 pub const NODES: usize = 20;
 
 /// The figure group.
-pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::Entry, String> {
+pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::Entry, ReportError> {
     let seed = case_seed(cfg.seed, 0, 0);
     let (lattice, start) = make_case(SIZE, R, seed)?;
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
-    let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
-    let (id, size) = comps.largest().ok_or("no free cell")?;
+    let comps = label_components(&lattice, &mut labels, &mut sizes)?;
+    let (id, size) = comps.largest().ok_or(ReportError::Missing("a free cell"))?;
     let shade: Vec<bool> = comps.labels().iter().map(|&l| l == id).collect();
     let req = PlanRequest::qrrt(NODES, 9, QrrtRule::Reference);
     let (report, _) = run_planner(&lattice, start, R, &req, seed.wrapping_add(1))?;

@@ -3,6 +3,7 @@
 //! Eq. (L1), `p = a exp((b r + c) D)`. Each model gives its value and gradient in the
 //! parameters; the fit reports the parameters, R² and the termination.
 
+use super::ReportError;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::storage::Owned;
 use nalgebra::{DMatrix, DVector, Dyn};
@@ -90,14 +91,14 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
 /// Fit `model` to the points `(xs[i], ys[i])` from the initial guess `init` (ordinary least
 /// squares, as the paper fitted).
-pub fn fit(model: Model, xs: &[Vec<f64>], ys: &[f64], init: &[f64]) -> Result<Fit, String> {
+pub fn fit(model: Model, xs: &[Vec<f64>], ys: &[f64], init: &[f64]) -> Result<Fit, ReportError> {
     if xs.len() != ys.len() || ys.len() <= init.len() {
-        return Err(format!("a fit of {} parameters needs more than {} points", init.len(), ys.len()));
+        return Err(ReportError::FitTooFewPoints { parameters: init.len(), points: ys.len() });
     }
     let problem = Problem { model, xs, ys, theta: DVector::from_column_slice(init) };
     let (done, report) = LevenbergMarquardt::new().with_patience(400).minimize(problem);
     if !report.termination.was_successful() {
-        return Err(format!("the least-squares fit did not converge: {:?}", report.termination));
+        return Err(ReportError::FitDiverged(format!("{:?}", report.termination)));
     }
     let params: Vec<f64> = done.theta.iter().copied().collect();
     let (r2, rmse) = goodness(model, &params, xs, ys);

@@ -9,6 +9,7 @@
 //! wrongly. Both readings are computed: with per-state rates (the statement) and with the
 //! realised shares of the tagged sets (the proof).
 
+use super::ReportError;
 use crate::io::plot::{draw_legend, write_svg, PALETTE};
 use crate::jobs::experiment::case_seed;
 use crate::stats::mean_se;
@@ -57,44 +58,39 @@ pub fn units(_cfg: &super::ReportConfig) -> u64 {
 }
 
 /// One database: `(truly good measured, statement prediction, proof prediction)`.
-fn trial(q: f64, v: f64, rng: &mut Rng) -> Result<(bool, f64, f64), String> {
+fn trial(q: f64, v: f64, rng: &mut Rng) -> Result<(bool, f64, f64), ReportError> {
     let n = 1usize << QUBITS;
-    let s = |e: qrrt_kernel::rng::RngError| e.to_string();
     // GOOD distinct good entries (Floyd), then the oracle's tags.
     let mut good = vec![false; n];
     for j in (n - GOOD)..n {
-        let t = rng.below(j as u64 + 1).map_err(s)? as usize;
+        let t = rng.below(j as u64 + 1)? as usize;
         let pick = if good[t] { j } else { t };
         good[pick] = true;
     }
     let mut words = vec![0u32; words_for(n)];
-    let mut tags = MarkedSet::new(&mut words, n).map_err(|e| e.to_string())?;
+    let mut tags = MarkedSet::new(&mut words, n)?;
     let (mut tagged_bad_entries, mut untagged_good_entries) = (0usize, 0usize);
     for (i, &g) in good.iter().enumerate() {
         let tag = if g { !rng.chance(v as f32) } else { rng.chance(q as f32) };
         if tag {
-            tags.insert(i).map_err(|e| e.to_string())?;
+            tags.insert(i)?;
             tagged_bad_entries += usize::from(!g);
         } else {
             untagged_good_entries += usize::from(g);
         }
     }
     let m = tags.count();
-    let k = if m == 0 { 0 } else { theory::i_max(n as f32, m as f32).map_err(|e| e.to_string())? };
+    let k = if m == 0 { 0 } else { theory::i_max(n as f32, m as f32)? };
     let mut buf = vec![Amp::new(0.0, 0.0); n];
-    let mut state = StateVector::new(&mut buf, QUBITS).map_err(|e| e.to_string())?;
+    let mut state = StateVector::new(&mut buf, QUBITS)?;
     state.uniform();
-    state.grover(&tags, k).map_err(|e| e.to_string())?;
-    let i = state.measure(rng).map_err(|e| e.to_string())?;
+    state.grover(&tags, k)?;
+    let i = state.measure(rng)?;
     let hit = good.get(i).copied().unwrap_or(false);
     // P(E), the chance of measuring an untagged entry, at the integer k applied: 1 -
     // sin^2((2k + 1) theta) (Eq. ThmPE is this at the real-valued optimum, which the floor in
     // Eq. imax misses by up to a third of an iterate when m/N is large).
-    let p_e = if m == 0 {
-        1.0
-    } else {
-        1.0 - f64::from(theory::success_probability(n as f32, m as f32, k).map_err(|e| e.to_string())?)
-    };
+    let p_e = if m == 0 { 1.0 } else { 1.0 - f64::from(theory::success_probability(n as f32, m as f32, k)?) };
     let eq = |q: f64, v: f64| (-1.0 + q + v) * p_e + 1.0 - q;
     let q_real = if m == 0 { 0.0 } else { tagged_bad_entries as f64 / m as f64 };
     let v_real = if m == n { 0.0 } else { untagged_good_entries as f64 / (n - m) as f64 };
@@ -102,7 +98,7 @@ fn trial(q: f64, v: f64, rng: &mut Rng) -> Result<(bool, f64, f64), String> {
 }
 
 /// Every grid point, `trials` databases each; `tick` once per point.
-pub fn measure(trials: usize, seed: u64, tick: &(dyn Fn() + Sync)) -> Result<Vec<Point>, String> {
+pub fn measure(trials: usize, seed: u64, tick: &(dyn Fn() + Sync)) -> Result<Vec<Point>, ReportError> {
     let grid: Vec<(f64, f64)> = Q.iter().flat_map(|&q| V.iter().map(move |&v| (q, v))).collect();
     grid.par_iter()
         .enumerate()
@@ -135,11 +131,11 @@ pub fn run(
     cfg: &super::ReportConfig,
     out: &std::path::Path,
     tick: &(dyn Fn() + Sync),
-) -> Result<super::Entry, String> {
+) -> Result<super::Entry, ReportError> {
     let trials = trials(cfg);
     let points = measure(trials, cfg.seed, tick)?;
     write_svg(&out.join("falseposfalseneg.svg"), (720, 560), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let mut chart = ChartBuilder::on(root)
             .caption(
                 "Proposition 1: measured P(G) against Eq. probEbar, 20 (q, v) points",
@@ -219,7 +215,7 @@ pub fn run(
         .max_by(|a, b| {
             (a.measured - a.predicted_statement).abs().total_cmp(&(b.measured - b.predicted_statement).abs())
         })
-        .ok_or("no grid points")?;
+        .ok_or(ReportError::Missing("grid points"))?;
     Ok(super::Entry {
         figure: "fig:falseposfalseneg, prop:fpfnerror".into(),
         title: "False positives and false negatives of the oracle (Proposition 1)".into(),

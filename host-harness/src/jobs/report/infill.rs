@@ -5,6 +5,7 @@
 //! parameter space unmanageable); that fit is the built-in model of `--rule fitted`.
 
 use super::fit::{self, Fit};
+use super::ReportError;
 use crate::io::maps::{FreeCells, HostLattice};
 use crate::io::plot::{write_svg, PALETTE};
 use crate::jobs::experiment::case_seed;
@@ -47,7 +48,7 @@ pub fn measure(
     pairs: usize,
     seed: u64,
     tick: &(dyn Fn() + Sync),
-) -> Result<Vec<Point>, String> {
+) -> Result<Vec<Point>, ReportError> {
     let grid: Vec<(f64, u32)> = grid_r().into_iter().flat_map(|r| GRID_L.map(|l| (r, l))).collect();
     grid.par_iter()
         .enumerate()
@@ -70,16 +71,16 @@ pub fn measure(
 
 /// `(connected, reachable, tests)` of `pairs` pairs in one lattice (none when it has no free
 /// cell).
-fn one_lattice(lattice: &HostLattice, pairs: usize, rng: &mut Rng) -> Result<(u64, u64, u64), String> {
+fn one_lattice(lattice: &HostLattice, pairs: usize, rng: &mut Rng) -> Result<(u64, u64, u64), ReportError> {
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
-    let comps = label_components(lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+    let comps = label_components(lattice, &mut labels, &mut sizes)?;
     let (w, h) = (lattice.width(), lattice.height());
     let free = FreeCells::of(&comps, w, h);
     if free.is_empty() {
         return Ok((0, 0, 0));
     }
-    let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+    let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
     let (mut conn, mut reach) = (0u64, 0u64);
     for _ in 0..pairs {
         let (x1, cell) = free.random_point(rng)?;
@@ -87,7 +88,7 @@ fn one_lattice(lattice: &HostLattice, pairs: usize, rng: &mut Rng) -> Result<(u6
         // The cell of x1 is free, so its label is Some: equal labels mean the same component.
         let same = comps.label(x2.x as u32, x2.y as u32) == comps.label(cell.0, cell.1);
         conn += u64::from(same);
-        reach += u64::from(oracle.query(x1, x2).map_err(|e| e.to_string())?);
+        reach += u64::from(oracle.query(x1, x2)?);
     }
     Ok((conn, reach, pairs as u64))
 }
@@ -99,7 +100,7 @@ pub const CODE: [f64; 5] = [-0.156, -64.9, 0.3407, 1.808, 0.931];
 
 /// Fit Eq. (pstar) to the connectivity (`reachable = false`) or reachability shares by
 /// ordinary least squares, as the paper did, from the paper's coefficients.
-pub fn fit_points(points: &[Point], reachable: bool) -> Result<Fit, String> {
+pub fn fit_points(points: &[Point], reachable: bool) -> Result<Fit, ReportError> {
     let sel: Vec<&Point> = points.iter().filter(|p| p.tests > 0).collect();
     let xs: Vec<Vec<f64>> = sel.iter().map(|p| vec![p.r, f64::from(p.l)]).collect();
     let ys: Vec<f64> = sel.iter().map(|p| if reachable { p.reachable } else { p.connected }).collect();
@@ -118,7 +119,7 @@ pub fn r2_of(points: &[Point], reachable: bool, coefficients: &[f64]) -> f64 {
 /// for legibility). Left, connectivity with our fit (solid) and the paper's Eq. (pstar)
 /// (dashed); right, on a log scale (the small shares set k), LTI reachability with the fit
 /// of `--rule fitted`.
-pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -> Result<(), String> {
+pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -> Result<(), ReportError> {
     let shown = [8u32, 16, 32, 72, 96];
     let curve = |theta: &[f64], l: u32, floor: f64| -> Vec<(f64, f64)> {
         (0..=90)
@@ -127,7 +128,7 @@ pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -
             .collect()
     };
     write_svg(path, (1200, 480), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let halves = root.split_evenly((1, 2));
         let mut left = ChartBuilder::on(&halves[0])
             .caption(
@@ -186,7 +187,8 @@ pub fn plot(points: &[Point], conn: &Fit, reach: &Fit, path: &std::path::Path) -
                 .map_err(e)?;
         }
         crate::io::plot::draw_legend(&mut right, SeriesLabelPosition::LowerLeft)
-    })
+    })?;
+    Ok(())
 }
 
 /// Whether `theta` is the kernel's built-in `LTI_FIT` (to its f32 digits).
@@ -223,7 +225,7 @@ pub fn run(
     cfg: &super::ReportConfig,
     out: &std::path::Path,
     tick: &(dyn Fn() + Sync),
-) -> Result<super::Entry, String> {
+) -> Result<super::Entry, ReportError> {
     let (lattices, pairs) = cfg.scale.pick((25, 1000), (3, 150));
     let points = measure(lattices, pairs, cfg.seed, tick)?;
     let conn = fit_points(&points, false)?;

@@ -4,6 +4,7 @@
 //! calls per node q-RRT then spends.
 
 use super::fit;
+use super::ReportError;
 use super::{Entry, ReportConfig};
 use crate::io::plot::{draw_legend, draw_series, write_svg, PALETTE};
 use crate::jobs::experiment::{self, case_seed, make_case, run_planner};
@@ -30,7 +31,7 @@ pub fn connectivity(
     cfg: &ReportConfig,
     out: &std::path::Path,
     tick: &(dyn Fn() + Sync),
-) -> Result<Entry, String> {
+) -> Result<Entry, ReportError> {
     let (lattices, pairs) = cfg.scale.pick((25, 1000), (3, 150));
     let rows = experiment::l1_connectivity(72, &R, &D, lattices, pairs, true, cfg.seed, tick)?;
     experiment::plot_l1(&rows, &out.join("L1Connectivity.svg"))?;
@@ -93,21 +94,20 @@ pub fn proof_units(cfg: &ReportConfig) -> u64 {
 
 /// One lattice: the shares of a 2^14 database of L1-sphere candidates around a random start
 /// in the largest component that the LTI oracle reaches and that share its component.
-fn database_share(seed: u64, d: f32) -> Result<(f64, f64), String> {
+fn database_share(seed: u64, d: f32) -> Result<(f64, f64), ReportError> {
     let (lattice, start) = make_case(72, 0.5, seed)?;
     let mut labels = vec![0u32; lattice.cells()];
     let mut sizes = vec![0u32; max_components(lattice.cells())];
-    let comps = label_components(&lattice, &mut labels, &mut sizes).map_err(|e| e.to_string())?;
+    let comps = label_components(&lattice, &mut labels, &mut sizes)?;
     let own = comps.label(start.x as u32, start.y as u32);
-    let tree: Tree<2> = Tree::new(start).map_err(|e| e.to_string())?;
-    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).map_err(|e| e.to_string())?;
+    let tree: Tree<2> = Tree::new(start)?;
+    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
     let mut rng = Rng::seed_from_u64(seed.wrapping_add(1));
     let n = 1usize << QUBITS;
     let (mut reach, mut conn) = (0usize, 0usize);
     for _ in 0..n {
-        let (t, _) = candidate(&tree, Metric::L2, Sampling::L1Sphere { distance: d }, 72, 72, &mut rng)
-            .map_err(|e| e.to_string())?;
-        reach += usize::from(oracle.query(start, t).map_err(|e| e.to_string())?);
+        let (t, _) = candidate(&tree, Metric::L2, Sampling::L1Sphere { distance: d }, 72, 72, &mut rng)?;
+        reach += usize::from(oracle.query(start, t)?);
         conn += usize::from(comps.label(t.x as u32, t.y as u32) == own);
     }
     Ok((reach as f64 / n as f64, conn as f64 / n as f64))
@@ -127,12 +127,16 @@ struct ProofPoint {
 }
 
 /// Fig. L1proof.
-pub fn proof(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) -> Result<Entry, String> {
+pub fn proof(
+    cfg: &ReportConfig,
+    out: &std::path::Path,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Entry, ReportError> {
     let (lattices, runs) = proof_sizes(cfg);
     let r = 0.5f32;
     let mut points = Vec::new();
     for (ni, &nx) in NX.iter().enumerate() {
-        let d = theory::l1_distance(r, nx).map_err(|e| format!("Eq. L1inverse at N_X = {nx}: {e}"))?;
+        let d = theory::l1_distance(r, nx).map_err(|source| ReportError::L1Inverse { budget: nx, source })?;
         // Eq. imax: N_X = pi/4 sqrt(1/p), so p = pi^2 / (16 N_X^2).
         let p_selected = std::f64::consts::PI.powi(2) / (16.0 * f64::from(nx).powi(2));
         let shares: Vec<(f64, f64)> = (0..lattices)
@@ -154,7 +158,7 @@ pub fn proof(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)
                 let (rep, _) = run_planner(&lattice, start, r, &req, seed.wrapping_add(1))?;
                 tick();
                 let admitted = rep.nodes.len().saturating_sub(1);
-                Ok::<_, String>((admitted > 0).then(|| rep.oracle_calls as f64 / admitted as f64))
+                Ok::<_, ReportError>((admitted > 0).then(|| rep.oracle_calls as f64 / admitted as f64))
             })
             .collect::<Result<_, _>>()?;
         let got: Vec<f64> = per_node.iter().flatten().copied().collect();
@@ -170,7 +174,7 @@ pub fn proof(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)
         });
     }
     write_svg(&out.join("L1proof.svg"), (1200, 460), |root| {
-        let e = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+        let e = |e: DrawingAreaErrorKind<std::io::Error>| crate::io::plot::PlotError::from(e);
         let halves = root.split_evenly((1, 2));
         let mut left = ChartBuilder::on(&halves[0])
             .caption(

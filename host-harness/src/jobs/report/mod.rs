@@ -42,6 +42,70 @@ impl Scale {
     }
 }
 
+/// Why a figure group of the report failed, or its shards did not merge.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// Something a figure needs that its data lack (its message names it).
+    #[error("no {0}")]
+    Missing(&'static str),
+    /// A summary row the figure needs.
+    #[error("no {0} row")]
+    NoRow(String),
+    /// A fit with too few points.
+    #[error("a fit of {parameters} parameters needs more than {points} points")]
+    FitTooFewPoints {
+        /// Parameters to fit.
+        parameters: usize,
+        /// Points given.
+        points: usize,
+    },
+    /// A fit that did not converge (the solver's termination).
+    #[error("the least-squares fit did not converge: {0}")]
+    FitDiverged(String),
+    /// Eq. L1inverse gives no distance.
+    #[error("Eq. L1inverse at N_X = {budget}: {source}")]
+    L1Inverse {
+        /// `N_X`.
+        budget: f32,
+        /// Why.
+        source: qrrt_kernel::theory::TheoryError,
+    },
+    /// A figure group that does not exist.
+    #[error("no such figure group {0:?} (figure groups: {names})", names = GROUPS.iter().map(|g| g.id).collect::<Vec<_>>().join(", "))]
+    NoSuchGroup(String),
+    /// A shard's manifest without the entry of one of its figures.
+    #[error("{name}: no entry for {id}")]
+    NoEntry {
+        /// The shard's folder.
+        name: String,
+        /// The figure group.
+        id: String,
+    },
+    /// The shards do not cover one report.
+    #[error(transparent)]
+    Shard(#[from] crate::io::shard::ShardError),
+    /// A case's plan.
+    #[error(transparent)]
+    Planning(#[from] crate::planning::PlanningError),
+    /// An experiment behind a figure.
+    #[error(transparent)]
+    Experiment(#[from] crate::jobs::experiment::ExperimentError),
+    /// A map or a draw from it.
+    #[error(transparent)]
+    Map(#[from] crate::io::maps::MapFileError),
+    /// A figure's drawing.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+    /// A data file next to the figures.
+    #[error(transparent)]
+    Write(#[from] crate::io::output::WriteError),
+    /// A kernel error, with its own message.
+    #[error(transparent)]
+    Kernel(#[from] qrrt_kernel::Error),
+}
+
+crate::from_kernel!(ReportError);
+
 /// What the whole report was asked to do (serialised as it is into `report.json`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ReportConfig {
@@ -104,7 +168,7 @@ pub struct Entry {
 }
 
 /// How a figure group runs: settings, output folder, and a progress tick.
-pub type RunGroup = fn(&ReportConfig, &std::path::Path, &(dyn Fn() + Sync)) -> Result<Entry, String>;
+pub type RunGroup = fn(&ReportConfig, &std::path::Path, &(dyn Fn() + Sync)) -> Result<Entry, ReportError>;
 
 /// One figure group of the report: its name, how it runs (`tick` reports progress), and how
 /// many progress units it reports.
@@ -134,11 +198,8 @@ pub const GROUPS: [Group; 8] = [
 ];
 
 /// The group named `id`, or an error that lists the names.
-pub fn group(id: &str) -> Result<&'static Group, String> {
-    GROUPS.iter().find(|g| g.id == id).ok_or_else(|| {
-        let names: Vec<&str> = GROUPS.iter().map(|g| g.id).collect();
-        format!("no such figure group {id:?} (figure groups: {})", names.join(", "))
-    })
+pub fn group(id: &str) -> Result<&'static Group, ReportError> {
+    GROUPS.iter().find(|g| g.id == id).ok_or_else(|| ReportError::NoSuchGroup(id.to_string()))
 }
 
 fn num(v: f64) -> String {
@@ -221,8 +282,8 @@ pub fn shard_figures(figures: &[String], (k, n): (usize, usize)) -> Vec<String> 
 
 /// Merge the manifests of the `N` shards of one report: the same scale, seed and figure
 /// list, every shard once; the entries in report order.
-pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, String> {
-    let (_, first) = parts.first().ok_or("qrrt merge: give the folders of the shards")?;
+pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, ReportError> {
+    let (_, first) = parts.first().ok_or(crate::io::shard::ShardError::NoFolders)?;
     let cover: Vec<_> = parts
         .iter()
         .map(|(name, m)| (name.clone(), (m.config, &m.figures) == (first.config, &first.figures), m.shard))
@@ -231,8 +292,14 @@ pub fn merge(parts: Vec<(String, ReportManifest)>) -> Result<ReportManifest, Str
     let mut entries = Vec::new();
     // Figure i went to shard i % n + 1, as its (i / n)-th entry (`shard_figures`).
     for (i, id) in first.figures.iter().enumerate() {
-        let (name, m) = parts.iter().find(|(_, m)| m.shard.0 == i % n + 1).ok_or("shard vanished")?;
-        entries.push(m.entries.get(i / n).cloned().ok_or_else(|| format!("{name}: no entry for {id}"))?);
+        let (name, m) =
+            parts.iter().find(|(_, m)| m.shard.0 == i % n + 1).ok_or(ReportError::Missing("a shard"))?;
+        entries.push(
+            m.entries
+                .get(i / n)
+                .cloned()
+                .ok_or_else(|| ReportError::NoEntry { name: name.clone(), id: id.clone() })?,
+        );
     }
     Ok(ReportManifest { shard: (1, 1), entries, ..first.clone() })
 }

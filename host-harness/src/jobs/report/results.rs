@@ -2,6 +2,7 @@
 //! databasesizeoracle and databasesizetime (V-C): the experiment in the paper's settings,
 //! with enough cases for a 2 % SE, plus the `fitted` rule beside the authors' `reference`.
 
+use super::ReportError;
 use super::{Check, Entry, ReportConfig};
 use crate::jobs::experiment::{self, ExperimentConfig, SummaryRow};
 use crate::planning::QrrtRule;
@@ -19,13 +20,17 @@ pub fn pstar_units(cfg: &ReportConfig) -> u64 {
 }
 
 /// Fig. pstarest: L = 32, r = 0.6, M = 5, 2^11 entries.
-pub fn pstar(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) -> Result<Entry, String> {
+pub fn pstar(
+    cfg: &ReportConfig,
+    out: &std::path::Path,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Entry, ReportError> {
     let (size, r, nodes, qubits) = (32u32, 0.6f32, 5u32, 11u32);
     let cases = pstar_cases(cfg);
     let shares = experiment::pstar_shares(size, r, nodes as usize, qubits, cases, cfg.seed, tick)?;
     let l = size as f32;
-    let p1 = f64::from(theory::p_star(r, l, PStarCoefficients::PAPER).map_err(|e| e.to_string())?);
-    let p2 = f64::from(theory::p2_star(r, l, nodes, PStarCoefficients::PAPER).map_err(|e| e.to_string())?);
+    let p1 = f64::from(theory::p_star(r, l, PStarCoefficients::PAPER)?);
+    let p2 = f64::from(theory::p2_star(r, l, nodes, PStarCoefficients::PAPER)?);
     experiment::plot_pstar(
         &shares,
         p1,
@@ -54,7 +59,7 @@ pub fn pstar(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)
         difference: {
             let l_star = 3.0 * f64::from(size) / f64::from(nodes).sqrt();
             let alt = f64::from(
-                theory::p_star(r, l / (nodes as f32).sqrt(), PStarCoefficients::PAPER).map_err(|e| e.to_string())?,
+                theory::p_star(r, l / (nodes as f32).sqrt(), PStarCoefficients::PAPER)?,
             );
             let above_alt = shares.iter().filter(|&&s| s > alt).count();
             let first = if mean < p1 { "p* lies above the mean share, as the paper says." } else { "p* lies below the mean share, unlike the paper." };
@@ -85,8 +90,10 @@ pub fn units(cfg: &ReportConfig) -> u64 {
 /// The paper's per-case sample: 50 cases at each of 6 concentrations.
 const PAPER_CASES: f64 = 300.0;
 
-fn row<'a>(rows: &'a [SummaryRow], series: &str) -> Result<&'a SummaryRow, String> {
-    rows.iter().find(|r| r.r.is_nan() && r.series == series).ok_or_else(|| format!("no {series} row"))
+fn row<'a>(rows: &'a [SummaryRow], series: &str) -> Result<&'a SummaryRow, ReportError> {
+    rows.iter()
+        .find(|r| r.r.is_nan() && r.series == series)
+        .ok_or_else(|| ReportError::NoRow(series.to_string()))
 }
 
 /// A paper mean against ours: the tolerance is 3 combined SE, ours and the paper's (the
@@ -122,7 +129,11 @@ fn ci(r: &SummaryRow) -> String {
 type Figure<'a> = (&'a str, &'a [&'a str], &'a str, &'a str, fn(&SummaryRow) -> (f64, f64));
 
 /// The experiment figures.
-pub fn run(cfg: &ReportConfig, out: &std::path::Path, tick: &(dyn Fn() + Sync)) -> Result<Entry, String> {
+pub fn run(
+    cfg: &ReportConfig,
+    out: &std::path::Path,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Entry, ReportError> {
     let ecfg = ExperimentConfig {
         qubits: vec![8, 9],
         rules: vec![QrrtRule::Reference, QrrtRule::Fitted(None)],
