@@ -76,7 +76,7 @@ fn gnu_parallel_shards_merge_into_the_unsharded_run() {
     }
     let dir = common::fresh_dir("cluster", "parallel");
     whole_run(&dir);
-    // The README's command line, with this build's binary and the fixture scenarios.
+    // The command line of docs/cli.md, with this build's binary and the fixture scenarios.
     let status = Command::new("parallel")
         .args(["--will-cite", "--halt", "now,fail=1", "-j", "2", env!("CARGO_BIN_EXE_qrrt"), "scen"])
         .args(scen_args())
@@ -226,7 +226,7 @@ fn a_slurm_job_array_merges_into_the_unsharded_run() {
         assert!(o.status.success(), "sbatch {args:?}: {}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8_lossy(&o.stdout).trim().to_string()
     };
-    // The array (4 shards), then the merge as a job that waits for it, as the README shows.
+    // The array (4 shards), then the merge as a job that waits for it, as docs/cli.md shows.
     let mut args: Vec<String> = vec!["--parsable".into(), "--array=1-4".into(), script.display().to_string()];
     args.push(out.display().to_string());
     args.extend(scen_args());
@@ -245,8 +245,8 @@ fn a_slurm_job_array_merges_into_the_unsharded_run() {
 }
 
 #[test]
-fn the_readme_shows_the_sbatch_script_the_test_runs() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+fn the_book_shows_the_sbatch_script_the_test_runs() {
+    let book = std::fs::read_to_string(root().join("docs/cli.md")).unwrap();
     let script = std::fs::read_to_string(root().join("tools/cluster/scen-array.sbatch")).unwrap();
-    assert!(readme.contains(&script), "README.md must quote tools/cluster/scen-array.sbatch verbatim");
+    assert!(book.contains(&script), "docs/cli.md must quote tools/cluster/scen-array.sbatch verbatim");
 }

@@ -1,9 +1,9 @@
 //! The paper's experiment (sections V-B and V-C) in its own configuration, 50 cases per r,
 //! pinned: the mean and median oracle calls of every (r, series) row of `qrrt experiment
 //! --qubits 8,9 --cases 50`. Oracle calls are deterministic (timings are not, and are left
-//! out). `BLESS=1` rewrites the golden summary; the README quotes this run's q-RRT mean and SE,
+//! out). `BLESS=1` rewrites the golden summary; docs/reproducing.md quotes this run's q-RRT mean and SE,
 //! and its bold headline numbers (the CLI's default of 2,000 cases per r, too slow for a test)
-//! must be those of the committed `docs/figures/summary.csv` the README's command wrote.
+//! must be those of the committed `docs/figures/summary.csv` its command wrote.
 
 use qrrt_harness::jobs::experiment::{run, summarize, ExperimentConfig};
 use qrrt_tests::{check_golden, fixtures_dir};
@@ -32,11 +32,11 @@ fn headline_experiment_numbers_are_pinned() {
         );
     }
     check_golden(&fixtures_dir().join("golden/experiment-summary.txt"), &text);
-    let readme = std::fs::read_to_string(fixtures_dir().join("../README.md")).unwrap();
-    // The README quotes this 50-case run's q-RRT mean and SE.
+    let readme = std::fs::read_to_string(fixtures_dir().join("../docs/reproducing.md")).unwrap();
+    // The book's "Reproducing the paper" quotes this 50-case run's q-RRT mean and SE.
     let all = rows.iter().find(|r| r.r.is_nan() && r.series == "qrrt n=9").unwrap();
     let quoted = format!("{:.1} +- {:.1}", all.mean_oracle_calls, all.se_oracle_calls);
-    assert!(readme.contains(&quoted), "README lacks the 50-case q-RRT mean {quoted}");
+    assert!(readme.contains(&quoted), "docs/reproducing.md lacks the 50-case q-RRT mean {quoted}");
     // Its bold headline numbers are the `all` rows of docs/figures/summary.csv.
     let csv = std::fs::read_to_string(fixtures_dir().join("../docs/figures/summary.csv")).unwrap();
     for series in ["qrrt n=9", "rrt"] {
@@ -44,6 +44,6 @@ fn headline_experiment_numbers_are_pinned() {
         let f: Vec<&str> = line.split(',').collect();
         let (mean, se): (f64, f64) = (f[4].parse().unwrap(), f[5].parse().unwrap());
         let bold = format!("**{mean:.1} +- {se:.1}**");
-        assert!(readme.contains(&bold), "README lacks the headline {series} mean {bold}");
+        assert!(readme.contains(&bold), "docs/reproducing.md lacks the headline {series} mean {bold}");
     }
 }

@@ -72,7 +72,7 @@ fn state_vector_matches_closed_form_and_two_amplitude_model() {
 
 /// The long run: n = 20, m = 1, the optimal k = 804 iterates. The f32 norm drifts over so many
 /// iterates; `probability` divides it out, so P stays within 1e-5 of sin^2((2k+1)theta) and
-/// never exceeds 1 (README: n = 24 measured with `qrrt grover`).
+/// never exceeds 1 (docs/reproducing.md: n = 24 measured with `qrrt grover`).
 #[test]
 fn long_runs_keep_p_within_1e_5_and_at_most_1() {
     let n = 20u32;

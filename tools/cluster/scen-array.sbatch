@@ -1,5 +1,5 @@
 #!/bin/bash
-# One shard of `qrrt scen` per Slurm array task. The README shows this file, and
+# One shard of `qrrt scen` per Slurm array task. docs/cli.md shows this file, and
 # host-harness/tests/cluster.rs runs it on a single-node Slurm it starts itself:
 #   sbatch --array=1-N tools/cluster/scen-array.sbatch OUT SCEN [qrrt scen options...]
 #   sbatch --dependency=afterok:JOBID --kill-on-invalid-dep=yes --wrap "qrrt merge OUT/shard-* --out OUT/merged"

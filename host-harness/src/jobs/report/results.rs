@@ -235,7 +235,7 @@ pub fn run(
         ),
         difference: format!(
             "The q-RRT mean sits {:.1} SE from the paper's 308, within the paper's own sampling error (50 cases per r); \
-             the README's 'Which reading of the paper each rule is' shows that Algorithm 2 line 10 as printed (rule \
+             the book's 'Which reading of the paper each rule is' (docs/planners.md) shows that Algorithm 2 line 10 as printed (rule \
              line10) gives about 317. The rule fitted spends {:.0} calls against reference's {:.0}: its p* is the share \
              reachable from one free point, below the share a growing tree in the largest component meets, so its k is \
              too large; the connectivity model of reference over-estimates the one-point share by about as much as the \
