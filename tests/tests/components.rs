@@ -143,6 +143,8 @@ fn generated_scenarios_are_valid_and_deterministic() {
         )
         .unwrap()
     };
+    let map = qrrt_tests::fixtures_dir().join("lattices/gen-72-r55-s7.map");
+    let reference = RefGrid::parse(&std::fs::read_to_string(map).unwrap()).unwrap();
     let text = gen(5);
     assert_eq!(text, gen(5));
     assert_ne!(text, gen(6));
@@ -155,8 +157,11 @@ fn generated_scenarios_are_valid_and_deterministic() {
         assert!(s.bucket >= last, "sorted by bucket");
         last = s.bucket;
         *per.entry(s.bucket).or_insert(0) += 1;
-        let d = qrrt_harness::jobs::scengen::octile_distances(&lattice, s.start);
-        assert!((d[(s.goal.1 * 72 + s.goal.0) as usize] - s.optimal).abs() < 1e-7);
+        // The optimal length against the reference's octile distances (written apart from
+        // the generator's Dijkstra).
+        let d = reference.octile_distances((s.start.0 as usize, s.start.1 as usize));
+        let want = d[(s.goal.1 * 72 + s.goal.0) as usize];
+        assert!((want - s.optimal).abs() < 1e-7, "line {}: reference {want}, file {}", s.line, s.optimal);
     }
     assert!(per.values().all(|&n| n <= 3) && per.len() > 5, "{per:?}");
     // The committed fixture is what `qrrt map scen fixtures/lattices/gen-72-r55-s7.map

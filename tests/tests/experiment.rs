@@ -10,7 +10,7 @@ use qrrt_tests::{check_golden, fixtures_dir};
 use std::fmt::Write;
 
 #[test]
-fn headline_experiment_numbers_are_pinned() {
+fn the_50_case_run_is_pinned_and_the_book_quotes_it_and_the_committed_headline_run() {
     let cfg = ExperimentConfig { qubits: vec![8, 9], ..ExperimentConfig::default() };
     let results = run(&cfg, &|| ()).unwrap();
     let rows = summarize(&results, &cfg.concentrations);
@@ -37,7 +37,9 @@ fn headline_experiment_numbers_are_pinned() {
     let all = rows.iter().find(|r| r.r.is_nan() && r.series == "qrrt n=9").unwrap();
     let quoted = format!("{:.1} +- {:.1}", all.mean_oracle_calls, all.se_oracle_calls);
     assert!(readme.contains(&quoted), "docs/reproducing.md lacks the 50-case q-RRT mean {quoted}");
-    // Its bold headline numbers are the `all` rows of docs/figures/summary.csv.
+    // Its bold headline numbers are the `all` rows of docs/figures/summary.csv. They are not
+    // recomputed here (2,000 cases per r take 18 s in a release build): this checks that the
+    // book quotes the committed run that `qrrt experiment --qubits 8,9 --out docs/figures` wrote.
     let csv = std::fs::read_to_string(fixtures_dir().join("../docs/figures/summary.csv")).unwrap();
     for series in ["qrrt n=9", "rrt"] {
         let line = csv.lines().find(|l| l.starts_with(&format!("all,{series},"))).unwrap();

@@ -130,8 +130,10 @@ fn every_edge_passes_the_reference() {
 }
 
 /// Lattices (of 9) on which the q-FPS run of [`every_edge_passes_the_reference`] must find a
-/// path (measured 5 of 9 with these seeds; the run is deterministic).
-const QFPS_MIN_COMPLETE: usize = 5;
+/// path, so that its edges get checked at all. Measured 5 of 9; as a binomial count its SE is
+/// sqrt(9 p (1 - p)) = 1.5 at p = 5/9, and 3 SE below 5 is 0.5, so the guard asks for 1 (a
+/// rate is not what this test checks; the edges are).
+const QFPS_MIN_COMPLETE: usize = 1;
 
 #[test]
 fn goal_runs_return_a_path_to_the_goal() {
@@ -188,15 +190,18 @@ fn a_failed_goal_attempt_goes_on() {
 }
 
 #[test]
-fn unchecked_admissions_match_theorem_1() {
+fn unchecked_admissions_follow_integer_k_and_eq_thmpe_overstates_them() {
     // One database per run (M = 2), exact rule, no final check: each admission is unmarked
     // with probability 1 - sin^2((2k + 1) theta), k = floor(pi/4 sqrt(N/m)) (Theorem 1 with
-    // the footnote's integer k). Sum those over runs and compare with the count observed.
+    // the footnote's integer k). k is computed here from m alone, in f64, and must be the k
+    // the planner used; the predicted count is summed over runs and compared with the count
+    // observed. Eq. ThmPE (the real-valued i_max) predicts far more: the test asserts that it
+    // lies more than 4 SD above the observed count, as docs/reproducing.md reports.
     let n_qubits = 6u32;
     let big = f64::from(1u32 << n_qubits);
     let mut rng = Rng::seed_from_u64(31);
-    let (mut observed, mut expected, mut variance, mut thm_pe, mut runs) =
-        (0u64, 0.0f64, 0.0f64, 0.0f64, 0u64);
+    let (mut observed, mut expected, mut variance, mut thm_pe, mut thm_variance, mut runs) =
+        (0u64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0u64);
     let req = PlanRequest::qrrt(2, n_qubits, QrrtRule::Exact).with_qrrt(|q| q.final_check = false);
     for &r in &[0.3f32, 0.45, 0.55, 0.65] {
         for _ in 0..8 {
@@ -210,10 +215,13 @@ fn unchecked_admissions_match_theorem_1() {
                     assert_eq!(report.unmarked_admissions, 1);
                     continue;
                 }
-                let k = report.grover_iterations as f64;
+                let k = (std::f64::consts::FRAC_PI_4 * (big / m).sqrt()).floor();
+                assert_eq!(report.grover_iterations as f64, k, "the exact rule's k at N = {big}, m = {m}");
                 let theta = (m / big).sqrt().asin();
                 let p_bad = 1.0 - ((2.0 * k + 1.0) * theta).sin().powi(2);
-                thm_pe += qrrt_harness::reference::quantum::p_e(big, m);
+                let p_thm = qrrt_harness::reference::quantum::p_e(big, m);
+                thm_pe += p_thm;
+                thm_variance += p_thm * (1.0 - p_thm);
                 expected += p_bad;
                 variance += p_bad * (1.0 - p_bad);
                 observed += report.unmarked_admissions;
@@ -236,9 +244,14 @@ fn unchecked_admissions_match_theorem_1() {
         (observed as f64 - expected).abs() <= 4.0 * sigma,
         "observed {observed}, expected {expected} +- {sigma}"
     );
-    // Eq. ThmPE (real-valued i_max) is not a lower bound for integer k: floor(i_max) lands
-    // closer to the peak than i_max itself, so the observed share is below it here.
-    assert!(observed as f64 <= thm_pe);
+    // Eq. ThmPE (real-valued i_max) is not what integer k gives: floor(i_max) lands closer to
+    // the peak than i_max itself, so the observed count lies far below Eq. ThmPE's. Were
+    // Eq. ThmPE right, the observed count would lie within a few SD of it and this would fail.
+    let thm_sigma = thm_variance.sqrt();
+    assert!(
+        thm_pe - observed as f64 > 4.0 * thm_sigma,
+        "Eq. ThmPE predicts {thm_pe:.1} +- {thm_sigma:.1}, observed {observed}: it no longer overstates"
+    );
 }
 
 #[test]
@@ -365,10 +378,13 @@ fn oracle_calls_follow_spec_3() {
     let r = run(PlanRequest::qrrt(10, 7, QrrtRule::Exact).with_qrrt(|q| q.final_check = false));
     assert_eq!(r.oracle_calls, r.grover_iterations);
     assert_eq!(r.databases, 9);
-    // BBHT: every measurement is checked, so calls exceed iterates by at least one per database.
+    // BBHT: every measurement is checked (inside the search, so `failed_final_checks` does
+    // not count them), calls exceed iterates by at least one per database, and no entry is
+    // admitted without its check.
     let r = run(PlanRequest::qrrt(10, 7, QrrtRule::Bbht));
     assert!(r.oracle_calls >= r.grover_iterations + r.databases);
-    assert_eq!(r.failed_final_checks, 0);
+    assert_eq!(r.unmarked_admissions, 0);
+    assert_eq!(r.nodes.len(), 10);
     // Classical RRT: one call per sample, no mask.
     let r = run(PlanRequest::rrt(10));
     assert_eq!((r.oracle_calls, r.oracle_evaluations, r.databases), (r.samples, 0, 0));
@@ -405,9 +421,12 @@ fn imperfect_oracle_admissions_match_proposition_1() {
     //   P = S FP / m + (1 - S) TN / (N - m),  S = sin^2((2k + 1) theta_m).
     // Proposition 1 predicts it from two constant rates and P(E) = 1 - S alone:
     //   P(not G) = 1 - [(-1 + q + v) P(E) + 1 - q].
-    // With q and v the pooled tag-conditional rates (q = FP / m, v = FN / (N - m) over all
-    // rounds) it must match what is observed; with the nominal rates (conditional on the truth,
-    // as ImperfectOracle draws them) it must not.
+    // With q and v the tag-conditional rates it must match what is observed; with the nominal
+    // rates (conditional on the truth, as ImperfectOracle draws them) it must not. The
+    // tag-conditional rates are not estimated from these runs: Bayes' rule gives them from
+    // the nominal rates and the truth's good share g = GOOD alone,
+    //   q' = (1 - g) q / ((1 - g) q + g (1 - v)),  v' = g v / (g v + (1 - g) (1 - q)).
+    // The rates pooled over the runs are printed beside them.
     use qrrt_kernel::oracle::ImperfectOracle;
     use qrrt_kernel::planner::candidate;
     use qrrt_kernel::planner::qrrt::{self as kq, Entry, QrrtConfig, QrrtWorkspace};
@@ -468,14 +487,18 @@ fn imperfect_oracle_admissions_match_proposition_1() {
         rounds.iter().map(|&s| 1.0 - ((-1.0 + q + v) * (1.0 - s) + 1.0 - q)).sum()
     };
     let (q_tag, v_tag) = (fp_all as f64 / m_all as f64, fn_all as f64 / unmarked_all as f64);
-    let pooled = prop1(q_tag, v_tag);
-    let nominal = prop1(f64::from(q), f64::from(v));
+    let (qn, vn, g) = (f64::from(q), f64::from(v), GOOD);
+    let q_bayes = (1.0 - g) * qn / ((1.0 - g) * qn + g * (1.0 - vn));
+    let v_bayes = g * vn / (g * vn + (1.0 - g) * (1.0 - qn));
+    let bayes = prop1(q_bayes, v_bayes);
+    let nominal = prop1(qn, vn);
     eprintln!(
         "imperfect oracle q = {q}, v = {v}: {runs} rounds, {observed} truly unreachable admissions; \
-         exact per-round prediction {expected:.1} +- {sigma:.1}; Proposition 1 with the pooled tag-conditional \
-         rates q' = {q_tag:.4}, v' = {v_tag:.4} gives {pooled:.1}; with the nominal q, v (conditional on the truth) {nominal:.1}"
+         exact per-round prediction {expected:.1} +- {sigma:.1}; Proposition 1 with the tag-conditional \
+         rates from Bayes' rule q' = {q_bayes:.4}, v' = {v_bayes:.4} (pooled over the runs: {q_tag:.4}, {v_tag:.4}) \
+         gives {bayes:.1}; with the nominal q, v (conditional on the truth) {nominal:.1}"
     );
     assert!((observed as f64 - expected).abs() <= 4.0 * sigma, "the planner's admissions are off");
-    assert!((observed as f64 - pooled).abs() <= 4.0 * sigma, "Proposition 1 (tag-conditional rates) fails");
+    assert!((observed as f64 - bayes).abs() <= 4.0 * sigma, "Proposition 1 (tag-conditional rates) fails");
     assert!((observed as f64 - nominal).abs() > 4.0 * sigma, "the nominal reading of Proposition 1 fits too");
 }

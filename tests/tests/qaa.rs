@@ -273,7 +273,49 @@ fn formulas_match_f64_reference() {
         }
     }
     close(theory::l1_distance(0.5, 4.0).unwrap(), refq::l1_distance(0.5, 4.0), "D_L1");
-    // Theorem 1's bounds: P(E) below its limit, P(F) increasing in M, Proposition 1 at q = v = 0.
+    // Theorem 1: P(E) is strictly increasing in m/N over the paper's domain (0.04, 0.75) (the
+    // reference's f64 formula, at steps of 0.01), so P(E) at a share s lies below its limit
+    // P(E_lim) at every r >= s there; the kernel's f32 values agree with the reference's.
+    let n_total = 10_000.0f32;
+    let shares: Vec<u32> = (5..75).collect(); // m/N = 0.05 .. 0.74, m = 100 s exactly
+    for w in shares.windows(2) {
+        let (a, b) = (f64::from(w[0]) / 100.0, f64::from(w[1]) / 100.0);
+        assert!(refq::p_e(1.0, b) > refq::p_e(1.0, a), "P(E) not increasing between m/N = {a} and {b}");
+    }
+    for &s in &shares {
+        let m = (s * 100) as f32;
+        let pe = theory::p_e(n_total, m).unwrap();
+        close(pe, refq::p_e(f64::from(n_total), f64::from(m)), "P(E)");
+        for &r in shares.iter().filter(|&&r| r >= s) {
+            let lim = theory::p_e_lim(r as f32 / 100.0).unwrap();
+            close(lim, refq::p_e_lim(f64::from(r) / 100.0), "P(E_lim)");
+            assert!(
+                pe <= lim + 1e-6,
+                "P(E) = {pe} at m/N = {} above P(E_lim) = {lim} at r = {}",
+                s as f32 / 100.0,
+                r as f32 / 100.0
+            );
+        }
+    }
+    // Eqs. (ThmAtLeastOnce) and (Fstar1) against the reference's, and Proposition 1 at
+    // q = v = 0 reduces to Theorem 1.
+    for &r in &[0.05f32, 0.2, 0.45, 0.7] {
+        for &m in &[1u32, 2, 11, 64] {
+            close(theory::p_f_bound(r, m).unwrap(), refq::p_f_bound(r.into(), m), "P(F) bound");
+            for &(q, v) in &[(0.0f32, 0.0f32), (0.1, 0.2), (0.3, 0.05)] {
+                close(
+                    theory::p_fstar_bound(r, q, v, m).unwrap(),
+                    refq::p_fstar_bound(r.into(), q.into(), v.into(), m),
+                    "P(F*) bound",
+                );
+            }
+            close(
+                theory::p_fstar_bound(r, 0.0, 0.0, m).unwrap(),
+                refq::p_f_bound(r.into(), m),
+                "P(F*) at q = v = 0",
+            );
+        }
+    }
     let pe_lim = theory::p_e_lim(0.5).unwrap();
     assert!(theory::p_f_bound(0.5, 11).unwrap() > theory::p_f_bound(0.5, 2).unwrap());
     assert_eq!(theory::p_g(pe_lim, 0.0, 0.0).unwrap(), 1.0 - pe_lim);

@@ -113,6 +113,56 @@ impl RefGrid {
             && !self.blocked[y as usize * self.width + x as usize]
     }
 
+    /// Octile distances from the cell `start` to every cell (`inf` where unreachable), with
+    /// Moving AI's rule: 8 moves, a diagonal only when both side cells are free. Written apart
+    /// from the scenario generator's Dijkstra: plain relaxation sweeps, alternately forward
+    /// and backward over the cells, until a sweep changes nothing.
+    pub fn octile_distances(&self, start: (usize, usize)) -> Vec<f64> {
+        let (w, h) = (self.width, self.height);
+        let free = |x: isize, y: isize| {
+            x >= 0
+                && y >= 0
+                && (x as usize) < w
+                && (y as usize) < h
+                && !self.blocked[y as usize * w + x as usize]
+        };
+        let mut dist = vec![f64::INFINITY; w * h];
+        if !free(start.0 as isize, start.1 as isize) {
+            return dist;
+        }
+        dist[start.1 * w + start.0] = 0.0;
+        let moves = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+        let mut forward = true;
+        loop {
+            let mut changed = false;
+            for i in 0..w * h {
+                let c = if forward { i } else { w * h - 1 - i };
+                let (x, y) = ((c % w) as isize, (c / w) as isize);
+                if !free(x, y) {
+                    continue;
+                }
+                // The best neighbour's distance plus the move's length.
+                for (dx, dy) in moves {
+                    let (nx, ny) = (x + dx, y + dy);
+                    let diagonal = dx != 0 && dy != 0;
+                    if !free(nx, ny) || (diagonal && !(free(x + dx, y) && free(x, y + dy))) {
+                        continue;
+                    }
+                    let step = if diagonal { std::f64::consts::SQRT_2 } else { 1.0 };
+                    let via = dist[ny as usize * w + nx as usize] + step;
+                    if via < dist[c] {
+                        dist[c] = via;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return dist;
+            }
+            forward = !forward;
+        }
+    }
+
     /// Breadth-first 4-connected components: per-cell labels (`None` when blocked) and the
     /// size of each component, components numbered in row-major order of their first cell.
     pub fn components(&self) -> (Vec<Option<u32>>, Vec<u32>) {

@@ -74,6 +74,17 @@ pub fn p_e_lim(r: f64) -> f64 {
     p_e(1.0, r)
 }
 
+/// Theorem 1, Eq. (ThmAtLeastOnce): the bound `1 - (1 - P(E_lim))^M`.
+pub fn p_f_bound(r: f64, nodes: u32) -> f64 {
+    1.0 - (1.0 - p_e_lim(r)).powi(nodes as i32)
+}
+
+/// Proposition 1, Eqs. (limG) and (Fstar1): `1 - ((q + v - 1) P(E_lim) + 1 - q)^M`.
+pub fn p_fstar_bound(r: f64, q: f64, v: f64, nodes: u32) -> f64 {
+    let p_g_lim = (q + v - 1.0) * p_e_lim(r) + 1.0 - q;
+    1.0 - p_g_lim.powi(nodes as i32)
+}
+
 /// Eq. (pstar) with coefficients `(a, b, c, d, f)`.
 pub fn p_star(r: f64, l: f64, (a, b, c, d, f): (f64, f64, f64, f64, f64)) -> f64 {
     f / (1.0 + (-a * (l - b) * (r - c)).exp()) + d / (l * l)
