@@ -13,7 +13,7 @@ use std::process::ExitCode;
 
 /// A q-RRT rule for the experiment: any of `qrrt plan`'s except `l1`, which needs an L1
 /// distance (use `qrrt plan` for section V-D's variant).
-fn experiment_rule(s: &str) -> Result<RuleArg, Failure> {
+pub(crate) fn experiment_rule(s: &str) -> Result<RuleArg, Failure> {
     match RuleArg::from_str(s, true)? {
         RuleArg::L1 => Err("the l1 rule needs an L1 distance; use `qrrt plan --rule l1`".into()),
         rule => Ok(rule),

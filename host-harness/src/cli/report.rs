@@ -32,6 +32,10 @@ pub struct ReportArgs {
     /// Master seed.
     #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
+    /// q-RRT's rule in the result figures (as `qrrt experiment --rule`; counting with 7
+    /// bits). A rule that does not reproduce the paper's mean fails its check (exit 4).
+    #[arg(long, default_value = "reference", value_parser = super::experiment::experiment_rule)]
+    rule: super::plan::RuleArg,
 }
 
 /// Write `report.json` and `README.md` of a (whole or shard) report, print the checks, and
@@ -79,7 +83,11 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, Failure> {
         )
         .into());
     }
-    let cfg = ReportConfig { scale: if a.quick { Scale::Quick } else { Scale::Full }, seed: a.seed };
+    let cfg = ReportConfig {
+        scale: if a.quick { Scale::Quick } else { Scale::Full },
+        seed: a.seed,
+        rule: a.rule.rule(7),
+    };
     std::fs::create_dir_all(&a.out).map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
     let pool = super::args::pool(a.jobs.map(u64::from))?;
     let start = Instant::now();

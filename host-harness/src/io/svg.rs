@@ -40,21 +40,44 @@ fn curve(from: [f32; 2], to: [f32; 2], edges: Edges) -> Vec<(f64, f64)> {
 /// `edges`, or straight legs for q-FPS) grey, nodes dark blue, the path orange, root green,
 /// goal red.
 pub fn render(lattice: &HostLattice, report: &PlanReport, edges: Edges) -> String {
-    render_shaded(lattice, report, edges, &[])
+    render_shaded(lattice, report, edges, &[], false)
 }
 
 /// [`render`], with the free cells whose row-major index is `true` in `shade` (for example
 /// the largest component) shaded light blue.
-pub fn render_shaded(lattice: &HostLattice, report: &PlanReport, edges: Edges, shade: &[bool]) -> String {
+/// With `axes`, a frame, ticks and labels in cells around the map (x to the right, y down,
+/// as the map's rows are numbered).
+pub fn render_shaded(
+    lattice: &HostLattice,
+    report: &PlanReport,
+    edges: Edges,
+    shade: &[bool],
+    axes: bool,
+) -> String {
     let (w, h) = (lattice.width(), lattice.height());
     let scale = (900.0 / w.max(h) as f64).clamp(3.0, 40.0);
     let mut s = String::new();
-    let _ = write!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="0 0 {w} {h}">"#,
-        w as f64 * scale,
-        h as f64 * scale
-    );
+    if axes {
+        // Room for the labels: 4.5 cells left and below, 1 above and right.
+        let (left, top, right, bottom) = (4.5, 1.0, 1.0, 4.5);
+        let (vw, vh) = (f64::from(w) + left + right, f64::from(h) + top + bottom);
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="{} {} {vw} {vh}">"#,
+            vw * scale,
+            vh * scale,
+            -left,
+            -top
+        );
+        let _ = write!(s, r#"<rect x="{}" y="{}" width="{vw}" height="{vh}" fill="white"/>"#, -left, -top);
+    } else {
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="0 0 {w} {h}">"#,
+            w as f64 * scale,
+            h as f64 * scale
+        );
+    }
     let _ = write!(
         s,
         r##"<rect width="{w}" height="{h}" fill="white"/><g fill="#444" shape-rendering="crispEdges">"##
@@ -126,6 +149,47 @@ pub fn render_shaded(lattice: &HostLattice, report: &PlanReport, edges: Edges, s
     if let Some(g) = report.goal {
         let _ = write!(s, r##"<circle cx="{}" cy="{}" r="{:.3}" fill="#d00"/>"##, g[0], g[1], r * 1.8);
     }
+    if axes {
+        draw_axes(&mut s, w, h);
+    }
     s.push_str("</svg>\n");
     s
+}
+
+/// A frame around the `w x h` map, a tick every 8 cells (16 above 64 cells) on both axes with
+/// its number, and the axis titles, all in cell units.
+fn draw_axes(s: &mut String, w: u32, h: u32) {
+    let step = if w.max(h) > 64 { 16 } else { 8 };
+    let _ = write!(
+        s,
+        r#"<rect x="0" y="0" width="{w}" height="{h}" fill="none" stroke="black" stroke-width="0.08"/>"#
+    );
+    s.push_str(r#"<g stroke="black" stroke-width="0.08">"#);
+    for x in (0..=w).step_by(step as usize) {
+        let _ = write!(s, r#"<line x1="{x}" y1="{h}" x2="{x}" y2="{}"/>"#, f64::from(h) + 0.6);
+    }
+    for y in (0..=h).step_by(step as usize) {
+        let _ = write!(s, r#"<line x1="0" y1="{y}" x2="-0.6" y2="{y}"/>"#);
+    }
+    s.push_str("</g>");
+    s.push_str(r#"<g font-family="sans-serif" font-size="1.1" fill="black">"#);
+    for x in (0..=w).step_by(step as usize) {
+        let _ = write!(s, r#"<text x="{x}" y="{}" text-anchor="middle">{x}</text>"#, f64::from(h) + 1.9);
+    }
+    for y in (0..=h).step_by(step as usize) {
+        let _ = write!(s, r#"<text x="-0.9" y="{}" text-anchor="end">{y}</text>"#, f64::from(y) + 0.4);
+    }
+    let _ = write!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">x (cells)</text>"#,
+        f64::from(w) / 2.0,
+        f64::from(h) + 3.6
+    );
+    let _ = write!(
+        s,
+        r#"<text x="-3.6" y="{}" text-anchor="middle" transform="rotate(-90 -3.6 {})">y (cells)</text>"#,
+        f64::from(h) / 2.0,
+        f64::from(h) / 2.0
+    );
+    s.push_str("</g>");
 }

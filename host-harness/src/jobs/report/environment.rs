@@ -1,13 +1,14 @@
-//! Fig. environment (section IV): a random lattice with its largest component shaded and a
-//! q-RRT tree grown from a random start in it, drawn with the real LTI curves.
+//! Fig. environment (section IV) as its caption gives it: a random L = 32 lattice at r = 0.5,
+//! its largest component shaded, and a 20-node q-RRT tree grown from x0 (green) in it, drawn
+//! with the real LTI curves, with axes in cells.
 
 use super::ReportError;
 use crate::jobs::experiment::{case_seed, make_case, run_planner};
 use crate::planning::{PlanRequest, QrrtRule};
 use qrrt_kernel::grid::components::{label_components, max_components};
 
-/// Lattice side, concentration and tree size of the picture.
-pub const SIZE: u32 = 72;
+/// Lattice side of the picture (the caption's).
+pub const SIZE: u32 = 32;
 /// Concentration.
 pub const R: f32 = 0.5;
 /// Tree nodes (the paper's caption: a 20-node tree).
@@ -27,7 +28,7 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
     let edges = crate::io::svg::Edges::Lti(crate::agreement::closed_loop_f64(&req.system));
     crate::io::output::write_atomic(
         &out.join("environment.svg"),
-        crate::io::svg::render_shaded(&lattice, &report, edges, &shade).as_bytes(),
+        crate::io::svg::render_shaded(&lattice, &report, edges, &shade, true).as_bytes(),
     )?;
     let free = lattice.cells() - lattice.blocked_count();
     Ok(super::Entry {
@@ -36,8 +37,8 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
         files: vec!["environment.svg".into()],
         settings: format!(
             "L = {SIZE}, r = {R} (SPEC 1 exact: {} blocked cells), the largest component shaded blue; q-RRT (rule \
-             reference, n = 9) grows a {NODES}-node tree from a random cell centre of that component (green); edges are \
-             the closed-loop LTI curves.",
+             reference, n = 9) grows a {NODES}-node tree from x0, a random cell centre of that component (green); edges \
+             are the closed-loop LTI curves; axes in cells.",
             lattice.blocked_count()
         ),
         paper: "A picture (its caption: L = 32, r = 0.5, a 20-node tree); no numbers.".into(),
@@ -51,7 +52,12 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
             report.status,
             report.infeasible_edges
         ),
-        difference: "L = 72 (the experiments' side) instead of the caption's 32.".into(),
+        difference: format!(
+            "None in the settings: L = {SIZE}, r = {R} and a {NODES}-node tree, as the caption gives them (the tree has {} \
+             nodes{}).",
+            report.nodes.len(),
+            if report.nodes.len() == NODES { "" } else { ": the run ended early" }
+        ),
         checks: vec![],
     })
 }

@@ -113,6 +113,14 @@ pub struct ReportConfig {
     pub scale: Scale,
     /// Master seed.
     pub seed: u64,
+    /// q-RRT's rule in the result figures (`--rule`; the authors' code's by default). A rule
+    /// that does not reproduce the paper's 308 fails the report's check of it.
+    #[serde(default = "reference_rule")]
+    pub rule: crate::planning::QrrtRule,
+}
+
+fn reference_rule() -> crate::planning::QrrtRule {
+    crate::planning::QrrtRule::Reference
 }
 
 /// A number the paper prints, compared with ours.

@@ -134,9 +134,12 @@ pub fn run(
     out: &std::path::Path,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Entry, ReportError> {
+    // The rule under test, and `fitted` beside it (once, when it is the rule under test).
+    let mut rules = vec![cfg.rule, QrrtRule::Fitted(None)];
+    rules.dedup();
     let ecfg = ExperimentConfig {
         qubits: vec![8, 9],
-        rules: vec![QrrtRule::Reference, QrrtRule::Fitted(None)],
+        rules,
         cases: cases(cfg),
         seed: cfg.seed,
         ..ExperimentConfig::default()
@@ -151,7 +154,10 @@ pub fn run(
     let pick = |names: &[&str]| -> Vec<SummaryRow> {
         rows.iter().filter(|r| names.contains(&r.series.as_str())).cloned().collect()
     };
-    let (q9, q8, q9f, rrt) = ("qrrt n=9 reference", "qrrt n=8 reference", "qrrt n=9 fitted", "rrt");
+    let rule = cfg.rule.name();
+    let (q9, q8) = (format!("qrrt n=9 {rule}"), format!("qrrt n=8 {rule}"));
+    let (q9, q8, q9f, rrt) = (q9.as_str(), q8.as_str(), "qrrt n=9 fitted", "rrt");
+    let fitted_title = format!("Rule fitted (LTI-reachability p*) against {rule}");
     let figures: [Figure; 5] = [
         (
             "resultOracle.svg",
@@ -175,13 +181,7 @@ pub fn run(
             "ms",
             experiment::ms_of,
         ),
-        (
-            "fittedrule.svg",
-            &[q9, q9f, rrt],
-            "Rule fitted (LTI-reachability p*) against reference",
-            "oracle calls",
-            experiment::calls_of,
-        ),
+        ("fittedrule.svg", &[q9, q9f, rrt], &fitted_title, "oracle calls", experiment::calls_of),
     ];
     for (file, series, title, y, value) in figures {
         experiment::plot(&pick(series), &out.join(file), title, y, value)?;
@@ -205,13 +205,15 @@ pub fn run(
         })
         .map(|r| r.to_string())
         .collect();
+    let q_check = mean_check("q-RRT mean oracle calls, n = 9", 308.0, a9);
     Ok(Entry {
         figure: "fig:resultOracle, fig:resultTime, fig:databasesizeoracle, fig:databasesizetime".into(),
         title: "q-RRT against RRT in random lattices (sections V-B and V-C)".into(),
         files: figures.iter().map(|f| f.0.to_string()).collect(),
         settings: format!(
             "L = 72, M = 11, r = 0.45 to 0.7 in steps of 0.05, {} cases per r (the paper: 50), Euclidean parent, SPEC 1 exact \
-             lattices; q-RRT with 2^8 and 2^9 entries and the rules reference (the authors' code) and fitted (Eq. pstar \
+             lattices; q-RRT with 2^8 and 2^9 entries and the rules {rule} (`--rule`; by default reference, the authors' \
+             code) and fitted (Eq. pstar \
              refitted to LTI reachability, `--rule fitted`), RRT on the same cases. Table in `experiment_summary.csv`.",
             ecfg.cases
         ),
@@ -220,7 +222,7 @@ pub fn run(
                 the larger database takes longer to simulate."
             .into(),
         ours: format!(
-            "q-RRT (n = 9, reference) {}; RRT {}; per r, q-RRT {} and RRT {}. n = 8: {} (per r {}); n = 8 needs more calls \
+            "q-RRT (n = 9, {rule}) {}; RRT {}; per r, q-RRT {} and RRT {}. n = 8: {} (per r {}); n = 8 needs more calls \
              than n = 9 at r = {}. Rule fitted: {} (per r {}). Run times are in the two time figures and \
              `experiment_timing.csv` (they vary from run to run, so this text leaves them out).",
             ci(a9),
@@ -234,20 +236,23 @@ pub fn run(
             per_r(q9f)
         ),
         difference: format!(
-            "The q-RRT mean sits {:.1} SE from the paper's 308, within the paper's own sampling error (50 cases per r); \
+            "The q-RRT mean (rule {rule}) sits {:.1} SE from the paper's 308, {}; \
              the book's 'Which reading of the paper each rule is' (docs/planners.md) shows that Algorithm 2 line 10 as printed (rule \
-             line10) gives about 317. The rule fitted spends {:.0} calls against reference's {:.0}: its p* is the share \
+             line10) gives about 317. The rule fitted spends {:.0} calls against {rule}'s {:.0}: its p* is the share \
              reachable from one free point, below the share a growing tree in the largest component meets, so its k is \
              too large; the connectivity model of reference over-estimates the one-point share by about as much as the \
              tree raises it. The time ratio is not the paper's: our state-vector simulation is compiled and costs little \
              next to the classical oracle calls.",
             (a9.mean_oracle_calls - 308.0).abs() / a9.se_oracle_calls,
+            if q_check.pass {
+                "within 3 combined SE of ours and of the paper's own sampling error (50 cases per r)"
+            } else {
+                "outside 3 combined SE of ours and of the paper's own sampling error (50 cases per r): this rule does not \
+                 reproduce the paper's mean"
+            },
             af.mean_oracle_calls,
             a9.mean_oracle_calls
         ),
-        checks: vec![
-            mean_check("q-RRT mean oracle calls, n = 9", 308.0, a9),
-            mean_check("RRT mean oracle calls", 3820.0, ar),
-        ],
+        checks: vec![q_check, mean_check("RRT mean oracle calls", 3820.0, ar)],
     })
 }
