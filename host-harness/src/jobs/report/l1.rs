@@ -80,6 +80,8 @@ pub fn connectivity(
 pub const NX: [f32; 5] = [2.0, 3.0, 4.0, 6.0, 8.0];
 /// Database qubits of Fig. L1proof.
 pub const QUBITS: u32 = 14;
+/// Pairs per lattice of Fig. L1proof's measurement in Eq. L1's own protocol.
+const FREE_PAIRS: usize = 1000;
 
 fn proof_sizes(cfg: &ReportConfig) -> (usize, usize) {
     // (lattices for the share, q-RRT runs for the calls per node)
@@ -121,6 +123,9 @@ struct ProofPoint {
     p_selected: f64,
     reach: (f64, f64),
     conn: (f64, f64),
+    /// Eq. L1's own protocol at D_L1 (a free random point of any component, a uniform point of
+    /// its L1 sphere): (same component, LTI reachable).
+    free: (f64, f64),
     calls_per_node: (f64, f64),
     runs_with_nodes: usize,
     runs: usize,
@@ -162,12 +167,25 @@ pub fn proof(
             })
             .collect::<Result<_, _>>()?;
         let got: Vec<f64> = per_node.iter().flatten().copied().collect();
+        // The protocol Eq. L1 was fitted in (as Fig. L1Connectivity measures it).
+        let free_rows = experiment::l1_connectivity(
+            72,
+            &[r],
+            &[d],
+            lattices,
+            FREE_PAIRS,
+            true,
+            case_seed(cfg.seed ^ 0xf1ee, ni, 0),
+            &|| {},
+        )?;
+        let free = free_rows.first().map_or((f64::NAN, f64::NAN), |row| (row.3, row.2));
         points.push(ProofPoint {
             nx,
             d,
             p_selected,
             reach: mean_se(&shares.iter().map(|s| s.0).collect::<Vec<_>>()),
             conn: mean_se(&shares.iter().map(|s| s.1).collect::<Vec<_>>()),
+            free,
             calls_per_node: mean_se(&got),
             runs_with_nodes: got.len(),
             runs,
@@ -191,9 +209,29 @@ pub fn proof(
             points.iter().map(|p| (f64::from(p.nx), f(p).max(1e-4))).collect()
         };
         draw_series(&mut left, &line(&|p| p.p_selected), "p = pi^2/(16 N_X^2) (selected)", PALETTE[0], 4)?;
-        draw_series(&mut left, &line(&|p| p.conn.0), "same component at D_L1 (measured)", PALETTE[1], 4)?;
-        draw_series(&mut left, &line(&|p| p.reach.0), "LTI reachable at D_L1 (measured)", PALETTE[2], 4)?;
-        draw_legend(&mut left, SeriesLabelPosition::UpperRight)?;
+        draw_series(
+            &mut left,
+            &line(&|p| p.free.0),
+            "same component at D_L1, free random point (Eq. L1's protocol)",
+            PALETTE[4],
+            4,
+        )?;
+        draw_series(
+            &mut left,
+            &line(&|p| p.free.1),
+            "LTI reachable at D_L1, free random point",
+            PALETTE[5],
+            4,
+        )?;
+        draw_series(
+            &mut left,
+            &line(&|p| p.conn.0),
+            "same component at D_L1, q-RRT's draw (largest component, push-out)",
+            PALETTE[1],
+            4,
+        )?;
+        draw_series(&mut left, &line(&|p| p.reach.0), "LTI reachable at D_L1, q-RRT's draw", PALETTE[2], 4)?;
+        draw_legend(&mut left, SeriesLabelPosition::LowerLeft)?;
         let top =
             points.iter().map(|p| p.calls_per_node.0).filter(|v| v.is_finite()).fold(10.0f64, f64::max) * 4.0;
         let mut right = ChartBuilder::on(&halves[1])
@@ -239,8 +277,9 @@ pub fn proof(
                 format!("no node admitted in {} runs of 60 databases", p.runs)
             };
             format!(
-                "N_X = {}: D_L1 = {:.2}, p selected {:.4}, measured same-component {:.4} +- {:.4}, LTI-reachable {:.5} +- {:.5}; {calls}",
-                p.nx, p.d, p.p_selected, p.conn.0, p.conn.1, p.reach.0, p.reach.1
+                "N_X = {}: D_L1 = {:.2}, p selected {:.4}; in Eq. L1's protocol same-component {:.4}, LTI-reachable {:.5}; \
+                 q-RRT's draw same-component {:.4} +- {:.4}, LTI-reachable {:.5} +- {:.5}; {calls}",
+                p.nx, p.d, p.p_selected, p.free.0, p.free.1, p.conn.0, p.conn.1, p.reach.0, p.reach.1
             )
         })
         .collect();
@@ -249,9 +288,12 @@ pub fn proof(
         title: "Selecting p from an oracle-call budget (Eq. L1inverse)".into(),
         files: vec!["L1proof.svg".into()],
         settings: format!(
-            "L = 72, r = 0.5, databases of 2^14 L1-sphere candidates (push-out) around a random start in the largest \
-             component; N_X = {NX:?}; {lattices} lattices per N_X for the shares; {runs} q-RRT runs per N_X (rule l1 with \
-             --oracle-budget N_X, n = 14, a 6-node tree, at most 60 databases) for the calls per node."
+            "L = 72, r = 0.5, N_X = {NX:?}. The shares at D_L1 in two protocols: Eq. L1's own (the one it was fitted \
+             in, as Fig. L1Connectivity measures it: a free random point of any component and a uniform point of its L1 \
+             sphere, {lattices} lattices x {FREE_PAIRS} pairs per N_X), and, as a labelled variant, q-RRT's draw (databases \
+             of 2^14 L1-sphere candidates pushed out from a random start in the largest component, {lattices} lattices \
+             per N_X); {runs} q-RRT runs per N_X (rule l1 with --oracle-budget N_X, n = 14, a 6-node tree, at most 60 \
+             databases) for the calls per node."
         ),
         paper: "As N_X increases, the measured p comes closer to the selected one (a plot, no numbers).".into(),
         ours: table.join("; "),
@@ -260,12 +302,16 @@ pub fn proof(
                 let v: Vec<f64> = points.iter().map(|p| f(p) / p.p_selected).collect();
                 (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(0.0f64, f64::max))
             };
+            let (f_lo, f_hi) = ratio(|p| p.free.0);
             let (c_lo, c_hi) = ratio(|p| p.conn.0);
             let (r_lo, r_hi) = ratio(|p| p.reach.0);
             format!(
-                "Eq. L1inverse selects p from a fit to connectivity. Measured at D_L1, the same-component share is {c_lo:.2} \
-                 to {c_hi:.2} times the selected p and the LTI-reachable share {r_lo:.3} to {r_hi:.3} times it, so with the \
-                 LTI oracle q-RRT spends more calls per node than N_X, or admits nothing within its 60 databases."
+                "Eq. L1inverse selects p from a fit to connectivity. In Eq. L1's own protocol the same-component share at \
+                 D_L1 is {f_lo:.2} to {f_hi:.2} times the selected p; in q-RRT's draw (the labelled variant, which starts in \
+                 the largest component and pushes near draws out) it is {c_lo:.2} to {c_hi:.2} times it, so most of that \
+                 variant's gap is the protocol. What q-RRT meets with the LTI oracle is the LTI-reachable share, {r_lo:.3} \
+                 to {r_hi:.3} times the selected p, so it spends more calls per node than N_X, or admits nothing within \
+                 its 60 databases."
             )
         },
         checks: vec![],
