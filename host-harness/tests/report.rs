@@ -16,28 +16,45 @@ fn tmp(name: &str) -> PathBuf {
 /// The wall-time files: the only ones that differ from run to run.
 const TIMED: [&str; 3] = ["resultTime.svg", "databasesizetime.svg", "experiment_timing.csv"];
 
-/// A check's value computed apart from the report, with the slack it is allowed: `i_max`
-/// and P(marked) from the closed forms (section II: N = 1,024, m = 5, 11 iterates), the two
-/// means from the `all` rows of the `experiment_summary.csv` the report wrote. `None` for a
-/// check without an independent value.
-fn independent_value(dir: &Path, what: &str) -> Option<(f64, f64)> {
+/// A recomputed number and the slack it is allowed.
+type Slack = (f64, f64);
+
+/// A check's value and tolerance computed apart from the report, with the slack each is
+/// allowed: `i_max` and P(marked) from the closed forms (section II: N = 1,024, m = 5, 11
+/// iterates); the two means from the `all` rows of the `experiment_summary.csv` the report
+/// wrote, and their tolerances, 3 combined SE stratified by r (ours from the per-r SE, the
+/// paper's from our per-r SD over its 50, or 50 x 50, cases per r), from its per-r rows.
+/// `None` for a check without an independent value.
+fn independent_value(dir: &Path, what: &str) -> Option<(Slack, Option<Slack>)> {
     let (n, m) = (1024.0f64, 5.0f64);
     let theta = (m / n).sqrt().asin();
-    let summary_mean = |series: &str| -> f64 {
-        let csv = std::fs::read_to_string(dir.join("experiment_summary.csv")).unwrap();
-        let line = csv
-            .lines()
-            .find(|l| l.starts_with(&format!("all,{series},")))
-            .unwrap_or_else(|| panic!("no all row of {series}"));
-        line.split(',').nth(4).unwrap().parse().unwrap()
+    let csv = std::fs::read_to_string(dir.join("experiment_summary.csv")).unwrap();
+    let fields = |l: &str| -> Vec<String> { l.split(',').map(str::to_string).collect() };
+    let mean_and_tolerance = |series: &str, paper_per_r: f64| {
+        let all = csv.lines().map(fields).find(|f| f[0] == "all" && f[1] == series).unwrap();
+        let per_r: Vec<Vec<String>> =
+            csv.lines().skip(1).map(fields).filter(|f| f[0] != "all" && f[1] == series).collect();
+        let k = per_r.len() as f64;
+        let (mut ours, mut theirs) = (0.0, 0.0);
+        for f in &per_r {
+            let (runs, se): (f64, f64) = (f[2].parse().unwrap(), f[5].parse().unwrap());
+            ours += se * se;
+            theirs += se * se * runs / paper_per_r;
+        }
+        let tol = 3.0 * (ours / (k * k) + theirs / (k * k)).sqrt();
+        // The CSV prints 3 decimals: the mean within 5e-4, the tolerance within 1 % (its SE
+        // are rounded).
+        ((all[4].parse().unwrap(), 5e-4), Some((tol, 0.01 * tol)))
     };
     match what {
-        "i_max" => Some(((std::f64::consts::FRAC_PI_4 * (n / m).sqrt()).floor(), 0.0)),
+        "i_max" => Some((((std::f64::consts::FRAC_PI_4 * (n / m).sqrt()).floor(), 0.0), None)),
         // The f32 state vector against sin^2((2k + 1) theta): within 1e-5 (tests/tests/qaa.rs).
-        "P(marked) after 11 iterates" => Some((((2.0 * 11.0 + 1.0) * theta).sin().powi(2), 1e-5)),
-        // The CSV prints 3 decimals.
-        "q-RRT mean oracle calls, n = 9" => Some((summary_mean("qrrt n=9 reference"), 5e-4)),
-        "RRT mean oracle calls" => Some((summary_mean("rrt"), 5e-4)),
+        "P(marked) after 11 iterates" => Some(((((2.0 * 11.0 + 1.0) * theta).sin().powi(2), 1e-5), None)),
+        "q-RRT mean oracle calls, n = 9" => Some(mean_and_tolerance("qrrt n=9 reference", 50.0)),
+        "q-RRT mean oracle calls, n = 9, the paper's 50 x 50 cases per r" => {
+            Some(mean_and_tolerance("qrrt n=9 reference", 2500.0))
+        }
+        "RRT mean oracle calls" => Some(mean_and_tolerance("rrt", 50.0)),
         _ => None,
     }
 }
@@ -55,7 +72,7 @@ fn quick_report_parses_and_meets_the_papers_numbers_and_shards_merge() {
     let entries = manifest["entries"].as_array().unwrap();
     assert_eq!(entries.len(), 8, "one entry per figure group");
     let readme = std::fs::read_to_string(whole.join("README.md")).unwrap();
-    let (mut checks, mut recomputed_checks) = (0, 0);
+    let (mut checks, mut recomputed_checks, mut refutations) = (0, 0, 0);
     for e in entries {
         for f in e["files"].as_array().unwrap() {
             let f = f.as_str().unwrap();
@@ -72,23 +89,35 @@ fn quick_report_parses_and_meets_the_papers_numbers_and_shards_merge() {
             // Each check's value, recomputed here from something the report did not compute it
             // with: a closed form, or the summary CSV it wrote beside the figures.
             let what = c["what"].as_str().unwrap();
-            let recomputed = independent_value(&whole, what);
-            if let Some((value, slack)) = recomputed {
+            if let Some(((value, slack), tolerance)) = independent_value(&whole, what) {
                 assert!((ours - value).abs() <= slack, "{what}: the report says {ours}, recomputed {value}");
+                if let Some((t, t_slack)) = tolerance {
+                    assert!((tol - t).abs() <= t_slack, "{what}: tolerance {tol}, recomputed {t}");
+                }
                 recomputed_checks += 1;
             }
+            // What the report says about the paper's value, and whether the numbers bear it out.
+            let within = (ours - paper).abs() <= tol;
+            let claim = c["claim"].as_str().unwrap();
+            assert!(claim == "within" || claim == "outside", "{c}");
             assert_eq!(
                 c["pass"].as_bool(),
-                Some((ours - paper).abs() <= tol),
+                Some(within == (claim == "within")),
                 "{c}: pass disagrees with its numbers"
             );
             assert_eq!(c["pass"], true, "{c}");
+            refutations += usize::from(claim == "outside");
             checks += 1;
         }
     }
-    assert!(checks >= 5, "{checks} checks");
-    // Every check but the R² of a Levenberg-Marquardt fit (no closed form) is recomputed.
-    assert!(recomputed_checks >= checks - 1, "only {recomputed_checks} of {checks} checks recomputed");
+    assert!(checks >= 10, "{checks} checks");
+    // The closed forms and the two means are recomputed; the fits' R², the z of Proposition 1
+    // and the count above p2* have no independent value here (their data stay in the run).
+    assert_eq!(recomputed_checks, 4, "{recomputed_checks} of {checks} checks recomputed");
+    // The `outside` claims are checks too: the refutations (Proposition 1 as worded, p2* as a
+    // bound, Eq. L1's printed coefficients; reading B of the headline only at full scale) and
+    // the database-size ordering (the excess of 2^8 over 2^9 lies outside 3 SE of none).
+    assert_eq!(refutations, 4, "{refutations} outside claims");
     // The 99.86 % of section II's example, to the printed digits.
     assert!(readme.contains("99.8580 %"), "{readme}");
 

@@ -47,12 +47,13 @@ pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, Failure
     let checks: Vec<_> = manifest.entries.iter().flat_map(|e| &e.checks).collect();
     for c in &checks {
         emitln(&format!(
-            "{} {}: paper {}, ours {:.4}, tolerance {:.4}",
+            "{} {}: paper {}, ours {:.4}, tolerance {:.4}{}",
             if c.pass { "pass" } else { "FAIL" },
             c.what,
             c.paper,
             c.ours,
-            c.tolerance
+            c.tolerance,
+            if c.claim == report::Claim::Outside { " (the report says: outside)" } else { "" }
         ))?;
     }
     let failed = checks.iter().filter(|c| !c.pass).count();

@@ -238,6 +238,21 @@ pub fn run(
              entries even a small per-state q makes most tagged-good entries bad. The statement should define q and v \
              as conditional on the tag."
             .into(),
-        checks: vec![],
+        checks: vec![
+            super::Check::new(
+                "Eq. probEbar, q and v as the tagged sets' impurities (the proof): largest |z| over the grid",
+                0.0,
+                z_proof,
+                3.0,
+                "3 binomial SE of the measured share at each point",
+            ),
+            super::Check::refutes(
+                "Eq. probEbar, q and v as per-state error rates (the statement): largest |z| over the grid",
+                0.0,
+                z_stmt,
+                3.0,
+                "3 binomial SE of the measured share at each point",
+            ),
+        ],
     })
 }

@@ -72,7 +72,22 @@ pub fn connectivity(
                      with D, so `--rule l1` with Eq. L1's coefficients over-estimates p for the LTI oracle. Eq. L1 also \
                      grows with D for r < 0.392 (b r + c > 0), where it is no model of connectivity at all."
             .into(),
-        checks: vec![],
+        checks: vec![
+            super::Check::new(
+                "R² of Eq. L1 refitted to our connectivity points",
+                0.981,
+                fc.r2,
+                0.01,
+                "the paper's fit quality, to its printed 3 digits and 0.01 of fitting noise",
+            ),
+            super::Check::refutes(
+                "R² of Eq. L1 with the paper's coefficients on our connectivity points",
+                0.981,
+                paper_r2,
+                0.01,
+                "the same tolerance as the refit, which meets it",
+            ),
+        ],
     })
 }
 

@@ -123,7 +123,20 @@ fn reference_rule() -> crate::planning::QrrtRule {
     crate::planning::QrrtRule::Reference
 }
 
-/// A number the paper prints, compared with ours.
+/// What the report says about a paper value: that ours reproduces it, or that it does not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Claim {
+    /// Ours lies within the tolerance of the paper's value.
+    #[default]
+    Within,
+    /// Ours lies outside it: the report refutes the paper's value or claim.
+    Outside,
+}
+
+/// A paper value compared with ours, and what the report says about it. The check passes
+/// when the numbers bear the report out, so a refutation that stops holding fails as surely
+/// as an agreement that stops holding.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Check {
     /// What is compared.
@@ -132,16 +145,20 @@ pub struct Check {
     pub paper: f64,
     /// Ours.
     pub ours: f64,
-    /// Largest accepted `|ours - paper|`.
+    /// Largest `|ours - paper|` that counts as agreement.
     pub tolerance: f64,
     /// Where the tolerance comes from.
     pub basis: String,
-    /// `|ours - paper| <= tolerance`.
+    /// What the report says: within the tolerance (it reproduces the paper) or outside it.
+    #[serde(default)]
+    pub claim: Claim,
+    /// Whether the numbers bear the claim out: `|ours - paper| <= tolerance` for `within`,
+    /// `>` for `outside`.
     pub pass: bool,
 }
 
 impl Check {
-    /// A check of `ours` against `paper` within `tolerance`.
+    /// A check that `ours` reproduces `paper` within `tolerance`.
     pub fn new(what: &str, paper: f64, ours: f64, tolerance: f64, basis: &str) -> Check {
         Check {
             what: what.into(),
@@ -149,7 +166,17 @@ impl Check {
             ours,
             tolerance,
             basis: basis.into(),
+            claim: Claim::Within,
             pass: (ours - paper).abs() <= tolerance,
+        }
+    }
+
+    /// A check that `ours` does not reproduce `paper`: it lies beyond `tolerance`.
+    pub fn refutes(what: &str, paper: f64, ours: f64, tolerance: f64, basis: &str) -> Check {
+        Check {
+            claim: Claim::Outside,
+            pass: (ours - paper).abs() > tolerance,
+            ..Check::new(what, paper, ours, tolerance, basis)
         }
     }
 }
@@ -229,7 +256,8 @@ pub fn readme(cfg: &ReportConfig, entries: &[Entry]) -> String {
         "# The paper's figures, regenerated\n\n\
          Made by `qrrt report{}` (seed {}). Every mean comes with its standard error (SE) or a 95 % \
          confidence interval (mean +- 1.96 SE). Each number the paper prints is checked against ours \
-         within the tolerance given next to it: {passed} of {} checks pass.\n\n",
+         within the tolerance given next to it, and the report says whether ours reproduces it (`within`) or \
+         refutes it (`outside`); a check passes when the numbers bear the report out: {passed} of {} checks pass.\n\n",
         if cfg.scale == Scale::Quick { " --quick" } else { "" },
         cfg.seed,
         checks.len()
@@ -244,15 +272,19 @@ pub fn readme(cfg: &ReportConfig, entries: &[Entry]) -> String {
             e.settings, e.paper, e.ours, e.difference
         );
         if !e.checks.is_empty() {
-            s += "\n| check | paper | ours | tolerance | basis | pass |\n|---|---|---|---|---|---|\n";
+            s += "\n| check | paper | ours | tolerance | basis | the report says | pass |\n|---|---|---|---|---|---|---|\n";
             for c in &e.checks {
                 s += &format!(
-                    "| {} | {} | {} | {} | {} | {} |\n",
+                    "| {} | {} | {} | {} | {} | {} | {} |\n",
                     c.what,
                     num(c.paper),
                     num(c.ours),
                     num(c.tolerance),
                     c.basis,
+                    match c.claim {
+                        Claim::Within => "within",
+                        Claim::Outside => "outside",
+                    },
                     if c.pass { "yes" } else { "**no**" }
                 );
             }

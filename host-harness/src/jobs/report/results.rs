@@ -73,7 +73,13 @@ pub fn pstar(
                 )
             }
         },
-        checks: vec![],
+        checks: vec![Check::refutes(
+            "cases whose reachable share exceeds p2* (Theorem 2: p2* bounds the shares)",
+            0.0,
+            above as f64,
+            0.0,
+            "a bound admits no case above it",
+        )],
     })
 }
 
@@ -87,8 +93,9 @@ pub fn units(cfg: &ReportConfig) -> u64 {
     (cases(cfg) * 6) as u64
 }
 
-/// The paper's per-case sample: 50 cases at each of 6 concentrations.
-const PAPER_CASES: f64 = 300.0;
+/// The paper's cases per concentration under the report's reading of "50 planning problems,
+/// in 50 random environments": 50.
+const PAPER_PER_R: f64 = 50.0;
 
 fn row<'a>(rows: &'a [SummaryRow], series: &str) -> Result<&'a SummaryRow, ReportError> {
     rows.iter()
@@ -96,22 +103,42 @@ fn row<'a>(rows: &'a [SummaryRow], series: &str) -> Result<&'a SummaryRow, Repor
         .ok_or_else(|| ReportError::NoRow(series.to_string()))
 }
 
-/// A paper mean against ours: the tolerance is 3 combined SE, ours and the paper's (the
-/// paper's estimated from our SD over its 300 cases).
-fn mean_check(what: &str, paper: f64, r: &SummaryRow) -> Check {
-    let sd = r.se_oracle_calls * (r.runs as f64).sqrt();
-    let paper_se = sd / PAPER_CASES.sqrt();
-    let tol = 3.0 * (r.se_oracle_calls.powi(2) + paper_se.powi(2)).sqrt();
-    Check::new(
-        what,
-        paper,
-        r.mean_oracle_calls,
-        tol,
-        &format!(
-            "3 combined SE: ours {:.1}, the paper's 300 cases {paper_se:.1} (our SD)",
-            r.se_oracle_calls
-        ),
-    )
+/// The SE of a series' mean over the sweep, stratified by r (the concentrations have equal
+/// case counts, so the mean is the mean of the per-r means): ours from the per-r SE, and the
+/// paper's for `paper_per_r` cases at each r, from our per-r SD.
+fn stratified_se(rows: &[SummaryRow], series: &str, paper_per_r: f64) -> (f64, f64) {
+    let per_r: Vec<&SummaryRow> = rows.iter().filter(|r| !r.r.is_nan() && r.series == series).collect();
+    let k = per_r.len().max(1) as f64;
+    let ours = per_r.iter().map(|r| r.se_oracle_calls.powi(2)).sum::<f64>().sqrt() / k;
+    let paper =
+        per_r.iter().map(|r| (r.se_oracle_calls.powi(2) * r.runs as f64) / paper_per_r).sum::<f64>().sqrt()
+            / k;
+    (ours, paper)
+}
+
+/// A paper mean against ours: the tolerance is 3 combined SE, ours and the paper's, both
+/// stratified by r (the paper's for `paper_per_r` cases at each r, from our SD). `within`
+/// says the report claims agreement; otherwise it claims the paper's mean is not reproduced.
+fn mean_check(
+    what: &str,
+    paper: f64,
+    rows: &[SummaryRow],
+    series: &str,
+    paper_per_r: f64,
+    within: bool,
+) -> Check {
+    let all = rows.iter().find(|r| r.r.is_nan() && r.series == series);
+    let mean = all.map_or(f64::NAN, |r| r.mean_oracle_calls);
+    let (ours, theirs) = stratified_se(rows, series, paper_per_r);
+    let tol = 3.0 * (ours.powi(2) + theirs.powi(2)).sqrt();
+    let basis = format!(
+        "3 combined SE, stratified by r: ours {ours:.1}, the paper's {paper_per_r:.0} cases per r {theirs:.1} (our SD)"
+    );
+    if within {
+        Check::new(what, paper, mean, tol, &basis)
+    } else {
+        Check::refutes(what, paper, mean, tol, &basis)
+    }
 }
 
 fn ci(r: &SummaryRow) -> String {
@@ -205,7 +232,38 @@ pub fn run(
         })
         .map(|r| r.to_string())
         .collect();
-    let q_check = mean_check("q-RRT mean oracle calls, n = 9", 308.0, a9);
+    // "50 planning problems, in 50 random environments" per r: 50 cases (reading A, the
+    // report's default) or 50 x 50 (reading B).
+    let q_check = mean_check("q-RRT mean oracle calls, n = 9", 308.0, &rows, q9, PAPER_PER_R, true);
+    let (strat_se, _) = stratified_se(&rows, q9, PAPER_PER_R);
+    let reading_b = mean_check(
+        "q-RRT mean oracle calls, n = 9, the paper's 50 x 50 cases per r",
+        308.0,
+        &rows,
+        q9,
+        2500.0,
+        false,
+    );
+    let rrt_check = mean_check("RRT mean oracle calls", 3820.0, &rows, rrt, PAPER_PER_R, true);
+    // At --quick (60 cases per r) our SE cannot separate reading B; the refutation is checked
+    // at full scale only.
+    let reading_b_powered = cfg.scale == super::Scale::Full;
+    // Fig. databasesizeoracle's ordering: 2^9 entries need fewer calls than 2^8. Over the
+    // sweep (per r the two differ by about 1 SE at r = 0.45, so a per-r ordering would be a
+    // coin toss there); times are not checked, they depend on the wall clock.
+    let (s8, _) = stratified_se(&rows, q8, PAPER_PER_R);
+    let excess = a8.mean_oracle_calls - a9.mean_oracle_calls;
+    let order_check = Check::refutes(
+        "excess of 2^8 entries' mean calls over 2^9's, against none (the paper: 2^9 need fewer; 0 when they do not)",
+        0.0,
+        excess.max(0.0),
+        3.0 * (s8.powi(2) + strat_se.powi(2)).sqrt(),
+        "3 combined SE stratified by r: the excess must exceed them, or 2^9 do not need fewer",
+    );
+    let mut checks = vec![q_check.clone(), rrt_check, order_check];
+    if reading_b_powered {
+        checks.push(reading_b.clone());
+    }
     Ok(Entry {
         figure: "fig:resultOracle, fig:resultTime, fig:databasesizeoracle, fig:databasesizetime".into(),
         title: "q-RRT against RRT in random lattices (sections V-B and V-C)".into(),
@@ -236,23 +294,33 @@ pub fn run(
             per_r(q9f)
         ),
         difference: format!(
-            "The q-RRT mean (rule {rule}) sits {:.1} SE from the paper's 308, {}; \
+            "The q-RRT mean (rule {rule}) sits {:.1} SE (stratified by r) from the paper's 308, {}; {} \
              the book's 'Which reading of the paper each rule is' (docs/planners.md) shows that Algorithm 2 line 10 as printed (rule \
              line10) gives about 317. The rule fitted spends {:.0} calls against {rule}'s {:.0}: its p* is the share \
              reachable from one free point, below the share a growing tree in the largest component meets, so its k is \
              too large; the connectivity model of reference over-estimates the one-point share by about as much as the \
              tree raises it. The time ratio is not the paper's: our state-vector simulation is compiled and costs little \
              next to the classical oracle calls.",
-            (a9.mean_oracle_calls - 308.0).abs() / a9.se_oracle_calls,
+            (a9.mean_oracle_calls - 308.0).abs() / strat_se,
             if q_check.pass {
                 "within 3 combined SE of ours and of the paper's own sampling error (50 cases per r)"
             } else {
                 "outside 3 combined SE of ours and of the paper's own sampling error (50 cases per r): this rule does not \
                  reproduce the paper's mean"
             },
+            if reading_b_powered {
+                format!(
+                    "if the paper's \"50 planning problems, in 50 random environments\" were 50 x 50 cases per r, 308 would \
+                     lie {} 3 combined SE ({:.1}) of ours;",
+                    if reading_b.pass { "outside" } else { "within" },
+                    reading_b.tolerance
+                )
+            } else {
+                "at this scale our SE cannot tell whether 308 also fits a sample of 50 x 50 cases per r;".to_string()
+            },
             af.mean_oracle_calls,
             a9.mean_oracle_calls
         ),
-        checks: vec![q_check, mean_check("RRT mean oracle calls", 3820.0, ar)],
+        checks,
     })
 }
