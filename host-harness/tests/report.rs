@@ -200,3 +200,34 @@ fn the_papers_printed_rule_fails_the_reports_check() {
     let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
     assert!(readme.contains("this rule does not reproduce the paper's mean"), "{readme}");
 }
+
+/// Fig. infillsigmoid on periodic lattices (`--periodic`): the paper's coefficients explain
+/// our torus points much worse than our open ones (R² about 0.95 against 0.98), so the check
+/// that they explain our points fails and the report exits 4; on open lattices it passes (the
+/// quick test above).
+#[test]
+fn periodic_lattices_fail_the_papers_coefficients_check() {
+    let dir = tmp("periodic");
+    let (code, out, err) =
+        qrrt(&["report", "--quick", "--only", "infillsigmoid", "--periodic", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 4, "exit status\n{out}\n{err}");
+    assert!(
+        out.contains("FAIL R² of Eq. pstar with the paper's coefficients on our connectivity points"),
+        "{out}"
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(manifest["periodic"], true);
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    assert!(readme.contains("connectivity on periodic lattices"), "{readme}");
+    // Both lattices are measured: the CSV has both shares, and the torus is better connected.
+    let csv = std::fs::read_to_string(dir.join("infill_points.csv")).unwrap();
+    assert!(csv.starts_with("r,L,tests,connected,connected_periodic,reachable\n"), "{csv}");
+    for line in csv.lines().skip(1) {
+        let f: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert!(
+            f[4] + 1e-9 >= f[3],
+            "{line}: a torus has every edge of the open lattice, so never less connectivity"
+        );
+    }
+}

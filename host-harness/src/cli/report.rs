@@ -36,6 +36,10 @@ pub struct ReportArgs {
     /// bits). A rule that does not reproduce the paper's mean fails its check (exit 4).
     #[arg(long, default_value = "reference", value_parser = super::experiment::experiment_rule)]
     rule: super::plan::RuleArg,
+    /// Fig. infillsigmoid's figure and checks on periodic lattices (torus adjacency) instead
+    /// of open ones; both are measured and fitted either way.
+    #[arg(long)]
+    periodic: bool,
 }
 
 /// Write `report.json` and `README.md` of a (whole or shard) report, print the checks, and
@@ -88,6 +92,7 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, Failure> {
         scale: if a.quick { Scale::Quick } else { Scale::Full },
         seed: a.seed,
         rule: a.rule.rule(7),
+        periodic: a.periodic,
     };
     std::fs::create_dir_all(&a.out).map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
     let pool = super::args::pool(a.jobs.map(u64::from))?;

@@ -111,6 +111,43 @@ pub fn components<G: Grid + ?Sized>(lattice: &G) -> (Vec<u32>, Vec<u32>) {
     (labels, sizes)
 }
 
+/// Labels of a lattice's 4-connected components on the torus: the left column is adjacent
+/// to the right one and the top row to the bottom one (the periodic lattice of section IV-C's
+/// p* estimate). Blocked cells get `NO_COMPONENT`; components are numbered in row-major order
+/// of their first cell.
+pub fn periodic_labels<G: Grid + ?Sized>(lattice: &G) -> Vec<u32> {
+    use qrrt_kernel::grid::components::NO_COMPONENT;
+    let (w, h) = (lattice.width() as usize, lattice.height() as usize);
+    let free = |i: usize| lattice.is_free((i % w) as i64, (i / w) as i64);
+    let mut labels = vec![NO_COMPONENT; w * h];
+    let mut next = 0u32;
+    let mut queue = std::collections::VecDeque::new();
+    for first in 0..w * h {
+        if labels[first] != NO_COMPONENT || !free(first) {
+            continue;
+        }
+        labels[first] = next;
+        queue.push_back(first);
+        while let Some(i) = queue.pop_front() {
+            let (x, y) = (i % w, i / w);
+            let neighbours = [
+                y * w + (x + 1) % w,
+                y * w + (x + w - 1) % w,
+                ((y + 1) % h) * w + x,
+                ((y + h - 1) % h) * w + x,
+            ];
+            for j in neighbours {
+                if labels[j] == NO_COMPONENT && free(j) {
+                    labels[j] = next;
+                    queue.push_back(j);
+                }
+            }
+        }
+        next += 1;
+    }
+    labels
+}
+
 /// The free cells of a labelled lattice, for uniform draws over its free space (the paper's
 /// "free-random point", in any component).
 pub struct FreeCells(Vec<(u32, u32)>);
@@ -192,4 +229,27 @@ pub fn shared_maps() -> Vec<std::path::PathBuf> {
         .collect();
     v.sort();
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use qrrt_kernel::grid::components::NO_COMPONENT;
+
+    #[test]
+    fn the_torus_joins_opposite_edges_only() {
+        // Open: the left and right columns are two components, and so are the top-left and
+        // bottom-left corners' rows; on the torus the wrap joins each pair.
+        let lattice = parse(b"type octile\nheight 3\nwidth 4\nmap\n.@@.\n@@@@\n.@@.\n").unwrap();
+        let (open, sizes) = components(&lattice);
+        assert_eq!(sizes.len(), 4);
+        let torus = periodic_labels(&lattice);
+        let at = |v: &[u32], x: usize, y: usize| v[y * 4 + x];
+        assert_eq!(at(&torus, 0, 0), at(&torus, 3, 0), "left and right wrap");
+        assert_eq!(at(&torus, 0, 0), at(&torus, 0, 2), "top and bottom wrap");
+        assert_eq!(at(&torus, 0, 0), at(&torus, 3, 2));
+        assert_ne!(at(&open, 0, 0), at(&open, 3, 0));
+        assert_eq!(at(&torus, 1, 1), NO_COMPONENT);
+        assert!(torus.iter().filter(|&&l| l != NO_COMPONENT).all(|&l| l == 0));
+    }
 }

@@ -117,6 +117,10 @@ pub struct ReportConfig {
     /// that does not reproduce the paper's 308 fails the report's check of it.
     #[serde(default = "reference_rule")]
     pub rule: crate::planning::QrrtRule,
+    /// Fig. infillsigmoid's figure and checks on periodic lattices (`--periodic`; both are
+    /// always measured and fitted).
+    #[serde(default)]
+    pub periodic: bool,
 }
 
 fn reference_rule() -> crate::planning::QrrtRule {
