@@ -7,6 +7,7 @@ use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{
     ClosedLoop, FastLtiOracle, ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths,
 };
+use qrrt_kernel::planner::adaptive::AdaptiveConfig;
 use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
@@ -238,12 +239,20 @@ pub struct QrrtRequest {
     pub rule: QrrtRule,
     /// Final check on.
     pub final_check: bool,
+    /// The adaptive rule's constants (used by `QrrtRule::Adaptive` only).
+    pub adaptive: AdaptiveConfig,
 }
 
 impl Default for QrrtRequest {
     /// The paper's configuration: `n = 9`, the `reference` rule, the final check.
     fn default() -> Self {
-        QrrtRequest { tree: TreeRequest::default(), qubits: 9, rule: QrrtRule::Reference, final_check: true }
+        QrrtRequest {
+            tree: TreeRequest::default(),
+            qubits: 9,
+            rule: QrrtRule::Reference,
+            final_check: true,
+            adaptive: AdaptiveConfig::default(),
+        }
     }
 }
 
@@ -423,7 +432,7 @@ impl PlanRequest {
     /// q-RRT at the paper's configuration with `nodes` nodes and `qubits` qubits.
     pub fn qrrt(nodes: usize, qubits: u32, rule: QrrtRule) -> Self {
         let tree = TreeRequest { nodes, ..TreeRequest::default() };
-        PlanRequest::new(Planner::Qrrt(QrrtRequest { tree, qubits, rule, final_check: true }))
+        PlanRequest::new(Planner::Qrrt(QrrtRequest { tree, qubits, rule, ..QrrtRequest::default() }))
     }
 
     /// Classical RRT with `nodes` nodes.
@@ -1155,7 +1164,10 @@ fn grow_tree(
         Planner::Qrrt(q) => {
             let cfg = QrrtConfig {
                 nodes: tree_req.nodes,
-                strategy: q.rule.strategy(env),
+                strategy: match q.rule {
+                    QrrtRule::Adaptive => Strategy::Adaptive(q.adaptive),
+                    rule => rule.strategy(env),
+                },
                 metric: tree_req.metric,
                 sampling,
                 final_check: q.final_check,

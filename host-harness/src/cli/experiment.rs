@@ -7,7 +7,7 @@ use super::{emit, emitln, to_json, write_file};
 use clap::{Args, ValueEnum};
 use qrrt_harness::io::shard::Manifest;
 use qrrt_harness::jobs::experiment::{self, CaseResult, ExperimentConfig};
-use qrrt_harness::planning::MAX_PLAN_QUBITS;
+use qrrt_harness::planning::{QrrtRule, MAX_PLAN_QUBITS};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -69,6 +69,14 @@ pub struct ExperimentArgs {
     /// shards' folders with `qrrt merge`; the result equals the unsharded run byte for byte.
     #[arg(long, value_parser = super::args::shard, default_value = "1/1", conflicts_with = "maps")]
     shard: (usize, usize),
+    /// --rule adaptive: the share of each posterior grid point's weight that drifts to its
+    /// neighbours after each round, in [0, 1] (docs/adaptive.md).
+    #[arg(long, value_parser = super::args::probability, allow_hyphen_values = true)]
+    drift: Option<f32>,
+    /// --rule adaptive: the posterior standard deviations added to each k's success
+    /// probability when k is chosen, >= 0 (docs/adaptive.md).
+    #[arg(long, value_parser = super::args::non_negative, allow_hyphen_values = true)]
+    optimism: Option<f32>,
     /// Output folder.
     #[arg(long, default_value = "out/experiment")]
     out: PathBuf,
@@ -133,7 +141,17 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
         metric: a.metric.into(),
         generator: a.generator.into(),
         shard: a.shard,
+        adaptive: {
+            let d = qrrt_kernel::planner::adaptive::AdaptiveConfig::default();
+            qrrt_kernel::planner::adaptive::AdaptiveConfig {
+                drift: a.drift.unwrap_or(d.drift),
+                optimism: a.optimism.unwrap_or(d.optimism),
+            }
+        },
     };
+    if (a.drift.is_some() || a.optimism.is_some()) && !cfg.rules.contains(&QrrtRule::Adaptive) {
+        return Err("--drift and --optimism apply to --rule adaptive only".into());
+    }
     if !a.maps.is_empty() {
         return run_maps(&a, &cfg);
     }

@@ -405,6 +405,7 @@ impl PlanArgs {
                     qubits: self.qubits.unwrap_or(9),
                     rule: rules[0],
                     final_check: !self.no_final_check,
+                    ..QrrtRequest::default()
                 })
             }
             Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar => {

@@ -5,6 +5,7 @@
 //! * [`metric`]: `l2` or `l1`;
 //! * [`generator`]: `exact`, `bernoulli` or `authors`;
 //! * [`design`]: qrrt-goal's goal-bias design, `entries` or `attempt`;
+//! * [`adaptive`]: the adaptive rule's constants, `drift:D,optimism:O`;
 //! * [`interleave`]: qrrt-connect's bridge rounds, `balanced:P` (`--bridge-percent P`) or
 //!   `every:G` (`--bridge-every G`);
 //! * [`QrrtRule`]: its name (`reference`, `adaptive`, ...), with the settings a name alone
@@ -91,6 +92,29 @@ pub mod design {
                 Err(D::Error::custom(format!("unknown goal-bias design {other:?} (entries or attempt)")))
             }
         }
+    }
+}
+
+/// `AdaptiveConfig` as `drift:D,optimism:O` (serde `with`).
+pub mod adaptive {
+    use qrrt_kernel::planner::adaptive::AdaptiveConfig;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Write the constants.
+    pub fn serialize<S: Serializer>(a: &AdaptiveConfig, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&format!("drift:{},optimism:{}", a.drift, a.optimism))
+    }
+
+    /// Read the constants.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<AdaptiveConfig, D::Error> {
+        let text = String::deserialize(d)?;
+        let bad = || D::Error::custom(format!("bad adaptive constants {text:?} (drift:D,optimism:O)"));
+        let (drift, optimism) = text.split_once(',').ok_or_else(bad)?;
+        let value = |part: &str, name: &str| -> Result<f32, D::Error> {
+            part.strip_prefix(name).and_then(|v| v.parse().ok()).ok_or_else(bad)
+        };
+        Ok(AdaptiveConfig { drift: value(drift, "drift:")?, optimism: value(optimism, "optimism:")? })
     }
 }
 

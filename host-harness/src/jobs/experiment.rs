@@ -68,6 +68,14 @@ pub struct ExperimentConfig {
     /// the (concentration, case) pairs in order; `(1, 1)` runs them all. Seeds depend on the
     /// master seed and the case alone, so the shards together are the whole run.
     pub shard: (usize, usize),
+    /// The adaptive rule's constants (`--drift`, `--optimism`); in `run.json` only when they
+    /// are not the defaults, so a default run's manifest is what it was.
+    #[serde(default, skip_serializing_if = "is_default_adaptive", with = "crate::io::names::adaptive")]
+    pub adaptive: qrrt_kernel::planner::adaptive::AdaptiveConfig,
+}
+
+fn is_default_adaptive(a: &qrrt_kernel::planner::adaptive::AdaptiveConfig) -> bool {
+    *a == qrrt_kernel::planner::adaptive::AdaptiveConfig::default()
 }
 
 impl Default for ExperimentConfig {
@@ -84,6 +92,7 @@ impl Default for ExperimentConfig {
             metric: qrrt_kernel::planner::Metric::L2,
             generator: Generator::Exact,
             shard: (1, 1),
+            adaptive: Default::default(),
         }
     }
 }
@@ -191,7 +200,9 @@ pub fn run(cfg: &ExperimentConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<CaseR
             let (lattice, start) = make_case_with(cfg.size, r, cfg.generator, seed)?;
             let mut out = Vec::new();
             for (&q, &rule) in cfg.qubits.iter().flat_map(|q| cfg.rules.iter().map(move |r| (q, r))) {
-                let req = PlanRequest::qrrt(cfg.nodes, q, rule).with_tree(|t| t.metric = cfg.metric);
+                let req = PlanRequest::qrrt(cfg.nodes, q, rule)
+                    .with_tree(|t| t.metric = cfg.metric)
+                    .with_qrrt(|x| x.adaptive = cfg.adaptive);
                 let (rep, s) = run_planner(&lattice, start, r, &req, seed.wrapping_add(1 + u64::from(q)))?;
                 out.push(CaseResult {
                     r,

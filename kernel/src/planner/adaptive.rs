@@ -39,13 +39,12 @@ pub const GRID: usize = 32;
 pub const CANDIDATES: usize = 32;
 /// Above this expected marked count `N p` the share is used as `m / N` directly.
 const MIXTURE_LIMIT: f32 = 64.0;
-/// Optimism of the choice: each `k` is scored by its posterior success probability plus this
-/// many posterior standard deviations of it (upper-confidence exploration). Without it the rule
-/// can lock into a `k` whose success cannot tell two shares apart. On an empty map `k = 1`
-/// succeeds as surely as `k = 0`, so the posterior never separates `p = 1` from `p = 0.25`, and
-/// the rule would pay 2 calls per node forever instead of 1. Measured: 0.5 fixes that and
-/// leaves the paper's configuration unchanged (193.6 against 193.5 mean calls, 1,200 cases).
-const OPTIMISM: f32 = 0.5;
+/// The default optimism of the choice ([`AdaptiveConfig::optimism`]). Without optimism the
+/// rule can lock into a `k` whose success cannot tell two shares apart. On an empty map
+/// `k = 1` succeeds as surely as `k = 0`, so the posterior never separates `p = 1` from
+/// `p = 0.25`, and the rule would pay 2 calls per node forever instead of 1. 0.5 fixes that
+/// (`docs/adaptive.md` gives how it was chosen, on seeds apart from its evaluation).
+pub const DEFAULT_OPTIMISM: f32 = 0.5;
 /// Marked counts summed in the mixture (covers `Poisson(64)` beyond `1 - 1e-9`).
 const MIXTURE_TERMS: u32 = 128;
 
@@ -56,12 +55,16 @@ pub struct AdaptiveConfig {
     /// Share of each grid point's weight that moves to its two neighbours after each round,
     /// in `[0, 1]` (the random-walk model of the share's drift).
     pub drift: f32,
+    /// Optimism of the choice: each `k` is scored by its posterior success probability plus
+    /// this many posterior standard deviations of it (upper-confidence exploration), `>= 0`.
+    pub optimism: f32,
 }
 
 impl Default for AdaptiveConfig {
-    /// `drift = 0.2` (measured at the paper's configuration; see `docs/adaptive.md`).
+    /// `drift = 0.2`, `optimism = 0.5` (chosen at the paper's configuration on seeds apart
+    /// from the ones that evaluate it; see `docs/adaptive.md`).
     fn default() -> Self {
-        AdaptiveConfig { drift: 0.2 }
+        AdaptiveConfig { drift: 0.2, optimism: DEFAULT_OPTIMISM }
     }
 }
 
@@ -176,15 +179,20 @@ impl Posterior {
         })
     }
 
-    /// The `k` that minimises the expected oracle calls per admitted node, `(k + 1) / s(k)`,
-    /// with `s(k)` raised by `OPTIMISM` (0.5) posterior standard deviations (the smallest `k` on
-    /// ties).
+    /// [`Posterior::choose_with`] at the default optimism ([`DEFAULT_OPTIMISM`]).
     pub fn choose(&self) -> u32 {
+        self.choose_with(DEFAULT_OPTIMISM)
+    }
+
+    /// The `k` that minimises the expected oracle calls per admitted node, `(k + 1) / s(k)`,
+    /// with `s(k)` raised by `optimism` posterior standard deviations (the smallest `k` on
+    /// ties).
+    pub fn choose_with(&self, optimism: f32) -> u32 {
         let mut best = (0u32, f32::INFINITY);
         for (j, &k) in self.ks.iter().enumerate().take(self.count) {
             let (s, s2) = self.success_moments(j);
             let sd = math::sqrt(if s2 > s * s { s2 - s * s } else { 0.0 });
-            let s = s + OPTIMISM * sd;
+            let s = s + optimism * sd;
             if s > 0.0 {
                 let cost = (k as f32 + 1.0) / s;
                 if cost < best.1 {

@@ -234,7 +234,7 @@ where
     kind.entries += n as u64;
     kind.marked += m as u64;
     let k = match search {
-        Search::Adaptive(_) => posterior.choose(),
+        Search::Adaptive(a) => posterior.choose_with(a.optimism),
         Search::Exact if m == 0 => return Ok(Outcome::Missed),
         Search::Exact => theory::i_max(n as f32, m as f32)?,
     };

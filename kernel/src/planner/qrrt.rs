@@ -242,6 +242,7 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
                         stats.oracle_calls += counting_calls;
                         k
                     }
+                    Strategy::Adaptive(adaptive) => posterior.choose_with(adaptive.optimism),
                     _ => posterior.choose(),
                 };
                 // Never start iterates whose calls and final check would cross the budget.
