@@ -295,12 +295,11 @@ pub fn run(
         ),
         difference: format!(
             "The q-RRT mean (rule {rule}) sits {:.1} SE (stratified by r) from the paper's 308, {}; {} \
-             the book's 'Which reading of the paper each rule is' (docs/planners.md) shows that Algorithm 2 line 10 as printed (rule \
-             line10) gives about 317. The rule fitted spends {:.0} calls against {rule}'s {:.0}: its p* is the share \
-             reachable from one free point, below the share a growing tree in the largest component meets, so its k is \
-             too large; the connectivity model of reference over-estimates the one-point share by about as much as the \
-             tree raises it. The time ratio is not the paper's: our state-vector simulation is compiled and costs little \
-             next to the classical oracle calls.",
+             the book's 'Which reading of the paper each rule is' (docs/planners.md) measures which reading of Algorithm 2 \
+             gives 308. The rule fitted spends {:.0} calls against {rule}'s {:.0}: its p* is the share reachable from one \
+             free point, below the share a growing tree in the largest component meets, so its k is too large. Run times \
+             are not compared in this text: they depend on the wall clock (the two time figures and \
+             `experiment_timing.csv` show them).",
             (a9.mean_oracle_calls - 308.0).abs() / strat_se,
             if q_check.pass {
                 "within 3 combined SE of ours and of the paper's own sampling error (50 cases per r)"
