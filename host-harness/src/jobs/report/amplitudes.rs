@@ -97,7 +97,23 @@ pub fn run(cfg: &super::ReportConfig, out: &std::path::Path) -> Result<super::En
             100.0 * at(2 * i_max),
             2 * i_max
         ),
-        difference: "None: the simulation, the closed form and the paper agree to the printed digits.".into(),
+        difference: {
+            let agree = i_max == 11 && (p11 - 0.9986).abs() <= 0.00005;
+            if agree {
+                format!(
+                    "None: the simulation ({:.4} %), the closed form ({:.4} %) and the paper (99.86 %) agree to the printed \
+                     digits, and i_max = {i_max} is the paper's.",
+                    100.0 * p11,
+                    100.0 * f64::from(exact)
+                )
+            } else {
+                format!(
+                    "The simulation gives {:.4} % and i_max = {i_max}, the closed form {:.4} %: not the paper's 99.86 % and 11.",
+                    100.0 * p11,
+                    100.0 * f64::from(exact)
+                )
+            }
+        },
         checks: vec![
             super::Check::new("i_max", 11.0, f64::from(i_max), 0.0, "an integer"),
             super::Check::new(

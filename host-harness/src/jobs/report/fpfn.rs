@@ -234,10 +234,19 @@ pub fn run(
              q = {}, v = {} it predicts {:.3} and we measure {:.3} +- {:.3}.",
             worst.q, worst.v, worst.predicted_statement, worst.measured, worst.se
         ),
-        difference: "The proposition holds for the shares inside the tagged sets, not for per-state rates: with few good \
-             entries even a small per-state q makes most tagged-good entries bad. The statement should define q and v \
-             as conditional on the tag."
-            .into(),
+        difference: match (z_proof <= 3.0, z_stmt > 3.0) {
+            (true, true) => format!(
+                "The proposition holds for the shares inside the tagged sets (at most {z_proof:.1} SE off), not for \
+                 per-state rates ({z_stmt:.1} SE off): with few good entries even a small per-state q makes most \
+                 tagged-good entries bad. The statement should define q and v as conditional on the tag."
+            ),
+            (proof, statement) => format!(
+                "As the proof reads q and v, Eq. probEbar is {} ({z_proof:.1} SE at worst); as the statement reads them, it \
+                 is {} ({z_stmt:.1} SE).",
+                if proof { "within 3 SE" } else { "off by more than 3 SE" },
+                if statement { "off by more than 3 SE" } else { "within 3 SE" }
+            ),
+        },
         checks: vec![
             super::Check::new(
                 "Eq. probEbar, q and v as the tagged sets' impurities (the proof): largest |z| over the grid",

@@ -68,10 +68,27 @@ pub fn connectivity(
             abc(&fr.params),
             fr.r2
         ),
-        difference: "Eq. L1 describes connectivity; the LTI oracle reaches a smaller share at every D, and the gap grows \
-                     with D, so `--rule l1` with Eq. L1's coefficients over-estimates p for the LTI oracle. Eq. L1 also \
-                     grows with D for r < 0.392 (b r + c > 0), where it is no model of connectivity at all."
-            .into(),
+        difference: {
+            // Where the LTI-reachable share lies below the same-component share, and the ratio
+            // between them at the smallest and largest D (over the concentrations).
+            let below = rows.iter().filter(|r| r.2 < r.3).count();
+            let ratio_at = |d: f32| -> f64 {
+                let v: Vec<f64> = rows.iter().filter(|r| r.1 == d && r.3 > 0.0).map(|r| r.2 / r.3).collect();
+                v.iter().sum::<f64>() / v.len().max(1) as f64
+            };
+            let (d_lo, d_hi) = (D[0], D[D.len() - 1]);
+            // Eq. L1 grows with D where b r + c > 0, r < -c / b.
+            let turn = -f64::from(L1_C) / f64::from(L1_B);
+            format!(
+                "Eq. L1 describes connectivity; the LTI oracle reaches a smaller share at {below} of the {} (r, D) points, \
+                 on average {:.2} of the same-component share at D = {d_lo} and {:.3} at D = {d_hi}, so `--rule l1` with \
+                 Eq. L1's coefficients over-estimates p for the LTI oracle. Eq. L1 also grows with D for r < {turn:.3} \
+                 (b r + c > 0), where it is no model of connectivity at all.",
+                rows.len(),
+                ratio_at(d_lo),
+                ratio_at(d_hi)
+            )
+        },
         checks: vec![
             super::Check::new(
                 "R² of Eq. L1 refitted to our connectivity points",
