@@ -40,8 +40,8 @@
 //! assert!(oracle.query(Point::new(18.5, 25.5), Point::new(18.5, 24.5))?);
 //!
 //! // q-RRT with the paper's rule, a 2^8 database and a 32-node tree, all on the stack.
-//! let mut buffers = QrrtBuffers::<256, { words_for(256) }>::new();
-//! let env = Environment { concentration: 0.3, length: 32.0 };
+//! let mut buffers = QrrtBuffers256::new();
+//! let env = Environment::of(&lattice); // r = blocked share, L = sqrt(W H)
 //! let cfg = QrrtConfig { nodes: 32, ..QrrtConfig::paper(env) };
 //! let mut tree = Tree::<32>::new(Point::new(18.5, 25.5))?;
 //! let stats = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(1))?;
@@ -133,7 +133,10 @@ pub mod prelude {
     pub use crate::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
     pub use crate::planner::adaptive::AdaptiveConfig;
     pub use crate::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
-    pub use crate::planner::qrrt::{self, QrrtBuffers, QrrtConfig, QrrtWorkspace};
+    pub use crate::planner::qrrt::{
+        self, QrrtBuffers, QrrtBuffers1024, QrrtBuffers128, QrrtBuffers256, QrrtBuffers32, QrrtBuffers512,
+        QrrtBuffers64, QrrtConfig, QrrtWorkspace,
+    };
     pub use crate::planner::rrt::{self, RrtConfig};
     pub use crate::planner::rules::{Environment, IterationRule, Strategy};
     pub use crate::planner::{

@@ -106,6 +106,19 @@ impl<'a> QrrtWorkspace<'a> {
     }
 }
 
+/// [`QrrtBuffers`] for a `2^5`-entry database (`MW` written for you).
+pub type QrrtBuffers32 = QrrtBuffers<32, { words_for(32) }>;
+/// [`QrrtBuffers`] for `2^6` entries.
+pub type QrrtBuffers64 = QrrtBuffers<64, { words_for(64) }>;
+/// [`QrrtBuffers`] for `2^7` entries.
+pub type QrrtBuffers128 = QrrtBuffers<128, { words_for(128) }>;
+/// [`QrrtBuffers`] for `2^8` entries.
+pub type QrrtBuffers256 = QrrtBuffers<256, { words_for(256) }>;
+/// [`QrrtBuffers`] for `2^9` entries (the paper's `n = 9`, about 10 KiB).
+pub type QrrtBuffers512 = QrrtBuffers<512, { words_for(512) }>;
+/// [`QrrtBuffers`] for `2^10` entries.
+pub type QrrtBuffers1024 = QrrtBuffers<1024, { words_for(1024) }>;
+
 /// Owned q-RRT buffers for a database of `N` entries (`N` a power of two, `MW =
 /// words_for(N)` mask words; both checked at compile time). For firmware: one value on the
 /// stack or in a `static`, no slices to line up. `QrrtBuffers<512, { words_for(512) }>` is

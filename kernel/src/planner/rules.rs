@@ -31,6 +31,16 @@ impl Environment {
     pub const fn paper(concentration: f32) -> Self {
         Environment { concentration, length: 72.0 }
     }
+
+    /// The environment of a map, as the host computes it for `--map` (SPEC 3): `r` the share
+    /// of blocked cells and `L = sqrt(W H)`. An empty grid gives `r = 0`, `L = 0`.
+    pub fn of<G: crate::grid::Grid + ?Sized>(grid: &G) -> Self {
+        let cells = grid.cells();
+        let blocked = (0..cells).filter(|&i| !grid.is_free_index(i)).count();
+        let concentration = if cells == 0 { 0.0 } else { blocked as f32 / cells as f32 };
+        let length = math::sqrt(grid.width() as f32 * grid.height() as f32);
+        Environment { concentration, length }
+    }
 }
 
 /// A fixed-`k` iteration rule (SPEC 3).
@@ -188,6 +198,18 @@ impl IterationRule {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn environment_of_a_map_is_its_blocked_share_and_side() {
+        let mut g = crate::grid::lattice::Lattice32::new(8, 2).unwrap();
+        for x in 0..4 {
+            g.set_blocked(x, 1, true).unwrap();
+        }
+        let e = Environment::of(&g);
+        assert_eq!(e.concentration, 0.25);
+        assert_eq!(e.length, 4.0);
+        assert_eq!(e, Environment { concentration: 4.0 / 16.0, length: 16f32.sqrt() });
+    }
 
     fn k(rule: IterationRule, databases: u64, tree_len: usize) -> u32 {
         let view = RoundView { databases, tree_len, entries: 512, marked: 0, l1_distance: None };
