@@ -149,8 +149,9 @@ impl QrrtRule {
         }
     }
 
-    /// The kernel strategy, given the environment the `p*` and L1 rules assume.
-    pub fn strategy(self, env: Environment) -> Strategy {
+    /// The kernel strategy, given the environment the `p*` and L1 rules assume and the
+    /// adaptive rule's constants.
+    pub fn strategy(self, env: Environment, adaptive: AdaptiveConfig) -> Strategy {
         match self {
             QrrtRule::Paper => Strategy::Fixed(IterationRule::Paper(env)),
             QrrtRule::Reference => Strategy::Fixed(IterationRule::Reference(env)),
@@ -163,7 +164,7 @@ impl QrrtRule {
             QrrtRule::Counting { bits } => Strategy::Fixed(IterationRule::Counting { bits }),
             QrrtRule::Bbht => Strategy::Bbht,
             QrrtRule::L1 => Strategy::Fixed(IterationRule::L1 { concentration: env.concentration }),
-            QrrtRule::Adaptive => Strategy::Adaptive(Default::default()),
+            QrrtRule::Adaptive => Strategy::Adaptive(adaptive),
         }
     }
 }
@@ -1164,10 +1165,7 @@ fn grow_tree(
         Planner::Qrrt(q) => {
             let cfg = QrrtConfig {
                 nodes: tree_req.nodes,
-                strategy: match q.rule {
-                    QrrtRule::Adaptive => Strategy::Adaptive(q.adaptive),
-                    rule => rule.strategy(env),
-                },
+                strategy: q.rule.strategy(env, q.adaptive),
                 metric: tree_req.metric,
                 sampling,
                 final_check: q.final_check,

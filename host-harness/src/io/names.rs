@@ -17,83 +17,64 @@ use qrrt_kernel::theory::PStarCoefficients;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-/// `Metric` as `l2` or `l1` (serde `with`).
-pub mod metric {
-    use qrrt_kernel::planner::Metric;
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serializer};
+/// A serde `with` module for a fieldless enum: one name per variant, written and read back;
+/// an unknown name is refused with the list of names.
+macro_rules! by_name {
+    ($(#[$doc:meta])* $module:ident, $ty:ty, $what:literal, { $($variant:ident => $name:literal),+ $(,)? }) => {
+        $(#[$doc])*
+        pub mod $module {
+            use serde::de::Error as _;
+            use serde::{Deserialize, Deserializer, Serializer};
 
-    /// Write the metric's name.
-    pub fn serialize<S: Serializer>(m: &Metric, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(match m {
-            Metric::L1 => "l1",
-            Metric::L2 => "l2",
-        })
-    }
+            type T = $ty;
 
-    /// Read a metric's name.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Metric, D::Error> {
-        match String::deserialize(d)?.as_str() {
-            "l2" => Ok(Metric::L2),
-            "l1" => Ok(Metric::L1),
-            other => Err(D::Error::custom(format!("unknown metric {other:?} (l2 or l1)"))),
-        }
-    }
-}
+            /// Write the variant's name.
+            pub fn serialize<S: Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(match v {
+                    $(T::$variant => $name,)+
+                })
+            }
 
-/// `Generator` as `exact`, `bernoulli` or `authors` (serde `with`).
-pub mod generator {
-    use qrrt_kernel::grid::generate::Generator;
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    /// Write the model's name.
-    pub fn serialize<S: Serializer>(g: &Generator, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(match g {
-            Generator::Exact => "exact",
-            Generator::Bernoulli => "bernoulli",
-            Generator::Authors => "authors",
-        })
-    }
-
-    /// Read a model's name.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Generator, D::Error> {
-        match String::deserialize(d)?.as_str() {
-            "exact" => Ok(Generator::Exact),
-            "bernoulli" => Ok(Generator::Bernoulli),
-            "authors" => Ok(Generator::Authors),
-            other => Err(D::Error::custom(format!(
-                "unknown lattice model {other:?} (exact, bernoulli or authors)"
-            ))),
-        }
-    }
-}
-
-/// `GoalBiasDesign` as `entries` or `attempt` (serde `with`).
-pub mod design {
-    use qrrt_kernel::planner::qgoal::GoalBiasDesign;
-    use serde::de::Error as _;
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    /// Write the design's name.
-    pub fn serialize<S: Serializer>(g: &GoalBiasDesign, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(match g {
-            GoalBiasDesign::Entries => "entries",
-            GoalBiasDesign::Attempt => "attempt",
-        })
-    }
-
-    /// Read a design's name.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<GoalBiasDesign, D::Error> {
-        match String::deserialize(d)?.as_str() {
-            "entries" => Ok(GoalBiasDesign::Entries),
-            "attempt" => Ok(GoalBiasDesign::Attempt),
-            other => {
-                Err(D::Error::custom(format!("unknown goal-bias design {other:?} (entries or attempt)")))
+            /// Read a variant's name.
+            pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+                match String::deserialize(d)?.as_str() {
+                    $($name => Ok(T::$variant),)+
+                    other => Err(D::Error::custom(format!(
+                        "unknown {} {other:?} ({})",
+                        $what,
+                        super::choices(&[$($name),+])
+                    ))),
+                }
             }
         }
+    };
+}
+
+/// `a`, `a or b`, `a, b or c`.
+fn choices(names: &[&str]) -> String {
+    match names.split_last() {
+        Some((last, [])) => last.to_string(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
     }
 }
+
+by_name!(
+    /// `Metric` as `l2` or `l1` (serde `with`).
+    metric, qrrt_kernel::planner::Metric, "metric", { L2 => "l2", L1 => "l1" }
+);
+
+by_name!(
+    /// `Generator` as `exact`, `bernoulli` or `authors` (serde `with`).
+    generator, qrrt_kernel::grid::generate::Generator, "lattice model",
+    { Exact => "exact", Bernoulli => "bernoulli", Authors => "authors" }
+);
+
+by_name!(
+    /// `GoalBiasDesign` as `entries` or `attempt` (serde `with`).
+    design, qrrt_kernel::planner::qgoal::GoalBiasDesign, "goal-bias design",
+    { Entries => "entries", Attempt => "attempt" }
+);
 
 /// `AdaptiveConfig` as `drift:D,optimism:O` (serde `with`).
 pub mod adaptive {
@@ -246,5 +227,30 @@ mod tests {
         assert!(QrrtRule::from_spelling("counting").is_err());
         assert!(QrrtRule::from_spelling("fitted:1,2").is_err());
         assert!(QrrtRule::from_spelling("nonsense").is_err());
+        // The enums' names round-trip, and an unknown one names the choices.
+        #[derive(serde::Serialize, serde::Deserialize, Debug, PartialEq)]
+        struct Names {
+            #[serde(with = "metric")]
+            m: qrrt_kernel::planner::Metric,
+            #[serde(with = "generator")]
+            g: qrrt_kernel::grid::generate::Generator,
+            #[serde(with = "design")]
+            d: qrrt_kernel::planner::qgoal::GoalBiasDesign,
+        }
+        let v = Names {
+            m: qrrt_kernel::planner::Metric::L1,
+            g: qrrt_kernel::grid::generate::Generator::Authors,
+            d: qrrt_kernel::planner::qgoal::GoalBiasDesign::Attempt,
+        };
+        let json = serde_json::to_string(&v).unwrap();
+        assert_eq!(json, r#"{"m":"l1","g":"authors","d":"attempt"}"#);
+        assert_eq!(serde_json::from_str::<Names>(&json).unwrap(), v);
+        let bad = serde_json::from_str::<Names>(r#"{"m":"l3","g":"authors","d":"attempt"}"#).unwrap_err();
+        assert!(bad.to_string().starts_with(r#"unknown metric "l3" (l2 or l1)"#), "{bad}");
+        let bad = serde_json::from_str::<Names>(r#"{"m":"l1","g":"x","d":"attempt"}"#).unwrap_err();
+        assert!(
+            bad.to_string().starts_with(r#"unknown lattice model "x" (exact, bernoulli or authors)"#),
+            "{bad}"
+        );
     }
 }

@@ -137,20 +137,21 @@ impl Share {
     }
 }
 
+/// The tested points as fit data: `(r, L)` and the chosen share.
+fn data(points: &[Point], share: Share) -> (Vec<Vec<f64>>, Vec<f64>) {
+    points.iter().filter(|p| p.tests > 0).map(|p| (vec![p.r, f64::from(p.l)], share.of(p))).unzip()
+}
+
 /// Fit Eq. (pstar) to one of the measured shares by ordinary least squares, as the paper did,
 /// from the paper's coefficients.
 pub fn fit_points(points: &[Point], share: Share) -> Result<Fit, ReportError> {
-    let sel: Vec<&Point> = points.iter().filter(|p| p.tests > 0).collect();
-    let xs: Vec<Vec<f64>> = sel.iter().map(|p| vec![p.r, f64::from(p.l)]).collect();
-    let ys: Vec<f64> = sel.iter().map(|p| share.of(p)).collect();
+    let (xs, ys) = data(points, share);
     fit::fit(fit::pstar_model, &xs, &ys, &PAPER)
 }
 
 /// R² of the given coefficients on one of the measured shares.
 pub fn r2_of(points: &[Point], share: Share, coefficients: &[f64]) -> f64 {
-    let sel: Vec<&Point> = points.iter().filter(|p| p.tests > 0).collect();
-    let xs: Vec<Vec<f64>> = sel.iter().map(|p| vec![p.r, f64::from(p.l)]).collect();
-    let ys: Vec<f64> = sel.iter().map(|p| share.of(p)).collect();
+    let (xs, ys) = data(points, share);
     fit::goodness(fit::pstar_model, coefficients, &xs, &ys).0
 }
 

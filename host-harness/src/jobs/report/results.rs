@@ -116,20 +116,20 @@ fn stratified_se(rows: &[SummaryRow], series: &str, paper_per_r: f64) -> (f64, f
     (ours, paper)
 }
 
-/// A paper mean against ours: the tolerance is 3 combined SE, ours and the paper's, both
-/// stratified by r (the paper's for `paper_per_r` cases at each r, from our SD). `within`
-/// says the report claims agreement; otherwise it claims the paper's mean is not reproduced.
+/// A paper mean against ours, the `all` row of a series of `rows`: the tolerance is 3
+/// combined SE, ours and the paper's, both stratified by r (the paper's for `paper_per_r`
+/// cases at each r, from our SD). `within` says the report claims agreement; otherwise it
+/// claims the paper's mean is not reproduced.
 fn mean_check(
     what: &str,
     paper: f64,
     rows: &[SummaryRow],
-    series: &str,
+    all: &SummaryRow,
     paper_per_r: f64,
     within: bool,
 ) -> Check {
-    let all = rows.iter().find(|r| r.r.is_nan() && r.series == series);
-    let mean = all.map_or(f64::NAN, |r| r.mean_oracle_calls);
-    let (ours, theirs) = stratified_se(rows, series, paper_per_r);
+    let mean = all.mean_oracle_calls;
+    let (ours, theirs) = stratified_se(rows, &all.series, paper_per_r);
     let tol = 3.0 * (ours.powi(2) + theirs.powi(2)).sqrt();
     let basis = format!(
         "3 combined SE, stratified by r: ours {ours:.1}, the paper's {paper_per_r:.0} cases per r {theirs:.1} (our SD)"
@@ -234,17 +234,17 @@ pub fn run(
         .collect();
     // "50 planning problems, in 50 random environments" per r: 50 cases (reading A, the
     // report's default) or 50 x 50 (reading B).
-    let q_check = mean_check("q-RRT mean oracle calls, n = 9", 308.0, &rows, q9, PAPER_PER_R, true);
+    let q_check = mean_check("q-RRT mean oracle calls, n = 9", 308.0, &rows, a9, PAPER_PER_R, true);
     let (strat_se, _) = stratified_se(&rows, q9, PAPER_PER_R);
     let reading_b = mean_check(
         "q-RRT mean oracle calls, n = 9, the paper's 50 x 50 cases per r",
         308.0,
         &rows,
-        q9,
+        a9,
         2500.0,
         false,
     );
-    let rrt_check = mean_check("RRT mean oracle calls", 3820.0, &rows, rrt, PAPER_PER_R, true);
+    let rrt_check = mean_check("RRT mean oracle calls", 3820.0, &rows, ar, PAPER_PER_R, true);
     // At --quick (60 cases per r) our SE cannot separate reading B; the refutation is checked
     // at full scale only.
     let reading_b_powered = cfg.scale == super::Scale::Full;
