@@ -86,7 +86,8 @@ fuzz_target!(|input: Input| {
 
     let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
     let cfg = RrtConfig { nodes, metric, sampling, goal, budget, ..RrtConfig::paper() };
-    if let Ok(mut tree) = Tree::<16>::new(start) {
+    {
+        let mut tree = Tree::<16>::new(start);
         if let Ok(stats) = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(input.seed)) {
             within(&stats, &budget, 1);
             assert!(stats.samples <= budget.samples);
@@ -96,7 +97,8 @@ fuzz_target!(|input: Input| {
 
     let mut buffers = QrrtBuffers::<64, { words_for(64) }>::new();
     let cfg = QrrtConfig { nodes, strategy, metric, sampling, final_check: input.final_check, goal, budget };
-    if let Ok(mut tree) = Tree::<16>::new(start) {
+    {
+        let mut tree = Tree::<16>::new(start);
         let mut rng = Rng::seed_from_u64(input.seed);
         if let Ok(stats) = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut rng) {
             // One database spends at most: counting 2^4 - 1, k <= 64 iterates, one check;
@@ -122,7 +124,7 @@ fuzz_target!(|input: Input| {
         ([Amp::new(0.0, 0.0); 32], [BridgeEntry::default(); 32], [0u32; 1]);
     let mut posteriors = Box::new(Posteriors::EMPTY);
     let ws = GoalWorkspace::new(&mut amps, &mut entries, &mut mask, &mut posteriors).unwrap();
-    let (Ok(mut a), Ok(mut b)) = (Tree::<16>::new(start), Tree::<16>::new(g.point)) else { return };
+    let (mut a, mut b) = (Tree::<16>::new(start), Tree::<16>::new(g.point));
     let mut rng = Rng::seed_from_u64(input.seed);
     if let Ok((stats, kinds, joint)) =
         qconnect::plan(&mut oracle, &cfg, ws, &mut a, &mut b, &mut rng, |_| true)

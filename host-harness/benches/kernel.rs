@@ -61,7 +61,7 @@ fn database_fill(c: &mut Criterion) {
     // The paper's configuration: a 2^9 database of (candidate, nearest node) on L = 72,
     // r = 0.55, from an 11-node tree, each entry evaluated once (Algorithm 2 lines 3-8).
     let (lattice, start) = make_case(72, 0.55, 7).unwrap();
-    let mut tree = Tree::<11>::new(start).unwrap();
+    let mut tree = Tree::<11>::new(start);
     let mut rng = Rng::seed_from_u64(3);
     while tree.len() < 11 {
         let p = uniform_point(72, 72, &mut rng);
@@ -141,7 +141,7 @@ fn planners(c: &mut Criterion) {
             |s| {
                 let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
                 let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
-                let mut tree = Tree::<11>::new(start).unwrap();
+                let mut tree = Tree::<11>::new(start);
                 qrrt::plan(
                     &mut o,
                     &QrrtConfig::paper(env),
@@ -162,7 +162,7 @@ fn planners(c: &mut Criterion) {
             },
             |s| {
                 let mut o = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
-                let mut tree = Tree::<11>::new(start).unwrap();
+                let mut tree = Tree::<11>::new(start);
                 rrt::plan(&mut o, &RrtConfig::paper(), &mut tree, &mut Rng::seed_from_u64(s)).unwrap()
             },
             BatchSize::SmallInput,

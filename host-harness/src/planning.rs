@@ -7,7 +7,7 @@ use qrrt_kernel::grid::Grid;
 use qrrt_kernel::oracle::{
     ClosedLoop, FastLtiOracle, ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths,
 };
-use qrrt_kernel::planner::adaptive::AdaptiveConfig;
+use qrrt_kernel::planner::adaptive::{AdaptiveConfig, Posterior};
 use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
@@ -1176,7 +1176,9 @@ fn grow_tree(
             let mut amps = vec![Amp::new(0.0, 0.0); n];
             let mut entries = vec![Entry::default(); n];
             let mut mask = vec![0u32; words_for(n)];
-            let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask)?;
+            // The adaptive strategy's posterior (about 4.5 KiB), on the heap.
+            let mut posterior = Box::new(Posterior::EMPTY);
+            let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask)?.with_posterior(&mut posterior);
             report.rule = Some(q.rule.name());
             kq::plan(oracle, &cfg, ws, &mut tree, rng)?
         }

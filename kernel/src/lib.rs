@@ -43,7 +43,7 @@
 //! let mut buffers = QrrtBuffers256::new();
 //! let env = Environment::of(&lattice); // r = blocked share, L = sqrt(W H)
 //! let cfg = QrrtConfig { nodes: 32, ..QrrtConfig::paper(env) };
-//! let mut tree = Tree::<32>::new(Point::new(18.5, 25.5))?;
+//! let mut tree = Tree::<32>::new(Point::new(18.5, 25.5));
 //! let stats = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(1))?;
 //! assert_eq!((stats.status, tree.len()), (Status::Complete, 32));
 //! # Ok::<(), qrrt_kernel::Error>(())
@@ -132,15 +132,18 @@ pub mod prelude {
     pub use crate::grid::{BitGrid, Grid, Lattice, Lattice256, Lattice32, Lattice72};
     pub use crate::oracle::{ImperfectOracle, LtiOracle, LtiSystem, PathOracle, Reachability, SegmentPaths};
     pub use crate::planner::adaptive::AdaptiveConfig;
-    pub use crate::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
+    pub use crate::planner::qfps::{self, PathCount, Qfps, QfpsConfig, QfpsWorkspace};
     pub use crate::planner::qrrt::{
-        self, QrrtBuffers, QrrtBuffers1024, QrrtBuffers128, QrrtBuffers256, QrrtBuffers32, QrrtBuffers512,
-        QrrtBuffers64, QrrtConfig, QrrtWorkspace,
+        self, AdaptiveBuffers, AdaptiveBuffers1024, AdaptiveBuffers128, AdaptiveBuffers256,
+        AdaptiveBuffers32, AdaptiveBuffers512, AdaptiveBuffers64, Qrrt, QrrtBuffers, QrrtBuffers1024,
+        QrrtBuffers128, QrrtBuffers256, QrrtBuffers32, QrrtBuffers512, QrrtBuffers64, QrrtConfig,
+        QrrtWorkspace,
     };
-    pub use crate::planner::rrt::{self, RrtConfig};
+    pub use crate::planner::rrt::{self, Rrt, RrtConfig};
     pub use crate::planner::rules::{Environment, IterationRule, Strategy};
     pub use crate::planner::{
-        Budget, Goal, LentTree, Metric, PlanError, PlanStats, Sampling, Status, Steering, Tree, TreeStore,
+        drive, Budget, Goal, Incremental, LentTree, Metric, PlanError, PlanStats, Progress, Sampling, Status,
+        Steering, Tree, TreeStore,
     };
     pub use crate::quantum::words_for;
     pub use crate::{Error, Point, Rng};

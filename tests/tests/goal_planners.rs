@@ -162,7 +162,7 @@ fn steering_and_connect_refuse_bad_input_and_keep_their_budgets() {
         (Steering { goal_bias: 0.1, range: -1.0 }, PlanError::RangeInvalid),
     ] {
         let cfg = RrtConfig { steering, goal: Some(Goal { point: goal, radius: 1.0 }), ..RrtConfig::paper() };
-        let mut tree: Tree<16> = Tree::new(start).unwrap();
+        let mut tree: Tree<16> = Tree::new(start);
         assert_eq!(rrt::plan(&mut oracle, &cfg, &mut tree, &mut rng), Err(want));
     }
     // A tiny budget ends the run at or under it, with the partial trees.
@@ -173,7 +173,7 @@ fn steering_and_connect_refuse_bad_input_and_keep_their_budgets() {
             range: 3.0,
             budget: Budget { oracle_calls: calls, ..Budget::default() },
         };
-        let (mut a, mut b): (Tree<64>, Tree<64>) = (Tree::new(start).unwrap(), Tree::new(goal).unwrap());
+        let (mut a, mut b): (Tree<64>, Tree<64>) = (Tree::new(start), Tree::new(goal));
         let (stats, joint) = connect::plan(&mut oracle, &cfg, &mut a, &mut b, &mut rng, |_| true).unwrap();
         assert!(stats.oracle_calls <= calls, "{} calls on a budget of {calls}", stats.oracle_calls);
         assert!(joint.is_none() && stats.status == Status::BudgetExhausted);

@@ -283,14 +283,14 @@ fn input_errors_come_before_any_work() {
         (Point::new(-0.5, 0.5), cfg, PlanError::StartOutside),
     ];
     for (start, cfg, want) in cases {
-        let mut tree: Tree<8> = Tree::new(start).unwrap();
+        let mut tree: Tree<8> = Tree::new(start);
         let mut rng = Rng::seed_from_u64(5);
         assert_eq!(rrt::plan(&mut oracle, &cfg, &mut tree, &mut rng).unwrap_err(), want);
         assert_eq!(rng.next_u64(), fresh, "the generator was used before the error");
         assert_eq!(tree.len(), 1);
     }
     // A tree that already holds more than its root.
-    let mut tree: Tree<8> = Tree::new(Point::new(0.5, 0.5)).unwrap();
+    let mut tree: Tree<8> = Tree::new(Point::new(0.5, 0.5));
     tree.push(Point::new(1.5, 0.5), 0).unwrap();
     assert_eq!(
         rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(5)).unwrap_err(),
@@ -299,7 +299,7 @@ fn input_errors_come_before_any_work() {
     assert_eq!(oracle.evaluations(), 0);
     // The walled-in start is legal, but the tree can only grow inside its own cell, and the
     // budget bounds the work.
-    let mut tree: Tree<8> = Tree::new(Point::new(4.5, 3.5)).unwrap();
+    let mut tree: Tree<8> = Tree::new(Point::new(4.5, 3.5));
     let cfg = RrtConfig { nodes: 8, budget: Budget { samples: 200, ..Budget::default() }, ..cfg };
     let stats = rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(1)).unwrap();
     assert_eq!(stats.status, Status::BudgetExhausted);
@@ -452,13 +452,13 @@ fn imperfect_oracle_admissions_match_proposition_1() {
         let mut amps = vec![Amp::new(0.0, 0.0); n];
         let mut entries = vec![Entry::default(); n];
         let mut mask = vec![0u32; n / 32];
-        let mut tree: Tree<2> = Tree::new(root).unwrap();
+        let mut tree: Tree<2> = Tree::new(root);
         let mut oracle = ImperfectOracle::new(Truth(&lattice), q, v).unwrap();
         let ws = QrrtWorkspace::new(&mut amps, &mut entries, &mut mask).unwrap();
         let stats = kq::plan(&mut oracle, &cfg, ws, &mut tree, &mut Rng::seed_from_u64(seed)).unwrap();
         // Replay: the same draws in the same order (candidates, then one flip per entry).
         let mut rng = Rng::seed_from_u64(seed);
-        let one: Tree<2> = Tree::new(root).unwrap();
+        let one: Tree<2> = Tree::new(root);
         let points: Vec<Point> = (0..n)
             .map(|_| candidate(&one, Metric::L2, Sampling::Uniform, 16, 16, &mut rng).unwrap().0)
             .collect();

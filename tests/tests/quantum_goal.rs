@@ -85,8 +85,7 @@ fn calls_add_up_by_kind_and_bridges_cost_two_per_query() {
                 interleave,
                 budget: Budget::default(),
             };
-            let (mut a, mut b): (Tree<2000>, Tree<2000>) =
-                (Tree::new(start).unwrap(), Tree::new(goal).unwrap());
+            let (mut a, mut b): (Tree<2000>, Tree<2000>) = (Tree::new(start), Tree::new(goal));
             let mut bufs = Bufs::new(7);
             let mut rng = Rng::seed_from_u64(seed);
             let (stats, kinds, joint) =
@@ -125,7 +124,7 @@ fn calls_add_up_by_kind_and_bridges_cost_two_per_query() {
                 goal: Goal { point: goal, radius: 2.0 },
                 budget: Budget::default(),
             };
-            let mut t: Tree<2000> = Tree::new(start).unwrap();
+            let mut t: Tree<2000> = Tree::new(start);
             let mut bufs = Bufs::new(7);
             let (stats, kind) =
                 qgoal::plan(&mut oracle, &cfg, bufs.ws(), &mut t, &mut Rng::seed_from_u64(seed), |_| true)
@@ -187,7 +186,7 @@ fn bad_input_is_refused_before_any_work() {
     let mut rng = Rng::seed_from_u64(1);
     let mut before = rng.clone();
     let mut try_connect = |cfg: &QconnectConfig, s: Point, g: Point| {
-        let (mut a, mut b): (Tree<64>, Tree<64>) = (Tree::new(s).unwrap(), Tree::new(g).unwrap());
+        let (mut a, mut b): (Tree<64>, Tree<64>) = (Tree::new(s), Tree::new(g));
         qconnect::plan(&mut oracle, cfg, bufs.ws(), &mut a, &mut b, &mut rng, |_| true).map(|r| r.0.status)
     };
     assert_eq!(try_connect(&cfg, blocked, goal), Err(PlanError::StartBlocked));
@@ -205,7 +204,7 @@ fn bad_input_is_refused_before_any_work() {
     // A one-node cap is full at once (as RRT-Connect's).
     assert_eq!(try_connect(&QconnectConfig { nodes: 1, ..cfg }, start, goal), Ok(Status::TreeFull));
     assert_eq!(rng.next_u64(), before.next_u64(), "refusals draw nothing");
-    let mut t: Tree<64> = Tree::new(start).unwrap();
+    let mut t: Tree<64> = Tree::new(start);
     let qcfg = QgoalConfig {
         nodes: 64,
         metric: Metric::L2,

@@ -87,7 +87,7 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
         let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
         let mut rng = Rng::seed_from_u64(606);
         let cfg = RrtConfig { nodes: M, steering, goal: Some(goal), budget: BUDGET, ..RrtConfig::paper() };
-        let mut tree = Tree::<M>::new(super::M4F.start)?;
+        let mut tree = Tree::<M>::new(super::M4F.start);
         let stats = qrrt_kernel::planner::rrt::plan(&mut oracle, &cfg, &mut tree, &mut rng)?;
         stats_line(&mut d, "goal-rrt", &stats, tree.len());
         if let Some(g) = stats.goal_node {
@@ -101,7 +101,7 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
         let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
         let mut rng = Rng::seed_from_u64(707);
         let cfg = ConnectConfig { nodes: M, metric: Metric::L2, range: steering.range, budget: BUDGET };
-        let (mut a, mut b) = (Tree::<M>::new(super::M4F.start)?, Tree::<M>::new(GOAL)?);
+        let (mut a, mut b) = (Tree::<M>::new(super::M4F.start), Tree::<M>::new(GOAL));
         let (stats, joint) = connect::plan(&mut oracle, &cfg, &mut a, &mut b, &mut rng, |_| true)?;
         stats_line(&mut d, "goal-connect", &stats, a.len() + b.len());
         if let Some(j) = joint {
@@ -158,7 +158,7 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
             interleave: Default::default(),
             budget: Budget { databases: 100_000, ..BUDGET },
         };
-        let (mut a, mut b) = (Tree::<M>::new(super::M4F.start)?, Tree::<M>::new(GOAL)?);
+        let (mut a, mut b) = (Tree::<M>::new(super::M4F.start), Tree::<M>::new(GOAL));
         let (plan, ticks) = super::timed(&mut d, |_| {
             qconnect::plan(&mut oracle, &cfg, ws, &mut a, &mut b, &mut rng, |_| true)
         });

@@ -31,17 +31,62 @@ pub trait Sink {
     }
 }
 
-/// Ticks spent in the measured segments of a run: `(units, ticks)` per segment.
+/// Ticks spent in one measured segment of a run.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+struct Cost {
+    /// Units of work (queries, rounds, calls).
+    units: u64,
+    /// Ticks of the whole segment.
+    ticks: u64,
+    /// Ticks of its longest [`Incremental::step`] (planner segments only).
+    worst_step: u64,
+    /// Steps taken (planner segments only).
+    steps: u64,
+}
+
+/// Ticks spent in the measured segments of a run.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
 struct Costs {
-    /// The 64 oracle queries: (queries, ticks).
-    oracle: (u64, u64),
-    /// The `reference` q-RRT plan: (databases built, that is rounds; ticks).
-    qrrt_reference: (u64, u64),
-    /// The `adaptive` q-RRT plan: (rounds, ticks).
-    qrrt_adaptive: (u64, u64),
-    /// The RRT plan: (oracle calls, ticks).
-    rrt: (u64, u64),
+    /// The 64 oracle queries.
+    oracle: Cost,
+    /// The `reference` q-RRT plan (units: databases built, that is rounds).
+    qrrt_reference: Cost,
+    /// The `adaptive` q-RRT plan (rounds).
+    qrrt_adaptive: Cost,
+    /// The RRT plan (oracle calls).
+    rrt: Cost,
+}
+
+/// What a stepped run took: the ticks of its longest step, and its steps.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct Steps {
+    /// Ticks of the longest step (0 without a clock).
+    pub worst: u64,
+    /// Steps taken.
+    pub steps: u64,
+}
+
+/// Drive `planner` to its end one [`Incremental::step`] at a time, as a firmware's background
+/// task does (the blocking `plan` functions are the same loop), timing each step through the
+/// sink's clock. At most [`Incremental::max_steps`] steps.
+pub fn stepped<S: Sink, P: Incremental>(
+    d: &mut Digest<'_, S>,
+    mut planner: P,
+    rng: &mut Rng,
+) -> Result<(P::Output, Steps), Error> {
+    let mut steps = Steps::default();
+    for _ in 0..planner.max_steps() {
+        let t0 = d.sink.ticks();
+        let progress = planner.step(rng)?;
+        if let (Some(a), Some(b)) = (t0, d.sink.ticks()) {
+            steps.worst = steps.worst.max(b.saturating_sub(a));
+        }
+        steps.steps += 1;
+        if let Progress::Done(out) = progress {
+            return Ok((out, steps));
+        }
+    }
+    Ok((planner.stop(), steps))
 }
 
 /// Ticks of `f`, measured through the sink's clock (0 without one).
@@ -201,7 +246,7 @@ pub fn run<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M
     d.dec(lattice.blocked_count() as u64).nl();
     let mut costs = Costs::default();
     let (queries, ticks) = timed(&mut d, |d| oracle_pairs(&lattice, d));
-    costs.oracle = (queries?, ticks);
+    costs.oracle = Cost { units: queries?, ticks, ..Cost::default() };
     grover::<S, N, MW>(&mut d)?;
     plans::<S, WORDS, N, MW, M>(p, &lattice, &mut d, &mut costs)?;
     d.s("end").nl();
@@ -214,14 +259,15 @@ pub fn run<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M
 #[inline(never)]
 fn cost_lines<S: Sink>(d: &mut Digest<'_, S>, costs: &Costs) {
     if d.sink.ticks().is_some() {
-        for (name, unit, (units, ticks)) in [
+        for (name, unit, c) in [
             ("oracle", "queries", costs.oracle),
             ("qrrt-reference", "rounds", costs.qrrt_reference),
             ("qrrt-adaptive", "rounds", costs.qrrt_adaptive),
             ("rrt", "calls", costs.rrt),
         ] {
-            if units > 0 {
-                d.s("fw cost ").s(name).s(" ").s(unit).dec(units).s(" ticks").dec(ticks).nl();
+            if c.units > 0 {
+                d.s("fw cost ").s(name).s(" ").s(unit).dec(c.units).s(" ticks").dec(c.ticks);
+                d.s(" worst_step").dec(c.worst_step).s(" steps").dec(c.steps).nl();
             }
         }
     }
@@ -324,35 +370,40 @@ fn plans<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: 
     let length = qrrt_kernel::math::sqrt(lattice.cells() as f32);
     let budget = Budget { databases: 5_000, samples: 1_000_000, oracle_calls: 1_000_000 };
     {
-        let mut buffers = QrrtBuffers::<N, MW>::new();
+        // One set of buffers for both q-RRT runs: the reference rule leaves the posterior alone.
+        let mut buffers = AdaptiveBuffers::<N, MW>::new();
         let env = Environment { concentration: r, length };
         let cfg = QrrtConfig { nodes: p.nodes, budget, ..QrrtConfig::paper(env) };
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
         if p.rules == Rules::ReferenceAndAdaptive {
-            let mut tree = Tree::<M>::new(p.start)?;
-            let (stats, ticks) = timed(d, |_| {
-                qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(303))
-            });
-            let stats = stats?;
-            costs.qrrt_reference = (stats.databases, ticks);
+            let mut tree = Tree::<M>::new(p.start);
+            let mut rng = Rng::seed_from_u64(303);
+            let planner = Qrrt::new(&mut oracle, &cfg, buffers.workspace(), &mut tree)?;
+            let (run, ticks) = timed(d, |d| stepped(d, planner, &mut rng));
+            let (stats, steps) = run?;
+            costs.qrrt_reference =
+                Cost { units: stats.databases, ticks, worst_step: steps.worst, steps: steps.steps };
             tree_digest(d, "qrrt", &tree, &stats);
         }
         // The adaptive rule: no r, no L, no m; it learns k from the final checks.
         let cfg = QrrtConfig { strategy: Strategy::Adaptive(AdaptiveConfig::default()), ..cfg };
-        let mut tree = Tree::<M>::new(p.start)?;
-        let (stats, ticks) = timed(d, |_| {
-            qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(505))
-        });
-        let stats = stats?;
-        costs.qrrt_adaptive = (stats.databases, ticks);
+        let mut tree = Tree::<M>::new(p.start);
+        let mut rng = Rng::seed_from_u64(505);
+        let planner = Qrrt::new(&mut oracle, &cfg, buffers.workspace(), &mut tree)?;
+        let (run, ticks) = timed(d, |d| stepped(d, planner, &mut rng));
+        let (stats, steps) = run?;
+        costs.qrrt_adaptive =
+            Cost { units: stats.databases, ticks, worst_step: steps.worst, steps: steps.steps };
         tree_digest(d, "qrrt-adaptive", &tree, &stats);
     }
     let cfg = RrtConfig { nodes: p.nodes, budget, ..RrtConfig::paper() };
     let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
-    let mut tree = Tree::<M>::new(p.start)?;
-    let (stats, ticks) = timed(d, |_| rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(404)));
-    let stats = stats?;
-    costs.rrt = (stats.oracle_calls, ticks);
+    let mut tree = Tree::<M>::new(p.start);
+    let mut rng = Rng::seed_from_u64(404);
+    let planner = Rrt::new(&mut oracle, &cfg, &mut tree)?;
+    let (run, ticks) = timed(d, |d| stepped(d, planner, &mut rng));
+    let (stats, steps) = run?;
+    costs.rrt = Cost { units: stats.oracle_calls, ticks, worst_step: steps.worst, steps: steps.steps };
     tree_digest(d, "rrt", &tree, &stats);
     Ok(())
 }

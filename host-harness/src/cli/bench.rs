@@ -121,14 +121,14 @@ mod instr {
         let cfg = QrrtConfig::paper(env);
         let mut buffers = Box::new(QrrtBuffers::<512, { words_for(512) }>::new());
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
-        let mut tree = Tree::<11>::new(start)?;
+        let mut tree = Tree::<11>::new(start);
         Ok(qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(8))?)
     }
 
     #[inline(never)]
     pub fn instr_rrt(lattice: &HostLattice, start: Point) -> Result<PlanStats, Failure> {
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
-        let mut tree = Tree::<11>::new(start)?;
+        let mut tree = Tree::<11>::new(start);
         Ok(rrt::plan(&mut oracle, &RrtConfig::paper(), &mut tree, &mut Rng::seed_from_u64(9))?)
     }
 

@@ -536,7 +536,7 @@ pub fn pstar_shares(
             // Grow the tree with q-RRT (reference rule), then rebuild it for sampling.
             let req = PlanRequest::qrrt(nodes, 9, QrrtRule::Reference);
             let (report, _) = run_planner(&lattice, start, r, &req, s.wrapping_add(1))?;
-            let mut tree: Tree<64> = Tree::new(start)?;
+            let mut tree: Tree<64> = Tree::new(start);
             for (n, &p) in report.nodes.iter().zip(&report.parents).skip(1) {
                 tree.push(Point::new(n[0], n[1]), p)?;
             }

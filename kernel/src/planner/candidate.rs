@@ -115,7 +115,7 @@ mod tests {
 
     #[test]
     fn redraw_lands_on_the_sphere_far_from_the_tree() {
-        let mut tree: Tree<4> = Tree::new(Point::new(1.5, 1.5)).unwrap();
+        let mut tree: Tree<4> = Tree::new(Point::new(1.5, 1.5));
         tree.push(Point::new(8.5, 8.5), 0).unwrap();
         let mut rng = Rng::seed_from_u64(4);
         let d = 3.0f32;
@@ -149,7 +149,7 @@ mod tests {
     #[test]
     fn redraw_reports_an_exhausted_budget() {
         // Every point of a 4 x 4 map is within L1 distance 8 of (2, 2).
-        let tree: Tree<2> = Tree::new(Point::new(2.0, 2.0)).unwrap();
+        let tree: Tree<2> = Tree::new(Point::new(2.0, 2.0));
         let mut rng = Rng::seed_from_u64(1);
         let got = candidate(&tree, Metric::L1, Sampling::L1SphereRedraw { distance: 8.0 }, 4, 4, &mut rng);
         assert_eq!(got, Err(PlanError::SamplingBudgetExhausted));

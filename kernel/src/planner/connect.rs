@@ -11,7 +11,9 @@
 //! call (SPEC 3 and 6).
 
 use super::tree::{Metric, TreeError, TreeStore};
-use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use super::{
+    check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -127,19 +129,120 @@ fn iterate<O: Reachability + ?Sized, T: TreeStore + ?Sized, U: TreeStore + ?Size
     Ok(Step::Full)
 }
 
+/// RRT-Connect as an [`Incremental`] planner: one step is one iteration (a sample, the
+/// extension of the tree whose turn it is, and the connection of the other tree to the new
+/// node, at most `nodes` advances).
+#[derive(Debug)]
+pub struct Connect<'a, O: ?Sized, A: ?Sized, B: ?Sized> {
+    oracle: &'a mut O,
+    start_tree: &'a mut A,
+    goal_tree: &'a mut B,
+    cfg: ConnectConfig,
+    stats: PlanStats,
+    start_side: bool,
+    /// Where the trees met.
+    joint: Option<Connection>,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized> Connect<'a, O, A, B> {
+    /// Check the inputs (the cap, two fresh trees whose roots are a valid start and goal, the
+    /// range) and set up the run; no oracle call yet.
+    pub fn new(
+        oracle: &'a mut O,
+        cfg: &ConnectConfig,
+        start_tree: &'a mut A,
+        goal_tree: &'a mut B,
+    ) -> Result<Self, PlanError> {
+        check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
+        let mut stats = PlanStats::new();
+        let (mut joint, mut ended) = (None, false);
+        if start_tree.root() == goal_tree.root() {
+            stats.status = Status::Complete;
+            (joint, ended) = (Some(Connection { start_node: 0, goal_node: 0 }), true);
+        }
+        Ok(Connect { oracle, start_tree, goal_tree, cfg: *cfg, stats, start_side: true, joint, ended })
+    }
+
+    fn end(&mut self, status: Status) -> Progress<(PlanStats, Option<Connection>)> {
+        self.stats.status = status;
+        self.ended = true;
+        Progress::Done((self.stats, self.joint))
+    }
+}
+
+impl<O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized> Incremental
+    for Connect<'_, O, A, B>
+{
+    type Output = (PlanStats, Option<Connection>);
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done((self.stats, self.joint)));
+        }
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
+        }
+        let (w, h) = (self.oracle.grid().width(), self.oracle.grid().height());
+        let r = uniform_point(w, h, rng);
+        self.stats.samples += 1;
+        let Connect { oracle, start_tree, goal_tree, cfg, stats, start_side, .. } = self;
+        let step = if *start_side {
+            iterate(&mut **oracle, &mut **start_tree, &mut **goal_tree, true, r, cfg, stats, rng)?
+        } else {
+            iterate(&mut **oracle, &mut **goal_tree, &mut **start_tree, false, r, cfg, stats, rng)?
+        };
+        match step {
+            Step::Continue => {}
+            Step::Joined(a, b) => {
+                let (start_node, goal_node) = if *start_side { (a, b) } else { (b, a) };
+                self.joint = Some(Connection { start_node, goal_node });
+                return Ok(self.end(Status::Complete));
+            }
+            Step::Full => return Ok(self.end(Status::TreeFull)),
+            Step::Budget => return Ok(self.end(Status::BudgetExhausted)),
+        }
+        self.start_side = !self.start_side;
+        Ok(Progress::Running)
+    }
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.stats.samples >= self.cfg.budget.samples
+            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+    }
+
+    fn stop(&mut self) -> Self::Output {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        (self.stats, self.joint)
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.budget.samples.saturating_add(1)
+    }
+}
+
 /// Plan from `start_tree`'s root to `goal_tree`'s root (the goal; `goal.radius` is not
-/// used: the trees must meet exactly). Both trees must hold only their roots. Returns the
-/// counters and, when the trees met, the [`Connection`]. Input errors come before any work;
-/// a full tree is [`Status::TreeFull`], a spent budget [`Status::BudgetExhausted`], both with
-/// the partial trees. `keep_going` is asked before each iteration (a host's time limit);
-/// returning false ends the run as [`Status::BudgetExhausted`].
+/// used: the trees must meet exactly): [`drive`] over [`Connect`]. Both trees must hold only
+/// their roots. Returns the counters and, when the trees met, the [`Connection`]. Input
+/// errors come before any work; a full tree is [`Status::TreeFull`], a spent budget
+/// [`Status::BudgetExhausted`], both with the partial trees. `keep_going` is asked before
+/// each iteration (a host's time limit); returning false ends the run as
+/// [`Status::BudgetExhausted`].
 pub fn plan<O, A, B, F>(
     oracle: &mut O,
     cfg: &ConnectConfig,
     start_tree: &mut A,
     goal_tree: &mut B,
     rng: &mut Rng,
-    mut keep_going: F,
+    keep_going: F,
 ) -> Result<(PlanStats, Option<Connection>), PlanError>
 where
     O: Reachability + ?Sized,
@@ -147,42 +250,7 @@ where
     B: TreeStore + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
-    let mut stats = PlanStats::new();
-    if start_tree.root() == goal_tree.root() {
-        stats.status = Status::Complete;
-        return Ok((stats, Some(Connection { start_node: 0, goal_node: 0 })));
-    }
-    let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    let mut start_side = true;
-    for _ in 0..cfg.budget.samples {
-        if stats.oracle_calls >= cfg.budget.oracle_calls || !keep_going(&stats) {
-            break;
-        }
-        let r = uniform_point(w, h, rng);
-        stats.samples += 1;
-        let step = if start_side {
-            iterate(oracle, start_tree, goal_tree, true, r, cfg, &mut stats, rng)?
-        } else {
-            iterate(oracle, goal_tree, start_tree, false, r, cfg, &mut stats, rng)?
-        };
-        match step {
-            Step::Continue => {}
-            Step::Joined(a, b) => {
-                let (start_node, goal_node) = if start_side { (a, b) } else { (b, a) };
-                stats.status = Status::Complete;
-                return Ok((stats, Some(Connection { start_node, goal_node })));
-            }
-            Step::Full => {
-                stats.status = Status::TreeFull;
-                return Ok((stats, None));
-            }
-            Step::Budget => break,
-        }
-        start_side = !start_side;
-    }
-    stats.status = Status::BudgetExhausted;
-    Ok((stats, None))
+    drive(Connect::new(oracle, cfg, start_tree, goal_tree)?, rng, keep_going)
 }
 
 /// The checks a two-tree planner (RRT-Connect, q-RRT-Connect) makes before any work: a cap of

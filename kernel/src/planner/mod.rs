@@ -172,6 +172,66 @@ impl PlanStats {
     }
 }
 
+/// What one step of an incremental planner ([`Incremental::step`]) returned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Progress<R> {
+    /// The run goes on: call `step` again.
+    Running,
+    /// The run ended with this result; every later `step` returns it again, with no work.
+    Done(R),
+}
+
+/// A planner that runs one bounded unit of work per call (issue 22), the way smoltcp's
+/// `Interface::poll` takes a slice of the caller's time: built once over its oracle, config,
+/// tree and lent buffers (every input check happens there, before any work and before the
+/// generator is touched), then stepped until [`Progress::Done`]. One step is one iteration
+/// of the planner's loop: one sample (RRT, RRT*), one extend-and-connect (RRT-Connect), one
+/// database round (q-RRT, q-FPS, and the goal-directed quantum planners). The blocking
+/// `plan` functions are [`drive`] over these steps, so a stepped run and a blocking run with
+/// the same generator give the same tree, bit for bit.
+pub trait Incremental {
+    /// What the run returns when it ends.
+    type Output;
+
+    /// One unit of work with the run's generator.
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError>;
+
+    /// The counters so far.
+    fn stats(&self) -> &PlanStats;
+
+    /// Whether the run has ended, or its next step would end it on a spent budget without
+    /// doing any work.
+    fn spent(&self) -> bool;
+
+    /// End the run now, as [`Status::BudgetExhausted`] unless it had already ended (a
+    /// caller's time limit); the partial result.
+    fn stop(&mut self) -> Self::Output;
+
+    /// Most steps a run takes before it ends: its budget's units (samples or databases) plus
+    /// the one that reports the end. Bounds every loop that drives it.
+    fn max_steps(&self) -> u64;
+}
+
+/// Run `planner` to its end: before each step, `keep_going` is asked (unless the budget is
+/// already spent; a host's time limit), and false ends the run as
+/// [`Status::BudgetExhausted`]. At most [`Incremental::max_steps`] steps.
+pub fn drive<P: Incremental, F: FnMut(&PlanStats) -> bool>(
+    mut planner: P,
+    rng: &mut Rng,
+    mut keep_going: F,
+) -> Result<P::Output, PlanError> {
+    for _ in 0..planner.max_steps() {
+        if !planner.spent() && !keep_going(planner.stats()) {
+            break;
+        }
+        if let Progress::Done(out) = planner.step(rng)? {
+            return Ok(out);
+        }
+    }
+    Ok(planner.stop())
+}
+
 /// Every way a plan can be refused or fail. Input errors are reported before any work (and
 /// before the generator is touched).
 #[non_exhaustive]
@@ -215,6 +275,9 @@ pub enum PlanError {
     RuleNeedsL1Sampling,
     /// The adaptive strategy learns from the final check's outcomes: it needs the check on.
     StrategyNeedsFinalCheck,
+    /// The adaptive strategy keeps a posterior in its workspace: lend one
+    /// (`AdaptiveBuffers`, or `QrrtWorkspace::with_posterior`).
+    PosteriorMissing,
     /// An L1 sampling distance that is not positive and finite.
     SamplingDistanceInvalid,
     /// The authors' L1 sphere (`Sampling::L1SphereRedraw`) drew `candidate::REDRAW_BUDGET`
@@ -277,6 +340,9 @@ impl fmt::Display for PlanError {
             PlanError::StrategyNeedsFinalCheck => {
                 f.write_str("the adaptive rule learns from the final checks: it cannot run without them")
             }
+            PlanError::PosteriorMissing => f.write_str(
+                "the adaptive strategy needs a posterior in its workspace (AdaptiveBuffers, or QrrtWorkspace::with_posterior)",
+            ),
             PlanError::SamplingDistanceInvalid => {
                 f.write_str("the L1 sampling distance must be positive and finite")
             }

@@ -17,13 +17,14 @@
 //!   the exact-`m` bound ([`Search`]).
 
 use super::connect::{check_trees, Connection};
+use super::qround::Posteriors;
 use super::qround::{
     fill, round, single_query_round, BridgeEntry, GoalWorkspace, KindStats, Opened, Outcome, Search,
 };
 use super::round::Amplifier;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
-use super::{Budget, PlanError, PlanStats, Status};
+use super::{drive, Budget, Incremental, PlanError, PlanStats, Progress, Status};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::{OracleError, Reachability};
@@ -89,62 +90,119 @@ pub struct QconnectStats {
     pub bridge: KindStats,
 }
 
-/// Plan from `start_tree`'s root to `goal_tree`'s root (the exact goal). Both trees must hold
-/// only their roots. Returns the counters, those of each kind of round, and the
-/// [`Connection`] when the trees met. Input errors come before any work; a full tree is
-/// [`Status::TreeFull`], a spent budget (or `keep_going` returning false before a round)
-/// [`Status::BudgetExhausted`], both with the partial trees.
-#[allow(clippy::too_many_lines)]
-pub fn plan<O, A, B, F>(
-    oracle: &mut O,
-    cfg: &QconnectConfig,
-    ws: GoalWorkspace<'_>,
-    start_tree: &mut A,
-    goal_tree: &mut B,
-    rng: &mut Rng,
-    mut keep_going: F,
-) -> Result<(PlanStats, QconnectStats, Option<Connection>), PlanError>
+/// q-RRT-Connect as an [`Incremental`] planner: one step is one round (a bridge round, or a
+/// grow round of the tree whose turn it is).
+#[derive(Debug)]
+pub struct Qconnect<'a, O: ?Sized, A: ?Sized, B: ?Sized> {
+    oracle: &'a mut O,
+    start_tree: &'a mut A,
+    goal_tree: &'a mut B,
+    cfg: QconnectConfig,
+    amp: Amplifier<'a>,
+    entries: &'a mut [BridgeEntry],
+    posteriors: &'a mut Posteriors,
+    stats: PlanStats,
+    kinds: QconnectStats,
+    joint: Option<Connection>,
+    last_bridge: bool,
+    grows_since: u32,
+    start_side: bool,
+    /// Rounds so far, against `budget.databases`.
+    rounds: u64,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, O, A, B> Qconnect<'a, O, A, B>
 where
     O: Reachability + ?Sized,
     A: TreeStore + ?Sized,
     B: TreeStore + ?Sized,
-    F: FnMut(&PlanStats) -> bool,
 {
-    check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
-    let steering = Steering { goal_bias: 0.0, range: cfg.range };
-    let Opened { mut amp, entries, posteriors } = ws.open()?;
-    let n = amp.len();
-    posteriors.grow_start.init(n);
-    posteriors.grow_goal.init(n);
-    posteriors.bridge.init(n);
-    let mut stats = PlanStats::new();
-    let mut kinds = QconnectStats::default();
-    if start_tree.root() == goal_tree.root() {
-        stats.status = Status::Complete;
-        return Ok((stats, kinds, Some(Connection { start_node: 0, goal_node: 0 })));
+    /// Check the inputs (the cap, two fresh trees whose roots are a valid start and goal, the
+    /// range, the workspace) and set up the run.
+    pub fn new(
+        oracle: &'a mut O,
+        cfg: &QconnectConfig,
+        ws: GoalWorkspace<'a>,
+        start_tree: &'a mut A,
+        goal_tree: &'a mut B,
+    ) -> Result<Self, PlanError> {
+        check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
+        let Opened { amp, entries, posteriors } = ws.open()?;
+        let n = amp.len();
+        posteriors.grow_start.init(n);
+        posteriors.grow_goal.init(n);
+        posteriors.bridge.init(n);
+        let mut stats = PlanStats::new();
+        let (mut joint, mut ended) = (None, false);
+        if start_tree.root() == goal_tree.root() {
+            stats.status = Status::Complete;
+            (joint, ended) = (Some(Connection { start_node: 0, goal_node: 0 }), true);
+        }
+        Ok(Qconnect {
+            oracle,
+            start_tree,
+            goal_tree,
+            cfg: *cfg,
+            amp,
+            entries,
+            posteriors,
+            stats,
+            kinds: QconnectStats::default(),
+            joint,
+            last_bridge: false,
+            grows_since: 0,
+            start_side: true,
+            rounds: 0,
+            ended,
+        })
     }
-    let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    let budget = cfg.budget.oracle_calls;
-    let (mut last_bridge, mut grows_since, mut start_side) = (false, 0u32, true);
-    for _ in 0..cfg.budget.databases {
-        if stats.oracle_calls >= budget || !keep_going(&stats) {
-            break;
+
+    fn end(&mut self, status: Status) -> Progress<(PlanStats, QconnectStats, Option<Connection>)> {
+        self.stats.status = status;
+        self.ended = true;
+        Progress::Done((self.stats, self.kinds, self.joint))
+    }
+}
+
+impl<O, A, B> Incremental for Qconnect<'_, O, A, B>
+where
+    O: Reachability + ?Sized,
+    A: TreeStore + ?Sized,
+    B: TreeStore + ?Sized,
+{
+    type Output = (PlanStats, QconnectStats, Option<Connection>);
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done((self.stats, self.kinds, self.joint)));
         }
-        if start_tree.len() >= cfg.nodes || goal_tree.len() >= cfg.nodes {
-            stats.status = Status::TreeFull;
-            return Ok((stats, kinds, None));
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
         }
-        let bridge = !last_bridge
+        self.rounds += 1;
+        if self.start_tree.len() >= self.cfg.nodes || self.goal_tree.len() >= self.cfg.nodes {
+            return Ok(self.end(Status::TreeFull));
+        }
+        let Qconnect { oracle, start_tree, goal_tree, cfg, amp, entries, posteriors, stats, kinds, .. } =
+            self;
+        let (oracle, start_tree, goal_tree) = (&mut **oracle, &mut **start_tree, &mut **goal_tree);
+        let steering = Steering { goal_bias: 0.0, range: cfg.range };
+        let n = amp.len();
+        let (w, h) = (oracle.grid().width(), oracle.grid().height());
+        let budget = cfg.budget.oracle_calls;
+        let bridge = !self.last_bridge
             && match cfg.interleave {
                 Interleave::Balanced { percent } => {
                     let grow = kinds.grow_start.calls + kinds.grow_goal.calls;
                     kinds.bridge.calls.saturating_mul(100) <= u64::from(percent).saturating_mul(grow)
                 }
-                Interleave::Every { grows } => grows_since >= grows.max(1) || stats.databases == 0,
+                Interleave::Every { grows } => self.grows_since >= grows.max(1) || stats.databases == 0,
             };
         if bridge {
-            last_bridge = true;
-            grows_since = 0;
+            self.last_bridge = true;
+            self.grows_since = 0;
             for e in entries.iter_mut() {
                 let point = uniform_point(w, h, rng);
                 let parent = start_tree.nearest(point, cfg.metric);
@@ -152,6 +210,7 @@ where
                 *e = BridgeEntry { point, parent, goal_parent };
             }
             stats.samples += n as u64;
+            let entries = &**entries;
             let legs = |i: usize| -> Result<(Point, Point, Point), OracleError> {
                 let e = entries.get(i).ok_or(OracleError::PointOutside)?;
                 let a = start_tree.nodes().get(usize::from(e.parent)).copied();
@@ -161,7 +220,7 @@ where
             // Each entry's first query is counted by the mask; its second, asked only when the
             // first passes, here.
             let mut second = 0u64;
-            let m = amp.mark(&mut stats, |i| {
+            let m = amp.mark(stats, |i| {
                 let (a, t, b) = legs(i)?;
                 if !oracle.reachable(a, t, rng)? {
                     return Ok(false);
@@ -171,58 +230,86 @@ where
             })?;
             stats.oracle_evaluations += second;
             let post = &mut posteriors.bridge;
-            let outcome = round(
-                &mut amp,
-                n,
-                m,
-                cfg.search,
-                post,
-                2,
-                budget,
-                &mut stats,
-                &mut kinds.bridge,
-                rng,
-                |i, rng| {
+            let outcome =
+                round(amp, n, m, cfg.search, post, 2, budget, stats, &mut kinds.bridge, rng, |i, rng| {
                     let (a, t, b) = legs(i)?;
                     // The check asks both queries (2 calls, SPEC 6).
                     let first = oracle.check(a, t, rng)?;
                     let second = oracle.check(t, b, rng)?;
                     Ok(first && second)
-                },
-            )?;
-            match outcome {
+                })?;
+            return match outcome {
                 Outcome::Found(i) => {
                     let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
                     let start_node = start_tree.push(e.point, e.parent)?;
                     let goal_node = goal_tree.push(e.point, e.goal_parent)?;
-                    stats.status = Status::Complete;
-                    return Ok((stats, kinds, Some(Connection { start_node, goal_node })));
+                    self.joint = Some(Connection { start_node, goal_node });
+                    Ok(self.end(Status::Complete))
                 }
-                Outcome::Missed => continue,
-                Outcome::OverBudget => break,
-            }
+                Outcome::Missed => Ok(Progress::Running),
+                Outcome::OverBudget => Ok(self.end(Status::BudgetExhausted)),
+            };
         }
-        last_bridge = false;
-        grows_since += 1;
-        let forward = start_side;
-        start_side = !start_side;
+        self.last_bridge = false;
+        self.grows_since += 1;
+        let forward = self.start_side;
+        self.start_side = !self.start_side;
         let outcome = if forward {
             let (post, kind) = (&mut posteriors.grow_start, &mut kinds.grow_start);
-            grow_round(
-                oracle, start_tree, true, entries, &mut amp, steering, cfg, post, kind, &mut stats, rng,
-            )?
+            grow_round(oracle, start_tree, true, entries, amp, steering, cfg, post, kind, stats, rng)?
         } else {
             let (post, kind) = (&mut posteriors.grow_goal, &mut kinds.grow_goal);
-            grow_round(
-                oracle, goal_tree, false, entries, &mut amp, steering, cfg, post, kind, &mut stats, rng,
-            )?
+            grow_round(oracle, goal_tree, false, entries, amp, steering, cfg, post, kind, stats, rng)?
         };
         if matches!(outcome, Outcome::OverBudget) {
-            break;
+            return Ok(self.end(Status::BudgetExhausted));
         }
+        Ok(Progress::Running)
     }
-    stats.status = Status::BudgetExhausted;
-    Ok((stats, kinds, None))
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.rounds >= self.cfg.budget.databases
+            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+    }
+
+    fn stop(&mut self) -> Self::Output {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        (self.stats, self.kinds, self.joint)
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.budget.databases.saturating_add(1)
+    }
+}
+
+/// Plan from `start_tree`'s root to `goal_tree`'s root (the exact goal): [`drive`] over
+/// [`Qconnect`]. Both trees must hold only their roots. Returns the counters, those of each
+/// kind of round, and the [`Connection`] when the trees met. Input errors come before any
+/// work; a full tree is [`Status::TreeFull`], a spent budget (or `keep_going` returning
+/// false before a round) [`Status::BudgetExhausted`], both with the partial trees.
+pub fn plan<O, A, B, F>(
+    oracle: &mut O,
+    cfg: &QconnectConfig,
+    ws: GoalWorkspace<'_>,
+    start_tree: &mut A,
+    goal_tree: &mut B,
+    rng: &mut Rng,
+    keep_going: F,
+) -> Result<(PlanStats, QconnectStats, Option<Connection>), PlanError>
+where
+    O: Reachability + ?Sized,
+    A: TreeStore + ?Sized,
+    B: TreeStore + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    drive(Qconnect::new(oracle, cfg, ws, start_tree, goal_tree)?, rng, keep_going)
 }
 
 /// One grow round of `tree` (`forward`: the start tree, edges `reach(parent, t)`; else the

@@ -11,7 +11,9 @@
 //! one oracle call (final check).
 
 use super::round::{lent_database, Amplifier};
-use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use super::{
+    check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+};
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;
 use crate::oracle::{OracleError, PathOracle};
@@ -90,52 +92,93 @@ impl<'a> QfpsWorkspace<'a> {
     }
 }
 
-/// Search for a path from `start` to `goal.point` on `paths`' grid. On success the path
-/// (start, the `K` waypoints, goal) is written to `out` (length `K + 2`) and the status is
-/// [`Status::Complete`]; otherwise [`Status::BudgetExhausted`] with length 0.
-pub fn plan<P: PathOracle + ?Sized>(
-    paths: &mut P,
+/// q-FPS as an [`Incremental`] planner: one step is one database round (Algorithm 1 lines
+/// 2-13: the paths, their mask, the count, the search and the final check).
+#[derive(Debug)]
+pub struct Qfps<'a, P: ?Sized> {
+    paths: &'a mut P,
     start: Point,
-    goal: &Goal,
-    cfg: &QfpsConfig,
-    ws: QfpsWorkspace<'_>,
-    out: &mut [Point],
-    rng: &mut Rng,
-) -> Result<(PlanStats, usize), PlanError> {
-    let (width, height) = (paths.grid().width(), paths.grid().height());
-    check_start(paths.grid(), start)?;
-    check_goal(paths.grid(), goal)?;
-    if cfg.deviation.is_nan() || cfg.deviation < 0.0 || cfg.deviation.is_infinite() {
-        return Err(PlanError::DeviationInvalid);
-    }
-    if let PathCount::Counting { bits } = cfg.count {
-        if bits == 0 || bits > counting::MAX_PRECISION {
-            return Err(QaaError::PrecisionOutOfRange { bits, max: counting::MAX_PRECISION }.into());
+    goal: Point,
+    cfg: QfpsConfig,
+    amp: Amplifier<'a>,
+    waypoints: &'a mut [Point],
+    out: &'a mut [Point],
+    stats: PlanStats,
+    /// The path's length in `out` once found (0 before, and when the run ends without one).
+    len: usize,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, P: PathOracle + ?Sized> Qfps<'a, P> {
+    /// Check the inputs (start, goal, deviation, counting precision, the workspace against
+    /// `K`, and `out` against `K + 2`) and set up the run; no oracle call and no draw yet.
+    pub fn new(
+        paths: &'a mut P,
+        start: Point,
+        goal: &Goal,
+        cfg: &QfpsConfig,
+        ws: QfpsWorkspace<'a>,
+        out: &'a mut [Point],
+    ) -> Result<Self, PlanError> {
+        check_start(paths.grid(), start)?;
+        check_goal(paths.grid(), goal)?;
+        if cfg.deviation.is_nan() || cfg.deviation < 0.0 || cfg.deviation.is_infinite() {
+            return Err(PlanError::DeviationInvalid);
         }
-    }
-    let k_pts = cfg.waypoints;
-    let QfpsWorkspace { amps, waypoints, mask, qubits } = ws;
-    let n = 1usize << qubits;
-    let need = n
-        .checked_mul(k_pts)
-        .ok_or(PlanError::WorkspaceTooSmall { need: usize::MAX, have: waypoints.len() })?;
-    let have = waypoints.len();
-    let waypoints = waypoints.get_mut(..need).ok_or(PlanError::WorkspaceTooSmall { need, have })?;
-    let len = k_pts + 2;
-    if out.len() < len {
-        return Err(PlanError::WorkspaceTooSmall { need: len, have: out.len() });
-    }
-    let mut amp = Amplifier::new(amps, mask, qubits)?;
-    let mut stats = PlanStats::new();
-    let (w, h) = (width as f32, height as f32);
-    let g = goal.point;
-    for _ in 0..cfg.budget.databases {
-        if stats.oracle_calls >= cfg.budget.oracle_calls {
-            break;
+        if let PathCount::Counting { bits } = cfg.count {
+            if bits == 0 || bits > counting::MAX_PRECISION {
+                return Err(QaaError::PrecisionOutOfRange { bits, max: counting::MAX_PRECISION }.into());
+            }
         }
+        let k_pts = cfg.waypoints;
+        let QfpsWorkspace { amps, waypoints, mask, qubits } = ws;
+        let n = 1usize << qubits;
+        let have = waypoints.len();
+        let need = n.checked_mul(k_pts).ok_or(PlanError::WorkspaceTooSmall { need: usize::MAX, have })?;
+        let waypoints = waypoints.get_mut(..need).ok_or(PlanError::WorkspaceTooSmall { need, have })?;
+        let len = k_pts.saturating_add(2);
+        let have = out.len();
+        let out = out.get_mut(..len).ok_or(PlanError::WorkspaceTooSmall { need: len, have })?;
+        let amp = Amplifier::new(amps, mask, qubits)?;
+        Ok(Qfps {
+            paths,
+            start,
+            goal: goal.point,
+            cfg: *cfg,
+            amp,
+            waypoints,
+            out,
+            stats: PlanStats::new(),
+            len: 0,
+            ended: false,
+        })
+    }
+
+    fn end(&mut self, status: Status) -> Progress<(PlanStats, usize)> {
+        self.stats.status = status;
+        self.ended = true;
+        Progress::Done((self.stats, self.len))
+    }
+}
+
+impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
+    type Output = (PlanStats, usize);
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<(PlanStats, usize)>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done((self.stats, self.len)));
+        }
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
+        }
+        let Qfps { paths, start, goal, cfg, amp, waypoints, out, stats, .. } = self;
+        let paths = &mut **paths;
+        let (start, g, k_pts, n) = (*start, *goal, cfg.waypoints, amp.len());
+        let (w, h) = (paths.grid().width() as f32, paths.grid().height() as f32);
         stats.databases += 1;
-        // Lines 2-4: 2^n random paths.
-        for path in waypoints.chunks_mut(k_pts.max(1)).take(if k_pts == 0 { 0 } else { n }) {
+        // Lines 2-4: 2^n random paths (the waypoints buffer holds exactly n * K points).
+        for path in waypoints.chunks_exact_mut(k_pts.max(1)) {
             for (j, wp) in path.iter_mut().enumerate() {
                 let f = (j + 1) as f32 / (k_pts + 1) as f32;
                 let bx = start.x + (g.x - start.x) * f;
@@ -146,8 +189,9 @@ pub fn plan<P: PathOracle + ?Sized>(
             }
         }
         stats.samples += n as u64;
+        let waypoints = &**waypoints;
         let path_of = |i: usize| waypoints.get(i * k_pts..(i + 1) * k_pts).ok_or(OracleError::PointOutside);
-        let m = amp.mark(&mut stats, |i| paths.path_free(start, path_of(i)?, g, rng))?;
+        let m = amp.mark(stats, |i| paths.path_free(start, path_of(i)?, g, rng))?;
         // Line 5: QCA (or the true m).
         let m_est = match cfg.count {
             PathCount::Exact => m as f64,
@@ -155,7 +199,7 @@ pub fn plan<P: PathOracle + ?Sized>(
                 // Never start a count whose 2^t - 1 calls would cross the budget.
                 let cost = 1u64.checked_shl(bits).map_or(u64::MAX, |c| c - 1);
                 if stats.oracle_calls.saturating_add(cost) > cfg.budget.oracle_calls {
-                    break;
+                    return Ok(self.end(Status::BudgetExhausted));
                 }
                 let est = counting::count(n as u64, m as u64, bits, rng)?;
                 stats.oracle_calls += est.oracle_calls;
@@ -163,33 +207,62 @@ pub fn plan<P: PathOracle + ?Sized>(
             }
         };
         if m_est < 0.5 {
-            continue;
+            return Ok(Progress::Running);
         }
         // Lines 6-12.
         let k = theory::i_max(n as f32, (m_est as f32).min(n as f32))?;
         // Nor iterates whose calls and final check would.
         if stats.oracle_calls.saturating_add(u64::from(k) + 1) > cfg.budget.oracle_calls {
-            break;
+            return Ok(self.end(Status::BudgetExhausted));
         }
-        let i = amp.amplify_and_measure(k, &mut stats, rng)?;
+        let i = amp.amplify_and_measure(k, stats, rng)?;
         // Line 13: the final check.
-        if !amp.check(i, cfg.final_check, &mut stats, || paths.check_path(start, path_of(i)?, g, rng))? {
-            continue;
+        if !amp.check(i, cfg.final_check, stats, || paths.check_path(start, path_of(i)?, g, rng))? {
+            return Ok(Progress::Running);
         }
+        // `out` holds exactly K + 2 points (checked in `new`): start, the path, the goal.
         let path = path_of(i)?;
-        let dst = out.get_mut(..len).ok_or(PlanError::WorkspaceTooSmall { need: len, have })?;
-        if let Some(first) = dst.first_mut() {
-            *first = start;
+        for (slot, &p) in out.iter_mut().zip(core::iter::once(&start).chain(path).chain(core::iter::once(&g)))
+        {
+            *slot = p;
         }
-        if let Some(last) = dst.last_mut() {
-            *last = g;
-        }
-        if let Some(mid) = dst.get_mut(1..len - 1) {
-            mid.copy_from_slice(path);
-        }
-        stats.status = Status::Complete;
-        return Ok((stats, len));
+        self.len = self.out.len();
+        Ok(self.end(Status::Complete))
     }
-    stats.status = Status::BudgetExhausted;
-    Ok((stats, 0))
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.stats.databases >= self.cfg.budget.databases
+            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+    }
+
+    fn stop(&mut self) -> (PlanStats, usize) {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        (self.stats, self.len)
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.budget.databases.saturating_add(1)
+    }
+}
+
+/// Search for a path from `start` to `goal.point` on `paths`' grid: [`drive`] over [`Qfps`].
+/// On success the path (start, the `K` waypoints, goal) is written to `out` (length `K + 2`)
+/// and the status is [`Status::Complete`]; otherwise [`Status::BudgetExhausted`] with length 0.
+pub fn plan<P: PathOracle + ?Sized>(
+    paths: &mut P,
+    start: Point,
+    goal: &Goal,
+    cfg: &QfpsConfig,
+    ws: QfpsWorkspace<'_>,
+    out: &mut [Point],
+    rng: &mut Rng,
+) -> Result<(PlanStats, usize), PlanError> {
+    drive(Qfps::new(paths, start, goal, cfg, ws, out)?, rng, |_| true)
 }

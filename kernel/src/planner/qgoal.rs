@@ -7,10 +7,16 @@
 //! Once a node lands within the goal radius the goal itself is tried from it, one classical
 //! call (as q-RRT and RRT do); the plan is complete when the exact goal is a node.
 
+use super::adaptive::Posterior;
+use super::qround::BridgeEntry;
 use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
+use super::round::Amplifier;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
-use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Sampling, Status};
+use super::{
+    admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Sampling,
+    Status,
+};
 use crate::grid::Grid;
 use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
@@ -53,44 +59,76 @@ pub struct QgoalConfig {
     pub budget: Budget,
 }
 
-/// Plan from `tree`'s root (the tree holds only it) to `cfg.goal`. Returns the counters and
-/// those of its rounds (one kind; its realised share is the databases' marked share). Input
-/// errors come before any work; `keep_going` is asked before each round (a host's time
-/// limit; false ends the run as [`Status::BudgetExhausted`]).
-pub fn plan<O, T, F>(
-    oracle: &mut O,
-    cfg: &QgoalConfig,
-    ws: GoalWorkspace<'_>,
-    tree: &mut T,
-    rng: &mut Rng,
-    mut keep_going: F,
-) -> Result<(PlanStats, KindStats), PlanError>
-where
-    O: Reachability + ?Sized,
-    T: TreeStore + ?Sized,
-    F: FnMut(&PlanStats) -> bool,
-{
-    check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, tree)?;
-    cfg.steering.check()?;
-    let Opened { mut amp, entries, posteriors } = ws.open()?;
-    let posterior = &mut posteriors.grow_start;
-    posterior.init(amp.len());
-    let mut stats = PlanStats::new();
-    let mut kind = KindStats::default();
-    if tree.root() == cfg.goal.point {
-        stats.goal_node = Some(0);
-        stats.status = Status::Complete;
-        return Ok((stats, kind));
-    }
-    let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    let (bias, steering) = (cfg.steering.goal_bias, cfg.steering);
-    let goal = cfg.goal.point;
-    // One call stays in reserve for the goal attempt that may follow an admission.
-    let budget = cfg.budget.oracle_calls.saturating_sub(1);
-    for _ in 0..cfg.budget.databases {
-        if stats.oracle_calls >= budget || !keep_going(&stats) {
-            break;
+/// Goal-biased q-RRT as an [`Incremental`] planner: one step is one round (a database
+/// round, or with [`GoalBiasDesign::Attempt`] possibly RRT's one-call goal step).
+#[derive(Debug)]
+pub struct Qgoal<'a, O: ?Sized, T: ?Sized> {
+    oracle: &'a mut O,
+    tree: &'a mut T,
+    cfg: QgoalConfig,
+    amp: Amplifier<'a>,
+    entries: &'a mut [BridgeEntry],
+    posterior: &'a mut Posterior,
+    stats: PlanStats,
+    kind: KindStats,
+    /// Rounds so far (database rounds and goal steps), against `budget.databases`.
+    rounds: u64,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
+    /// Check the inputs (the tree, the goal, the steering, the workspace) and set up the run.
+    pub fn new(
+        oracle: &'a mut O,
+        cfg: &QgoalConfig,
+        ws: GoalWorkspace<'a>,
+        tree: &'a mut T,
+    ) -> Result<Self, PlanError> {
+        check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, &*tree)?;
+        cfg.steering.check()?;
+        let Opened { amp, entries, posteriors } = ws.open()?;
+        let posterior = &mut posteriors.grow_start;
+        posterior.init(amp.len());
+        let mut stats = PlanStats::new();
+        let ended = tree.root() == cfg.goal.point;
+        if ended {
+            stats.goal_node = Some(0);
+            stats.status = Status::Complete;
         }
+        let kind = KindStats::default();
+        Ok(Qgoal { oracle, tree, cfg: *cfg, amp, entries, posterior, stats, kind, rounds: 0, ended })
+    }
+
+    /// One call stays in reserve for the goal attempt that may follow an admission.
+    fn call_budget(&self) -> u64 {
+        self.cfg.budget.oracle_calls.saturating_sub(1)
+    }
+
+    fn end(&mut self, status: Status) -> Progress<(PlanStats, KindStats)> {
+        self.stats.status = status;
+        self.ended = true;
+        Progress::Done((self.stats, self.kind))
+    }
+}
+
+impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, O, T> {
+    type Output = (PlanStats, KindStats);
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done((self.stats, self.kind)));
+        }
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
+        }
+        self.rounds += 1;
+        let budget = self.call_budget();
+        let Qgoal { oracle, tree, cfg, amp, entries, posterior, stats, kind, .. } = self;
+        let (oracle, tree) = (&mut **oracle, &mut **tree);
+        let (w, h) = (oracle.grid().width(), oracle.grid().height());
+        let (bias, steering) = (cfg.steering.goal_bias, cfg.steering);
+        let goal = cfg.goal.point;
         if cfg.design == GoalBiasDesign::Attempt && bias > 0.0 && rng.chance(bias) {
             // RRT's goal sample: one classical step toward the goal.
             let parent = tree.nearest(goal, cfg.metric);
@@ -100,36 +138,77 @@ where
             if to != from {
                 stats.oracle_calls += 1;
                 if oracle.reachable(from, to, rng)?
-                    && admit(tree, (to, parent), cfg.nodes, Some(&cfg.goal), &mut stats, oracle, rng)?
+                    && admit(tree, (to, parent), cfg.nodes, Some(&cfg.goal), stats, oracle, rng)?
                 {
-                    return Ok((stats, kind));
+                    self.ended = true;
+                    return Ok(Progress::Done((self.stats, self.kind)));
                 }
             }
-            continue;
+            return Ok(Progress::Running);
         }
         // Algorithm 2 lines 3-7, with the range (and, by design, goal entries).
         let goal_entries = (cfg.design == GoalBiasDesign::Entries).then_some((goal, bias));
         let nearest = |p: Point| tree.nearest(p, cfg.metric);
         fill(entries, tree.nodes(), nearest, steering, goal_entries, (w, h), rng)?;
+        let entries = &**entries;
         let edge = |i: usize| -> Result<(Point, Point), OracleError> {
             let e = entries.get(i).ok_or(OracleError::PointOutside)?;
             let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
             Ok((from, e.point))
         };
-        let outcome = single_query_round(
-            oracle, &mut amp, cfg.search, posterior, budget, &mut stats, &mut kind, rng, edge,
-        )?;
+        let outcome = single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, edge)?;
         match outcome {
             Outcome::Found(i) => {
                 let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
-                if admit(tree, (e.point, e.parent), cfg.nodes, Some(&cfg.goal), &mut stats, oracle, rng)? {
-                    return Ok((stats, kind));
+                if admit(tree, (e.point, e.parent), cfg.nodes, Some(&cfg.goal), stats, oracle, rng)? {
+                    self.ended = true;
+                    return Ok(Progress::Done((self.stats, self.kind)));
                 }
             }
             Outcome::Missed => {}
-            Outcome::OverBudget => break,
+            Outcome::OverBudget => return Ok(self.end(Status::BudgetExhausted)),
         }
+        Ok(Progress::Running)
     }
-    stats.status = Status::BudgetExhausted;
-    Ok((stats, kind))
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.rounds >= self.cfg.budget.databases
+            || self.stats.oracle_calls >= self.call_budget()
+    }
+
+    fn stop(&mut self) -> Self::Output {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        (self.stats, self.kind)
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.budget.databases.saturating_add(1)
+    }
+}
+
+/// Plan from `tree`'s root (the tree holds only it) to `cfg.goal`: [`drive`] over [`Qgoal`].
+/// Returns the counters and those of its rounds (one kind; its realised share is the
+/// databases' marked share). Input errors come before any work; `keep_going` is asked before
+/// each round (a host's time limit; false ends the run as [`Status::BudgetExhausted`]).
+pub fn plan<O, T, F>(
+    oracle: &mut O,
+    cfg: &QgoalConfig,
+    ws: GoalWorkspace<'_>,
+    tree: &mut T,
+    rng: &mut Rng,
+    keep_going: F,
+) -> Result<(PlanStats, KindStats), PlanError>
+where
+    O: Reachability + ?Sized,
+    T: TreeStore + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    drive(Qgoal::new(oracle, cfg, ws, tree)?, rng, keep_going)
 }

@@ -13,12 +13,15 @@
 //! Anytime, as RRT*: the run goes on after the goal joined, until its tree, its budget or
 //! `keep_going` ends it.
 
+use super::adaptive::Posterior;
 use super::qgoal::GoalBiasDesign;
+use super::qround::BridgeEntry;
 use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
+use super::round::Amplifier;
 use super::spatial::BucketIndex;
 use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
-use super::{PlanError, PlanStats, Status};
+use super::{drive, Incremental, PlanError, PlanStats, Progress, Status};
 use crate::grid::Grid;
 use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
@@ -37,73 +40,116 @@ pub struct QstarConfig {
     pub design: GoalBiasDesign,
 }
 
-/// Grow `tree` (holding only the start) with q-RRT*. `index`, when lent, must be empty and
-/// cover the tree's capacity and the map; it makes the databases' nearest-node queries
-/// near-constant. Returns the counters and those of the rounds; the status is
-/// [`Status::Complete`] when the goal is in the tree, else [`Status::TreeFull`] or
-/// [`Status::BudgetExhausted`].
-pub fn plan<O, F>(
-    oracle: &mut O,
-    cfg: &QstarConfig,
-    ws: GoalWorkspace<'_>,
-    tree: &mut StarTree<'_>,
-    mut index: Option<&mut BucketIndex<'_>>,
-    rng: &mut Rng,
-    mut keep_going: F,
-) -> Result<(PlanStats, KindStats), PlanError>
-where
-    O: Reachability + ?Sized,
-    F: FnMut(&PlanStats) -> bool,
-{
-    let sc = &cfg.star;
-    star::check_plan(oracle, sc, tree)?;
-    let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    if let Some(ix) = index.as_deref_mut() {
-        if ix.capacity() < sc.nodes || ix.size() != (w, h) {
-            return Err(PlanError::WorkspaceTooSmall { need: sc.nodes, have: ix.capacity() });
+/// q-RRT* as an [`Incremental`] planner: one step is one round (a database round and its
+/// insertion, or with [`GoalBiasDesign::Attempt`] possibly RRT*'s one-call goal step).
+#[derive(Debug)]
+pub struct Qstar<'a, 'b, 'c, O: ?Sized> {
+    oracle: &'a mut O,
+    tree: &'a mut StarTree<'b>,
+    index: Option<&'a mut BucketIndex<'c>>,
+    cfg: QstarConfig,
+    amp: Amplifier<'a>,
+    entries: &'a mut [BridgeEntry],
+    posterior: &'a mut Posterior,
+    stats: PlanStats,
+    kind: KindStats,
+    /// Rounds so far, against `budget.databases`.
+    rounds: u64,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
+    /// Check the inputs (RRT*'s, and an `index` that covers the tree's capacity and the map)
+    /// and set up the run; the index is cleared and holds the root.
+    pub fn new(
+        oracle: &'a mut O,
+        cfg: &QstarConfig,
+        ws: GoalWorkspace<'a>,
+        tree: &'a mut StarTree<'b>,
+        mut index: Option<&'a mut BucketIndex<'c>>,
+    ) -> Result<Self, PlanError> {
+        let sc = &cfg.star;
+        star::check_plan(oracle, sc, tree)?;
+        let (w, h) = (oracle.grid().width(), oracle.grid().height());
+        if let Some(ix) = index.as_deref_mut() {
+            if ix.capacity() < sc.nodes || ix.size() != (w, h) {
+                return Err(PlanError::WorkspaceTooSmall { need: sc.nodes, have: ix.capacity() });
+            }
+            ix.clear();
+            ix.insert(0, tree.nodes().first().copied().unwrap_or_default())?;
         }
-        ix.clear();
-        ix.insert(0, tree.nodes().first().copied().unwrap_or_default())?;
+        let Opened { amp, entries, posteriors } = ws.open()?;
+        let posterior = &mut posteriors.grow_start;
+        posterior.init(amp.len());
+        let mut stats = PlanStats::new();
+        if tree.nodes().first() == Some(&sc.goal.point) {
+            stats.goal_node = Some(0);
+        }
+        let kind = KindStats::default();
+        Ok(Qstar {
+            oracle,
+            tree,
+            index,
+            cfg: *cfg,
+            amp,
+            entries,
+            posterior,
+            stats,
+            kind,
+            rounds: 0,
+            ended: false,
+        })
     }
-    let Opened { mut amp, entries, posteriors } = ws.open()?;
-    let posterior = &mut posteriors.grow_start;
-    posterior.init(amp.len());
-    let mut stats = PlanStats::new();
-    let mut kind = KindStats::default();
-    let g = sc.goal;
-    if tree.nodes().first() == Some(&g.point) {
-        stats.goal_node = Some(0);
+
+    fn end(&mut self, ended: Status) -> Progress<(PlanStats, KindStats)> {
+        self.stats.status = if self.stats.goal_node.is_some() { Status::Complete } else { ended };
+        self.ended = true;
+        Progress::Done((self.stats, self.kind))
     }
-    let (bias, steering) = (sc.steering.goal_bias, sc.steering);
-    let nearest = |tree: &StarTree<'_>, ix: &Option<&mut BucketIndex<'_>>, p: Point| match ix {
-        Some(ix) => ix.nearest(tree.nodes(), p, Metric::L2),
-        None => super::tree::linear_nearest(tree.nodes(), p, Metric::L2),
-    };
-    let mut ended = Status::BudgetExhausted;
-    for _ in 0..sc.budget.databases {
-        if stats.oracle_calls >= sc.budget.oracle_calls || !keep_going(&stats) {
-            break;
+}
+
+impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
+    type Output = (PlanStats, KindStats);
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done((self.stats, self.kind)));
         }
-        if tree.len() >= sc.nodes {
-            ended = Status::TreeFull;
-            break;
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
         }
+        self.rounds += 1;
+        if self.tree.len() >= self.cfg.star.nodes {
+            return Ok(self.end(Status::TreeFull));
+        }
+        let Qstar { oracle, tree, index, cfg, amp, entries, posterior, stats, kind, .. } = self;
+        let (oracle, tree) = (&mut **oracle, &mut **tree);
+        let sc = &cfg.star;
+        let (w, h) = (oracle.grid().width(), oracle.grid().height());
+        let g = sc.goal;
+        let (bias, steering) = (sc.steering.goal_bias, sc.steering);
+        let nearest = |tree: &StarTree<'_>, ix: &Option<&mut BucketIndex<'_>>, p: Point| match ix {
+            Some(ix) => ix.nearest(tree.nodes(), p, Metric::L2),
+            None => super::tree::linear_nearest(tree.nodes(), p, Metric::L2),
+        };
         let before = tree.len();
         if cfg.design == GoalBiasDesign::Attempt && bias > 0.0 && rng.chance(bias) {
-            let near = nearest(tree, &index, g.point);
+            let near = nearest(tree, index, g.point);
             let from = tree.nodes().get(usize::from(near)).copied().ok_or(OracleError::PointOutside)?;
             let x = steering.steer(from, g.point, w, h);
             stats.samples += 1;
             if x != from {
                 stats.oracle_calls += 1;
                 if oracle.reachable(from, x, rng)? {
-                    star::insert(oracle, sc, tree, near, x, &mut stats, rng)?;
+                    star::insert(oracle, sc, tree, near, x, stats, rng)?;
                 }
             }
         } else {
             let goal_entries = (cfg.design == GoalBiasDesign::Entries).then_some((g.point, bias));
-            let near = |p: Point| nearest(tree, &index, p);
+            let near = |p: Point| nearest(tree, index, p);
             fill(entries, tree.nodes(), near, steering, goal_entries, (w, h), rng)?;
+            let entries = &**entries;
             let edge = |i: usize| -> Result<(Point, Point), OracleError> {
                 let e = entries.get(i).ok_or(OracleError::PointOutside)?;
                 let from =
@@ -111,26 +157,65 @@ where
                 Ok((from, e.point))
             };
             let budget = sc.budget.oracle_calls;
-            let outcome = single_query_round(
-                oracle, &mut amp, cfg.search, posterior, budget, &mut stats, &mut kind, rng, edge,
-            )?;
+            let outcome =
+                single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, edge)?;
             match outcome {
                 Outcome::Found(i) => {
                     let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
-                    star::insert(oracle, sc, tree, e.parent, e.point, &mut stats, rng)?;
+                    star::insert(oracle, sc, tree, e.parent, e.point, stats, rng)?;
                 }
                 Outcome::Missed => {}
-                Outcome::OverBudget => break,
+                Outcome::OverBudget => return Ok(self.end(Status::BudgetExhausted)),
             }
         }
         // Index the nodes the insertion added (the new node, and the goal when it joined).
         if let Some(ix) = index.as_deref_mut() {
-            for i in before..tree.len() {
-                let p = tree.nodes().get(i).copied().unwrap_or_default();
+            for (i, &p) in tree.nodes().iter().enumerate().skip(before) {
                 ix.insert(i as u16, p)?;
             }
         }
+        Ok(Progress::Running)
     }
-    stats.status = if stats.goal_node.is_some() { Status::Complete } else { ended };
-    Ok((stats, kind))
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.rounds >= self.cfg.star.budget.databases
+            || self.stats.oracle_calls >= self.cfg.star.budget.oracle_calls
+    }
+
+    fn stop(&mut self) -> Self::Output {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        (self.stats, self.kind)
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.star.budget.databases.saturating_add(1)
+    }
+}
+
+/// Grow `tree` (holding only the start) with q-RRT*: [`drive`] over [`Qstar`]. `index`, when
+/// lent, must be empty and cover the tree's capacity and the map; it makes the databases'
+/// nearest-node queries near-constant. Returns the counters and those of the rounds; the
+/// status is [`Status::Complete`] when the goal is in the tree, else [`Status::TreeFull`] or
+/// [`Status::BudgetExhausted`].
+pub fn plan<O, F>(
+    oracle: &mut O,
+    cfg: &QstarConfig,
+    ws: GoalWorkspace<'_>,
+    tree: &mut StarTree<'_>,
+    index: Option<&mut BucketIndex<'_>>,
+    rng: &mut Rng,
+    keep_going: F,
+) -> Result<(PlanStats, KindStats), PlanError>
+where
+    O: Reachability + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    drive(Qstar::new(oracle, cfg, ws, tree, index)?, rng, keep_going)
 }

@@ -27,6 +27,7 @@ pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, PlanError
 }
 
 /// The register and phase mask of one planner run, reused for every database.
+#[derive(Debug)]
 pub(crate) struct Amplifier<'b> {
     state: StateVector<'b>,
     marked: MarkedSet<'b>,

@@ -5,7 +5,9 @@
 use super::candidate::Sampling;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
-use super::{admit, check_tree_plan, Budget, Goal, PlanError, PlanStats, Status};
+use super::{
+    admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::rng::Rng;
@@ -49,12 +51,98 @@ impl Default for RrtConfig {
     }
 }
 
-/// Grow `tree` (holding only the root) with classical RRT on `oracle`'s grid. One
-/// iteration: a candidate ([`Steering::candidate`]: the goal with probability `goal_bias`,
-/// else a draw of `sampling`; then at most `range` from its nearest node), one oracle call
-/// from that node, and the admission (SPEC 1's goal attempt within the goal radius). Input errors
-/// (root outside or blocked, target over capacity, bad goal) are reported before any work;
-/// running out of budget is [`Status::BudgetExhausted`] with the partial tree.
+/// Classical RRT as an [`Incremental`] planner: one step is one sample (a candidate, one
+/// oracle call, the admission and SPEC 1's goal attempt).
+#[derive(Debug)]
+pub struct Rrt<'a, O: ?Sized, T: ?Sized> {
+    oracle: &'a mut O,
+    tree: &'a mut T,
+    cfg: RrtConfig,
+    stats: PlanStats,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Rrt<'a, O, T> {
+    /// Check the inputs (root outside or blocked, target over capacity, a tree that is not
+    /// fresh, a bad goal, sampling or steering) and set up the run; no oracle call yet.
+    pub fn new(oracle: &'a mut O, cfg: &RrtConfig, tree: &'a mut T) -> Result<Self, PlanError> {
+        check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, &*tree)?;
+        cfg.steering.check()?;
+        if cfg!(not(feature = "steering")) && cfg.steering != Steering::NONE {
+            return Err(PlanError::SteeringNotBuilt);
+        }
+        let mut stats = PlanStats::new();
+        let ended = tree.len() >= cfg.nodes && cfg.goal.is_none();
+        if ended {
+            stats.status = Status::Complete;
+        }
+        Ok(Rrt { oracle, tree, cfg: *cfg, stats, ended })
+    }
+
+    fn end(&mut self, status: Status) -> Progress<PlanStats> {
+        self.stats.status = status;
+        self.ended = true;
+        Progress::Done(self.stats)
+    }
+}
+
+impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Rrt<'_, O, T> {
+    type Output = PlanStats;
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done(self.stats));
+        }
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
+        }
+        let cfg = &self.cfg;
+        let (width, height) = (self.oracle.grid().width(), self.oracle.grid().height());
+        let goal = cfg.goal.map(|g| g.point);
+        let (t, parent) =
+            cfg.steering.candidate(&*self.tree, cfg.metric, cfg.sampling, goal, width, height, rng)?;
+        self.stats.samples += 1;
+        self.stats.oracle_calls += 1;
+        let from = self.tree.node(parent)?;
+        if self.oracle.reachable(from, t, rng)?
+            && admit(self.tree, (t, parent), cfg.nodes, cfg.goal.as_ref(), &mut self.stats, self.oracle, rng)?
+        {
+            self.ended = true;
+            return Ok(Progress::Done(self.stats));
+        }
+        Ok(Progress::Running)
+    }
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.stats.samples >= self.cfg.budget.samples
+            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+    }
+
+    fn stop(&mut self) -> PlanStats {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        self.stats
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.budget.samples.saturating_add(1)
+    }
+}
+
+/// Grow `tree` (holding only the root) with classical RRT on `oracle`'s grid: [`drive`] over
+/// [`Rrt`]. One iteration: a candidate ([`Steering::candidate`]: the goal with probability
+/// `goal_bias`, else a draw of `sampling`; then at most `range` from its nearest node), one
+/// oracle call from that node, and the admission (SPEC 1's goal attempt within the goal
+/// radius). Input errors (root outside or blocked, target over capacity, bad goal) are
+/// reported before any work; running out of budget is [`Status::BudgetExhausted`] with the
+/// partial tree.
 pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     oracle: &mut O,
     cfg: &RrtConfig,
@@ -71,34 +159,7 @@ pub fn plan_until<O: Reachability + ?Sized, T: TreeStore + ?Sized, F: FnMut(&Pla
     cfg: &RrtConfig,
     tree: &mut T,
     rng: &mut Rng,
-    mut keep_going: F,
+    keep_going: F,
 ) -> Result<PlanStats, PlanError> {
-    let (width, height) = (oracle.grid().width(), oracle.grid().height());
-    check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, tree)?;
-    cfg.steering.check()?;
-    if cfg!(not(feature = "steering")) && cfg.steering != Steering::NONE {
-        return Err(PlanError::SteeringNotBuilt);
-    }
-    let goal = cfg.goal.map(|g| g.point);
-    let mut stats = PlanStats::new();
-    if tree.len() >= cfg.nodes && cfg.goal.is_none() {
-        stats.status = Status::Complete;
-        return Ok(stats);
-    }
-    for _ in 0..cfg.budget.samples {
-        if stats.oracle_calls >= cfg.budget.oracle_calls || !keep_going(&stats) {
-            break;
-        }
-        let (t, parent) = cfg.steering.candidate(tree, cfg.metric, cfg.sampling, goal, width, height, rng)?;
-        stats.samples += 1;
-        stats.oracle_calls += 1;
-        let from = tree.node(parent)?;
-        if oracle.reachable(from, t, rng)?
-            && admit(tree, (t, parent), cfg.nodes, cfg.goal.as_ref(), &mut stats, oracle, rng)?
-        {
-            return Ok(stats);
-        }
-    }
-    stats.status = Status::BudgetExhausted;
-    Ok(stats)
+    drive(Rrt::new(oracle, cfg, tree)?, rng, keep_going)
 }

@@ -17,7 +17,9 @@
 
 use super::steer::Steering;
 use super::tree::TreeError;
-use super::{check_goal, check_start, Budget, Goal, PlanError, PlanStats, Status};
+use super::{
+    check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+};
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
@@ -338,54 +340,107 @@ fn k_nearest(tree: &StarTree<'_>, p: Point, k: usize) -> Vec<(f32, u16), MAX_NEI
     best
 }
 
-/// Grow `tree` (holding only the start) with RRT*. Returns the counters; `goal_node` is the
-/// goal's index once it joined. The run ends when the tree is full, a budget is spent or
-/// `keep_going` says stop; its status is [`Status::Complete`] when the goal is in the tree,
-/// else [`Status::TreeFull`] or [`Status::BudgetExhausted`].
-pub fn plan<O, F>(
-    oracle: &mut O,
-    cfg: &StarConfig,
-    tree: &mut StarTree<'_>,
-    rng: &mut Rng,
-    mut keep_going: F,
-) -> Result<PlanStats, PlanError>
-where
-    O: Reachability + ?Sized,
-    F: FnMut(&PlanStats) -> bool,
-{
-    let (w, h) = (oracle.grid().width(), oracle.grid().height());
-    check_plan(oracle, cfg, tree)?;
-    let start = tree.node(0)?;
-    let mut stats = PlanStats::new();
-    let g = cfg.goal;
-    if start == g.point {
-        stats.goal_node = Some(0);
+/// RRT* as an [`Incremental`] planner: one step is one sample (steer, one call, and the
+/// insertion with its choose-parent and rewiring).
+#[derive(Debug)]
+pub struct Star<'a, 'b, O: ?Sized> {
+    oracle: &'a mut O,
+    tree: &'a mut StarTree<'b>,
+    cfg: StarConfig,
+    stats: PlanStats,
+    /// Set once the run has ended.
+    ended: bool,
+}
+
+impl<'a, 'b, O: Reachability + ?Sized> Star<'a, 'b, O> {
+    /// Check the inputs (the tree size, a fresh tree whose root is a valid start, the goal,
+    /// the steering, the rewire factor, curve lengths) and set up the run.
+    pub fn new(oracle: &'a mut O, cfg: &StarConfig, tree: &'a mut StarTree<'b>) -> Result<Self, PlanError> {
+        check_plan(oracle, cfg, tree)?;
+        let start = tree.node(0)?;
+        let mut stats = PlanStats::new();
+        if start == cfg.goal.point {
+            stats.goal_node = Some(0);
+        }
+        Ok(Star { oracle, tree, cfg: *cfg, stats, ended: false })
     }
-    let mut ended = Status::BudgetExhausted;
-    for _ in 0..cfg.budget.samples {
-        if stats.oracle_calls >= cfg.budget.oracle_calls || !keep_going(&stats) {
-            break;
+
+    fn end(&mut self, ended: Status) -> Progress<PlanStats> {
+        self.stats.status = if self.stats.goal_node.is_some() { Status::Complete } else { ended };
+        self.ended = true;
+        Progress::Done(self.stats)
+    }
+}
+
+impl<O: Reachability + ?Sized> Incremental for Star<'_, '_, O> {
+    type Output = PlanStats;
+
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
+        if self.ended {
+            return Ok(Progress::Done(self.stats));
         }
+        if self.spent() {
+            return Ok(self.end(Status::BudgetExhausted));
+        }
+        let Star { oracle, tree, cfg, stats, .. } = self;
+        let (oracle, tree) = (&mut **oracle, &mut **tree);
         if tree.len() >= cfg.nodes {
-            ended = Status::TreeFull;
-            break;
+            return Ok(self.end(Status::TreeFull));
         }
-        let r = cfg.steering.draw(Some(g.point), w, h, rng);
+        let (w, h) = (oracle.grid().width(), oracle.grid().height());
+        let r = cfg.steering.draw(Some(cfg.goal.point), w, h, rng);
         stats.samples += 1;
         let near = k_nearest(tree, r, 1).first().map_or(0, |&(_, i)| i);
         let from = tree.node(near)?;
         let x = cfg.steering.steer(from, r, w, h);
         if x == from {
-            continue;
+            return Ok(Progress::Running);
         }
         stats.oracle_calls += 1;
-        if !oracle.reachable(from, x, rng)? {
-            continue;
+        if oracle.reachable(from, x, rng)? {
+            insert(oracle, cfg, tree, near, x, stats, rng)?;
         }
-        insert(oracle, cfg, tree, near, x, &mut stats, rng)?;
+        Ok(Progress::Running)
     }
-    stats.status = if stats.goal_node.is_some() { Status::Complete } else { ended };
-    Ok(stats)
+
+    fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    fn spent(&self) -> bool {
+        self.ended
+            || self.stats.samples >= self.cfg.budget.samples
+            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+    }
+
+    fn stop(&mut self) -> PlanStats {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+        self.stats
+    }
+
+    fn max_steps(&self) -> u64 {
+        self.cfg.budget.samples.saturating_add(1)
+    }
+}
+
+/// Grow `tree` (holding only the start) with RRT*: [`drive`] over [`Star`]. Returns the
+/// counters; `goal_node` is the goal's index once it joined. The run ends when the tree is
+/// full, a budget is spent or `keep_going` says stop; its status is [`Status::Complete`]
+/// when the goal is in the tree, else [`Status::TreeFull`] or [`Status::BudgetExhausted`].
+pub fn plan<O, F>(
+    oracle: &mut O,
+    cfg: &StarConfig,
+    tree: &mut StarTree<'_>,
+    rng: &mut Rng,
+    keep_going: F,
+) -> Result<PlanStats, PlanError>
+where
+    O: Reachability + ?Sized,
+    F: FnMut(&PlanStats) -> bool,
+{
+    drive(Star::new(oracle, cfg, tree)?, rng, keep_going)
 }
 
 /// The checks RRT* and q-RRT* make before any work: the tree size, a fresh tree whose root is

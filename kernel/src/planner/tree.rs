@@ -7,7 +7,6 @@
 use super::spatial::BucketIndex;
 use crate::point::Point;
 use core::fmt;
-use heapless::Vec;
 
 /// Why the tree refused an operation.
 #[non_exhaustive]
@@ -158,33 +157,37 @@ pub trait TreeStore {
     }
 }
 
-/// A tree of at most `M` nodes, held inline.
+/// A tree of at most `M` nodes, held inline (`1 <= M <= 65536`, checked at compile time).
 #[derive(Debug, Clone)]
 pub struct Tree<const M: usize> {
-    nodes: Vec<Point, M>,
-    parents: Vec<u16, M>,
+    nodes: [Point; M],
+    parents: [u16; M],
+    /// Nodes in use, `1..=M`.
+    len: usize,
 }
 
 impl<const M: usize> Tree<M> {
-    /// A tree holding only `root`. `M = 0` or `M > 65536` is [`TreeError::BadCapacity`].
-    pub fn new(root: Point) -> Result<Self, TreeError> {
-        if M == 0 || M > 1 << 16 {
-            return Err(TreeError::BadCapacity);
-        }
-        let mut t = Tree { nodes: Vec::new(), parents: Vec::new() };
-        t.nodes.push(root).map_err(|_| TreeError::BadCapacity)?;
-        t.parents.push(0).map_err(|_| TreeError::BadCapacity)?;
-        Ok(t)
+    const CAPACITY_OK: () = assert!(M >= 1 && M <= 1 << 16, "Tree<M>: M must be between 1 and 65536");
+
+    /// A tree holding only `root`. Infallible: a capacity of 0 or over 65,536 (parent indices
+    /// are `u16`) does not compile.
+    ///
+    /// ```compile_fail
+    /// let t = qrrt_kernel::planner::Tree::<0>::new(qrrt_kernel::Point::new(0.5, 0.5));
+    /// ```
+    pub const fn new(root: Point) -> Self {
+        let () = Self::CAPACITY_OK;
+        Tree { nodes: [root; M], parents: [0; M], len: 1 }
     }
 }
 
 impl<const M: usize> TreeStore for Tree<M> {
     fn nodes(&self) -> &[Point] {
-        &self.nodes
+        self.nodes.get(..self.len).unwrap_or(&[])
     }
 
     fn parents(&self) -> &[u16] {
-        &self.parents
+        self.parents.get(..self.len).unwrap_or(&[])
     }
 
     fn capacity(&self) -> usize {
@@ -192,12 +195,16 @@ impl<const M: usize> TreeStore for Tree<M> {
     }
 
     fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError> {
-        if usize::from(parent) >= self.nodes.len() {
+        if usize::from(parent) >= self.len {
             return Err(TreeError::UnknownNode);
         }
-        let index = self.nodes.len() as u16;
-        self.nodes.push(node).map_err(|_| TreeError::Full)?;
-        self.parents.push(parent).map_err(|_| TreeError::Full)?;
+        let index = self.len as u16;
+        let (Some(n), Some(p)) = (self.nodes.get_mut(self.len), self.parents.get_mut(self.len)) else {
+            return Err(TreeError::Full);
+        };
+        *n = node;
+        *p = parent;
+        self.len += 1;
         Ok(index)
     }
 }
@@ -310,7 +317,7 @@ mod tests {
 
     #[test]
     fn grow_nearest_path() {
-        let mut t: Tree<4> = Tree::new(Point::new(10.0, 10.0)).unwrap();
+        let mut t: Tree<4> = Tree::new(Point::new(10.0, 10.0));
         let a = t.push(Point::new(3.0, 0.0), 0).unwrap();
         let b = t.push(Point::new(2.0, 2.0), a).unwrap();
         // From (0, 0): b is nearer in L2 (2.83 < 3) but farther in L1 (4 > 3).
@@ -325,6 +332,5 @@ mod tests {
         assert_eq!(&out[..3], &[Point::new(10.0, 10.0), Point::new(3.0, 0.0), Point::new(2.0, 2.0)]);
         let mut short = [Point::default(); 2];
         assert_eq!(t.path(b, &mut short), Err(TreeError::OutputTooShort { need: 3, have: 2 }));
-        assert!(Tree::<0>::new(Point::default()).is_err());
     }
 }

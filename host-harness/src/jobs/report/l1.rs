@@ -134,7 +134,7 @@ fn database_share(seed: u64, d: f32) -> Result<(f64, f64), ReportError> {
     let mut sizes = vec![0u32; max_components(lattice.cells())];
     let comps = label_components(&lattice, &mut labels, &mut sizes)?;
     let own = comps.label(start.x as u32, start.y as u32);
-    let tree: Tree<2> = Tree::new(start)?;
+    let tree: Tree<2> = Tree::new(start);
     let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER)?;
     let mut rng = Rng::seed_from_u64(seed.wrapping_add(1));
     let n = 1usize << QUBITS;
