@@ -684,6 +684,9 @@ pub enum PlanningError {
         /// The characteristic length.
         length: f32,
     },
+    /// A start-to-goal planner asked without a goal.
+    #[error("--algo {0} needs --goal x,y")]
+    GoalNeeded(&'static str),
     /// A one-node tree with a goal elsewhere.
     #[error("--nodes 1 leaves no room for the goal: the tree holds only the start; with --goal {},{}, give --nodes 2 or more", .0.x, .0.y)]
     NoRoomForGoal(Point),
@@ -782,7 +785,6 @@ pub fn explain_message(e: PlanError, lattice: &HostLattice, start: Point, goal: 
         PlanError::GoalOutside => format!("--goal {g} lies outside the map [0, {w}) x [0, {h})"),
         PlanError::GoalBlocked => format!("--goal {g} lies in a blocked cell"),
         PlanError::GoalRadiusInvalid => "--goal-radius must be positive and finite".into(),
-        PlanError::GoalMissing => "--algo qfps needs --goal x,y".into(),
         // The host sizes its trees to the request, so a zero is the only way under.
         PlanError::NodesOutOfRange { nodes: 0, .. } => "--nodes must be at least 1, got 0".into(),
         PlanError::NodesOutOfRange { nodes, capacity } => {
@@ -1022,6 +1024,10 @@ pub fn run_prepared(
                     start,
                     goal.map(|g| g.point),
                 ));
+            }
+            let needs_goal = req.planner.algo() != Algo::Rrt && goal_directed;
+            if needs_goal && goal.is_none() {
+                return Err(PlanningError::GoalNeeded(req.planner.algo().name()));
             }
             let setup = TreeSetup { tree, start, sampling, goal, env, steering };
             let grow = |oracle: &mut dyn Reachability<Grid = HostLattice>,
@@ -1270,15 +1276,24 @@ fn plan_tree(
 ) -> Result<PlanStats, PlanError> {
     let deadline = req.time_limit.map(|d| std::time::Instant::now() + d);
     let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d);
-    let mut stats = match &req.planner {
-        Planner::RrtConnect(_) => connect_trees(oracle, s, req.budget, report, rng, &mut keep_going)?,
-        Planner::RrtStar(_) => grow_star(oracle, s, None, req.budget, report, rng, &mut keep_going)?,
-        Planner::QrrtStar(q) => grow_star(oracle, s, Some(q), req.budget, report, rng, &mut keep_going)?,
-        Planner::QrrtGoal(q) => quantum_goal_tree(oracle, q, s, req.budget, report, rng, &mut keep_going)?,
-        Planner::QrrtConnect(q) => {
-            quantum_connect_trees(oracle, q, s, req.budget, report, rng, &mut keep_going)?
+    // The goal planners' goal was checked with the request (PlanningError::GoalNeeded).
+    let mut stats = match (&req.planner, s.goal) {
+        (Planner::RrtConnect(_), Some(g)) => {
+            connect_trees(oracle, s, g, req.budget, report, rng, &mut keep_going)?
         }
-        planner => grow_tree(
+        (Planner::RrtStar(_), Some(g)) => {
+            grow_star(oracle, s, g, None, req.budget, report, rng, &mut keep_going)?
+        }
+        (Planner::QrrtStar(q), Some(g)) => {
+            grow_star(oracle, s, g, Some(q), req.budget, report, rng, &mut keep_going)?
+        }
+        (Planner::QrrtGoal(q), Some(g)) => {
+            quantum_goal_tree(oracle, q, s, g, req.budget, report, rng, &mut keep_going)?
+        }
+        (Planner::QrrtConnect(q), Some(g)) => {
+            quantum_connect_trees(oracle, q, s, g, req.budget, report, rng, &mut keep_going)?
+        }
+        (planner, _) => grow_tree(
             oracle,
             planner,
             s.tree,
@@ -1331,13 +1346,13 @@ fn plan_tree(
 fn connect_trees(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     s: &TreeSetup<'_>,
+    goal: Goal,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
     keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
     let (tree_req, start, steering) = (s.tree, s.start, s.steering);
-    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     let mut a = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
     let mut b = crate::trees::TreeBuffers::new(tree_req.nodes, width, height);
@@ -1378,12 +1393,12 @@ fn quantum_goal_tree(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     q: &QuantumGoalRequest,
     s: &TreeSetup<'_>,
+    goal: Goal,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
     keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
-    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     let mut buffers = crate::trees::TreeBuffers::new(s.tree.nodes, width, height);
     let mut tree = buffers.tree(s.start)?;
@@ -1410,12 +1425,12 @@ fn quantum_connect_trees(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     q: &QuantumGoalRequest,
     s: &TreeSetup<'_>,
+    goal: Goal,
     budget: Budget,
     report: &mut PlanReport,
     rng: &mut Rng,
     keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
-    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
     let mut a = crate::trees::TreeBuffers::new(s.tree.nodes, width, height);
     let mut b = crate::trees::TreeBuffers::new(s.tree.nodes, width, height);
@@ -1447,6 +1462,7 @@ fn quantum_connect_trees(
 fn grow_star(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     s: &TreeSetup<'_>,
+    goal: Goal,
     quantum: Option<&QuantumGoalRequest>,
     budget: Budget,
     report: &mut PlanReport,
@@ -1454,7 +1470,6 @@ fn grow_star(
     keep_going: &mut dyn FnMut(&PlanStats) -> bool,
 ) -> Result<PlanStats, PlanError> {
     let (tree_req, start, steering) = (s.tree, s.start, s.steering);
-    let goal = s.goal.ok_or(PlanError::GoalMissing)?;
     let m = tree_req.nodes.clamp(1, usize::from(u16::MAX));
     let (mut nodes, mut parents) = (vec![Point::default(); m], vec![0u16; m]);
     let (mut cost, mut inc) = (vec![0f32; m], vec![0f32; m]);

@@ -194,6 +194,9 @@ pub struct Profile {
     pub start: Point,
     /// Which q-RRT rules to run.
     pub rules: Rules,
+    /// Whether to run quantum counting (its outcome distribution is `f64` trigonometry: on the
+    /// M0, whose planners never count, it would take about 6 KiB of its 40).
+    pub counting: bool,
 }
 
 /// The q-RRT rules a profile runs.
@@ -213,10 +216,17 @@ pub const M4F: Profile = Profile {
     nodes: 64,
     start: Point::new(48.5, 44.5),
     rules: Rules::ReferenceAndAdaptive,
+    counting: true,
 };
 /// Cortex-M0: L = 32 lattice, n = 8 database, M = 32 tree.
-pub const M0: Profile =
-    Profile { name: "m0", map: MAP_32, nodes: 32, start: Point::new(18.5, 25.5), rules: Rules::Adaptive };
+pub const M0: Profile = Profile {
+    name: "m0",
+    map: MAP_32,
+    nodes: 32,
+    start: Point::new(18.5, 25.5),
+    rules: Rules::Adaptive,
+    counting: false,
+};
 
 /// Run the M4F profile: an L = 72 lattice, a 2^9 database, a 64-node tree (about 13 KiB of
 /// stack).
@@ -247,7 +257,7 @@ pub fn run<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M
     let mut costs = Costs::default();
     let (queries, ticks) = timed(&mut d, |d| oracle_pairs(&lattice, d));
     costs.oracle = Cost { units: queries?, ticks, ..Cost::default() };
-    grover::<S, N, MW>(&mut d)?;
+    grover::<S, N, MW>(p, &mut d)?;
     plans::<S, WORDS, N, MW, M>(p, &lattice, &mut d, &mut costs)?;
     d.s("end").nl();
     cost_lines(&mut d, &costs);
@@ -315,7 +325,10 @@ fn oracle_pairs<S: Sink, G: Grid>(lattice: &G, d: &mut Digest<'_, S>) -> Result<
     Ok(64)
 }
 
-fn grover<S: Sink, const N: usize, const MW: usize>(d: &mut Digest<'_, S>) -> Result<(), Error> {
+fn grover<S: Sink, const N: usize, const MW: usize>(
+    profile: &Profile,
+    d: &mut Digest<'_, S>,
+) -> Result<(), Error> {
     let qubits = QrrtBuffers::<N, MW>::QUBITS;
     let n = 1usize << qubits;
     let mut amps = [Amp::new(0.0, 0.0); N];
@@ -340,6 +353,9 @@ fn grover<S: Sink, const N: usize, const MW: usize>(d: &mut Digest<'_, S>) -> Re
         d.dec(state.measure(&mut rng)? as u64);
     }
     d.nl();
+    if !profile.counting {
+        return Ok(());
+    }
     let est = counting::count(n as u64, 5, 6, &mut rng)?;
     d.s("counting t 6 outcome").dec(u64::from(est.outcome)).s(" estimate").f64(est.estimate);
     d.s(" calls").dec(est.oracle_calls).nl();

@@ -248,8 +248,6 @@ pub enum PlanError {
     GoalBlocked,
     /// The goal radius is not positive and finite.
     GoalRadiusInvalid,
-    /// q-FPS, RRT-Connect and RRT* plan from a start to a goal: a goal is needed.
-    GoalMissing,
     /// The target tree size is zero or over the tree's capacity.
     NodesOutOfRange {
         /// Nodes asked for.
@@ -322,7 +320,6 @@ impl fmt::Display for PlanError {
             PlanError::GoalOutside => f.write_str("the goal lies outside the map"),
             PlanError::GoalBlocked => f.write_str("the goal lies in a blocked cell"),
             PlanError::GoalRadiusInvalid => f.write_str("the goal radius must be positive and finite"),
-            PlanError::GoalMissing => f.write_str("this planner plans from a start to a goal: give a goal"),
             PlanError::SamplingBudgetExhausted => f.write_str("L1 redraw budget exhausted (D too large?)"),
             PlanError::NodesOutOfRange { nodes, capacity } => {
                 write!(f, "a tree of {nodes} nodes: must be between 1 and the capacity {capacity}")

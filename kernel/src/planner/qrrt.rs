@@ -18,6 +18,7 @@ use crate::oracle::{OracleError, Reachability};
 use crate::point::Point;
 use crate::quantum::{words_for, Amp, QaaError, MAX_QUBITS};
 use crate::rng::Rng;
+use core::fmt;
 
 /// q-RRT settings. The database size comes from the workspace.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -216,9 +217,127 @@ pub struct Qrrt<'a, O: ?Sized, T: ?Sized> {
     amp: Amplifier<'a>,
     entries: &'a mut [Entry],
     posterior: Option<&'a mut Posterior>,
+    /// The strategy's search, chosen once in `new` (see [`SearchFn`]).
+    search: SearchFn<O, T>,
     stats: PlanStats,
     /// Set once the run has ended.
     ended: bool,
+}
+
+/// What one round's search needs: the run's oracle, tree, config, database, register,
+/// posterior and counters.
+struct Round<'r, 'a, O: ?Sized, T: ?Sized> {
+    oracle: &'r mut O,
+    tree: &'r T,
+    cfg: &'r QrrtConfig,
+    entries: &'r [Entry],
+    amp: &'r mut Amplifier<'a>,
+    posterior: Option<&'r mut Posterior>,
+    stats: &'r mut PlanStats,
+    /// Marked entries `m`.
+    marked: usize,
+}
+
+/// What a round's search ended with.
+enum Searched {
+    /// This entry passed (or, unchecked, was admitted).
+    Admit(usize),
+    /// Nothing to admit this round.
+    Nothing,
+    /// The next iterates and check would cross the call budget.
+    OverBudget,
+}
+
+/// One strategy's search (Algorithm 2 lines 8-16). `Qrrt::new` picks it from the config by
+/// a `match` that, for a caller whose config is a constant, folds to one function: firmware
+/// that runs one strategy links that strategy's code only (the M0 build's 40 KiB depend on it).
+type SearchFn<O, T> = for<'r, 'a> fn(Round<'r, 'a, O, T>, &mut Rng) -> Result<Searched, PlanError>;
+
+impl<O: ?Sized, T: ?Sized> fmt::Debug for Round<'_, '_, O, T> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("Round")
+    }
+}
+
+/// A lazy entry is checked from the root: unreachable from there as from any parent.
+fn edge<T: TreeStore + ?Sized>(tree: &T, entries: &[Entry], i: usize) -> Result<(Point, Point), OracleError> {
+    let e = entries.get(i).ok_or(OracleError::PointOutside)?;
+    let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
+    Ok((from, e.point))
+}
+
+/// BBHT on the database (it always checks what it finds).
+fn search_bbht<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
+    r: Round<'_, '_, O, T>,
+    rng: &mut Rng,
+) -> Result<Searched, PlanError> {
+    let n = r.amp.len();
+    let remaining = r.cfg.budget.oracle_calls.saturating_sub(r.stats.oracle_calls);
+    // BBHT's expected cost is at most 9/2 sqrt(N/m); give one database twice the m = 1
+    // figure before moving on to a fresh one.
+    let per_db = (9.0 * math::sqrt(n as f32)) as u64 + 1;
+    Ok(match r.amp.search(remaining.min(per_db), r.stats, rng)? {
+        Some(i) => Searched::Admit(i),
+        None => Searched::Nothing,
+    })
+}
+
+/// `k` iterates, a measurement and line 16's final check.
+fn amplify_and_check<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
+    r: &mut Round<'_, '_, O, T>,
+    k: u32,
+    rng: &mut Rng,
+) -> Result<Option<(usize, bool)>, PlanError> {
+    // Never start iterates whose calls and final check would cross the budget.
+    if r.stats.oracle_calls.saturating_add(u64::from(k) + 1) > r.cfg.budget.oracle_calls {
+        return Ok(None);
+    }
+    // Lines 12-15: apply Q^k to W|0>, measure; line 16's final check.
+    let i = r.amp.amplify_and_measure(k, r.stats, rng)?;
+    let (oracle, tree, entries) = (&mut *r.oracle, r.tree, r.entries);
+    let ok = r.amp.check(i, r.cfg.final_check, r.stats, || {
+        let (from, to) = edge(tree, entries, i)?;
+        oracle.check(from, to, rng)
+    })?;
+    Ok(Some((i, ok)))
+}
+
+/// A fixed rule's `k` (line 11), then [`amplify_and_check`].
+fn search_fixed<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
+    mut r: Round<'_, '_, O, T>,
+    rng: &mut Rng,
+) -> Result<Searched, PlanError> {
+    let Strategy::Fixed(rule) = r.cfg.strategy else { return Ok(Searched::Nothing) };
+    let view = RoundView {
+        databases: r.stats.databases,
+        tree_len: r.tree.len(),
+        entries: r.amp.len(),
+        marked: r.marked,
+        l1_distance: r.cfg.sampling.l1_distance(),
+    };
+    let (k, counting_calls) = rule.iterations(&view, rng)?;
+    r.stats.oracle_calls += counting_calls;
+    Ok(match amplify_and_check(&mut r, k, rng)? {
+        None => Searched::OverBudget,
+        Some((i, true)) => Searched::Admit(i),
+        Some((_, false)) => Searched::Nothing,
+    })
+}
+
+/// The adaptive posterior's `k` (from the run's own `k`s and check outcomes), then
+/// [`amplify_and_check`], then the posterior's update.
+fn search_adaptive<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
+    mut r: Round<'_, '_, O, T>,
+    rng: &mut Rng,
+) -> Result<Searched, PlanError> {
+    let Strategy::Adaptive(adaptive) = r.cfg.strategy else { return Ok(Searched::Nothing) };
+    // `new` refused an adaptive run without a posterior.
+    let k = r.posterior.as_deref().map_or(0, |p| p.choose_with(adaptive.optimism));
+    let Some((i, ok)) = amplify_and_check(&mut r, k, rng)? else { return Ok(Searched::OverBudget) };
+    if let Some(p) = r.posterior.as_deref_mut() {
+        p.update(k, ok, adaptive.drift);
+    }
+    Ok(if ok { Searched::Admit(i) } else { Searched::Nothing })
 }
 
 impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
@@ -251,7 +370,12 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
         if ended {
             stats.status = Status::Complete;
         }
-        Ok(Qrrt { oracle, tree, cfg: *cfg, amp, entries, posterior, stats, ended })
+        let search: SearchFn<O, T> = match cfg.strategy {
+            Strategy::Bbht => search_bbht::<O, T>,
+            Strategy::Fixed(_) => search_fixed::<O, T>,
+            Strategy::Adaptive(_) => search_adaptive::<O, T>,
+        };
+        Ok(Qrrt { oracle, tree, cfg: *cfg, amp, entries, posterior, search, stats, ended })
     }
 
     fn end(&mut self, status: Status) -> Progress<PlanStats> {
@@ -264,6 +388,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
 impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O, T> {
     type Output = PlanStats;
 
+    #[inline(never)]
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
         if self.ended {
             return Ok(Progress::Done(self.stats));
@@ -271,11 +396,10 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
         if self.spent() {
             return Ok(self.end(Status::BudgetExhausted));
         }
-        let Qrrt { oracle, tree, cfg, amp, entries, posterior, stats, .. } = self;
+        let Qrrt { oracle, tree, cfg, amp, entries, posterior, search, stats, .. } = self;
         let (oracle, tree) = (&mut **oracle, &mut **tree);
         let (width, height) = (oracle.grid().width(), oracle.grid().height());
         let n = amp.len();
-        let l1_distance = cfg.sampling.l1_distance();
         stats.databases += 1;
         // Algorithm 2 lines 3-7: the database. An oracle that screens targets
         // ([`Reachability::unreachable_target`]) spares the nearest-parent search of a uniform
@@ -295,62 +419,26 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
             };
         }
         stats.samples += n as u64;
-        // A lazy entry is checked from the root: unreachable from there as from any parent.
-        let entries = &**entries;
-        let entry = |i: usize| -> Result<(Point, Point), OracleError> {
-            let e = entries.get(i).ok_or(OracleError::PointOutside)?;
-            let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
-            Ok((from, e.point))
-        };
         // The phase mask: one classical evaluation per entry (oracle_evaluations).
-        let m = amp.mark(stats, |i| {
-            let (from, to) = entry(i)?;
+        let entries = &**entries;
+        let marked = amp.mark(stats, |i| {
+            let (from, to) = edge(&*tree, entries, i)?;
             oracle.reachable(from, to, rng)
         })?;
-        let measured = match cfg.strategy {
-            Strategy::Bbht => {
-                let remaining = cfg.budget.oracle_calls.saturating_sub(stats.oracle_calls);
-                // BBHT's expected cost is at most 9/2 sqrt(N/m); give one database twice the
-                // m = 1 figure before moving on to a fresh one.
-                let per_db = (9.0 * math::sqrt(n as f32)) as u64 + 1;
-                amp.search(remaining.min(per_db), stats, rng)?
-            }
-            Strategy::Fixed(_) | Strategy::Adaptive(_) => {
-                // Line 11: k from the rule, or (adaptive) from what the run has seen: its own k
-                // and the check outcomes.
-                let k = match (cfg.strategy, posterior.as_deref()) {
-                    (Strategy::Fixed(rule), _) => {
-                        let view = RoundView {
-                            databases: stats.databases,
-                            tree_len: tree.len(),
-                            entries: n,
-                            marked: m,
-                            l1_distance,
-                        };
-                        let (k, counting_calls) = rule.iterations(&view, rng)?;
-                        stats.oracle_calls += counting_calls;
-                        k
-                    }
-                    (Strategy::Adaptive(adaptive), Some(p)) => p.choose_with(adaptive.optimism),
-                    // `new` refused an adaptive run without a posterior.
-                    _ => 0,
-                };
-                // Never start iterates whose calls and final check would cross the budget.
-                if stats.oracle_calls.saturating_add(u64::from(k) + 1) > cfg.budget.oracle_calls {
-                    return Ok(self.end(Status::BudgetExhausted));
-                }
-                // Lines 12-15: apply Q^k to W|0>, measure; line 16's final check (always on
-                // for the adaptive rule, which learns from it).
-                let i = amp.amplify_and_measure(k, stats, rng)?;
-                let ok = amp.check(i, cfg.final_check, stats, || {
-                    let (from, to) = entry(i)?;
-                    oracle.check(from, to, rng)
-                })?;
-                if let (Strategy::Adaptive(adaptive), Some(p)) = (cfg.strategy, posterior.as_deref_mut()) {
-                    p.update(k, ok, adaptive.drift);
-                }
-                ok.then_some(i)
-            }
+        let round = Round {
+            oracle: &mut *oracle,
+            tree: &*tree,
+            cfg,
+            entries,
+            amp,
+            posterior: posterior.as_deref_mut(),
+            stats,
+            marked,
+        };
+        let measured = match (*search)(round, rng)? {
+            Searched::Admit(i) => Some(i),
+            Searched::Nothing => None,
+            Searched::OverBudget => return Ok(self.end(Status::BudgetExhausted)),
         };
         // Line 16: add to the tree.
         if let Some(i) = measured {

@@ -90,6 +90,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Rrt<'a, O, T> {
 impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Rrt<'_, O, T> {
     type Output = PlanStats;
 
+    #[inline(never)]
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
         if self.ended {
             return Ok(Progress::Done(self.stats));

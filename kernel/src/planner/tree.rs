@@ -7,6 +7,7 @@
 use super::spatial::BucketIndex;
 use crate::point::Point;
 use core::fmt;
+use heapless::Vec;
 
 /// Why the tree refused an operation.
 #[non_exhaustive]
@@ -160,14 +161,12 @@ pub trait TreeStore {
 /// A tree of at most `M` nodes, held inline (`1 <= M <= 65536`, checked at compile time).
 #[derive(Debug, Clone)]
 pub struct Tree<const M: usize> {
-    nodes: [Point; M],
-    parents: [u16; M],
-    /// Nodes in use, `1..=M`.
-    len: usize,
+    nodes: Vec<Point, M>,
+    parents: Vec<u16, M>,
 }
 
 impl<const M: usize> Tree<M> {
-    const CAPACITY_OK: () = assert!(M >= 1 && M <= 1 << 16, "Tree<M>: M must be between 1 and 65536");
+    const CAPACITY_OK: () = assert!(M <= 1 << 16, "Tree<M>: M must be between 1 and 65536");
 
     /// A tree holding only `root`. Infallible: a capacity of 0 or over 65,536 (parent indices
     /// are `u16`) does not compile.
@@ -177,17 +176,18 @@ impl<const M: usize> Tree<M> {
     /// ```
     pub const fn new(root: Point) -> Self {
         let () = Self::CAPACITY_OK;
-        Tree { nodes: [root; M], parents: [0; M], len: 1 }
+        // `from_array` refuses M = 0 at compile time.
+        Tree { nodes: Vec::from_array([root]), parents: Vec::from_array([0]) }
     }
 }
 
 impl<const M: usize> TreeStore for Tree<M> {
     fn nodes(&self) -> &[Point] {
-        self.nodes.get(..self.len).unwrap_or(&[])
+        &self.nodes
     }
 
     fn parents(&self) -> &[u16] {
-        self.parents.get(..self.len).unwrap_or(&[])
+        &self.parents
     }
 
     fn capacity(&self) -> usize {
@@ -195,16 +195,12 @@ impl<const M: usize> TreeStore for Tree<M> {
     }
 
     fn push(&mut self, node: Point, parent: u16) -> Result<u16, TreeError> {
-        if usize::from(parent) >= self.len {
+        if usize::from(parent) >= self.nodes.len() {
             return Err(TreeError::UnknownNode);
         }
-        let index = self.len as u16;
-        let (Some(n), Some(p)) = (self.nodes.get_mut(self.len), self.parents.get_mut(self.len)) else {
-            return Err(TreeError::Full);
-        };
-        *n = node;
-        *p = parent;
-        self.len += 1;
+        let index = self.nodes.len() as u16;
+        self.nodes.push(node).map_err(|_| TreeError::Full)?;
+        self.parents.push(parent).map_err(|_| TreeError::Full)?;
         Ok(index)
     }
 }
