@@ -27,7 +27,7 @@
 //! upward. Nothing in the kernel panics, allocates, or loops without a budget. All float math
 //! goes through [`math`] (libm by default); all randomness through [`rng::Rng`].
 //!
-//! ## Embedding: one buffer type, one config, one call
+//! ## Embedding: one buffer type, one config, one call (or one step at a time)
 //!
 //! ```
 //! use qrrt_kernel::prelude::*;
@@ -46,8 +46,25 @@
 //! let mut tree = Tree::<32>::new(Point::new(18.5, 25.5));
 //! let stats = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(1))?;
 //! assert_eq!((stats.status, tree.len()), (Status::Complete, 32));
+//!
+//! // The same plan a slice at a time (a firmware's background task): one database round per
+//! // step, the same tree bit for bit.
+//! let mut stepped = Tree::<32>::new(Point::new(18.5, 25.5));
+//! let mut rng = Rng::seed_from_u64(1);
+//! let mut planner = Qrrt::new(&mut oracle, &cfg, buffers.workspace(), &mut stepped)?;
+//! let mut rounds = 0;
+//! while let Progress::Running = planner.step(&mut rng)? {
+//!     rounds += 1; // ... the control loop runs here ...
+//! #   if rounds > planner.max_steps() { break; }
+//! }
+//! let done = *planner.stats();
+//! assert_eq!((done, stepped.nodes()), (stats, tree.nodes()));
 //! # Ok::<(), qrrt_kernel::Error>(())
 //! ```
+//!
+//! Every planner is an [`planner::Incremental`]: `new` checks the inputs once, before any
+//! work; each `step` does one bounded unit (one sample, one iteration or one database
+//! round); the blocking `plan` functions are [`planner::drive`] over the steps.
 #![no_std]
 #![deny(missing_docs)]
 

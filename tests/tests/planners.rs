@@ -502,3 +502,63 @@ fn imperfect_oracle_admissions_match_proposition_1() {
     assert!((observed as f64 - bayes).abs() <= 4.0 * sigma, "Proposition 1 (tag-conditional rates) fails");
     assert!((observed as f64 - nominal).abs() > 4.0 * sigma, "the nominal reading of Proposition 1 fits too");
 }
+
+/// Issue 22: a run stepped by hand, with a caller's early stop, is the blocking run: the
+/// same tree and counters (q-RRT with three strategies, RRT), and `stop` ends a run as
+/// `budget_exhausted` with its partial tree, after which `step` does no more work.
+#[test]
+fn stepped_runs_are_the_blocking_runs() {
+    use qrrt_kernel::planner::adaptive::AdaptiveConfig;
+    use qrrt_kernel::planner::qrrt::{self as kq, AdaptiveBuffers64, Qrrt, QrrtConfig};
+    use qrrt_kernel::planner::rrt::Rrt;
+    use qrrt_kernel::planner::rules::{Environment, Strategy};
+    use qrrt_kernel::planner::{Incremental, Progress};
+    let lattice = fixture("gen-32-r30-s1");
+    let start = Point::new(18.5, 25.5);
+    let env = Environment::of(&lattice);
+    for strategy in
+        [Strategy::Bbht, QrrtConfig::paper(env).strategy, Strategy::Adaptive(AdaptiveConfig::default())]
+    {
+        let cfg = QrrtConfig { nodes: 24, strategy, ..QrrtConfig::default() };
+        let mut buffers = AdaptiveBuffers64::new();
+        let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+        let mut blocking: Tree<24> = Tree::new(start);
+        let want =
+            kq::plan(&mut oracle, &cfg, buffers.workspace(), &mut blocking, &mut Rng::seed_from_u64(9))
+                .unwrap();
+        let mut tree: Tree<24> = Tree::new(start);
+        let mut rng = Rng::seed_from_u64(9);
+        let mut p = Qrrt::new(&mut oracle, &cfg, buffers.workspace(), &mut tree).unwrap();
+        let mut steps = 0u64;
+        let got = loop {
+            steps += 1;
+            assert!(steps <= p.max_steps(), "{strategy:?}: more steps than max_steps");
+            if let Progress::Done(s) = p.step(&mut rng).unwrap() {
+                break s;
+            }
+        };
+        assert_eq!(p.step(&mut rng).unwrap(), Progress::Done(got), "a finished run stays finished");
+        assert_eq!(got, want, "{strategy:?}");
+        assert_eq!(got.databases, steps, "{strategy:?}: one database round per step");
+        assert_eq!((tree.nodes(), tree.parents()), (blocking.nodes(), blocking.parents()), "{strategy:?}");
+    }
+    // RRT stopped by its caller after 50 samples: the blocking run with keep_going stopping
+    // at the same point.
+    let cfg = RrtConfig { nodes: 32, ..RrtConfig::paper() };
+    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+    let mut blocking: Tree<32> = Tree::new(start);
+    let want =
+        rrt::plan_until(&mut oracle, &cfg, &mut blocking, &mut Rng::seed_from_u64(4), |s| s.samples < 50)
+            .unwrap();
+    assert_eq!((want.status, want.samples), (Status::BudgetExhausted, 50));
+    let mut tree: Tree<32> = Tree::new(start);
+    let mut rng = Rng::seed_from_u64(4);
+    let mut p = Rrt::new(&mut oracle, &cfg, &mut tree).unwrap();
+    for _ in 0..50 {
+        assert_eq!(p.step(&mut rng).unwrap(), Progress::Running);
+    }
+    let got = p.stop();
+    assert_eq!(p.step(&mut rng).unwrap(), Progress::Done(got), "a stopped run does no more work");
+    assert_eq!(got, want);
+    assert_eq!(tree.nodes(), blocking.nodes());
+}

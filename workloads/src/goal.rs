@@ -159,10 +159,9 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
             budget: Budget { databases: 100_000, ..BUDGET },
         };
         let (mut a, mut b) = (Tree::<M>::new(super::M4F.start), Tree::<M>::new(GOAL));
-        let (plan, ticks) = super::timed(&mut d, |_| {
-            qconnect::plan(&mut oracle, &cfg, ws, &mut a, &mut b, &mut rng, |_| true)
-        });
-        let (stats, kinds, joint) = plan?;
+        let planner = qconnect::Qconnect::new(&mut oracle, &cfg, ws, &mut a, &mut b)?;
+        let (plan, ticks) = super::timed(&mut d, |d| super::stepped(d, planner, &mut rng));
+        let ((stats, kinds, joint), steps) = plan?;
         stats_line(&mut d, "goal-qconnect", &stats, a.len() + b.len());
         let kind = |d: &mut Digest<'_, S>, name: &str, k: &KindStats| {
             d.s("goal-qconnect ").s(name).s(" rounds").dec(k.rounds).s(" marked").dec(k.marked);
@@ -177,7 +176,8 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
         }
         // Board facts (`fw ` lines are not part of the compared digest): the plan's ticks.
         if d.has_clock() {
-            d.s("fw cost qconnect rounds").dec(stats.databases).s(" ticks").dec(ticks).nl();
+            d.s("fw cost qconnect rounds").dec(stats.databases).s(" ticks").dec(ticks);
+            d.s(" worst_step").dec(steps.worst).s(" steps").dec(steps.steps).nl();
         }
     }
     let _ = (which, &mut path, steering, goal);

@@ -277,7 +277,10 @@ fn cost_lines<S: Sink>(d: &mut Digest<'_, S>, costs: &Costs) {
         ] {
             if c.units > 0 {
                 d.s("fw cost ").s(name).s(" ").s(unit).dec(c.units).s(" ticks").dec(c.ticks);
-                d.s(" worst_step").dec(c.worst_step).s(" steps").dec(c.steps).nl();
+                if c.steps > 0 {
+                    d.s(" worst_step").dec(c.worst_step).s(" steps").dec(c.steps);
+                }
+                d.nl();
             }
         }
     }
@@ -362,7 +365,8 @@ fn grover<S: Sink, const N: usize, const MW: usize>(
     Ok(())
 }
 
-fn tree_digest<S: Sink, const M: usize>(
+/// The digest lines of a plan: its counters, then every node with its parent.
+pub fn tree_digest<S: Sink, const M: usize>(
     d: &mut Digest<'_, S>,
     name: &str,
     tree: &Tree<M>,
@@ -376,24 +380,36 @@ fn tree_digest<S: Sink, const M: usize>(
     }
 }
 
+/// The plans' budget.
+const BUDGET: Budget = Budget { databases: 5_000, samples: 1_000_000, oracle_calls: 1_000_000 };
+
+/// The seed of the `reference` q-RRT plan (the digest's `qrrt` lines).
+pub const REFERENCE_SEED: u64 = 303;
+
+/// The config of a profile's `reference` q-RRT plan on its lattice: the authors' rule with
+/// the lattice's blocked share and `L = sqrt(cells)`, the profile's tree size.
+pub fn reference_config<const WORDS: usize>(p: &Profile, lattice: &Lattice<WORDS>) -> QrrtConfig {
+    let r = lattice.blocked_count() as f32 / lattice.cells() as f32;
+    let length = qrrt_kernel::math::sqrt(lattice.cells() as f32);
+    let env = Environment { concentration: r, length };
+    QrrtConfig { nodes: p.nodes, budget: BUDGET, ..QrrtConfig::paper(env) }
+}
+
 fn plans<S: Sink, const WORDS: usize, const N: usize, const MW: usize, const M: usize>(
     p: &Profile,
     lattice: &Lattice<WORDS>,
     d: &mut Digest<'_, S>,
     costs: &mut Costs,
 ) -> Result<(), Error> {
-    let r = lattice.blocked_count() as f32 / lattice.cells() as f32;
-    let length = qrrt_kernel::math::sqrt(lattice.cells() as f32);
-    let budget = Budget { databases: 5_000, samples: 1_000_000, oracle_calls: 1_000_000 };
+    let budget = BUDGET;
     {
         // One set of buffers for both q-RRT runs: the reference rule leaves the posterior alone.
         let mut buffers = AdaptiveBuffers::<N, MW>::new();
-        let env = Environment { concentration: r, length };
-        let cfg = QrrtConfig { nodes: p.nodes, budget, ..QrrtConfig::paper(env) };
+        let cfg = reference_config(p, lattice);
         let mut oracle = LtiOracle::new(lattice, &LtiSystem::PAPER)?;
         if p.rules == Rules::ReferenceAndAdaptive {
             let mut tree = Tree::<M>::new(p.start);
-            let mut rng = Rng::seed_from_u64(303);
+            let mut rng = Rng::seed_from_u64(REFERENCE_SEED);
             let planner = Qrrt::new(&mut oracle, &cfg, buffers.workspace(), &mut tree)?;
             let (run, ticks) = timed(d, |d| stepped(d, planner, &mut rng));
             let (stats, steps) = run?;
