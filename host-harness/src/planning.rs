@@ -1389,6 +1389,7 @@ impl GoalBuffers {
 }
 
 /// Goal-biased q-RRT in host buffers.
+#[allow(clippy::too_many_arguments)]
 fn quantum_goal_tree(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     q: &QuantumGoalRequest,
@@ -1421,6 +1422,7 @@ fn quantum_goal_tree(
 
 /// q-RRT-Connect: both trees in host buffers; the report gets both trees, the joined path and
 /// the rounds by kind.
+#[allow(clippy::too_many_arguments)]
 fn quantum_connect_trees(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     q: &QuantumGoalRequest,
@@ -1459,6 +1461,7 @@ fn quantum_connect_trees(
 
 /// RRT* (or, with `quantum`, q-RRT*): the tree in host buffers, reordered breadth-first for
 /// SPEC 5 (`parents[i] < i`).
+#[allow(clippy::too_many_arguments)]
 fn grow_star(
     oracle: &mut dyn Reachability<Grid = HostLattice>,
     s: &TreeSetup<'_>,
