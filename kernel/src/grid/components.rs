@@ -11,6 +11,7 @@
 use super::{Cell, Grid, GridError};
 use crate::point::Point;
 use crate::rng::Rng;
+use core::num::NonZeroUsize;
 
 /// Label of a blocked cell.
 pub const NO_COMPONENT: u32 = u32::MAX;
@@ -27,36 +28,36 @@ pub const fn max_components(cells: usize) -> usize {
 pub struct Components<'a> {
     labels: &'a [u32],
     sizes: &'a [u32],
-    width: u32,
+    width: NonZeroUsize,
 }
 
-fn find(labels: &mut [u32], mut i: u32) -> Result<u32, GridError> {
-    // Path halving; each step strictly decreases i, so `len` steps always suffice.
+/// The root of `i`'s set, with path halving. Total: every label is a cell index no larger
+/// than its own (a set's root is its smallest cell), so a label with no entry cannot occur,
+/// and one is its own root; each step strictly decreases `i`, so `len` steps suffice.
+fn find(labels: &mut [u32], mut i: u32) -> u32 {
     for _ in 0..labels.len() {
-        let p = *labels.get(i as usize).ok_or(GridError::CellOutside)?;
+        let p = labels.get(i as usize).copied().unwrap_or(i);
         if p == i {
-            return Ok(i);
+            break;
         }
-        let gp = *labels.get(p as usize).ok_or(GridError::CellOutside)?;
+        let gp = labels.get(p as usize).copied().unwrap_or(p);
         if let Some(slot) = labels.get_mut(i as usize) {
             *slot = gp;
         }
         i = gp;
     }
-    // Not reached: each step strictly decreases `i`.
-    Err(GridError::CellOutside)
+    i
 }
 
-fn union(labels: &mut [u32], a: u32, b: u32) -> Result<(), GridError> {
-    let ra = find(labels, a)?;
-    let rb = find(labels, b)?;
+fn union(labels: &mut [u32], a: u32, b: u32) {
+    let ra = find(labels, a);
+    let rb = find(labels, b);
     let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
     if lo != hi {
         if let Some(slot) = labels.get_mut(hi as usize) {
             *slot = lo;
         }
     }
-    Ok(())
 }
 
 /// Label the 4-connected free components of `lattice`.
@@ -70,7 +71,7 @@ pub fn label_components<'a, G: Grid + ?Sized>(
     sizes: &'a mut [u32],
 ) -> Result<Components<'a>, GridError> {
     let n = grid.cells();
-    let w = grid.width() as usize;
+    let w = NonZeroUsize::new(grid.width() as usize).ok_or(GridError::ZeroSize)?;
     if n >= RESOLVED as usize {
         return Err(GridError::TooLarge { need: n, have: RESOLVED as usize - 1 });
     }
@@ -83,28 +84,30 @@ pub fn label_components<'a, G: Grid + ?Sized>(
         if !grid.is_free_index(i) {
             continue;
         }
-        if i.checked_rem(w).unwrap_or(0) != 0 && grid.is_free_index(i - 1) {
-            union(labels, (i - 1) as u32, i as u32)?;
+        if i % w != 0 && grid.is_free_index(i - 1) {
+            union(labels, (i - 1) as u32, i as u32);
         }
-        if i >= w && grid.is_free_index(i - w) {
-            union(labels, (i - w) as u32, i as u32)?;
+        if i >= w.get() && grid.is_free_index(i - w.get()) {
+            union(labels, (i - w.get()) as u32, i as u32);
         }
     }
+    // Resolve in index order: a label points at a smaller index (its set's root, or a cell on
+    // the way), which this pass has already resolved.
     let mut count: u32 = 0;
-    for i in 0..n {
-        let p = *labels.get(i).ok_or(GridError::CellOutside)?;
+    for i in 0..labels.len() {
+        let (done, rest) = labels.split_at_mut(i);
+        let Some(slot) = rest.first_mut() else { break };
+        let p = *slot;
         if p == NO_COMPONENT {
             continue;
         }
-        let resolved = if p as usize == i {
-            count += 1;
-            RESOLVED | (count - 1)
-        } else {
-            *labels.get(p as usize).ok_or(GridError::CellOutside)?
+        *slot = match done.get(p as usize) {
+            Some(&root) => root,
+            None => {
+                count += 1;
+                RESOLVED | (count - 1)
+            }
         };
-        if let Some(slot) = labels.get_mut(i) {
-            *slot = resolved;
-        }
     }
     let have = sizes.len();
     let sizes =
@@ -118,7 +121,7 @@ pub fn label_components<'a, G: Grid + ?Sized>(
             }
         }
     }
-    Ok(Components { labels, sizes, width: grid.width() })
+    Ok(Components { labels, sizes, width: w })
 }
 
 impl Components<'_> {
@@ -139,10 +142,10 @@ impl Components<'_> {
 
     /// The component of cell `(x, y)`, `None` if blocked or outside.
     pub fn label(&self, x: u32, y: u32) -> Option<u32> {
-        if x >= self.width {
+        if x as usize >= self.width.get() {
             return None;
         }
-        let i = y as usize * self.width as usize + x as usize;
+        let i = y as usize * self.width.get() + x as usize;
         self.labels.get(i).copied().filter(|&l| l != NO_COMPONENT)
     }
 
@@ -166,10 +169,8 @@ impl Components<'_> {
         for (i, &l) in self.labels.iter().enumerate() {
             if l == id {
                 if k == 0 {
-                    let w = self.width as usize;
-                    let x = i.checked_rem(w).ok_or(GridError::ZeroSize)?;
-                    let y = i.checked_div(w).ok_or(GridError::ZeroSize)?;
-                    return Ok((x as u32, y as u32));
+                    let w = self.width;
+                    return Ok(((i % w) as u32, (i / w) as u32));
                 }
                 k -= 1;
             }

@@ -27,8 +27,7 @@ use super::tree::{Metric, TreeStore};
 use super::{drive, Budget, Incremental, PlanError, PlanStats, Progress, Status};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
-use crate::oracle::{OracleError, Reachability};
-use crate::point::Point;
+use crate::oracle::Reachability;
 use crate::quantum::QaaError;
 use crate::rng::Rng;
 
@@ -211,17 +210,14 @@ where
             }
             stats.samples += n as u64;
             let entries = &**entries;
-            let legs = |i: usize| -> Result<(Point, Point, Point), OracleError> {
-                let e = entries.get(i).ok_or(OracleError::PointOutside)?;
-                let a = start_tree.nodes().get(usize::from(e.parent)).copied();
-                let b = goal_tree.nodes().get(usize::from(e.goal_parent)).copied();
-                Ok((a.ok_or(OracleError::PointOutside)?, e.point, b.ok_or(OracleError::PointOutside)?))
+            let legs = |e: &BridgeEntry| {
+                (start_tree.node_or_root(e.parent), e.point, goal_tree.node_or_root(e.goal_parent))
             };
             // Each entry's first query is counted by the mask; its second, asked only when the
             // first passes, here.
             let mut second = 0u64;
-            let m = amp.mark(stats, |i| {
-                let (a, t, b) = legs(i)?;
+            let m = amp.mark_each(stats, entries, |e| {
+                let (a, t, b) = legs(e);
                 if !oracle.reachable(a, t, rng)? {
                     return Ok(false);
                 }
@@ -232,7 +228,7 @@ where
             let post = &mut posteriors.bridge;
             let outcome =
                 round(amp, n, m, cfg.search, post, 2, budget, stats, &mut kinds.bridge, rng, |i, rng| {
-                    let (a, t, b) = legs(i)?;
+                    let (a, t, b) = legs(entries.get(i).ok_or(QaaError::EntryOutside)?);
                     // The check asks both queries (2 calls, SPEC 6).
                     let first = oracle.check(a, t, rng)?;
                     let second = oracle.check(t, b, rng)?;
@@ -330,13 +326,18 @@ fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
 ) -> Result<Outcome, PlanError> {
     let (w, h) = (oracle.grid().width(), oracle.grid().height());
     fill(entries, tree.nodes(), |p| tree.nearest(p, cfg.metric), steering, None, (w, h), rng)?;
-    let edge = |i: usize| -> Result<(Point, Point), OracleError> {
-        let e = entries.get(i).ok_or(OracleError::PointOutside)?;
-        let p = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
-        Ok(if forward { (p, e.point) } else { (e.point, p) })
+    let edge = |e: &BridgeEntry| {
+        let p = tree.node_or_root(e.parent);
+        if forward {
+            (p, e.point)
+        } else {
+            (e.point, p)
+        }
     };
     let budget = cfg.budget.oracle_calls;
-    let outcome = single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, edge)?;
+    let entries = &*entries;
+    let outcome =
+        single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, entries, edge)?;
     if let Outcome::Found(i) = outcome {
         let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
         tree.push(e.point, e.parent)?;

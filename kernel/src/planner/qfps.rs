@@ -16,7 +16,7 @@ use super::{
 };
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;
-use crate::oracle::{OracleError, PathOracle};
+use crate::oracle::PathOracle;
 use crate::point::Point;
 use crate::quantum::{counting, Amp, QaaError};
 use crate::rng::Rng;
@@ -190,8 +190,13 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
         }
         stats.samples += n as u64;
         let waypoints = &**waypoints;
-        let path_of = |i: usize| waypoints.get(i * k_pts..(i + 1) * k_pts).ok_or(OracleError::PointOutside);
-        let m = amp.mark(stats, |i| paths.path_free(start, path_of(i)?, g, rng))?;
+        // The measured path: `i < N` and the buffer holds exactly N paths of K points.
+        let path_of = |i: usize| waypoints.get(i * k_pts..(i + 1) * k_pts).ok_or(QaaError::EntryOutside);
+        let m = if k_pts == 0 {
+            amp.mark(stats, |_| paths.path_free(start, &[], g, rng))?
+        } else {
+            amp.mark_each(stats, waypoints.chunks_exact(k_pts), |path| paths.path_free(start, path, g, rng))?
+        };
         // Line 5: QCA (or the true m).
         let m_est = match cfg.count {
             PathCount::Exact => m as f64,
@@ -216,12 +221,12 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
             return Ok(self.end(Status::BudgetExhausted));
         }
         let i = amp.amplify_and_measure(k, stats, rng)?;
+        let path = path_of(i)?;
         // Line 13: the final check.
-        if !amp.check(i, cfg.final_check, stats, || paths.check_path(start, path_of(i)?, g, rng))? {
+        if !amp.check(i, cfg.final_check, stats, || paths.check_path(start, path, g, rng))? {
             return Ok(Progress::Running);
         }
         // `out` holds exactly K + 2 points (checked in `new`): start, the path, the goal.
-        let path = path_of(i)?;
         for (slot, &p) in out.iter_mut().zip(core::iter::once(&start).chain(path).chain(core::iter::once(&g)))
         {
             *slot = p;

@@ -18,7 +18,7 @@ use super::{
     Status,
 };
 use crate::grid::Grid;
-use crate::oracle::{OracleError, Reachability};
+use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::quantum::QaaError;
 use crate::rng::Rng;
@@ -151,12 +151,9 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, 
         let nearest = |p: Point| tree.nearest(p, cfg.metric);
         fill(entries, tree.nodes(), nearest, steering, goal_entries, (w, h), rng)?;
         let entries = &**entries;
-        let edge = |i: usize| -> Result<(Point, Point), OracleError> {
-            let e = entries.get(i).ok_or(OracleError::PointOutside)?;
-            let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
-            Ok((from, e.point))
-        };
-        let outcome = single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, edge)?;
+        let edge = |e: &BridgeEntry| (tree.node_or_root(e.parent), e.point);
+        let outcome =
+            single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, entries, edge)?;
         match outcome {
             Outcome::Found(i) => {
                 let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;

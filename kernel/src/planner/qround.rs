@@ -8,7 +8,7 @@ use super::round::{lent_database, Amplifier};
 use super::steer::Steering;
 use super::{PlanError, PlanStats};
 use crate::grid::sample::uniform_point;
-use crate::oracle::{OracleError, Reachability};
+use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::quantum::{Amp, QaaError, MAX_QUBITS};
 use crate::rng::Rng;
@@ -162,13 +162,14 @@ pub(crate) fn fill<N: Fn(Point) -> u16>(
             _ => uniform_point(width, height, rng),
         };
         let parent = nearest(u);
-        let from = nodes.get(usize::from(parent)).copied().ok_or(OracleError::PointOutside)?;
+        // `nearest` answers with a node of the tree; the root stands in for none.
+        let from = nodes.get(usize::from(parent)).or(nodes.first()).copied().unwrap_or_default();
         *e = BridgeEntry { point: steering.steer(from, u, width, height), parent, goal_parent: 0 };
     }
     Ok(())
 }
 
-/// A [`round`] with a one-query oracle: entry `i` is the move `edge(i) = (from, to)`, marked
+/// A [`round`] with a one-query oracle: entry `e` is the move `edge(e) = (from, to)`, marked
 /// (and checked, 1 call) when it moves (`from != to`) and the oracle allows it.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn single_query_round<O, E>(
@@ -180,20 +181,21 @@ pub(crate) fn single_query_round<O, E>(
     stats: &mut PlanStats,
     kind: &mut KindStats,
     rng: &mut Rng,
+    entries: &[BridgeEntry],
     edge: E,
 ) -> Result<Outcome, PlanError>
 where
     O: Reachability + ?Sized,
-    E: Fn(usize) -> Result<(Point, Point), OracleError>,
+    E: Fn(&BridgeEntry) -> (Point, Point),
 {
     let n = amp.len();
     stats.samples += n as u64;
-    let m = amp.mark(stats, |i| {
-        let (from, to) = edge(i)?;
+    let m = amp.mark_each(stats, entries, |e| {
+        let (from, to) = edge(e);
         Ok(from != to && oracle.reachable(from, to, rng)?)
     })?;
     round(amp, n, m, search, posterior, 1, budget, stats, kind, rng, |i, rng| {
-        let (from, to) = edge(i)?;
+        let (from, to) = edge(entries.get(i).ok_or(QaaError::EntryOutside)?);
         Ok(from != to && oracle.check(from, to, rng)?)
     })
 }
@@ -227,7 +229,7 @@ pub(crate) fn round<C>(
     check: C,
 ) -> Result<Outcome, PlanError>
 where
-    C: FnOnce(usize, &mut Rng) -> Result<bool, OracleError>,
+    C: FnOnce(usize, &mut Rng) -> Result<bool, PlanError>,
 {
     stats.databases += 1;
     kind.rounds += 1;

@@ -14,7 +14,7 @@ use super::{
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::math;
-use crate::oracle::{OracleError, Reachability};
+use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::quantum::{words_for, Amp, QaaError, MAX_QUBITS};
 use crate::rng::Rng;
@@ -260,10 +260,8 @@ impl<O: ?Sized, T: ?Sized> fmt::Debug for Round<'_, '_, O, T> {
 }
 
 /// A lazy entry is checked from the root: unreachable from there as from any parent.
-fn edge<T: TreeStore + ?Sized>(tree: &T, entries: &[Entry], i: usize) -> Result<(Point, Point), OracleError> {
-    let e = entries.get(i).ok_or(OracleError::PointOutside)?;
-    let from = tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
-    Ok((from, e.point))
+fn edge<T: TreeStore + ?Sized>(tree: &T, e: &Entry) -> (Point, Point) {
+    (tree.node_or_root(e.parent), e.point)
 }
 
 /// BBHT on the database (it always checks what it finds).
@@ -294,11 +292,9 @@ fn amplify_and_check<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     }
     // Lines 12-15: apply Q^k to W|0>, measure; line 16's final check.
     let i = r.amp.amplify_and_measure(k, r.stats, rng)?;
-    let (oracle, tree, entries) = (&mut *r.oracle, r.tree, r.entries);
-    let ok = r.amp.check(i, r.cfg.final_check, r.stats, || {
-        let (from, to) = edge(tree, entries, i)?;
-        oracle.check(from, to, rng)
-    })?;
+    let (from, to) = edge(r.tree, r.entries.get(i).ok_or(QaaError::EntryOutside)?);
+    let oracle = &mut *r.oracle;
+    let ok = r.amp.check(i, r.cfg.final_check, r.stats, || oracle.check(from, to, rng))?;
     Ok(Some((i, ok)))
 }
 
@@ -421,8 +417,8 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
         stats.samples += n as u64;
         // The phase mask: one classical evaluation per entry (oracle_evaluations).
         let entries = &**entries;
-        let marked = amp.mark(stats, |i| {
-            let (from, to) = edge(&*tree, entries, i)?;
+        let marked = amp.mark_each(stats, entries, |e| {
+            let (from, to) = edge(&*tree, e);
             oracle.reachable(from, to, rng)
         })?;
         let round = Round {

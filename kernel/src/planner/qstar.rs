@@ -23,7 +23,7 @@ use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
 use super::{drive, Incremental, PlanError, PlanStats, Progress, Status};
 use crate::grid::Grid;
-use crate::oracle::{OracleError, Reachability};
+use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::quantum::QaaError;
 use crate::rng::Rng;
@@ -136,7 +136,8 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
         let before = tree.len();
         if cfg.design == GoalBiasDesign::Attempt && bias > 0.0 && rng.chance(bias) {
             let near = nearest(tree, index, g.point);
-            let from = tree.nodes().get(usize::from(near)).copied().ok_or(OracleError::PointOutside)?;
+            let from =
+                tree.nodes().get(usize::from(near)).or(tree.nodes().first()).copied().unwrap_or_default();
             let x = steering.steer(from, g.point, w, h);
             stats.samples += 1;
             if x != from {
@@ -150,15 +151,14 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
             let near = |p: Point| nearest(tree, index, p);
             fill(entries, tree.nodes(), near, steering, goal_entries, (w, h), rng)?;
             let entries = &**entries;
-            let edge = |i: usize| -> Result<(Point, Point), OracleError> {
-                let e = entries.get(i).ok_or(OracleError::PointOutside)?;
-                let from =
-                    tree.nodes().get(usize::from(e.parent)).copied().ok_or(OracleError::PointOutside)?;
-                Ok((from, e.point))
+            let edge = |e: &BridgeEntry| {
+                let nodes = tree.nodes();
+                (nodes.get(usize::from(e.parent)).or(nodes.first()).copied().unwrap_or_default(), e.point)
             };
             let budget = sc.budget.oracle_calls;
-            let outcome =
-                single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, edge)?;
+            let outcome = single_query_round(
+                oracle, amp, cfg.search, posterior, budget, stats, kind, rng, entries, edge,
+            )?;
             match outcome {
                 Outcome::Found(i) => {
                     let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;

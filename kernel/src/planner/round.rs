@@ -58,6 +58,24 @@ impl<'b> Amplifier<'b> {
         Ok(m)
     }
 
+    /// [`Amplifier::mark`] over the database's entries themselves: entry `i` is marked iff
+    /// `tag(&entries[i])`, with no index to go wrong.
+    pub(crate) fn mark_each<'e, T: ?Sized + 'e, I, F>(
+        &mut self,
+        stats: &mut PlanStats,
+        entries: I,
+        tag: F,
+    ) -> Result<usize, PlanError>
+    where
+        I: IntoIterator<Item = &'e T>,
+        F: FnMut(&'e T) -> Result<bool, OracleError>,
+    {
+        stats.oracle_evaluations += self.marked.fill_zip(entries, tag)?;
+        let m = self.marked.count();
+        stats.marked_total += m as u64;
+        Ok(m)
+    }
+
     /// `W|0>`, then `Q^k` (`k` oracle calls), then one measurement.
     pub(crate) fn amplify_and_measure(
         &mut self,

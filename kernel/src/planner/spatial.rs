@@ -97,7 +97,7 @@ impl<'a> BucketIndex<'a> {
     /// An empty index over a `width x height` lattice with `side`-cell buckets. `heads` needs
     /// [`BucketIndex::buckets_for`] entries (more let [`BucketIndex::rebuild`] use finer
     /// buckets later); `next` one per node the tree can hold. Too short is
-    /// [`TreeError::OutputTooShort`], a zero size [`TreeError::BadCapacity`].
+    /// [`TreeError::IndexTooSmall`], a zero size [`TreeError::BadCapacity`].
     pub fn new(
         width: u32,
         height: u32,
@@ -115,7 +115,7 @@ impl<'a> BucketIndex<'a> {
         }
         let need = Self::buckets_for(width, height, side);
         if heads.len() < need {
-            return Err(TreeError::OutputTooShort { need, have: heads.len() });
+            return Err(TreeError::IndexTooSmall { need, have: heads.len() });
         }
         let mut ix = BucketIndex {
             heads,
@@ -253,7 +253,8 @@ impl<'a> BucketIndex<'a> {
     pub fn insert(&mut self, index: u16, p: Point) -> Result<(), TreeError> {
         let (bx, by) = self.bucket_of(p);
         let slot = self.slot(bx, by);
-        let head = self.heads.get_mut(slot).ok_or(TreeError::UnknownNode)?;
+        let have = self.heads.len();
+        let head = self.heads.get_mut(slot).ok_or(TreeError::IndexTooSmall { need: slot + 1, have })?;
         let link = self.next.get_mut(usize::from(index)).ok_or(TreeError::Full)?;
         *link = *head;
         *head = u32::from(index);

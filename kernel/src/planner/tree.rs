@@ -20,6 +20,14 @@ pub enum TreeError {
     Full,
     /// A node (or parent) index that is not in the tree.
     UnknownNode,
+    /// A lent index is smaller than it must be: too few links for the tree's capacity, or
+    /// too few bucket heads for the map.
+    IndexTooSmall {
+        /// Entries needed.
+        need: usize,
+        /// Entries lent.
+        have: usize,
+    },
     /// The output slice is shorter than the path.
     OutputTooShort {
         /// Path length.
@@ -35,6 +43,9 @@ impl fmt::Display for TreeError {
             TreeError::BadCapacity => f.write_str("tree capacity must be between 1 and 65536"),
             TreeError::Full => f.write_str("the tree is full"),
             TreeError::UnknownNode => f.write_str("no such node in the tree"),
+            TreeError::IndexTooSmall { need, have } => {
+                write!(f, "the index needs {need} entries, {have} lent")
+            }
             TreeError::OutputTooShort { need, have } => {
                 write!(f, "path of {need} nodes does not fit in {have}")
             }
@@ -112,6 +123,14 @@ pub trait TreeStore {
     /// Node `i`.
     fn node(&self, i: u16) -> Result<Point, TreeError> {
         self.nodes().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    }
+
+    /// Node `i`, or the root for an index the tree does not hold: a total lookup for the
+    /// planners' own indices (which come from [`TreeStore::nearest`], always in the tree).
+    /// Whatever edge it yields is still the oracle's to judge, and [`TreeStore::push`] still
+    /// refuses an unknown parent.
+    fn node_or_root(&self, i: u16) -> Point {
+        self.nodes().get(usize::from(i)).copied().unwrap_or_else(|| self.root())
     }
 
     /// Number of nodes.
@@ -243,7 +262,7 @@ impl<'a> LentTree<'a> {
         }
         if let Some(ix) = index.as_ref() {
             if ix.capacity() < cap {
-                return Err(TreeError::OutputTooShort { need: cap, have: ix.capacity() });
+                return Err(TreeError::IndexTooSmall { need: cap, have: ix.capacity() });
             }
         }
         let (Some(n0), Some(p0)) = (nodes.first_mut(), parents.first_mut()) else {

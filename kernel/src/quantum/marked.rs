@@ -47,6 +47,26 @@ impl<'a> MarkedSet<'a> {
         Ok(self.len as u64)
     }
 
+    /// Mark entry `i` exactly when `pred` holds for the `i`-th item, calling it once per item
+    /// in order, for the first `len` items; returns the number of evaluations. Entries past
+    /// the items stay unmarked. A predicate error stops the build and is returned as it is.
+    pub fn fill_zip<T, I, F, E>(&mut self, items: I, mut pred: F) -> Result<u64, E>
+    where
+        I: IntoIterator<Item = T>,
+        F: FnMut(T) -> Result<bool, E>,
+    {
+        self.words.iter_mut().for_each(|w| *w = 0);
+        self.count = 0;
+        let mut evaluations = 0u64;
+        for (i, item) in items.into_iter().take(self.len).enumerate() {
+            evaluations += 1;
+            if pred(item)? {
+                self.mark(i);
+            }
+        }
+        Ok(evaluations)
+    }
+
     /// Mark entry `i` ([`QaaError::EntryOutside`] past the end).
     pub fn insert(&mut self, i: usize) -> Result<(), QaaError> {
         if i >= self.len {
