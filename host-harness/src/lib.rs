@@ -22,6 +22,8 @@ macro_rules! from_kernel {
             qrrt_kernel::grid::scen::ScenError, qrrt_kernel::oracle::SystemError,
             qrrt_kernel::oracle::OracleError, qrrt_kernel::quantum::QaaError,
             qrrt_kernel::theory::TheoryError, qrrt_kernel::planner::PlanError,
+            qrrt_kernel::planner::BuildError, qrrt_kernel::planner::ConfigError,
+            qrrt_kernel::planner::WorkspaceError, qrrt_kernel::planner::RunError,
             qrrt_kernel::planner::TreeError, qrrt_kernel::rng::RngError);
     };
     (@each $t:ty; $($k:ty),*) => {$(

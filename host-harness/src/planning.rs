@@ -21,7 +21,7 @@ use qrrt_kernel::planner::simplify;
 use qrrt_kernel::planner::star::{self, StarBuffers, StarConfig, StarTree};
 use qrrt_kernel::planner::BucketIndex;
 use qrrt_kernel::planner::{
-    Budget, Goal, Metric, PlanError, PlanStats, Sampling, Status, Steering, TreeStore,
+    Budget, ConfigError, Goal, Metric, PlanError, PlanStats, RunError, Sampling, Status, Steering, TreeStore,
 };
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::theory;
@@ -780,28 +780,31 @@ pub fn explain_message(e: PlanError, lattice: &HostLattice, start: Point, goal: 
     let at = |p: Point| format!("{},{}", p.x, p.y);
     let g = goal.map(at).unwrap_or_default();
     match e {
-        PlanError::StartOutside => format!("--start {} lies outside the map [0, {w}) x [0, {h})", at(start)),
-        PlanError::StartBlocked => format!("--start {} lies in a blocked cell", at(start)),
-        PlanError::GoalOutside => format!("--goal {g} lies outside the map [0, {w}) x [0, {h})"),
-        PlanError::GoalBlocked => format!("--goal {g} lies in a blocked cell"),
-        PlanError::GoalRadiusInvalid => "--goal-radius must be positive and finite".into(),
+        PlanError::Config(ConfigError::StartOutside) => format!("--start {} lies outside the map [0, {w}) x [0, {h})", at(start)),
+        PlanError::Config(ConfigError::StartBlocked) => format!("--start {} lies in a blocked cell", at(start)),
+        PlanError::Config(ConfigError::GoalOutside) => format!("--goal {g} lies outside the map [0, {w}) x [0, {h})"),
+        PlanError::Config(ConfigError::GoalBlocked) => format!("--goal {g} lies in a blocked cell"),
+        PlanError::Config(ConfigError::GoalRadiusInvalid) => "--goal-radius must be positive and finite".into(),
         // The host sizes its trees to the request, so a zero is the only way under.
-        PlanError::NodesOutOfRange { nodes: 0, .. } => "--nodes must be at least 1, got 0".into(),
-        PlanError::NodesOutOfRange { nodes, capacity } => {
+        PlanError::Config(ConfigError::NodesOutOfRange { nodes: 0, .. }) => "--nodes must be at least 1, got 0".into(),
+        PlanError::Config(ConfigError::NodesOutOfRange { nodes, capacity }) => {
             format!("--nodes must be in [1, {capacity}], got {nodes}")
         }
-        PlanError::SamplingDistanceInvalid => "--l1-distance must be positive and finite".into(),
-        PlanError::SamplingBudgetExhausted => format!(
+        PlanError::Config(ConfigError::SamplingDistanceInvalid) => "--l1-distance must be positive and finite".into(),
+        PlanError::Run(RunError::SamplingBudgetExhausted) => format!(
             "--l1-near redraw: {} draws in a row fell nearer than D to the tree; D is too large for this map",
             qrrt_kernel::planner::candidate::REDRAW_BUDGET
         ),
-        PlanError::RuleNeedsL1Sampling => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
-        PlanError::DeviationInvalid => "--deviation must be non-negative and finite".into(),
-        PlanError::StrategyNeedsFinalCheck => {
+        PlanError::Config(ConfigError::RuleNeedsL1Sampling) => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
+        PlanError::Config(ConfigError::DeviationInvalid) => "--deviation must be non-negative and finite".into(),
+        PlanError::Config(ConfigError::StrategyNeedsFinalCheck) => {
             "--rule adaptive learns from the final checks: drop --no-final-check".into()
         }
-        PlanError::Theory(t) => format!("--concentration / map size outside the rule's equation: {t}"),
-        PlanError::Oracle(qrrt_kernel::oracle::OracleError::LengthUnsupported) => {
+        PlanError::Config(ConfigError::Rule(t)) | PlanError::Run(RunError::Theory(t)) => {
+            format!("--concentration / map size outside the rule's equation: {t}")
+        }
+        PlanError::Config(ConfigError::Oracle(qrrt_kernel::oracle::OracleError::LengthUnsupported))
+        | PlanError::Run(RunError::Oracle(qrrt_kernel::oracle::OracleError::LengthUnsupported)) => {
             "--a/--b/--k: rrt-star's edge costs and --simplify need curve lengths, which only a diagonal closed loop A - B K has"
                 .into()
         }
@@ -1019,7 +1022,9 @@ pub fn run_prepared(
             // Refused before any work: the simplifier compares curve lengths.
             if req.simplify && perfect.closed_loop().method() != qrrt_kernel::oracle::Method::Exact {
                 return Err(explain(
-                    PlanError::Oracle(qrrt_kernel::oracle::OracleError::LengthUnsupported),
+                    PlanError::Config(ConfigError::Oracle(
+                        qrrt_kernel::oracle::OracleError::LengthUnsupported,
+                    )),
                     lattice,
                     start,
                     goal.map(|g| g.point),
@@ -1384,7 +1389,7 @@ impl GoalBuffers {
     }
 
     fn workspace(&mut self) -> Result<GoalWorkspace<'_>, PlanError> {
-        GoalWorkspace::new(&mut self.amps, &mut self.entries, &mut self.mask, &mut self.posteriors)
+        Ok(GoalWorkspace::new(&mut self.amps, &mut self.entries, &mut self.mask, &mut self.posteriors)?)
     }
 }
 

@@ -124,6 +124,17 @@ wrap!(grid::GridError => Grid, grid::map::MapError => Map, grid::scen::ScenError
       oracle::OracleError => Oracle, quantum::QaaError => Qaa, theory::TheoryError => Theory,
       planner::PlanError => Plan, planner::TreeError => Tree, rng::RngError => Rng);
 
+macro_rules! via_plan {
+    ($($t:ty),*) => {$(
+        impl From<$t> for Error {
+            fn from(e: $t) -> Self {
+                Error::Plan(planner::PlanError::from(e))
+            }
+        }
+    )*};
+}
+via_plan!(planner::BuildError, planner::ConfigError, planner::WorkspaceError, planner::RunError);
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -159,8 +170,8 @@ pub mod prelude {
     pub use crate::planner::rrt::{self, Rrt, RrtConfig};
     pub use crate::planner::rules::{Environment, IterationRule, Strategy};
     pub use crate::planner::{
-        drive, Budget, Goal, Incremental, LentTree, Metric, PlanError, PlanStats, Progress, Sampling, Status,
-        Steering, Tree, TreeStore,
+        drive, Budget, BuildError, ConfigError, Goal, Incremental, LentTree, Metric, PlanError, PlanStats,
+        Progress, RunError, Sampling, Status, Steering, Tree, TreeStore, WorkspaceError,
     };
     pub use crate::quantum::words_for;
     pub use crate::{Error, Point, Rng};

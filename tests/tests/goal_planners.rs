@@ -9,6 +9,7 @@ use qrrt_harness::reference::{curve_length, paper_closed_loop, RefGrid};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
 use qrrt_kernel::planner::connect::{self, ConnectConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::ConfigError;
 use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, Status, Steering, Tree};
 use qrrt_kernel::{Point, Rng};
 use qrrt_tests::fixtures_dir;
@@ -158,8 +159,8 @@ fn steering_and_connect_refuse_bad_input_and_keep_their_budgets() {
     let (start, goal) = endpoints(&grid);
     let mut rng = Rng::seed_from_u64(1);
     for (steering, want) in [
-        (Steering { goal_bias: -0.1, range: 5.0 }, PlanError::GoalBiasInvalid),
-        (Steering { goal_bias: 0.1, range: -1.0 }, PlanError::RangeInvalid),
+        (Steering { goal_bias: -0.1, range: 5.0 }, PlanError::Config(ConfigError::GoalBiasInvalid)),
+        (Steering { goal_bias: 0.1, range: -1.0 }, PlanError::Config(ConfigError::RangeInvalid)),
     ] {
         let cfg = RrtConfig { steering, goal: Some(Goal { point: goal, radius: 1.0 }), ..RrtConfig::paper() };
         let mut tree: Tree<16> = Tree::new(start);

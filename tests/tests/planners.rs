@@ -11,6 +11,7 @@ use qrrt_harness::planning::{
 use qrrt_harness::reference::{paper_closed_loop, RefGrid};
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem, OracleError, Reachability};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
+use qrrt_kernel::planner::ConfigError;
 use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, Sampling, Status, Tree, TreeStore};
 use qrrt_kernel::{Point, Rng};
 use qrrt_tests::{check_golden, fixtures_dir};
@@ -262,25 +263,33 @@ fn input_errors_come_before_any_work() {
     let fresh = Rng::seed_from_u64(5).next_u64();
     let goal = |x: f32, y: f32| Some(Goal { point: Point::new(x, y), radius: 1.0 });
     let cases: Vec<(Point, RrtConfig, PlanError)> = vec![
-        (Point::new(3.5, 3.5), cfg, PlanError::StartBlocked),
+        (Point::new(3.5, 3.5), cfg, PlanError::Config(ConfigError::StartBlocked)),
         (
             Point::new(0.5, 0.5),
             RrtConfig { nodes: 9, ..cfg },
-            PlanError::NodesOutOfRange { nodes: 9, capacity: 8 },
+            PlanError::Config(ConfigError::NodesOutOfRange { nodes: 9, capacity: 8 }),
         ),
-        (Point::new(0.5, 0.5), RrtConfig { goal: goal(9.5, 1.0), ..cfg }, PlanError::GoalOutside),
-        (Point::new(0.5, 0.5), RrtConfig { goal: goal(3.5, 3.5), ..cfg }, PlanError::GoalBlocked),
+        (
+            Point::new(0.5, 0.5),
+            RrtConfig { goal: goal(9.5, 1.0), ..cfg },
+            PlanError::Config(ConfigError::GoalOutside),
+        ),
+        (
+            Point::new(0.5, 0.5),
+            RrtConfig { goal: goal(3.5, 3.5), ..cfg },
+            PlanError::Config(ConfigError::GoalBlocked),
+        ),
         (
             Point::new(0.5, 0.5),
             RrtConfig { goal: Some(Goal { point: Point::new(1.5, 1.5), radius: f32::NAN }), ..cfg },
-            PlanError::GoalRadiusInvalid,
+            PlanError::Config(ConfigError::GoalRadiusInvalid),
         ),
         (
             Point::new(0.5, 0.5),
             RrtConfig { sampling: Sampling::L1Sphere { distance: -1.0 }, ..cfg },
-            PlanError::SamplingDistanceInvalid,
+            PlanError::Config(ConfigError::SamplingDistanceInvalid),
         ),
-        (Point::new(-0.5, 0.5), cfg, PlanError::StartOutside),
+        (Point::new(-0.5, 0.5), cfg, PlanError::Config(ConfigError::StartOutside)),
     ];
     for (start, cfg, want) in cases {
         let mut tree: Tree<8> = Tree::new(start);
@@ -294,7 +303,7 @@ fn input_errors_come_before_any_work() {
     tree.push(Point::new(1.5, 0.5), 0).unwrap();
     assert_eq!(
         rrt::plan(&mut oracle, &cfg, &mut tree, &mut Rng::seed_from_u64(5)).unwrap_err(),
-        PlanError::TreeNotFresh
+        PlanError::Config(ConfigError::TreeNotFresh)
     );
     assert_eq!(oracle.evaluations(), 0);
     // The walled-in start is legal, but the tree can only grow inside its own cell, and the

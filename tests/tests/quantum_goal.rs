@@ -10,6 +10,7 @@ use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qgoal::{self, GoalBiasDesign, QgoalConfig};
 use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, Posteriors, Search};
 use qrrt_kernel::planner::{Budget, Goal, Metric, PlanError, Status, Steering, Tree, TreeStore};
+use qrrt_kernel::planner::{ConfigError, WorkspaceError};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::{Point, Rng};
 use qrrt_tests::fixtures_dir;
@@ -189,17 +190,20 @@ fn bad_input_is_refused_before_any_work() {
         let (mut a, mut b): (Tree<64>, Tree<64>) = (Tree::new(s), Tree::new(g));
         qconnect::plan(&mut oracle, cfg, bufs.ws(), &mut a, &mut b, &mut rng, |_| true).map(|r| r.0.status)
     };
-    assert_eq!(try_connect(&cfg, blocked, goal), Err(PlanError::StartBlocked));
-    assert_eq!(try_connect(&cfg, start, blocked), Err(PlanError::GoalBlocked));
+    assert_eq!(try_connect(&cfg, blocked, goal), Err(PlanError::Config(ConfigError::StartBlocked)));
+    assert_eq!(try_connect(&cfg, start, blocked), Err(PlanError::Config(ConfigError::GoalBlocked)));
     assert_eq!(
         try_connect(&QconnectConfig { nodes: 0, ..cfg }, start, goal),
-        Err(PlanError::NodesOutOfRange { nodes: 0, capacity: 64 })
+        Err(PlanError::Config(ConfigError::NodesOutOfRange { nodes: 0, capacity: 64 }))
     );
     assert_eq!(
         try_connect(&QconnectConfig { nodes: 65, ..cfg }, start, goal),
-        Err(PlanError::NodesOutOfRange { nodes: 65, capacity: 64 })
+        Err(PlanError::Config(ConfigError::NodesOutOfRange { nodes: 65, capacity: 64 }))
     );
-    assert_eq!(try_connect(&QconnectConfig { range: 0.0, ..cfg }, start, goal), Err(PlanError::RangeInvalid));
+    assert_eq!(
+        try_connect(&QconnectConfig { range: 0.0, ..cfg }, start, goal),
+        Err(PlanError::Config(ConfigError::RangeInvalid))
+    );
     assert_eq!(try_connect(&cfg, start, start), Ok(Status::Complete));
     // A one-node cap is full at once (as RRT-Connect's).
     assert_eq!(try_connect(&QconnectConfig { nodes: 1, ..cfg }, start, goal), Ok(Status::TreeFull));
@@ -215,7 +219,7 @@ fn bad_input_is_refused_before_any_work() {
         budget: Budget::default(),
     };
     let r = qgoal::plan(&mut oracle, &qcfg, bufs.ws(), &mut t, &mut Rng::seed_from_u64(1), |_| true);
-    assert_eq!(r.map(|x| x.0.status), Err(PlanError::GoalBiasInvalid));
+    assert_eq!(r.map(|x| x.0.status), Err(PlanError::Config(ConfigError::GoalBiasInvalid)));
     let r = qgoal::plan(
         &mut oracle,
         &QgoalConfig { goal: Goal { point: blocked, radius: 2.0 }, ..qcfg },
@@ -224,14 +228,14 @@ fn bad_input_is_refused_before_any_work() {
         &mut Rng::seed_from_u64(1),
         |_| true,
     );
-    assert_eq!(r.map(|x| x.0.status), Err(PlanError::GoalBlocked));
+    assert_eq!(r.map(|x| x.0.status), Err(PlanError::Config(ConfigError::GoalBlocked)));
     // A workspace that is not a power of two is refused when it is lent.
     let (mut amps, mut entries, mut mask) =
         (vec![Amp::new(0.0, 0.0); 24], vec![BridgeEntry::default(); 24], vec![0; 1]);
     let mut post = Box::new(Posteriors::EMPTY);
     assert_eq!(
         GoalWorkspace::new(&mut amps, &mut entries, &mut mask, &mut post).map(|w| w.qubits()),
-        Err(PlanError::WorkspaceNotPowerOfTwo { len: 24 })
+        Err(WorkspaceError::NotPowerOfTwo { len: 24 })
     );
 }
 

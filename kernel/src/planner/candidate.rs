@@ -1,7 +1,7 @@
 //! Candidate points (Algorithm 2 lines 4-5, and section V-D's L1 variants).
 
 use super::tree::{Metric, TreeStore};
-use super::PlanError;
+use super::{ConfigError, RunError};
 use crate::grid::sample::{clamp_half_open, uniform_point};
 use crate::point::Point;
 use crate::rng::Rng;
@@ -24,7 +24,7 @@ pub enum Sampling {
     /// than `D` (L1) to its nearest node is drawn again; a farther one is pulled in along its
     /// direction to L1 distance `D`. It is never clamped, and needs no clamp: it lies on the
     /// segment between two points of the map. At most [`REDRAW_BUDGET`] draws per candidate,
-    /// then [`PlanError::SamplingBudgetExhausted`]. The candidates differ from the push-out's:
+    /// then [`RunError::SamplingBudgetExhausted`]. The candidates differ from the push-out's:
     /// they point away from the tree, never back into it.
     L1SphereRedraw {
         /// `D`.
@@ -49,10 +49,10 @@ impl Sampling {
         }
     }
 
-    /// A distance that is not positive and finite is [`PlanError::SamplingDistanceInvalid`].
-    pub fn check(self) -> Result<(), PlanError> {
+    /// A distance that is not positive and finite is [`ConfigError::SamplingDistanceInvalid`].
+    pub fn check(self) -> Result<(), ConfigError> {
         match self.l1_distance() {
-            Some(d) if d.is_nan() || d <= 0.0 || d.is_infinite() => Err(PlanError::SamplingDistanceInvalid),
+            Some(d) if d.is_nan() || d <= 0.0 || d.is_infinite() => Err(ConfigError::SamplingDistanceInvalid),
             _ => Ok(()),
         }
     }
@@ -63,7 +63,7 @@ pub const REDRAW_BUDGET: u32 = 1024;
 
 /// Draw one candidate `(t, parent)` in a `width x height` map (Algorithm 2 lines 4-5, or
 /// section V-D). Only [`Sampling::L1SphereRedraw`] can fail
-/// ([`PlanError::SamplingBudgetExhausted`]).
+/// ([`RunError::SamplingBudgetExhausted`]).
 pub fn candidate<T: TreeStore + ?Sized>(
     tree: &T,
     metric: Metric,
@@ -71,7 +71,7 @@ pub fn candidate<T: TreeStore + ?Sized>(
     width: u32,
     height: u32,
     rng: &mut Rng,
-) -> Result<(Point, u16), PlanError> {
+) -> Result<(Point, u16), RunError> {
     let (w, h) = (width as f32, height as f32);
     // One loop, one nearest-node search in the code: only the redraw goes round more than once.
     for _ in 0..REDRAW_BUDGET {
@@ -105,7 +105,7 @@ pub fn candidate<T: TreeStore + ?Sized>(
         // The redraw's point lies between p and t, in the map: the clamp leaves it as it is.
         return Ok((Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent));
     }
-    Err(PlanError::SamplingBudgetExhausted)
+    Err(RunError::SamplingBudgetExhausted)
 }
 
 #[cfg(test)]
@@ -152,6 +152,6 @@ mod tests {
         let tree: Tree<2> = Tree::new(Point::new(2.0, 2.0));
         let mut rng = Rng::seed_from_u64(1);
         let got = candidate(&tree, Metric::L1, Sampling::L1SphereRedraw { distance: 8.0 }, 4, 4, &mut rng);
-        assert_eq!(got, Err(PlanError::SamplingBudgetExhausted));
+        assert_eq!(got, Err(RunError::SamplingBudgetExhausted));
     }
 }

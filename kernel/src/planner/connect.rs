@@ -14,6 +14,7 @@ use super::tree::{Metric, TreeError, TreeStore};
 use super::{
     check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
+use super::{BuildError, ConfigError, RunError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -67,7 +68,7 @@ fn grow<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     cfg: &ConnectConfig,
     stats: &mut PlanStats,
     rng: &mut Rng,
-) -> Result<(Grow, u16), PlanError> {
+) -> Result<(Grow, u16), RunError> {
     let (w, h) = (oracle.grid().width(), oracle.grid().height());
     let near = tree.nearest(target, cfg.metric);
     let from = tree.node(near)?;
@@ -103,7 +104,7 @@ fn iterate<O: Reachability + ?Sized, T: TreeStore + ?Sized, U: TreeStore + ?Size
     cfg: &ConnectConfig,
     stats: &mut PlanStats,
     rng: &mut Rng,
-) -> Result<Step, PlanError> {
+) -> Result<Step, RunError> {
     if tree.len() >= cfg.nodes {
         return Ok(Step::Full);
     }
@@ -154,7 +155,7 @@ impl<'a, O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized>
         cfg: &ConnectConfig,
         start_tree: &'a mut A,
         goal_tree: &'a mut B,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, BuildError> {
         check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
         let mut stats = PlanStats::new();
         let (mut joint, mut ended) = (None, false);
@@ -177,7 +178,7 @@ impl<O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized> Inc
 {
     type Output = (PlanStats, Option<Connection>);
 
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
         if self.ended {
             return Ok(Progress::Done((self.stats, self.joint)));
         }
@@ -250,7 +251,7 @@ where
     B: TreeStore + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    drive(Connect::new(oracle, cfg, start_tree, goal_tree)?, rng, keep_going)
+    Ok(drive(Connect::new(oracle, cfg, start_tree, goal_tree)?, rng, keep_going)?)
 }
 
 /// The checks a two-tree planner (RRT-Connect, q-RRT-Connect) makes before any work: a cap of
@@ -262,7 +263,7 @@ pub(crate) fn check_trees<G, A, B>(
     range: f32,
     start_tree: &A,
     goal_tree: &B,
-) -> Result<(), PlanError>
+) -> Result<(), ConfigError>
 where
     G: Grid + ?Sized,
     A: TreeStore + ?Sized,
@@ -270,10 +271,10 @@ where
 {
     let cap = start_tree.capacity().min(goal_tree.capacity());
     if nodes == 0 || nodes > cap {
-        return Err(PlanError::NodesOutOfRange { nodes, capacity: cap });
+        return Err(ConfigError::NodesOutOfRange { nodes, capacity: cap }.into());
     }
     if start_tree.len() != 1 || goal_tree.len() != 1 {
-        return Err(PlanError::TreeNotFresh);
+        return Err(ConfigError::TreeNotFresh.into());
     }
     check_start(grid, start_tree.root())?;
     check_goal(grid, &Goal { point: goal_tree.root(), radius: 1.0 })?;

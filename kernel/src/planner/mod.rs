@@ -23,6 +23,7 @@
 pub mod adaptive;
 pub mod candidate;
 pub mod connect;
+mod error;
 pub mod qconnect;
 pub mod qfps;
 pub mod qgoal;
@@ -39,16 +40,15 @@ pub mod steer;
 pub mod tree;
 
 pub use candidate::{candidate, Sampling};
+pub use error::{BuildError, ConfigError, PlanError, RunError, WorkspaceError};
 pub use spatial::BucketIndex;
 pub use steer::Steering;
 pub use tree::{LentTree, Metric, Tree, TreeError, TreeStore};
 
 use crate::grid::Grid;
-use crate::oracle::{OracleError, Reachability};
+use crate::oracle::Reachability;
 use crate::point::Point;
-use crate::quantum::QaaError;
-use crate::rng::{Rng, RngError};
-use crate::theory::TheoryError;
+use crate::rng::Rng;
 use core::fmt;
 
 /// Plan to `point`: once a node lands within `radius` of it, the planner tries to join the
@@ -195,7 +195,7 @@ pub trait Incremental {
     type Output;
 
     /// One unit of work with the run's generator.
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError>;
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError>;
 
     /// The counters so far.
     fn stats(&self) -> &PlanStats;
@@ -220,7 +220,7 @@ pub fn drive<P: Incremental, F: FnMut(&PlanStats) -> bool>(
     mut planner: P,
     rng: &mut Rng,
     mut keep_going: F,
-) -> Result<P::Output, PlanError> {
+) -> Result<P::Output, RunError> {
     for _ in 0..planner.max_steps() {
         if !planner.spent() && !keep_going(planner.stats()) {
             break;
@@ -232,153 +232,23 @@ pub fn drive<P: Incremental, F: FnMut(&PlanStats) -> bool>(
     Ok(planner.stop())
 }
 
-/// Every way a plan can be refused or fail. Input errors are reported before any work (and
-/// before the generator is touched).
-#[non_exhaustive]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum PlanError {
-    /// The start (the tree's root) lies outside the map or is not finite.
-    StartOutside,
-    /// The start lies in a blocked cell.
-    StartBlocked,
-    /// The goal lies outside the map or is not finite.
-    GoalOutside,
-    /// The goal lies in a blocked cell: no tree can reach it.
-    GoalBlocked,
-    /// The goal radius is not positive and finite.
-    GoalRadiusInvalid,
-    /// The target tree size is zero or over the tree's capacity.
-    NodesOutOfRange {
-        /// Nodes asked for.
-        nodes: usize,
-        /// The tree's capacity `M`.
-        capacity: usize,
-    },
-    /// The tree given to the planner holds more than its root.
-    TreeNotFresh,
-    /// A lent buffer is shorter than the database needs.
-    WorkspaceTooSmall {
-        /// Entries (or words) needed.
-        need: usize,
-        /// Entries (or words) lent.
-        have: usize,
-    },
-    /// The amplitude buffer's length (the database size) is not a power of two.
-    WorkspaceNotPowerOfTwo {
-        /// Amplitudes lent.
-        len: usize,
-    },
-    /// The `l1` iteration rule needs L1-sphere or L1-ball sampling (section V-D).
-    RuleNeedsL1Sampling,
-    /// The adaptive strategy learns from the final check's outcomes: it needs the check on.
-    StrategyNeedsFinalCheck,
-    /// The adaptive strategy keeps a posterior in its workspace: lend one
-    /// (`AdaptiveBuffers`, or `QrrtWorkspace::with_posterior`).
-    PosteriorMissing,
-    /// An L1 sampling distance that is not positive and finite.
-    SamplingDistanceInvalid,
-    /// The authors' L1 sphere (`Sampling::L1SphereRedraw`) drew `candidate::REDRAW_BUDGET`
-    /// points in a row nearer than `D` to the tree.
-    SamplingBudgetExhausted,
-    /// A q-FPS waypoint deviation that is negative or not finite.
-    DeviationInvalid,
-    /// A goal bias outside `[0, 1]` (SPEC 6).
-    GoalBiasInvalid,
-    /// A range that is NaN or not above 0 (SPEC 6).
-    RangeInvalid,
-    /// RRT with goal bias or range, asked of a kernel built without the feature `steering`.
-    SteeringNotBuilt,
-    /// A rule's parameters (`r`, `L`, `D`) are outside its equation's domain.
-    Theory(TheoryError),
-    /// The oracle could not answer.
-    Oracle(OracleError),
-    /// The quantum simulation failed (qubits over the limit, a bad counting precision, ...).
-    Qaa(QaaError),
-    /// The tree refused a node.
-    Tree(TreeError),
-    /// The random generator failed.
-    Rng(RngError),
-}
-
-macro_rules! from_error {
-    ($($t:ty => $v:ident),*) => {$(
-        impl From<$t> for PlanError {
-            fn from(e: $t) -> Self {
-                PlanError::$v(e)
-            }
-        }
-    )*};
-}
-from_error!(TheoryError => Theory, OracleError => Oracle, QaaError => Qaa, TreeError => Tree, RngError => Rng);
-
-impl fmt::Display for PlanError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            PlanError::StartOutside => f.write_str("the start lies outside the map"),
-            PlanError::StartBlocked => f.write_str("the start lies in a blocked cell"),
-            PlanError::GoalOutside => f.write_str("the goal lies outside the map"),
-            PlanError::GoalBlocked => f.write_str("the goal lies in a blocked cell"),
-            PlanError::GoalRadiusInvalid => f.write_str("the goal radius must be positive and finite"),
-            PlanError::SamplingBudgetExhausted => f.write_str("L1 redraw budget exhausted (D too large?)"),
-            PlanError::NodesOutOfRange { nodes, capacity } => {
-                write!(f, "a tree of {nodes} nodes: must be between 1 and the capacity {capacity}")
-            }
-            PlanError::TreeNotFresh => f.write_str("the tree must hold only its root when planning starts"),
-            PlanError::WorkspaceTooSmall { need, have } => {
-                write!(f, "workspace too small: {need} entries needed, {have} lent")
-            }
-            PlanError::WorkspaceNotPowerOfTwo { len } => {
-                write!(f, "a database of {len} amplitudes: the size must be a power of two")
-            }
-            PlanError::RuleNeedsL1Sampling => {
-                f.write_str("the l1 iteration rule needs an L1 sampling distance (section V-D)")
-            }
-            PlanError::StrategyNeedsFinalCheck => {
-                f.write_str("the adaptive rule learns from the final checks: it cannot run without them")
-            }
-            PlanError::PosteriorMissing => f.write_str(
-                "the adaptive strategy needs a posterior in its workspace (AdaptiveBuffers, or QrrtWorkspace::with_posterior)",
-            ),
-            PlanError::SamplingDistanceInvalid => {
-                f.write_str("the L1 sampling distance must be positive and finite")
-            }
-            PlanError::GoalBiasInvalid => f.write_str("the goal bias must lie in [0, 1]"),
-            PlanError::RangeInvalid => f.write_str("the range must be above 0"),
-            PlanError::SteeringNotBuilt => {
-                f.write_str("goal bias and range need the kernel feature `steering`")
-            }
-            PlanError::DeviationInvalid => {
-                f.write_str("the waypoint deviation must be non-negative and finite")
-            }
-            PlanError::Theory(e) => write!(f, "iteration rule: {e}"),
-            PlanError::Oracle(e) => write!(f, "oracle: {e}"),
-            PlanError::Qaa(e) => write!(f, "quantum simulation: {e}"),
-            PlanError::Tree(e) => write!(f, "tree: {e}"),
-            PlanError::Rng(e) => fmt::Display::fmt(e, f),
-        }
-    }
-}
-
-impl core::error::Error for PlanError {}
-
 /// Check a start point: inside the map and in a free cell.
-pub fn check_start<G: Grid + ?Sized>(grid: &G, start: Point) -> Result<(), PlanError> {
-    let (cx, cy) = grid.cell_of(start).map_err(|_| PlanError::StartOutside)?;
+pub fn check_start<G: Grid + ?Sized>(grid: &G, start: Point) -> Result<(), ConfigError> {
+    let (cx, cy) = grid.cell_of(start).map_err(|_| ConfigError::StartOutside)?;
     if !grid.is_free(i64::from(cx), i64::from(cy)) {
-        return Err(PlanError::StartBlocked);
+        return Err(ConfigError::StartBlocked);
     }
     Ok(())
 }
 
 /// Check a goal: inside the map, in a free cell, with a positive, finite radius.
-pub fn check_goal<G: Grid + ?Sized>(grid: &G, goal: &Goal) -> Result<(), PlanError> {
-    let (cx, cy) = grid.cell_of(goal.point).map_err(|_| PlanError::GoalOutside)?;
+pub fn check_goal<G: Grid + ?Sized>(grid: &G, goal: &Goal) -> Result<(), ConfigError> {
+    let (cx, cy) = grid.cell_of(goal.point).map_err(|_| ConfigError::GoalOutside)?;
     if !grid.is_free(i64::from(cx), i64::from(cy)) {
-        return Err(PlanError::GoalBlocked);
+        return Err(ConfigError::GoalBlocked);
     }
     if goal.radius.is_nan() || goal.radius <= 0.0 || goal.radius.is_infinite() {
-        return Err(PlanError::GoalRadiusInvalid);
+        return Err(ConfigError::GoalRadiusInvalid);
     }
     Ok(())
 }
@@ -391,12 +261,12 @@ pub(crate) fn check_tree_plan<G: Grid + ?Sized, T: TreeStore + ?Sized>(
     goal: Option<&Goal>,
     sampling: Sampling,
     tree: &T,
-) -> Result<(), PlanError> {
+) -> Result<(), ConfigError> {
     if nodes == 0 || nodes > tree.capacity() {
-        return Err(PlanError::NodesOutOfRange { nodes, capacity: tree.capacity() });
+        return Err(ConfigError::NodesOutOfRange { nodes, capacity: tree.capacity() });
     }
     if tree.len() != 1 {
-        return Err(PlanError::TreeNotFresh);
+        return Err(ConfigError::TreeNotFresh);
     }
     check_start(grid, tree.root())?;
     if let Some(g) = goal {
@@ -422,7 +292,7 @@ pub(crate) fn admit<T: TreeStore + ?Sized, O: Reachability + ?Sized>(
     stats: &mut PlanStats,
     oracle: &mut O,
     rng: &mut Rng,
-) -> Result<bool, PlanError> {
+) -> Result<bool, RunError> {
     let index = tree.push(node, parent)?;
     if let Some(g) = goal {
         if node == g.point {

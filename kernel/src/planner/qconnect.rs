@@ -25,6 +25,7 @@ use super::round::Amplifier;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{drive, Budget, Incremental, PlanError, PlanStats, Progress, Status};
+use super::{BuildError, RunError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -126,7 +127,7 @@ where
         ws: GoalWorkspace<'a>,
         start_tree: &'a mut A,
         goal_tree: &'a mut B,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, BuildError> {
         check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
         let Opened { amp, entries, posteriors } = ws.open()?;
         let n = amp.len();
@@ -173,7 +174,7 @@ where
 {
     type Output = (PlanStats, QconnectStats, Option<Connection>);
 
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
         if self.ended {
             return Ok(Progress::Done((self.stats, self.kinds, self.joint)));
         }
@@ -305,7 +306,7 @@ where
     B: TreeStore + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    drive(Qconnect::new(oracle, cfg, ws, start_tree, goal_tree)?, rng, keep_going)
+    Ok(drive(Qconnect::new(oracle, cfg, ws, start_tree, goal_tree)?, rng, keep_going)?)
 }
 
 /// One grow round of `tree` (`forward`: the start tree, edges `reach(parent, t)`; else the
@@ -323,7 +324,7 @@ fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     kind: &mut KindStats,
     stats: &mut PlanStats,
     rng: &mut Rng,
-) -> Result<Outcome, PlanError> {
+) -> Result<Outcome, RunError> {
     let (w, h) = (oracle.grid().width(), oracle.grid().height());
     fill(entries, tree.nodes(), |p| tree.nearest(p, cfg.metric), steering, None, (w, h), rng)?;
     let edge = |e: &BridgeEntry| {

@@ -14,6 +14,7 @@ use super::round::{lent_database, Amplifier};
 use super::{
     check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
+use super::{BuildError, ConfigError, RunError, WorkspaceError};
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;
 use crate::oracle::PathOracle;
@@ -81,7 +82,7 @@ impl<'a> QfpsWorkspace<'a> {
         amps: &'a mut [Amp],
         waypoints: &'a mut [Point],
         mask: &'a mut [u32],
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, WorkspaceError> {
         let qubits = lent_database(amps, mask)?;
         Ok(QfpsWorkspace { amps, waypoints, mask, qubits })
     }
@@ -120,26 +121,30 @@ impl<'a, P: PathOracle + ?Sized> Qfps<'a, P> {
         cfg: &QfpsConfig,
         ws: QfpsWorkspace<'a>,
         out: &'a mut [Point],
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, BuildError> {
         check_start(paths.grid(), start)?;
         check_goal(paths.grid(), goal)?;
         if cfg.deviation.is_nan() || cfg.deviation < 0.0 || cfg.deviation.is_infinite() {
-            return Err(PlanError::DeviationInvalid);
+            return Err(ConfigError::DeviationInvalid.into());
         }
         if let PathCount::Counting { bits } = cfg.count {
             if bits == 0 || bits > counting::MAX_PRECISION {
-                return Err(QaaError::PrecisionOutOfRange { bits, max: counting::MAX_PRECISION }.into());
+                return Err(ConfigError::Counting(QaaError::PrecisionOutOfRange {
+                    bits,
+                    max: counting::MAX_PRECISION,
+                })
+                .into());
             }
         }
         let k_pts = cfg.waypoints;
         let QfpsWorkspace { amps, waypoints, mask, qubits } = ws;
         let n = 1usize << qubits;
         let have = waypoints.len();
-        let need = n.checked_mul(k_pts).ok_or(PlanError::WorkspaceTooSmall { need: usize::MAX, have })?;
-        let waypoints = waypoints.get_mut(..need).ok_or(PlanError::WorkspaceTooSmall { need, have })?;
+        let need = n.checked_mul(k_pts).ok_or(WorkspaceError::TooSmall { need: usize::MAX, have })?;
+        let waypoints = waypoints.get_mut(..need).ok_or(WorkspaceError::TooSmall { need, have })?;
         let len = k_pts.saturating_add(2);
         let have = out.len();
-        let out = out.get_mut(..len).ok_or(PlanError::WorkspaceTooSmall { need: len, have })?;
+        let out = out.get_mut(..len).ok_or(WorkspaceError::TooSmall { need: len, have })?;
         let amp = Amplifier::new(amps, mask, qubits)?;
         Ok(Qfps {
             paths,
@@ -165,7 +170,7 @@ impl<'a, P: PathOracle + ?Sized> Qfps<'a, P> {
 impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
     type Output = (PlanStats, usize);
 
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<(PlanStats, usize)>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<(PlanStats, usize)>, RunError> {
         if self.ended {
             return Ok(Progress::Done((self.stats, self.len)));
         }
@@ -269,5 +274,5 @@ pub fn plan<P: PathOracle + ?Sized>(
     out: &mut [Point],
     rng: &mut Rng,
 ) -> Result<(PlanStats, usize), PlanError> {
-    drive(Qfps::new(paths, start, goal, cfg, ws, out)?, rng, |_| true)
+    Ok(drive(Qfps::new(paths, start, goal, cfg, ws, out)?, rng, |_| true)?)
 }

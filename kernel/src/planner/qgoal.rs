@@ -17,6 +17,7 @@ use super::{
     admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Sampling,
     Status,
 };
+use super::{BuildError, RunError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -84,7 +85,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
         cfg: &QgoalConfig,
         ws: GoalWorkspace<'a>,
         tree: &'a mut T,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, BuildError> {
         check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, &*tree)?;
         cfg.steering.check()?;
         let Opened { amp, entries, posteriors } = ws.open()?;
@@ -115,7 +116,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
 impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, O, T> {
     type Output = (PlanStats, KindStats);
 
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
         if self.ended {
             return Ok(Progress::Done((self.stats, self.kind)));
         }
@@ -207,5 +208,5 @@ where
     T: TreeStore + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    drive(Qgoal::new(oracle, cfg, ws, tree)?, rng, keep_going)
+    Ok(drive(Qgoal::new(oracle, cfg, ws, tree)?, rng, keep_going)?)
 }

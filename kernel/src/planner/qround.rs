@@ -6,7 +6,8 @@
 use super::adaptive::{AdaptiveConfig, Posterior};
 use super::round::{lent_database, Amplifier};
 use super::steer::Steering;
-use super::{PlanError, PlanStats};
+use super::PlanStats;
+use super::{RunError, WorkspaceError};
 use crate::grid::sample::uniform_point;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -105,11 +106,11 @@ impl<'a> GoalWorkspace<'a> {
         entries: &'a mut [BridgeEntry],
         mask: &'a mut [u32],
         posteriors: &'a mut Posteriors,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, WorkspaceError> {
         let qubits = lent_database(amps, mask)?;
         let n = amps.len();
         if entries.len() < n {
-            return Err(PlanError::WorkspaceTooSmall { need: n, have: entries.len() });
+            return Err(WorkspaceError::TooSmall { need: n, have: entries.len() }.into());
         }
         if qubits > MAX_QUBITS {
             return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
@@ -133,11 +134,11 @@ pub(crate) struct Opened<'a> {
 
 impl<'a> GoalWorkspace<'a> {
     /// Open the buffers for one plan.
-    pub(crate) fn open(self) -> Result<Opened<'a>, PlanError> {
+    pub(crate) fn open(self) -> Result<Opened<'a>, WorkspaceError> {
         let GoalWorkspace { amps, entries, mask, posteriors, qubits } = self;
         let n = 1usize << qubits;
         let have = entries.len();
-        let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
+        let entries = entries.get_mut(..n).ok_or(WorkspaceError::TooSmall { need: n, have })?;
         let amp = Amplifier::new(amps, mask, qubits)?;
         Ok(Opened { amp, entries, posteriors })
     }
@@ -155,7 +156,7 @@ pub(crate) fn fill<N: Fn(Point) -> u16>(
     goal_entries: Option<(Point, f32)>,
     (width, height): (u32, u32),
     rng: &mut Rng,
-) -> Result<(), PlanError> {
+) -> Result<(), RunError> {
     for e in entries.iter_mut() {
         let u = match goal_entries {
             Some((goal, bias)) if bias > 0.0 && rng.chance(bias) => goal,
@@ -183,7 +184,7 @@ pub(crate) fn single_query_round<O, E>(
     rng: &mut Rng,
     entries: &[BridgeEntry],
     edge: E,
-) -> Result<Outcome, PlanError>
+) -> Result<Outcome, RunError>
 where
     O: Reachability + ?Sized,
     E: Fn(&BridgeEntry) -> (Point, Point),
@@ -227,9 +228,9 @@ pub(crate) fn round<C>(
     kind: &mut KindStats,
     rng: &mut Rng,
     check: C,
-) -> Result<Outcome, PlanError>
+) -> Result<Outcome, RunError>
 where
-    C: FnOnce(usize, &mut Rng) -> Result<bool, PlanError>,
+    C: FnOnce(usize, &mut Rng) -> Result<bool, RunError>,
 {
     stats.databases += 1;
     kind.rounds += 1;

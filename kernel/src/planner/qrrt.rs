@@ -11,6 +11,7 @@ use super::tree::{Metric, TreeStore};
 use super::{
     admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
+use super::{BuildError, ConfigError, RunError, WorkspaceError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::math;
@@ -95,11 +96,11 @@ impl<'a> QrrtWorkspace<'a> {
         amps: &'a mut [Amp],
         entries: &'a mut [Entry],
         mask: &'a mut [u32],
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, WorkspaceError> {
         let qubits = lent_database(amps, mask)?;
         let n = amps.len();
         if entries.len() < n {
-            return Err(PlanError::WorkspaceTooSmall { need: n, have: entries.len() });
+            return Err(WorkspaceError::TooSmall { need: n, have: entries.len() }.into());
         }
         Ok(QrrtWorkspace { amps, entries, mask, posterior: None, qubits })
     }
@@ -251,7 +252,7 @@ enum Searched {
 /// One strategy's search (Algorithm 2 lines 8-16). `Qrrt::new` picks it from the config by
 /// a `match` that, for a caller whose config is a constant, folds to one function: firmware
 /// that runs one strategy links that strategy's code only (the M0 build's 40 KiB depend on it).
-type SearchFn<O, T> = for<'r, 'a> fn(Round<'r, 'a, O, T>, &mut Rng) -> Result<Searched, PlanError>;
+type SearchFn<O, T> = for<'r, 'a> fn(Round<'r, 'a, O, T>, &mut Rng) -> Result<Searched, RunError>;
 
 impl<O: ?Sized, T: ?Sized> fmt::Debug for Round<'_, '_, O, T> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -268,7 +269,7 @@ fn edge<T: TreeStore + ?Sized>(tree: &T, e: &Entry) -> (Point, Point) {
 fn search_bbht<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     r: Round<'_, '_, O, T>,
     rng: &mut Rng,
-) -> Result<Searched, PlanError> {
+) -> Result<Searched, RunError> {
     let n = r.amp.len();
     let remaining = r.cfg.budget.oracle_calls.saturating_sub(r.stats.oracle_calls);
     // BBHT's expected cost is at most 9/2 sqrt(N/m); give one database twice the m = 1
@@ -285,7 +286,7 @@ fn amplify_and_check<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     r: &mut Round<'_, '_, O, T>,
     k: u32,
     rng: &mut Rng,
-) -> Result<Option<(usize, bool)>, PlanError> {
+) -> Result<Option<(usize, bool)>, RunError> {
     // Never start iterates whose calls and final check would cross the budget.
     if r.stats.oracle_calls.saturating_add(u64::from(k) + 1) > r.cfg.budget.oracle_calls {
         return Ok(None);
@@ -302,7 +303,7 @@ fn amplify_and_check<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
 fn search_fixed<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     mut r: Round<'_, '_, O, T>,
     rng: &mut Rng,
-) -> Result<Searched, PlanError> {
+) -> Result<Searched, RunError> {
     let Strategy::Fixed(rule) = r.cfg.strategy else { return Ok(Searched::Nothing) };
     let view = RoundView {
         databases: r.stats.databases,
@@ -325,7 +326,7 @@ fn search_fixed<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
 fn search_adaptive<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     mut r: Round<'_, '_, O, T>,
     rng: &mut Rng,
-) -> Result<Searched, PlanError> {
+) -> Result<Searched, RunError> {
     let Strategy::Adaptive(adaptive) = r.cfg.strategy else { return Ok(Searched::Nothing) };
     // `new` refused an adaptive run without a posterior.
     let k = r.posterior.as_deref().map_or(0, |p| p.choose_with(adaptive.optimism));
@@ -344,19 +345,23 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
         cfg: &QrrtConfig,
         ws: QrrtWorkspace<'a>,
         tree: &'a mut T,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, BuildError> {
         check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, &*tree)?;
         let l1_distance = cfg.sampling.l1_distance();
         match cfg.strategy {
             Strategy::Fixed(rule) => rule.check(l1_distance)?,
-            Strategy::Adaptive(_) if !cfg.final_check => return Err(PlanError::StrategyNeedsFinalCheck),
-            Strategy::Adaptive(_) if ws.posterior.is_none() => return Err(PlanError::PosteriorMissing),
+            Strategy::Adaptive(_) if !cfg.final_check => {
+                return Err(ConfigError::StrategyNeedsFinalCheck.into())
+            }
+            Strategy::Adaptive(_) if ws.posterior.is_none() => {
+                return Err(WorkspaceError::PosteriorMissing.into())
+            }
             Strategy::Adaptive(_) | Strategy::Bbht => {}
         }
         let QrrtWorkspace { amps, entries, mask, mut posterior, qubits } = ws;
         let n = 1usize << qubits;
         let have = entries.len();
-        let entries = entries.get_mut(..n).ok_or(PlanError::WorkspaceTooSmall { need: n, have })?;
+        let entries = entries.get_mut(..n).ok_or(WorkspaceError::TooSmall { need: n, have })?;
         let amp = Amplifier::new(amps, mask, qubits)?;
         if let (Strategy::Adaptive(_), Some(p)) = (cfg.strategy, posterior.as_deref_mut()) {
             p.init(n);
@@ -385,7 +390,7 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
     type Output = PlanStats;
 
     #[inline(never)]
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
         if self.ended {
             return Ok(Progress::Done(self.stats));
         }
@@ -484,5 +489,5 @@ pub fn plan<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     tree: &mut T,
     rng: &mut Rng,
 ) -> Result<PlanStats, PlanError> {
-    drive(Qrrt::new(oracle, cfg, ws, tree)?, rng, |_| true)
+    Ok(drive(Qrrt::new(oracle, cfg, ws, tree)?, rng, |_| true)?)
 }

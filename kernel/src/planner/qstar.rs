@@ -22,6 +22,7 @@ use super::spatial::BucketIndex;
 use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
 use super::{drive, Incremental, PlanError, PlanStats, Progress, Status};
+use super::{BuildError, RunError, WorkspaceError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -68,16 +69,16 @@ impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
         ws: GoalWorkspace<'a>,
         tree: &'a mut StarTree<'b>,
         mut index: Option<&'a mut BucketIndex<'c>>,
-    ) -> Result<Self, PlanError> {
+    ) -> Result<Self, BuildError> {
         let sc = &cfg.star;
         star::check_plan(oracle, sc, tree)?;
         let (w, h) = (oracle.grid().width(), oracle.grid().height());
         if let Some(ix) = index.as_deref_mut() {
             if ix.capacity() < sc.nodes || ix.size() != (w, h) {
-                return Err(PlanError::WorkspaceTooSmall { need: sc.nodes, have: ix.capacity() });
+                return Err(WorkspaceError::TooSmall { need: sc.nodes, have: ix.capacity() }.into());
             }
             ix.clear();
-            ix.insert(0, tree.nodes().first().copied().unwrap_or_default())?;
+            ix.insert(0, tree.nodes().first().copied().unwrap_or_default()).map_err(WorkspaceError::Tree)?;
         }
         let Opened { amp, entries, posteriors } = ws.open()?;
         let posterior = &mut posteriors.grow_start;
@@ -112,7 +113,7 @@ impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
 impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
     type Output = (PlanStats, KindStats);
 
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
         if self.ended {
             return Ok(Progress::Done((self.stats, self.kind)));
         }
@@ -217,5 +218,5 @@ where
     O: Reachability + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    drive(Qstar::new(oracle, cfg, ws, tree, index)?, rng, keep_going)
+    Ok(drive(Qstar::new(oracle, cfg, ws, tree, index)?, rng, keep_going)?)
 }

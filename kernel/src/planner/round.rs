@@ -3,7 +3,7 @@
 //! a phase mask over the database, `W|0>`, `k` Grover iterates, a Born-rule measurement, and
 //! the final classical check of the measured entry.
 
-use super::{PlanError, PlanStats};
+use super::{PlanStats, RunError, WorkspaceError};
 use crate::oracle::OracleError;
 use crate::quantum::bbht::{self, SearchStatus};
 use crate::quantum::{words_for, Amp, MarkedSet, QaaError, StateVector, MAX_QUBITS};
@@ -11,17 +11,17 @@ use crate::rng::Rng;
 
 /// Check lent amplitudes and mask words for one database: `amps.len()` a power of two up to
 /// `2^MAX_QUBITS`, and [`words_for`] that many mask words. Returns the qubits.
-pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, PlanError> {
+pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, WorkspaceError> {
     let len = amps.len();
     if !len.is_power_of_two() {
-        return Err(PlanError::WorkspaceNotPowerOfTwo { len });
+        return Err(WorkspaceError::NotPowerOfTwo { len });
     }
     let qubits = len.trailing_zeros();
     if qubits > MAX_QUBITS {
         return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());
     }
     if mask.len() < words_for(len) {
-        return Err(PlanError::WorkspaceTooSmall { need: words_for(len), have: mask.len() });
+        return Err(WorkspaceError::TooSmall { need: words_for(len), have: mask.len() });
     }
     Ok(qubits)
 }
@@ -35,7 +35,7 @@ pub(crate) struct Amplifier<'b> {
 
 impl<'b> Amplifier<'b> {
     /// A `2^qubits` register over `amps` and a mask over `mask`.
-    pub(crate) fn new(amps: &'b mut [Amp], mask: &'b mut [u32], qubits: u32) -> Result<Self, PlanError> {
+    pub(crate) fn new(amps: &'b mut [Amp], mask: &'b mut [u32], qubits: u32) -> Result<Self, WorkspaceError> {
         let state = StateVector::new(amps, qubits)?;
         let marked = MarkedSet::new(mask, state.len())?;
         Ok(Amplifier { state, marked })
@@ -48,7 +48,7 @@ impl<'b> Amplifier<'b> {
 
     /// Build the phase mask: entry `i` is marked iff `tag(i)` (one classical evaluation each,
     /// counted in `oracle_evaluations`, never in `oracle_calls`). Returns `m`.
-    pub(crate) fn mark<F>(&mut self, stats: &mut PlanStats, tag: F) -> Result<usize, PlanError>
+    pub(crate) fn mark<F>(&mut self, stats: &mut PlanStats, tag: F) -> Result<usize, RunError>
     where
         F: FnMut(usize) -> Result<bool, OracleError>,
     {
@@ -65,7 +65,7 @@ impl<'b> Amplifier<'b> {
         stats: &mut PlanStats,
         entries: I,
         tag: F,
-    ) -> Result<usize, PlanError>
+    ) -> Result<usize, RunError>
     where
         I: IntoIterator<Item = &'e T>,
         F: FnMut(&'e T) -> Result<bool, OracleError>,
@@ -82,7 +82,7 @@ impl<'b> Amplifier<'b> {
         k: u32,
         stats: &mut PlanStats,
         rng: &mut Rng,
-    ) -> Result<usize, PlanError> {
+    ) -> Result<usize, RunError> {
         self.state.uniform();
         self.state.grover(&self.marked, k)?;
         stats.oracle_calls += u64::from(k);
@@ -96,7 +96,7 @@ impl<'b> Amplifier<'b> {
         budget: u64,
         stats: &mut PlanStats,
         rng: &mut Rng,
-    ) -> Result<Option<usize>, PlanError> {
+    ) -> Result<Option<usize>, RunError> {
         let out = bbht::search(&mut self.state, &self.marked, budget, rng)?;
         stats.oracle_calls += out.oracle_calls;
         stats.grover_iterations += out.grover_iterations;
@@ -115,7 +115,7 @@ impl<'b> Amplifier<'b> {
         final_check: bool,
         stats: &mut PlanStats,
         check: F,
-    ) -> Result<bool, PlanError>
+    ) -> Result<bool, RunError>
     where
         F: FnOnce() -> Result<bool, OracleError>,
     {

@@ -8,6 +8,7 @@ use super::tree::{Metric, TreeStore};
 use super::{
     admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
+use super::{BuildError, ConfigError, RunError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::rng::Rng;
@@ -66,11 +67,11 @@ pub struct Rrt<'a, O: ?Sized, T: ?Sized> {
 impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Rrt<'a, O, T> {
     /// Check the inputs (root outside or blocked, target over capacity, a tree that is not
     /// fresh, a bad goal, sampling or steering) and set up the run; no oracle call yet.
-    pub fn new(oracle: &'a mut O, cfg: &RrtConfig, tree: &'a mut T) -> Result<Self, PlanError> {
+    pub fn new(oracle: &'a mut O, cfg: &RrtConfig, tree: &'a mut T) -> Result<Self, BuildError> {
         check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, &*tree)?;
         cfg.steering.check()?;
         if cfg!(not(feature = "steering")) && cfg.steering != Steering::NONE {
-            return Err(PlanError::SteeringNotBuilt);
+            return Err(ConfigError::SteeringNotBuilt.into());
         }
         let mut stats = PlanStats::new();
         let ended = tree.len() >= cfg.nodes && cfg.goal.is_none();
@@ -91,7 +92,7 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Rrt<'_, O,
     type Output = PlanStats;
 
     #[inline(never)]
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
         if self.ended {
             return Ok(Progress::Done(self.stats));
         }
@@ -162,5 +163,5 @@ pub fn plan_until<O: Reachability + ?Sized, T: TreeStore + ?Sized, F: FnMut(&Pla
     rng: &mut Rng,
     keep_going: F,
 ) -> Result<PlanStats, PlanError> {
-    drive(Rrt::new(oracle, cfg, tree)?, rng, keep_going)
+    Ok(drive(Rrt::new(oracle, cfg, tree)?, rng, keep_going)?)
 }

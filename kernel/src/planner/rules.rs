@@ -7,11 +7,11 @@
 //! Rules that model the environment carry what they assume about it ([`Environment`]), so a
 //! rule that needs no knowledge cannot read any.
 
-use super::PlanError;
+use super::{ConfigError, RunError};
 use crate::math;
 use crate::quantum::counting;
 use crate::rng::Rng;
-use crate::theory::{self, iterations_for_share, PStarCoefficients};
+use crate::theory::{self, iterations_for_share, PStarCoefficients, TheoryError};
 
 const PI_4: f32 = core::f32::consts::FRAC_PI_4;
 
@@ -113,7 +113,7 @@ pub(crate) struct RoundView {
 
 /// The authors' averaging: `floor((k1 + k2) / 2)` with `k1` from `p*(r, L)` and `k2` from
 /// `p*(r, L / sqrt(divisor))`, Eq. (pstar) with coefficients `c`.
-fn averaged_k(env: Environment, divisor: f32, c: PStarCoefficients) -> Result<u32, PlanError> {
+fn averaged_k(env: Environment, divisor: f32, c: PStarCoefficients) -> Result<u32, TheoryError> {
     let p1 = theory::p_star(env.concentration, env.length, c)?;
     let p2 = theory::p_star(env.concentration, env.length / math::sqrt(divisor), c)?;
     let k1 = PI_4 * math::sqrt(1.0 / p1);
@@ -124,7 +124,7 @@ fn averaged_k(env: Environment, divisor: f32, c: PStarCoefficients) -> Result<u3
 impl IterationRule {
     /// Check the rule's parameters before any work: `r` and `L` in their domains, the L1
     /// rule with L1 sampling, a counting precision the simulator accepts.
-    pub(crate) fn check(&self, l1_distance: Option<f32>) -> Result<(), PlanError> {
+    pub(crate) fn check(&self, l1_distance: Option<f32>) -> Result<(), ConfigError> {
         match *self {
             IterationRule::Paper(env)
             | IterationRule::Reference(env)
@@ -136,16 +136,16 @@ impl IterationRule {
                 theory::p_star(env.concentration, env.length, c)?;
             }
             IterationRule::L1 { concentration } => {
-                let d = l1_distance.ok_or(PlanError::RuleNeedsL1Sampling)?;
+                let d = l1_distance.ok_or(ConfigError::RuleNeedsL1Sampling)?;
                 theory::l1_connectivity(concentration, d)?;
             }
             IterationRule::Counting { bits } => {
                 if bits == 0 || bits > counting::MAX_PRECISION {
-                    return Err(crate::quantum::QaaError::PrecisionOutOfRange {
+                    let max = counting::MAX_PRECISION;
+                    return Err(ConfigError::Counting(crate::quantum::QaaError::PrecisionOutOfRange {
                         bits,
-                        max: counting::MAX_PRECISION,
-                    }
-                    .into());
+                        max,
+                    }));
                 }
             }
             IterationRule::Exact => {}
@@ -155,7 +155,7 @@ impl IterationRule {
 
     /// Line 11's iterate count for one database, and the oracle calls the rule itself spent
     /// (quantum counting's `2^t - 1`; zero otherwise).
-    pub(crate) fn iterations(&self, view: &RoundView, rng: &mut Rng) -> Result<(u32, u64), PlanError> {
+    pub(crate) fn iterations(&self, view: &RoundView, rng: &mut Rng) -> Result<(u32, u64), RunError> {
         let (n, m) = (view.entries, view.marked);
         let k = match *self {
             IterationRule::Paper(env) => {
@@ -188,7 +188,8 @@ impl IterationRule {
             }
             IterationRule::L1 { concentration } => iterations_for_share(theory::l1_connectivity(
                 concentration,
-                view.l1_distance.ok_or(PlanError::RuleNeedsL1Sampling)?,
+                // `check` required the distance; NaN is outside the equation's domain.
+                view.l1_distance.unwrap_or(f32::NAN),
             )?),
         };
         Ok((k, 0))

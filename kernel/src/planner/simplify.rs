@@ -15,7 +15,7 @@
 //! The path only changes by replacing a section with legs the oracle accepted, so every leg
 //! of the result is `reach(x_i, x_i+1)`.
 
-use super::PlanError;
+use super::RunError;
 use crate::math::f64m;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -56,7 +56,7 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
     }
 
     /// One counted, budgeted check; `None` when the budget is spent.
-    fn check(&mut self, a: Point, b: Point) -> Result<Option<bool>, PlanError> {
+    fn check(&mut self, a: Point, b: Point) -> Result<Option<bool>, RunError> {
         if self.stats.oracle_calls >= self.budget {
             return Ok(None);
         }
@@ -64,12 +64,12 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
         Ok(Some(self.oracle.reachable(a, b, self.rng)?))
     }
 
-    fn length(&self, a: Point, b: Point) -> Result<f32, PlanError> {
+    fn length(&self, a: Point, b: Point) -> Result<f32, RunError> {
         Ok(self.oracle.curve_length(a, b)?)
     }
 
     /// Curve length of the path from vertex `a` to vertex `b`.
-    fn section_length(&self, a: usize, b: usize) -> Result<f32, PlanError> {
+    fn section_length(&self, a: usize, b: usize) -> Result<f32, RunError> {
         let mut total = 0.0f32;
         for k in a..b {
             total += self.length(self.at(k), self.at(k + 1))?;
@@ -80,7 +80,7 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
     /// Whether joining vertices `a < b` directly is shorter, by curve length, than the path
     /// between them (OMPL assumes it always is: straight motions obey the triangle inequality,
     /// closed-loop curves do not).
-    fn shorter(&self, a: usize, b: usize) -> Result<bool, PlanError> {
+    fn shorter(&self, a: usize, b: usize) -> Result<bool, RunError> {
         let direct = self.length(self.at(a), self.at(b))?;
         Ok(direct.partial_cmp(&self.section_length(a, b)?) == Some(core::cmp::Ordering::Less))
     }
@@ -103,12 +103,12 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
     }
 
     /// A uniform integer in `[lo, hi]`.
-    fn int(&mut self, lo: usize, hi: usize) -> Result<usize, PlanError> {
+    fn int(&mut self, lo: usize, hi: usize) -> Result<usize, RunError> {
         Ok(lo + self.rng.below((hi - lo + 1) as u64)? as usize)
     }
 
     /// OMPL's `reduceVertices(path, 0, 0, 0.33)`.
-    fn reduce_vertices(&mut self) -> Result<bool, PlanError> {
+    fn reduce_vertices(&mut self) -> Result<bool, RunError> {
         if self.len < 3 {
             return Ok(false);
         }
@@ -166,7 +166,7 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
     }
 
     /// OMPL's `collapseCloseVertices(path)`: try the closest pair of non-neighbours first.
-    fn collapse_close_vertices(&mut self) -> Result<bool, PlanError> {
+    fn collapse_close_vertices(&mut self) -> Result<bool, RunError> {
         if self.len < 3 {
             return Ok(false);
         }
@@ -242,7 +242,7 @@ impl<O: Reachability + ?Sized> Run<'_, '_, O> {
     /// OMPL's shortcut (`partialShortcutPath`'s sampling: two points along the path, the
     /// second within `rangeRatio` of the length of the first, snapped to vertices within
     /// `snapToVertex`), checked by curve length and then by the oracle.
-    fn shortcut(&mut self) -> Result<bool, PlanError> {
+    fn shortcut(&mut self) -> Result<bool, RunError> {
         if self.len < 3 {
             return Ok(false);
         }
@@ -363,7 +363,7 @@ pub fn simplify<O: Reachability + ?Sized>(
     len: usize,
     max_calls: u64,
     rng: &mut Rng,
-) -> Result<(usize, SimplifyStats), PlanError> {
+) -> Result<(usize, SimplifyStats), RunError> {
     let len = len.min(path.len());
     let mut run = Run { oracle, rng, path, len, budget: max_calls, stats: SimplifyStats::default() };
     for _ in 0..MAX_ROUNDS {

@@ -20,6 +20,7 @@ use super::tree::TreeError;
 use super::{
     check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
+use super::{BuildError, ConfigError, RunError};
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
@@ -355,9 +356,9 @@ pub struct Star<'a, 'b, O: ?Sized> {
 impl<'a, 'b, O: Reachability + ?Sized> Star<'a, 'b, O> {
     /// Check the inputs (the tree size, a fresh tree whose root is a valid start, the goal,
     /// the steering, the rewire factor, curve lengths) and set up the run.
-    pub fn new(oracle: &'a mut O, cfg: &StarConfig, tree: &'a mut StarTree<'b>) -> Result<Self, PlanError> {
+    pub fn new(oracle: &'a mut O, cfg: &StarConfig, tree: &'a mut StarTree<'b>) -> Result<Self, BuildError> {
         check_plan(oracle, cfg, tree)?;
-        let start = tree.node(0)?;
+        let start = tree.nodes().first().copied().unwrap_or_default();
         let mut stats = PlanStats::new();
         if start == cfg.goal.point {
             stats.goal_node = Some(0);
@@ -375,7 +376,7 @@ impl<'a, 'b, O: Reachability + ?Sized> Star<'a, 'b, O> {
 impl<O: Reachability + ?Sized> Incremental for Star<'_, '_, O> {
     type Output = PlanStats;
 
-    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, PlanError> {
+    fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
         if self.ended {
             return Ok(Progress::Done(self.stats));
         }
@@ -440,7 +441,7 @@ where
     O: Reachability + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    drive(Star::new(oracle, cfg, tree)?, rng, keep_going)
+    Ok(drive(Star::new(oracle, cfg, tree)?, rng, keep_going)?)
 }
 
 /// The checks RRT* and q-RRT* make before any work: the tree size, a fresh tree whose root is
@@ -449,22 +450,22 @@ pub(crate) fn check_plan<O: Reachability + ?Sized>(
     oracle: &O,
     cfg: &StarConfig,
     tree: &StarTree<'_>,
-) -> Result<(), PlanError> {
+) -> Result<(), ConfigError> {
     if cfg.nodes == 0 || cfg.nodes > tree.capacity() {
-        return Err(PlanError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() });
+        return Err(ConfigError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() }.into());
     }
     if tree.len() != 1 {
-        return Err(PlanError::TreeNotFresh);
+        return Err(ConfigError::TreeNotFresh.into());
     }
-    let start = tree.node(0)?;
+    let start = tree.nodes().first().copied().unwrap_or_default();
     check_start(oracle.grid(), start)?;
     check_goal(oracle.grid(), &cfg.goal)?;
     cfg.steering.check()?;
     if !(cfg.rewire_factor > 0.0 && cfg.rewire_factor.is_finite()) {
-        return Err(PlanError::RangeInvalid);
+        return Err(ConfigError::RangeInvalid.into());
     }
     // The curve length must be available before any work.
-    oracle.curve_length(start, cfg.goal.point)?;
+    oracle.curve_length(start, cfg.goal.point).map_err(ConfigError::Oracle)?;
     Ok(())
 }
 
@@ -481,7 +482,7 @@ pub(crate) fn insert<O: Reachability + ?Sized>(
     x: Point,
     stats: &mut PlanStats,
     rng: &mut Rng,
-) -> Result<(), PlanError> {
+) -> Result<(), RunError> {
     let g = cfg.goal;
     let range = cfg.steering.range;
     let from = tree.node(near)?;

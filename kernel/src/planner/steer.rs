@@ -5,7 +5,7 @@
 
 use super::candidate::{candidate, Sampling};
 use super::tree::{Metric, TreeStore};
-use super::PlanError;
+use super::{ConfigError, RunError};
 use crate::grid::sample::{clamp_half_open, uniform_point};
 use crate::math;
 use crate::point::Point;
@@ -37,14 +37,14 @@ impl Steering {
         Steering { goal_bias: OMPL_GOAL_BIAS, range: OMPL_RANGE_SHARE * math::exact::sqrt(w * w + h * h) }
     }
 
-    /// A bias outside `[0, 1]` is [`PlanError::GoalBiasInvalid`]; a range that is NaN or not
-    /// above 0 is [`PlanError::RangeInvalid`].
-    pub fn check(self) -> Result<(), PlanError> {
+    /// A bias outside `[0, 1]` is [`ConfigError::GoalBiasInvalid`]; a range that is NaN or not
+    /// above 0 is [`ConfigError::RangeInvalid`].
+    pub fn check(self) -> Result<(), ConfigError> {
         if !(0.0..=1.0).contains(&self.goal_bias) {
-            return Err(PlanError::GoalBiasInvalid);
+            return Err(ConfigError::GoalBiasInvalid);
         }
         if self.range.is_nan() || self.range <= 0.0 {
-            return Err(PlanError::RangeInvalid);
+            return Err(ConfigError::RangeInvalid);
         }
         Ok(())
     }
@@ -78,7 +78,7 @@ impl Steering {
     /// its nearest node: `(candidate, parent)`. With [`Steering::NONE`] this is exactly
     /// [`candidate`], draw for draw. Without the kernel feature `steering` (the shipped
     /// firmware leaves it out to keep the M0's flash budget) it is always [`candidate`], and
-    /// RRT refuses any other steering with [`PlanError::SteeringNotBuilt`].
+    /// RRT refuses any other steering with [`ConfigError::SteeringNotBuilt`].
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn candidate<T: TreeStore + ?Sized>(
@@ -90,7 +90,7 @@ impl Steering {
         width: u32,
         height: u32,
         rng: &mut Rng,
-    ) -> Result<(Point, u16), PlanError> {
+    ) -> Result<(Point, u16), RunError> {
         #[cfg(not(feature = "steering"))]
         {
             let _ = goal;
@@ -129,9 +129,9 @@ mod tests {
         let p = s.steer(Point::new(1.0, 1.0), Point::new(9.0, 1.0), 10, 10);
         assert_eq!(p, Point::new(3.0, 1.0));
         assert_eq!(s.steer(Point::new(1.0, 1.0), Point::new(2.0, 2.0), 10, 10), Point::new(2.0, 2.0));
-        assert_eq!(Steering { goal_bias: 1.5, range: 1.0 }.check(), Err(PlanError::GoalBiasInvalid));
-        assert_eq!(Steering { goal_bias: 0.1, range: 0.0 }.check(), Err(PlanError::RangeInvalid));
-        assert_eq!(Steering { goal_bias: 0.1, range: f32::NAN }.check(), Err(PlanError::RangeInvalid));
+        assert_eq!(Steering { goal_bias: 1.5, range: 1.0 }.check(), Err(ConfigError::GoalBiasInvalid));
+        assert_eq!(Steering { goal_bias: 0.1, range: 0.0 }.check(), Err(ConfigError::RangeInvalid));
+        assert_eq!(Steering { goal_bias: 0.1, range: f32::NAN }.check(), Err(ConfigError::RangeInvalid));
         assert!(Steering::NONE.check().is_ok());
         let o = Steering::ompl(30, 40);
         assert_eq!((o.goal_bias, o.range), (0.05, 10.0));
