@@ -8,13 +8,14 @@ use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
 use qrrt_kernel::grid::Lattice32;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
+use qrrt_kernel::planner::adaptive::AdaptiveConfig;
 use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, Posteriors, Search};
-use qrrt_kernel::planner::qrrt::{self, QrrtBuffers, QrrtConfig};
+use qrrt_kernel::planner::qrrt::{self, AdaptiveBuffers64, QrrtConfig};
 use qrrt_kernel::planner::rrt::{self, RrtConfig};
 use qrrt_kernel::planner::rules::{Environment, IterationRule, Strategy};
 use qrrt_kernel::planner::{Budget, Goal, Metric, PlanStats, Sampling, Tree, TreeStore};
-use qrrt_kernel::quantum::{words_for, Amp};
+use qrrt_kernel::quantum::Amp;
 use qrrt_kernel::{Point, Rng};
 
 #[derive(Debug, Arbitrary)]
@@ -81,6 +82,7 @@ fuzz_target!(|input: Input| {
         3 => Strategy::Fixed(IterationRule::Exact),
         4 => Strategy::Fixed(IterationRule::Counting { bits: u32::from(input.rule % 5) }),
         5 => Strategy::Fixed(IterationRule::L1 { concentration: env.concentration }),
+        6 => Strategy::Adaptive(AdaptiveConfig::default()),
         _ => Strategy::Bbht,
     };
 
@@ -95,7 +97,7 @@ fuzz_target!(|input: Input| {
         }
     }
 
-    let mut buffers = QrrtBuffers::<64, { words_for(64) }>::new();
+    let mut buffers = Box::new(AdaptiveBuffers64::new());
     let cfg = QrrtConfig { nodes, strategy, metric, sampling, final_check: input.final_check, goal, budget };
     {
         let mut tree = Tree::<16>::new(start);
