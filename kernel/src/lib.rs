@@ -42,7 +42,7 @@
 //! // q-RRT with the paper's rule, a 2^8 database and a 32-node tree, all on the stack.
 //! let mut buffers = QrrtBuffers256::new();
 //! let env = Environment::of(&lattice); // r = blocked share, L = sqrt(W H)
-//! let cfg = QrrtConfig { nodes: 32, ..QrrtConfig::paper(env) };
+//! let cfg = QrrtConfig { nodes: FILL_TREE, ..QrrtConfig::paper(env) }; // as many as the tree holds
 //! let mut tree = Tree::<32>::new(Point::new(18.5, 25.5));
 //! let stats = qrrt::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(1))?;
 //! assert_eq!((stats.status, tree.len()), (Status::Complete, 32));
@@ -171,7 +171,7 @@ pub mod prelude {
     pub use crate::planner::rules::{Environment, IterationRule, Strategy};
     pub use crate::planner::{
         drive, Budget, BuildError, ConfigError, Goal, Incremental, LentTree, Metric, PlanError, PlanStats,
-        Progress, RunError, Sampling, Status, Steering, Tree, TreeStore, WorkspaceError,
+        Progress, RunError, Sampling, Status, Steering, Tree, TreeStore, WorkspaceError, FILL_TREE,
     };
     pub use crate::quantum::words_for;
     pub use crate::{Error, Point, Rng};

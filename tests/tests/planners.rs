@@ -571,3 +571,22 @@ fn stepped_runs_are_the_blocking_runs() {
     assert_eq!(got, want);
     assert_eq!(tree.nodes(), blocking.nodes());
 }
+
+/// Issue 22: the default configs fit whatever tree they are given (`FILL_TREE`: as many nodes
+/// as the tree holds), for RRT and q-RRT alike.
+#[test]
+fn default_configs_fill_the_tree() {
+    use qrrt_kernel::planner::qrrt::{self as kq, QrrtBuffers64, QrrtConfig};
+    let lattice = fixture("gen-32-r30-s1");
+    let start = Point::new(18.5, 25.5);
+    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+    let mut tree: Tree<7> = Tree::new(start);
+    let stats = rrt::plan(&mut oracle, &RrtConfig::default(), &mut tree, &mut Rng::seed_from_u64(3)).unwrap();
+    assert_eq!((stats.status, tree.len()), (Status::Complete, 7));
+    let mut buffers = QrrtBuffers64::new();
+    let mut tree: Tree<5> = Tree::new(start);
+    let cfg = QrrtConfig::default();
+    let stats =
+        kq::plan(&mut oracle, &cfg, buffers.workspace(), &mut tree, &mut Rng::seed_from_u64(3)).unwrap();
+    assert_eq!((stats.status, tree.len()), (Status::Complete, 5));
+}

@@ -14,7 +14,7 @@ use super::tree::{Metric, TreeError, TreeStore};
 use super::{
     check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
-use super::{BuildError, ConfigError, RunError};
+use super::{resolve_nodes, BuildError, ConfigError, RunError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -156,6 +156,8 @@ impl<'a, O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized>
         start_tree: &'a mut A,
         goal_tree: &'a mut B,
     ) -> Result<Self, BuildError> {
+        let capacity = start_tree.capacity().min(goal_tree.capacity());
+        let cfg = &ConnectConfig { nodes: resolve_nodes(cfg.nodes, capacity), ..*cfg };
         check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
         let mut stats = PlanStats::new();
         let (mut joint, mut ended) = (None, false);

@@ -51,6 +51,21 @@ use crate::point::Point;
 use crate::rng::Rng;
 use core::fmt;
 
+/// A config's `nodes` that means "grow the tree to its capacity `M`": the default of the
+/// configs that have no paper value (`QrrtConfig::default()`, `RrtConfig::default()`), so
+/// that a default config fits whatever tree it is given. `new` resolves it to the tree's
+/// capacity (the smaller one for the two-tree planners).
+pub const FILL_TREE: usize = usize::MAX;
+
+/// `nodes`, with [`FILL_TREE`] resolved to `capacity`.
+pub(crate) const fn resolve_nodes(nodes: usize, capacity: usize) -> usize {
+    if nodes == FILL_TREE {
+        capacity
+    } else {
+        nodes
+    }
+}
+
 /// Plan to `point`: once a node lands within `radius` of it, the planner tries to join the
 /// goal point itself to that node through the oracle (see `admit`); the plan is complete
 /// when the goal is a node.

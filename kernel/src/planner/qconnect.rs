@@ -25,7 +25,7 @@ use super::round::Amplifier;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{drive, Budget, Incremental, PlanError, PlanStats, Progress, Status};
-use super::{BuildError, RunError};
+use super::{resolve_nodes, BuildError, RunError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -128,6 +128,8 @@ where
         start_tree: &'a mut A,
         goal_tree: &'a mut B,
     ) -> Result<Self, BuildError> {
+        let capacity = start_tree.capacity().min(goal_tree.capacity());
+        let cfg = &QconnectConfig { nodes: resolve_nodes(cfg.nodes, capacity), ..*cfg };
         check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
         let Opened { amp, entries, posteriors } = ws.open()?;
         let n = amp.len();

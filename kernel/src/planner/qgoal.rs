@@ -17,7 +17,7 @@ use super::{
     admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Sampling,
     Status,
 };
-use super::{BuildError, RunError};
+use super::{resolve_nodes, BuildError, RunError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -86,6 +86,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
         ws: GoalWorkspace<'a>,
         tree: &'a mut T,
     ) -> Result<Self, BuildError> {
+        let cfg = &QgoalConfig { nodes: resolve_nodes(cfg.nodes, tree.capacity()), ..*cfg };
         check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, &*tree)?;
         cfg.steering.check()?;
         let Opened { amp, entries, posteriors } = ws.open()?;

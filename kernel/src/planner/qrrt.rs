@@ -11,7 +11,7 @@ use super::tree::{Metric, TreeStore};
 use super::{
     admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
-use super::{BuildError, ConfigError, RunError, WorkspaceError};
+use super::{resolve_nodes, BuildError, ConfigError, RunError, WorkspaceError, FILL_TREE};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::math;
@@ -47,16 +47,20 @@ impl QrrtConfig {
     /// The paper's experiment (sections V-B, V-C): an 11-node tree with the authors'
     /// `reference` rule on a random lattice of concentration `r` and length `L`.
     pub fn paper(env: Environment) -> Self {
-        QrrtConfig { strategy: Strategy::Fixed(IterationRule::Reference(env)), ..QrrtConfig::default() }
+        QrrtConfig {
+            nodes: 11,
+            strategy: Strategy::Fixed(IterationRule::Reference(env)),
+            ..QrrtConfig::default()
+        }
     }
 }
 
 impl Default for QrrtConfig {
-    /// An 11-node tree searched with BBHT (which needs no knowledge of the map), Euclidean
-    /// parent, uniform samples, the default budget.
+    /// A tree grown to its capacity ([`FILL_TREE`]), searched with BBHT (which needs no
+    /// knowledge of the map), Euclidean parent, uniform samples, the default budget.
     fn default() -> Self {
         QrrtConfig {
-            nodes: 11,
+            nodes: FILL_TREE,
             strategy: Strategy::Bbht,
             metric: Metric::L2,
             sampling: Sampling::Uniform,
@@ -346,6 +350,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
         ws: QrrtWorkspace<'a>,
         tree: &'a mut T,
     ) -> Result<Self, BuildError> {
+        let cfg = &QrrtConfig { nodes: resolve_nodes(cfg.nodes, tree.capacity()), ..*cfg };
         check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, &*tree)?;
         let l1_distance = cfg.sampling.l1_distance();
         match cfg.strategy {

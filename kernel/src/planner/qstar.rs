@@ -22,7 +22,7 @@ use super::spatial::BucketIndex;
 use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
 use super::{drive, Incremental, PlanError, PlanStats, Progress, Status};
-use super::{BuildError, RunError, WorkspaceError};
+use super::{resolve_nodes, BuildError, RunError, WorkspaceError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -70,6 +70,8 @@ impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
         tree: &'a mut StarTree<'b>,
         mut index: Option<&'a mut BucketIndex<'c>>,
     ) -> Result<Self, BuildError> {
+        let star = StarConfig { nodes: resolve_nodes(cfg.star.nodes, tree.capacity()), ..cfg.star };
+        let cfg = &QstarConfig { star, ..*cfg };
         let sc = &cfg.star;
         star::check_plan(oracle, sc, tree)?;
         let (w, h) = (oracle.grid().width(), oracle.grid().height());

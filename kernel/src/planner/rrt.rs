@@ -8,7 +8,7 @@ use super::tree::{Metric, TreeStore};
 use super::{
     admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
-use super::{BuildError, ConfigError, RunError};
+use super::{resolve_nodes, BuildError, ConfigError, RunError, FILL_TREE};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::rng::Rng;
@@ -46,9 +46,9 @@ impl RrtConfig {
 }
 
 impl Default for RrtConfig {
-    /// [`RrtConfig::paper`].
+    /// [`RrtConfig::paper`] grown to the tree's capacity ([`FILL_TREE`]).
     fn default() -> Self {
-        RrtConfig::paper()
+        RrtConfig { nodes: FILL_TREE, ..RrtConfig::paper() }
     }
 }
 
@@ -68,6 +68,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Rrt<'a, O, T> {
     /// Check the inputs (root outside or blocked, target over capacity, a tree that is not
     /// fresh, a bad goal, sampling or steering) and set up the run; no oracle call yet.
     pub fn new(oracle: &'a mut O, cfg: &RrtConfig, tree: &'a mut T) -> Result<Self, BuildError> {
+        let cfg = &RrtConfig { nodes: resolve_nodes(cfg.nodes, tree.capacity()), ..*cfg };
         check_tree_plan(oracle.grid(), cfg.nodes, cfg.goal.as_ref(), cfg.sampling, &*tree)?;
         cfg.steering.check()?;
         if cfg!(not(feature = "steering")) && cfg.steering != Steering::NONE {

@@ -20,7 +20,7 @@ use super::tree::TreeError;
 use super::{
     check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
 };
-use super::{BuildError, ConfigError, RunError};
+use super::{resolve_nodes, BuildError, ConfigError, RunError};
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
@@ -357,6 +357,7 @@ impl<'a, 'b, O: Reachability + ?Sized> Star<'a, 'b, O> {
     /// Check the inputs (the tree size, a fresh tree whose root is a valid start, the goal,
     /// the steering, the rewire factor, curve lengths) and set up the run.
     pub fn new(oracle: &'a mut O, cfg: &StarConfig, tree: &'a mut StarTree<'b>) -> Result<Self, BuildError> {
+        let cfg = &StarConfig { nodes: resolve_nodes(cfg.nodes, tree.capacity()), ..*cfg };
         check_plan(oracle, cfg, tree)?;
         let start = tree.nodes().first().copied().unwrap_or_default();
         let mut stats = PlanStats::new();
