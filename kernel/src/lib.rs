@@ -23,7 +23,9 @@
 //! Each layer has its own small `Copy` error enum ([`grid::GridError`], [`grid::map::MapError`],
 //! [`grid::scen::ScenError`],
 //! [`oracle::SystemError`], [`oracle::OracleError`], [`quantum::QaaError`],
-//! [`theory::TheoryError`], [`planner::PlanError`], [`rng::RngError`]), with `From` conversions
+//! [`theory::TheoryError`], [`rng::RngError`]; the planners' per operation: [`planner::ConfigError`]
+//! and [`planner::WorkspaceError`] from `new`, [`planner::RunError`] from `step`,
+//! [`planner::PlanError`] from the blocking `plan`s), with `From` conversions
 //! upward. Nothing in the kernel panics, allocates, or loops without a budget. All float math
 //! goes through [`math`] (libm by default); all randomness through [`rng::Rng`].
 //!

@@ -273,10 +273,10 @@ where
 {
     let cap = start_tree.capacity().min(goal_tree.capacity());
     if nodes == 0 || nodes > cap {
-        return Err(ConfigError::NodesOutOfRange { nodes, capacity: cap }.into());
+        return Err(ConfigError::NodesOutOfRange { nodes, capacity: cap });
     }
     if start_tree.len() != 1 || goal_tree.len() != 1 {
-        return Err(ConfigError::TreeNotFresh.into());
+        return Err(ConfigError::TreeNotFresh);
     }
     check_start(grid, start_tree.root())?;
     check_goal(grid, &Goal { point: goal_tree.root(), radius: 1.0 })?;

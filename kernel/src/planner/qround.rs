@@ -110,7 +110,7 @@ impl<'a> GoalWorkspace<'a> {
         let qubits = lent_database(amps, mask)?;
         let n = amps.len();
         if entries.len() < n {
-            return Err(WorkspaceError::TooSmall { need: n, have: entries.len() }.into());
+            return Err(WorkspaceError::TooSmall { need: n, have: entries.len() });
         }
         if qubits > MAX_QUBITS {
             return Err(QaaError::TooManyQubits { qubits, max: MAX_QUBITS }.into());

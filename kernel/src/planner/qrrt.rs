@@ -104,7 +104,7 @@ impl<'a> QrrtWorkspace<'a> {
         let qubits = lent_database(amps, mask)?;
         let n = amps.len();
         if entries.len() < n {
-            return Err(WorkspaceError::TooSmall { need: n, have: entries.len() }.into());
+            return Err(WorkspaceError::TooSmall { need: n, have: entries.len() });
         }
         Ok(QrrtWorkspace { amps, entries, mask, posterior: None, qubits })
     }

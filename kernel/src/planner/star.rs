@@ -453,17 +453,17 @@ pub(crate) fn check_plan<O: Reachability + ?Sized>(
     tree: &StarTree<'_>,
 ) -> Result<(), ConfigError> {
     if cfg.nodes == 0 || cfg.nodes > tree.capacity() {
-        return Err(ConfigError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() }.into());
+        return Err(ConfigError::NodesOutOfRange { nodes: cfg.nodes, capacity: tree.capacity() });
     }
     if tree.len() != 1 {
-        return Err(ConfigError::TreeNotFresh.into());
+        return Err(ConfigError::TreeNotFresh);
     }
     let start = tree.nodes().first().copied().unwrap_or_default();
     check_start(oracle.grid(), start)?;
     check_goal(oracle.grid(), &cfg.goal)?;
     cfg.steering.check()?;
     if !(cfg.rewire_factor > 0.0 && cfg.rewire_factor.is_finite()) {
-        return Err(ConfigError::RangeInvalid.into());
+        return Err(ConfigError::RangeInvalid);
     }
     // The curve length must be available before any work.
     oracle.curve_length(start, cfg.goal.point).map_err(ConfigError::Oracle)?;
