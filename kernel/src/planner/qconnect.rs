@@ -21,7 +21,7 @@ use super::qround::Posteriors;
 use super::qround::{
     fill, round, single_query_round, BridgeEntry, GoalWorkspace, KindStats, Opened, Outcome, Search,
 };
-use super::round::Amplifier;
+use super::round::{Amplifier, Database};
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{drive, Budget, Incremental, PlanError, PlanStats, Progress, Status};
@@ -29,7 +29,6 @@ use super::{resolve_nodes, BuildError, RunError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
-use crate::quantum::QaaError;
 use crate::rng::Rng;
 
 /// When bridge rounds run between grow rounds (never two bridge rounds in a row).
@@ -99,7 +98,7 @@ pub struct Qconnect<'a, O: ?Sized, A: ?Sized, B: ?Sized> {
     goal_tree: &'a mut B,
     cfg: QconnectConfig,
     amp: Amplifier<'a>,
-    entries: &'a mut [BridgeEntry],
+    entries: Database<'a, BridgeEntry>,
     posteriors: &'a mut Posteriors,
     stats: PlanStats,
     kinds: QconnectStats,
@@ -212,14 +211,14 @@ where
                 *e = BridgeEntry { point, parent, goal_parent };
             }
             stats.samples += n as u64;
-            let entries = &**entries;
+            let entries = &*entries;
             let legs = |e: &BridgeEntry| {
                 (start_tree.node_or_root(e.parent), e.point, goal_tree.node_or_root(e.goal_parent))
             };
             // Each entry's first query is counted by the mask; its second, asked only when the
             // first passes, here.
             let mut second = 0u64;
-            let m = amp.mark_each(stats, entries, |e| {
+            let m = amp.mark_each(stats, entries.iter(), |e| {
                 let (a, t, b) = legs(e);
                 if !oracle.reachable(a, t, rng)? {
                     return Ok(false);
@@ -231,7 +230,7 @@ where
             let post = &mut posteriors.bridge;
             let outcome =
                 round(amp, n, m, cfg.search, post, 2, budget, stats, &mut kinds.bridge, rng, |i, rng| {
-                    let (a, t, b) = legs(entries.get(i).ok_or(QaaError::EntryOutside)?);
+                    let (a, t, b) = legs(entries.get(i));
                     // The check asks both queries (2 calls, SPEC 6).
                     let first = oracle.check(a, t, rng)?;
                     let second = oracle.check(t, b, rng)?;
@@ -239,7 +238,7 @@ where
                 })?;
             return match outcome {
                 Outcome::Found(i) => {
-                    let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+                    let e = *entries.get(i);
                     let start_node = start_tree.push(e.point, e.parent)?;
                     let goal_node = goal_tree.push(e.point, e.goal_parent)?;
                     self.joint = Some(Connection { start_node, goal_node });
@@ -318,7 +317,7 @@ fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     oracle: &mut O,
     tree: &mut T,
     forward: bool,
-    entries: &mut [BridgeEntry],
+    entries: &mut Database<'_, BridgeEntry>,
     amp: &mut Amplifier<'_>,
     steering: Steering,
     cfg: &QconnectConfig,
@@ -342,7 +341,7 @@ fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     let outcome =
         single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, entries, edge)?;
     if let Outcome::Found(i) = outcome {
-        let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+        let e = *entries.get(i);
         tree.push(e.point, e.parent)?;
     }
     Ok(outcome)

@@ -195,8 +195,10 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
         }
         stats.samples += n as u64;
         let waypoints = &**waypoints;
-        // The measured path: `i < N` and the buffer holds exactly N paths of K points.
-        let path_of = |i: usize| waypoints.get(i * k_pts..(i + 1) * k_pts).ok_or(QaaError::EntryOutside);
+        // The measured path: `i < N`, and the buffer holds exactly N paths of K points; past
+        // the end (which no measurement gives) the straight line, so the lookup is total and
+        // the check below judges whatever path is returned.
+        let path_of = |i: usize| waypoints.get(i * k_pts..(i + 1) * k_pts).unwrap_or(&[]);
         let m = if k_pts == 0 {
             amp.mark(stats, |_| paths.path_free(start, &[], g, rng))?
         } else {
@@ -226,17 +228,19 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
             return Ok(self.end(Status::BudgetExhausted));
         }
         let i = amp.amplify_and_measure(k, stats, rng)?;
-        let path = path_of(i)?;
+        let path = path_of(i);
         // Line 13: the final check.
         if !amp.check(i, cfg.final_check, stats, || paths.check_path(start, path, g, rng))? {
             return Ok(Progress::Running);
         }
         // `out` holds exactly K + 2 points (checked in `new`): start, the path, the goal.
+        let mut len = 0;
         for (slot, &p) in out.iter_mut().zip(core::iter::once(&start).chain(path).chain(core::iter::once(&g)))
         {
             *slot = p;
+            len += 1;
         }
-        self.len = self.out.len();
+        self.len = len;
         Ok(self.end(Status::Complete))
     }
 

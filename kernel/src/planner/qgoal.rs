@@ -10,7 +10,7 @@
 use super::adaptive::Posterior;
 use super::qround::BridgeEntry;
 use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
-use super::round::Amplifier;
+use super::round::{Amplifier, Database};
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{
@@ -21,7 +21,6 @@ use super::{resolve_nodes, BuildError, RunError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
-use crate::quantum::QaaError;
 use crate::rng::Rng;
 
 /// Where the goal bias acts.
@@ -68,7 +67,7 @@ pub struct Qgoal<'a, O: ?Sized, T: ?Sized> {
     tree: &'a mut T,
     cfg: QgoalConfig,
     amp: Amplifier<'a>,
-    entries: &'a mut [BridgeEntry],
+    entries: Database<'a, BridgeEntry>,
     posterior: &'a mut Posterior,
     stats: PlanStats,
     kind: KindStats,
@@ -152,13 +151,13 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, 
         let goal_entries = (cfg.design == GoalBiasDesign::Entries).then_some((goal, bias));
         let nearest = |p: Point| tree.nearest(p, cfg.metric);
         fill(entries, tree.nodes(), nearest, steering, goal_entries, (w, h), rng)?;
-        let entries = &**entries;
+        let entries = &*entries;
         let edge = |e: &BridgeEntry| (tree.node_or_root(e.parent), e.point);
         let outcome =
             single_query_round(oracle, amp, cfg.search, posterior, budget, stats, kind, rng, entries, edge)?;
         match outcome {
             Outcome::Found(i) => {
-                let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+                let e = *entries.get(i);
                 if admit(tree, (e.point, e.parent), cfg.nodes, Some(&cfg.goal), stats, oracle, rng)? {
                     self.ended = true;
                     return Ok(Progress::Done((self.stats, self.kind)));

@@ -4,7 +4,7 @@
 //! (SPEC 6: a Grover iterate costs `j` calls, and so does the final check).
 
 use super::adaptive::{AdaptiveConfig, Posterior};
-use super::round::{lent_database, Amplifier};
+use super::round::{lent_database, Amplifier, Database};
 use super::steer::Steering;
 use super::PlanStats;
 use super::{RunError, WorkspaceError};
@@ -128,7 +128,7 @@ impl<'a> GoalWorkspace<'a> {
 /// and the posteriors.
 pub(crate) struct Opened<'a> {
     pub(crate) amp: Amplifier<'a>,
-    pub(crate) entries: &'a mut [BridgeEntry],
+    pub(crate) entries: Database<'a, BridgeEntry>,
     pub(crate) posteriors: &'a mut Posteriors,
 }
 
@@ -138,7 +138,8 @@ impl<'a> GoalWorkspace<'a> {
         let GoalWorkspace { amps, entries, mask, posteriors, qubits } = self;
         let n = 1usize << qubits;
         let have = entries.len();
-        let entries = entries.get_mut(..n).ok_or(WorkspaceError::TooSmall { need: n, have })?;
+        let entries =
+            entries.get_mut(..n).and_then(Database::new).ok_or(WorkspaceError::TooSmall { need: n, have })?;
         let amp = Amplifier::new(amps, mask, qubits)?;
         Ok(Opened { amp, entries, posteriors })
     }
@@ -149,7 +150,7 @@ impl<'a> GoalWorkspace<'a> {
 /// the goal; then steered to at most `steering.range` from its nearest node of `nodes`
 /// (`nearest`), which becomes its parent.
 pub(crate) fn fill<N: Fn(Point) -> u16>(
-    entries: &mut [BridgeEntry],
+    entries: &mut Database<'_, BridgeEntry>,
     nodes: &[Point],
     nearest: N,
     steering: Steering,
@@ -182,7 +183,7 @@ pub(crate) fn single_query_round<O, E>(
     stats: &mut PlanStats,
     kind: &mut KindStats,
     rng: &mut Rng,
-    entries: &[BridgeEntry],
+    entries: &Database<'_, BridgeEntry>,
     edge: E,
 ) -> Result<Outcome, RunError>
 where
@@ -191,12 +192,12 @@ where
 {
     let n = amp.len();
     stats.samples += n as u64;
-    let m = amp.mark_each(stats, entries, |e| {
+    let m = amp.mark_each(stats, entries.iter(), |e| {
         let (from, to) = edge(e);
         Ok(from != to && oracle.reachable(from, to, rng)?)
     })?;
     round(amp, n, m, search, posterior, 1, budget, stats, kind, rng, |i, rng| {
-        let (from, to) = edge(entries.get(i).ok_or(QaaError::EntryOutside)?);
+        let (from, to) = edge(entries.get(i));
         Ok(from != to && oracle.check(from, to, rng)?)
     })
 }

@@ -5,7 +5,7 @@
 
 use super::adaptive::Posterior;
 use super::candidate::{candidate, Sampling};
-use super::round::{lent_database, Amplifier};
+use super::round::{lent_database, Amplifier, Database};
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
 use super::tree::{Metric, TreeStore};
 use super::{
@@ -17,7 +17,7 @@ use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
 use crate::point::Point;
-use crate::quantum::{words_for, Amp, QaaError, MAX_QUBITS};
+use crate::quantum::{words_for, Amp, MAX_QUBITS};
 use crate::rng::Rng;
 use core::fmt;
 
@@ -220,7 +220,7 @@ pub struct Qrrt<'a, O: ?Sized, T: ?Sized> {
     tree: &'a mut T,
     cfg: QrrtConfig,
     amp: Amplifier<'a>,
-    entries: &'a mut [Entry],
+    entries: Database<'a, Entry>,
     posterior: Option<&'a mut Posterior>,
     /// The strategy's search, chosen once in `new` (see [`SearchFn`]).
     search: SearchFn<O, T>,
@@ -235,7 +235,7 @@ struct Round<'r, 'a, O: ?Sized, T: ?Sized> {
     oracle: &'r mut O,
     tree: &'r T,
     cfg: &'r QrrtConfig,
-    entries: &'r [Entry],
+    entries: &'r Database<'a, Entry>,
     amp: &'r mut Amplifier<'a>,
     posterior: Option<&'r mut Posterior>,
     stats: &'r mut PlanStats,
@@ -297,7 +297,7 @@ fn amplify_and_check<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     }
     // Lines 12-15: apply Q^k to W|0>, measure; line 16's final check.
     let i = r.amp.amplify_and_measure(k, r.stats, rng)?;
-    let (from, to) = edge(r.tree, r.entries.get(i).ok_or(QaaError::EntryOutside)?);
+    let (from, to) = edge(r.tree, r.entries.get(i));
     let oracle = &mut *r.oracle;
     let ok = r.amp.check(i, r.cfg.final_check, r.stats, || oracle.check(from, to, rng))?;
     Ok(Some((i, ok)))
@@ -366,7 +366,8 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
         let QrrtWorkspace { amps, entries, mask, mut posterior, qubits } = ws;
         let n = 1usize << qubits;
         let have = entries.len();
-        let entries = entries.get_mut(..n).ok_or(WorkspaceError::TooSmall { need: n, have })?;
+        let entries =
+            entries.get_mut(..n).and_then(Database::new).ok_or(WorkspaceError::TooSmall { need: n, have })?;
         let amp = Amplifier::new(amps, mask, qubits)?;
         if let (Strategy::Adaptive(_), Some(p)) = (cfg.strategy, posterior.as_deref_mut()) {
             p.init(n);
@@ -426,8 +427,8 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
         }
         stats.samples += n as u64;
         // The phase mask: one classical evaluation per entry (oracle_evaluations).
-        let entries = &**entries;
-        let marked = amp.mark_each(stats, entries, |e| {
+        let entries = &*entries;
+        let marked = amp.mark_each(stats, entries.iter(), |e| {
             let (from, to) = edge(&*tree, e);
             oracle.reachable(from, to, rng)
         })?;
@@ -448,7 +449,7 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
         };
         // Line 16: add to the tree.
         if let Some(i) = measured {
-            let mut e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+            let mut e = *entries.get(i);
             // Only a run without final checks admits a lazy entry: its parent is the nearest
             // node now, as at the draw (the tree has not changed since).
             if screen && oracle.unreachable_target(e.point) {

@@ -17,7 +17,7 @@ use super::adaptive::Posterior;
 use super::qgoal::GoalBiasDesign;
 use super::qround::BridgeEntry;
 use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
-use super::round::Amplifier;
+use super::round::{Amplifier, Database};
 use super::spatial::BucketIndex;
 use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
@@ -26,7 +26,6 @@ use super::{resolve_nodes, BuildError, RunError, WorkspaceError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
-use crate::quantum::QaaError;
 use crate::rng::Rng;
 
 /// q-RRT* settings: RRT*'s, and how each round searches.
@@ -50,7 +49,7 @@ pub struct Qstar<'a, 'b, 'c, O: ?Sized> {
     index: Option<&'a mut BucketIndex<'c>>,
     cfg: QstarConfig,
     amp: Amplifier<'a>,
-    entries: &'a mut [BridgeEntry],
+    entries: Database<'a, BridgeEntry>,
     posterior: &'a mut Posterior,
     stats: PlanStats,
     kind: KindStats,
@@ -153,7 +152,7 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
             let goal_entries = (cfg.design == GoalBiasDesign::Entries).then_some((g.point, bias));
             let near = |p: Point| nearest(tree, index, p);
             fill(entries, tree.nodes(), near, steering, goal_entries, (w, h), rng)?;
-            let entries = &**entries;
+            let entries = &*entries;
             let edge = |e: &BridgeEntry| {
                 let nodes = tree.nodes();
                 (nodes.get(usize::from(e.parent)).or(nodes.first()).copied().unwrap_or_default(), e.point)
@@ -164,7 +163,7 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
             )?;
             match outcome {
                 Outcome::Found(i) => {
-                    let e = *entries.get(i).ok_or(QaaError::EntryOutside)?;
+                    let e = *entries.get(i);
                     star::insert(oracle, sc, tree, e.parent, e.point, stats, rng)?;
                 }
                 Outcome::Missed => {}

@@ -26,6 +26,42 @@ pub(crate) fn lent_database(amps: &[Amp], mask: &[u32]) -> Result<u32, Workspace
     Ok(qubits)
 }
 
+/// A database's entries, at least one (a database has `2^n >= 1`): so that every index the
+/// register measures names an entry, with no lookup that can fail. Built in a planner's `new`
+/// from the lent slice.
+#[derive(Debug)]
+pub(crate) struct Database<'a, E> {
+    first: &'a mut E,
+    rest: &'a mut [E],
+}
+
+impl<'a, E> Database<'a, E> {
+    /// The entries of `slice`; `None` for an empty one.
+    pub(crate) fn new(slice: &'a mut [E]) -> Option<Self> {
+        let (first, rest) = slice.split_first_mut()?;
+        Some(Database { first, rest })
+    }
+
+    /// Entry `i` of a measured index `i < N`; past the end (which no measurement gives) the
+    /// first entry, so that a lookup is total.
+    pub(crate) fn get(&self, i: usize) -> &E {
+        match i.checked_sub(1) {
+            None => self.first,
+            Some(j) => self.rest.get(j).unwrap_or(self.first),
+        }
+    }
+
+    /// The entries in order.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = &E> {
+        core::iter::once(&*self.first).chain(self.rest.iter())
+    }
+
+    /// The entries in order, to refill.
+    pub(crate) fn iter_mut(&mut self) -> impl Iterator<Item = &mut E> {
+        core::iter::once(&mut *self.first).chain(self.rest.iter_mut())
+    }
+}
+
 /// The register and phase mask of one planner run, reused for every database.
 #[derive(Debug)]
 pub(crate) struct Amplifier<'b> {
