@@ -95,23 +95,38 @@ impl<'a> StarTree<'a> {
             len: 0,
             cap,
         };
-        t.set(0, root, 0, 0.0, 0.0)?;
+        t.set(0, root, 0, 0.0, 0.0);
         t.len = 1;
         Ok(t)
     }
 
-    fn set(&mut self, i: usize, p: Point, parent: u16, cost: f32, inc: f32) -> Result<(), TreeError> {
-        *self.nodes.get_mut(i).ok_or(TreeError::Full)? = p;
-        *self.parents.get_mut(i).ok_or(TreeError::Full)? = parent;
-        *self.cost.get_mut(i).ok_or(TreeError::Full)? = cost;
-        *self.inc.get_mut(i).ok_or(TreeError::Full)? = inc;
-        *self.first_child.get_mut(i).ok_or(TreeError::Full)? = NONE;
-        *self.next_sibling.get_mut(i).ok_or(TreeError::Full)? = NONE;
-        Ok(())
+    /// Write slot `i` of every list (`i` below the capacity, the shortest list: every write
+    /// lands).
+    fn set(&mut self, i: usize, p: Point, parent: u16, cost: f32, inc: f32) {
+        let slots = (
+            self.nodes.get_mut(i),
+            self.parents.get_mut(i),
+            self.cost.get_mut(i),
+            self.inc.get_mut(i),
+            self.first_child.get_mut(i),
+            self.next_sibling.get_mut(i),
+        );
+        if let (Some(n), Some(pa), Some(c), Some(dc), Some(fc), Some(ns)) = slots {
+            (*n, *pa, *c, *dc, *fc, *ns) = (p, parent, cost, inc, NONE, NONE);
+        }
     }
 
-    fn link(&self, v: &[u16], i: u16) -> Result<u16, TreeError> {
-        v.get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    /// Link `i` of list `v`; no link ([`NONE`]) past the end. The lists only ever hold node
+    /// indices, so the walks below are total.
+    fn link(v: &[u16], i: u16) -> u16 {
+        v.get(usize::from(i)).copied().unwrap_or(NONE)
+    }
+
+    /// Set link `i` of list `v` (a no-op past the end, which the indices never reach).
+    fn set_link(v: &mut [u16], i: u16, to: u16) {
+        if let Some(slot) = v.get_mut(usize::from(i)) {
+            *slot = to;
+        }
     }
 
     /// The nodes, root first.
@@ -144,12 +159,15 @@ impl<'a> StarTree<'a> {
         self.cap
     }
 
-    fn node(&self, i: u16) -> Result<Point, TreeError> {
-        self.nodes().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    /// Node `i` (the planner's indices are the tree's; the root stands in past the end).
+    fn node(&self, i: u16) -> Point {
+        let nodes = self.nodes();
+        nodes.get(usize::from(i)).or(nodes.first()).copied().unwrap_or_default()
     }
 
-    fn cost_of(&self, i: u16) -> Result<f32, TreeError> {
-        self.costs().get(usize::from(i)).copied().ok_or(TreeError::UnknownNode)
+    /// The cost of node `i` (0, the root's, past the end).
+    fn cost_of(&self, i: u16) -> f32 {
+        self.costs().get(usize::from(i)).copied().unwrap_or(0.0)
     }
 
     /// Append `p` under `parent` with edge cost `inc`.
@@ -157,72 +175,78 @@ impl<'a> StarTree<'a> {
         if self.len >= self.capacity() {
             return Err(TreeError::Full);
         }
-        let cost = self.cost_of(parent)? + inc;
+        if usize::from(parent) >= self.len {
+            return Err(TreeError::UnknownNode);
+        }
+        let cost = self.cost_of(parent) + inc;
         let i = self.len;
-        self.set(i, p, parent, cost, inc)?;
+        self.set(i, p, parent, cost, inc);
         self.len += 1;
         let index = i as u16;
-        self.attach(index, parent)?;
+        self.attach(index, parent);
         Ok(index)
     }
 
-    fn attach(&mut self, child: u16, parent: u16) -> Result<(), TreeError> {
-        let head = self.link(self.first_child, parent)?;
-        *self.next_sibling.get_mut(usize::from(child)).ok_or(TreeError::UnknownNode)? = head;
-        *self.first_child.get_mut(usize::from(parent)).ok_or(TreeError::UnknownNode)? = child;
-        Ok(())
+    fn attach(&mut self, child: u16, parent: u16) {
+        let head = Self::link(self.first_child, parent);
+        Self::set_link(self.next_sibling, child, head);
+        Self::set_link(self.first_child, parent, child);
     }
 
-    fn detach(&mut self, child: u16) -> Result<(), TreeError> {
-        let parent = self.link(self.parents, child)?;
-        let after = self.link(self.next_sibling, child)?;
-        let mut cur = self.link(self.first_child, parent)?;
+    /// Unlink `child` from its parent's child list (found within `len` steps).
+    fn detach(&mut self, child: u16) {
+        let parent = Self::link(self.parents, child);
+        let after = Self::link(self.next_sibling, child);
+        let mut cur = Self::link(self.first_child, parent);
         if cur == child {
-            *self.first_child.get_mut(usize::from(parent)).ok_or(TreeError::UnknownNode)? = after;
-            return Ok(());
+            Self::set_link(self.first_child, parent, after);
+            return;
         }
         for _ in 0..self.len {
-            let next = self.link(self.next_sibling, cur)?;
+            let next = Self::link(self.next_sibling, cur);
             if next == child {
-                *self.next_sibling.get_mut(usize::from(cur)).ok_or(TreeError::UnknownNode)? = after;
-                return Ok(());
+                Self::set_link(self.next_sibling, cur, after);
+                return;
             }
             if next == NONE {
-                break;
+                return;
             }
             cur = next;
         }
-        Err(TreeError::UnknownNode)
     }
 
     /// Whether `a` is `b` or one of its ancestors.
-    fn is_ancestor(&self, a: u16, mut b: u16) -> Result<bool, TreeError> {
+    fn is_ancestor(&self, a: u16, mut b: u16) -> bool {
         for _ in 0..=self.len {
             if a == b {
-                return Ok(true);
+                return true;
             }
-            if b == 0 {
-                return Ok(false);
+            if b == 0 || b == NONE {
+                return false;
             }
-            b = self.link(self.parents, b)?;
+            b = Self::link(self.parents, b);
         }
-        Ok(false)
+        false
     }
 
     /// Give `child` the parent `parent` with edge cost `inc`, and update the costs of its
     /// subtree (OMPL's `updateChildCosts`), walking the child lists without a stack.
-    fn rewire(&mut self, child: u16, parent: u16, inc: f32) -> Result<(), TreeError> {
-        self.detach(child)?;
-        *self.parents.get_mut(usize::from(child)).ok_or(TreeError::UnknownNode)? = parent;
-        *self.inc.get_mut(usize::from(child)).ok_or(TreeError::UnknownNode)? = inc;
-        self.attach(child, parent)?;
+    fn rewire(&mut self, child: u16, parent: u16, inc: f32) {
+        self.detach(child);
+        Self::set_link(self.parents, child, parent);
+        if let Some(slot) = self.inc.get_mut(usize::from(child)) {
+            *slot = inc;
+        }
+        self.attach(child, parent);
         let mut cur = child;
         for _ in 0..self.len {
-            let p = self.link(self.parents, cur)?;
-            let c = self.cost_of(p)? + self.inc.get(usize::from(cur)).copied().unwrap_or(0.0);
-            *self.cost.get_mut(usize::from(cur)).ok_or(TreeError::UnknownNode)? = c;
+            let p = Self::link(self.parents, cur);
+            let c = self.cost_of(p) + self.inc.get(usize::from(cur)).copied().unwrap_or(0.0);
+            if let Some(slot) = self.cost.get_mut(usize::from(cur)) {
+                *slot = c;
+            }
             // Next in depth-first order within child's subtree.
-            let fc = self.link(self.first_child, cur)?;
+            let fc = Self::link(self.first_child, cur);
             if fc != NONE {
                 cur = fc;
                 continue;
@@ -233,39 +257,40 @@ impl<'a> StarTree<'a> {
                 if up == child {
                     break;
                 }
-                let ns = self.link(self.next_sibling, up)?;
+                let ns = Self::link(self.next_sibling, up);
                 if ns != NONE {
                     next = ns;
                     break;
                 }
-                up = self.link(self.parents, up)?;
+                up = Self::link(self.parents, up);
             }
             if next == NONE {
-                return Ok(());
+                return;
             }
             cur = next;
         }
-        Ok(())
     }
 
     /// Write the path root -> `node` into `out`; returns its length.
     pub fn path(&self, node: u16, out: &mut [Point]) -> Result<usize, TreeError> {
         let mut depth = 1usize;
         let mut i = node;
-        self.node(i)?;
+        if usize::from(node) >= self.len {
+            return Err(TreeError::UnknownNode);
+        }
         for _ in 0..self.len {
             if i == 0 {
                 break;
             }
-            i = self.link(self.parents, i)?;
+            i = Self::link(self.parents, i);
             depth += 1;
         }
         let have = out.len();
         let out = out.get_mut(..depth).ok_or(TreeError::OutputTooShort { need: depth, have })?;
         let mut i = node;
         for slot in out.iter_mut().rev() {
-            *slot = self.node(i)?;
-            i = self.link(self.parents, i)?;
+            *slot = self.node(i);
+            i = Self::link(self.parents, i);
         }
         Ok(depth)
     }
@@ -393,7 +418,7 @@ impl<O: Reachability + ?Sized> Incremental for Star<'_, '_, O> {
         let r = cfg.steering.draw(Some(cfg.goal.point), w, h, rng);
         stats.samples += 1;
         let near = k_nearest(tree, r, 1).first().map_or(0, |&(_, i)| i);
-        let from = tree.node(near)?;
+        let from = tree.node(near);
         let x = cfg.steering.steer(from, r, w, h);
         if x == from {
             return Ok(Progress::Running);
@@ -486,16 +511,16 @@ pub(crate) fn insert<O: Reachability + ?Sized>(
 ) -> Result<(), RunError> {
     let g = cfg.goal;
     let range = cfg.steering.range;
-    let from = tree.node(near)?;
+    let from = tree.node(near);
     // Choose-parent with the delayed check: neighbours by cost through them.
     let k = neighbours_for(tree.len(), cfg.rewire_factor);
     let nbh = k_nearest(tree, x, k);
     // Sorted by cost through the neighbour, ties to the smaller index.
     let mut through: Vec<(f32, f32, u16), MAX_NEIGHBOURS> = Vec::new();
     for &(_, i) in nbh.iter() {
-        let inc = oracle.curve_length(tree.node(i)?, x)?;
+        let inc = oracle.curve_length(tree.node(i), x)?;
         let before = |a: &(f32, f32, u16), b: &(f32, f32, u16)| a.0 < b.0 || (a.0 == b.0 && a.2 < b.2);
-        insert_sorted(&mut through, MAX_NEIGHBOURS, (tree.cost_of(i)? + inc, inc, i), before);
+        insert_sorted(&mut through, MAX_NEIGHBOURS, (tree.cost_of(i) + inc, inc, i), before);
     }
     let mut parent = None;
     for &(_, inc, i) in through.iter() {
@@ -503,7 +528,7 @@ pub(crate) fn insert<O: Reachability + ?Sized>(
             parent = Some((i, inc));
             break;
         }
-        let p = tree.node(i)?;
+        let p = tree.node(i);
         if p.dist2(x) >= range * range {
             continue;
         }
@@ -526,14 +551,14 @@ pub(crate) fn insert<O: Reachability + ?Sized>(
         if i == p_index {
             continue;
         }
-        let q = tree.node(i)?;
+        let q = tree.node(i);
         if q.dist2(x) >= range * range {
             continue;
         }
         let inc = oracle.curve_length(x, q)?;
         let better =
-            (tree.cost_of(xi)? + inc).partial_cmp(&tree.cost_of(i)?) == Some(core::cmp::Ordering::Less);
-        if !better || tree.is_ancestor(i, xi)? {
+            (tree.cost_of(xi) + inc).partial_cmp(&tree.cost_of(i)) == Some(core::cmp::Ordering::Less);
+        if !better || tree.is_ancestor(i, xi) {
             continue;
         }
         if stats.oracle_calls >= cfg.budget.oracle_calls {
@@ -541,7 +566,7 @@ pub(crate) fn insert<O: Reachability + ?Sized>(
         }
         stats.oracle_calls += 1;
         if oracle.reachable(x, q, rng)? {
-            tree.rewire(i, xi, inc)?;
+            tree.rewire(i, xi, inc);
         }
     }
     if stats.goal_node.is_none() {
