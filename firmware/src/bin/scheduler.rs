@@ -30,7 +30,7 @@ use qrrt_workloads::{reference_config, tree_digest, Digest, Sink, M4F, MAP_72, R
 /// The control period, in microseconds (250 Hz). A job released during a step runs once the
 /// executor is back, which can be after that step and one more (the planner's own wake may be
 /// served first), so the period must exceed two of the longest q-RRT steps on this board
-/// (1.45 M instructions each, `firmware/check`'s worst-step table) plus the job; a blocking
+/// (1.47 M instructions each, `firmware/check`'s worst-step table) plus the job; a blocking
 /// plan (about 175 M instructions) misses dozens of deadlines.
 const PERIOD_US: u64 = 4_000;
 /// SysTick interrupts per second.
