@@ -147,18 +147,6 @@ impl fmt::Display for WorkspaceError {
 
 impl core::error::Error for WorkspaceError {}
 
-impl From<QaaError> for WorkspaceError {
-    fn from(e: QaaError) -> Self {
-        WorkspaceError::Register(e)
-    }
-}
-
-impl From<TheoryError> for ConfigError {
-    fn from(e: TheoryError) -> Self {
-        ConfigError::Rule(e)
-    }
-}
-
 /// Why a planner could not be built: its inputs or its buffers.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -180,18 +168,6 @@ impl fmt::Display for BuildError {
 }
 
 impl core::error::Error for BuildError {}
-
-impl From<ConfigError> for BuildError {
-    fn from(e: ConfigError) -> Self {
-        BuildError::Config(e)
-    }
-}
-
-impl From<WorkspaceError> for BuildError {
-    fn from(e: WorkspaceError) -> Self {
-        BuildError::Workspace(e)
-    }
-}
 
 /// What can stop a running planner: the layers below it failing, or L1 sampling's redraw
 /// budget. RRT, RRT-Connect and RRT* return only `Oracle`, `Tree`, `Rng` and
@@ -230,16 +206,23 @@ impl fmt::Display for RunError {
 
 impl core::error::Error for RunError {}
 
-macro_rules! run_from {
-    ($($t:ty => $v:ident),*) => {$(
-        impl From<$t> for RunError {
-            fn from(e: $t) -> Self {
-                RunError::$v(e)
+/// `From<source>` for each error that one of these wraps whole, as the named variant.
+macro_rules! wraps {
+    ($($t:ident: $($s:ty => $v:ident),*;)*) => {$($(
+        impl From<$s> for $t {
+            fn from(e: $s) -> Self {
+                $t::$v(e)
             }
         }
-    )*};
+    )*)*};
 }
-run_from!(OracleError => Oracle, QaaError => Quantum, TheoryError => Theory, TreeError => Tree, RngError => Rng);
+wraps! {
+    ConfigError: TheoryError => Rule;
+    WorkspaceError: QaaError => Register;
+    BuildError: ConfigError => Config, WorkspaceError => Workspace;
+    RunError: OracleError => Oracle, QaaError => Quantum, TheoryError => Theory, TreeError => Tree, RngError => Rng;
+    PlanError: ConfigError => Config, WorkspaceError => Workspace, RunError => Run;
+}
 
 /// Every way a blocking plan (build, then run) can fail.
 #[non_exhaustive]
@@ -266,18 +249,6 @@ impl fmt::Display for PlanError {
 
 impl core::error::Error for PlanError {}
 
-impl From<ConfigError> for PlanError {
-    fn from(e: ConfigError) -> Self {
-        PlanError::Config(e)
-    }
-}
-
-impl From<WorkspaceError> for PlanError {
-    fn from(e: WorkspaceError) -> Self {
-        PlanError::Workspace(e)
-    }
-}
-
 impl From<BuildError> for PlanError {
     fn from(e: BuildError) -> Self {
         match e {
@@ -291,11 +262,5 @@ impl From<TreeError> for PlanError {
     /// A tree's own refusal outside a run: its lent buffers, or a path's output buffer.
     fn from(e: TreeError) -> Self {
         PlanError::Workspace(WorkspaceError::Tree(e))
-    }
-}
-
-impl From<RunError> for PlanError {
-    fn from(e: RunError) -> Self {
-        PlanError::Run(e)
     }
 }
