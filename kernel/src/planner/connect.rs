@@ -12,9 +12,9 @@
 
 use super::tree::{Metric, TreeError, TreeStore};
 use super::{
-    check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+    check_goal, check_start, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status,
 };
-use super::{resolve_nodes, BuildError, ConfigError, RunError};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -139,12 +139,10 @@ pub struct Connect<'a, O: ?Sized, A: ?Sized, B: ?Sized> {
     start_tree: &'a mut A,
     goal_tree: &'a mut B,
     cfg: ConnectConfig,
-    stats: PlanStats,
+    run: Run,
     start_side: bool,
     /// Where the trees met.
     joint: Option<Connection>,
-    /// Set once the run has ended.
-    ended: bool,
 }
 
 impl<'a, O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized> Connect<'a, O, A, B> {
@@ -159,19 +157,23 @@ impl<'a, O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized>
         let capacity = start_tree.capacity().min(goal_tree.capacity());
         let cfg = &ConnectConfig { nodes: resolve_nodes(cfg.nodes, capacity), ..*cfg };
         check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
-        let mut stats = PlanStats::new();
-        let (mut joint, mut ended) = (None, false);
+        let (mut run, mut joint) = (Run::new(cfg.budget.samples, cfg.budget.oracle_calls), None);
         if start_tree.root() == goal_tree.root() {
-            stats.status = Status::Complete;
-            (joint, ended) = (Some(Connection { start_node: 0, goal_node: 0 }), true);
+            run = run.ended_as(Status::Complete);
+            joint = Some(Connection { start_node: 0, goal_node: 0 });
         }
-        Ok(Connect { oracle, start_tree, goal_tree, cfg: *cfg, stats, start_side: true, joint, ended })
+        Ok(Connect { oracle, start_tree, goal_tree, cfg: *cfg, run, start_side: true, joint })
     }
 
+    /// The run's result so far.
+    fn output(&self) -> (PlanStats, Option<Connection>) {
+        (self.run.stats, self.joint)
+    }
+
+    /// End the run with `status`; its result.
     fn end(&mut self, status: Status) -> Progress<(PlanStats, Option<Connection>)> {
-        self.stats.status = status;
-        self.ended = true;
-        Progress::Done((self.stats, self.joint))
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -181,16 +183,14 @@ impl<O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized> Inc
     type Output = (PlanStats, Option<Connection>);
 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done((self.stats, self.joint)));
-        }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
         let (w, h) = (self.oracle.grid().width(), self.oracle.grid().height());
         let r = uniform_point(w, h, rng);
-        self.stats.samples += 1;
-        let Connect { oracle, start_tree, goal_tree, cfg, stats, start_side, .. } = self;
+        let Connect { oracle, start_tree, goal_tree, cfg, run, start_side, .. } = self;
+        let stats = &mut run.stats;
+        stats.samples += 1;
         let step = if *start_side {
             iterate(&mut **oracle, &mut **start_tree, &mut **goal_tree, true, r, cfg, stats, rng)?
         } else {
@@ -211,24 +211,20 @@ impl<O: Reachability + ?Sized, A: TreeStore + ?Sized, B: TreeStore + ?Sized> Inc
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.stats.samples >= self.cfg.budget.samples
-            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+        self.run.spent()
     }
 
-    fn stop(&mut self) -> Self::Output {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        (self.stats, self.joint)
+    fn stop(&mut self) -> (PlanStats, Option<Connection>) {
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.samples.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

@@ -228,6 +228,73 @@ pub trait Incremental {
     fn max_steps(&self) -> u64;
 }
 
+/// What every incremental planner keeps of its run beside its own state: the counters,
+/// whether the run has ended, its steps, and the two limits it checks before each step (its
+/// unit, whether samples, databases or rounds, and oracle calls).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Run {
+    /// The counters so far.
+    pub(crate) stats: PlanStats,
+    ended: bool,
+    steps: u64,
+    max_units: u64,
+    max_calls: u64,
+}
+
+impl Run {
+    /// A fresh run of at most `max_units` steps that starts no step at `max_calls` calls.
+    pub(crate) fn new(max_units: u64, max_calls: u64) -> Self {
+        Run { stats: PlanStats::new(), ended: false, steps: 0, max_units, max_calls }
+    }
+
+    /// This run, over before its first step (the tree already complete, the start the goal).
+    pub(crate) fn ended_as(mut self, status: Status) -> Self {
+        self.end(status);
+        self
+    }
+
+    /// Whether the run has ended, or its next step would end it on a spent budget.
+    pub(crate) fn spent(&self) -> bool {
+        self.ended || self.steps >= self.max_units || self.stats.oracle_calls >= self.max_calls
+    }
+
+    /// Begin a step: false when the run is over (ended now as [`Status::BudgetExhausted`]
+    /// when its budget is spent); else the step is counted.
+    pub(crate) fn begin(&mut self) -> bool {
+        if !self.ended && self.spent() {
+            self.end(Status::BudgetExhausted);
+        }
+        if self.ended {
+            return false;
+        }
+        self.steps += 1;
+        true
+    }
+
+    /// End the run with `status`; a run whose tree holds the goal is complete (SPEC 1).
+    pub(crate) fn end(&mut self, status: Status) {
+        self.stats.status = if self.stats.goal_node.is_some() { Status::Complete } else { status };
+        self.ended = true;
+    }
+
+    /// End the run with the status [`admit`] set.
+    pub(crate) fn finish(&mut self) {
+        self.ended = true;
+    }
+
+    /// End the run now as [`Status::BudgetExhausted`], unless it had ended.
+    pub(crate) fn stop(&mut self) {
+        if !self.ended {
+            self.end(Status::BudgetExhausted);
+        }
+    }
+
+    /// Most steps the run takes: its units and the one that reports the end.
+    pub(crate) fn max_steps(&self) -> u64 {
+        self.max_units.saturating_add(1)
+    }
+}
+
 /// Run `planner` to its end: before each step, `keep_going` is asked (unless the budget is
 /// already spent; a host's time limit), and false ends the run as
 /// [`Status::BudgetExhausted`]. At most [`Incremental::max_steps`] steps.

@@ -24,8 +24,10 @@ use super::qround::{
 use super::round::{Amplifier, Database};
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
-use super::{drive, Budget, Incremental, PlanError, PlanStats, Progress, Status};
-use super::{resolve_nodes, BuildError, RunError};
+use super::{
+    drive, resolve_nodes, Budget, BuildError, Incremental, PlanError, PlanStats, Progress, Run, RunError,
+    Status,
+};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
@@ -100,16 +102,13 @@ pub struct Qconnect<'a, O: ?Sized, A: ?Sized, B: ?Sized> {
     amp: Amplifier<'a>,
     entries: Database<'a, BridgeEntry>,
     posteriors: &'a mut Posteriors,
-    stats: PlanStats,
+    /// Its steps are rounds, against `budget.databases`.
+    run: Run,
     kinds: QconnectStats,
     joint: Option<Connection>,
     last_bridge: bool,
     grows_since: u32,
     start_side: bool,
-    /// Rounds so far, against `budget.databases`.
-    rounds: u64,
-    /// Set once the run has ended.
-    ended: bool,
 }
 
 impl<'a, O, A, B> Qconnect<'a, O, A, B>
@@ -135,11 +134,10 @@ where
         posteriors.grow_start.init(n);
         posteriors.grow_goal.init(n);
         posteriors.bridge.init(n);
-        let mut stats = PlanStats::new();
-        let (mut joint, mut ended) = (None, false);
+        let (mut run, mut joint) = (Run::new(cfg.budget.databases, cfg.budget.oracle_calls), None);
         if start_tree.root() == goal_tree.root() {
-            stats.status = Status::Complete;
-            (joint, ended) = (Some(Connection { start_node: 0, goal_node: 0 }), true);
+            run = run.ended_as(Status::Complete);
+            joint = Some(Connection { start_node: 0, goal_node: 0 });
         }
         Ok(Qconnect {
             oracle,
@@ -149,21 +147,24 @@ where
             amp,
             entries,
             posteriors,
-            stats,
+            run,
             kinds: QconnectStats::default(),
             joint,
             last_bridge: false,
             grows_since: 0,
             start_side: true,
-            rounds: 0,
-            ended,
         })
     }
 
+    /// The run's result so far.
+    fn output(&self) -> (PlanStats, QconnectStats, Option<Connection>) {
+        (self.run.stats, self.kinds, self.joint)
+    }
+
+    /// End the run with `status`; its result.
     fn end(&mut self, status: Status) -> Progress<(PlanStats, QconnectStats, Option<Connection>)> {
-        self.stats.status = status;
-        self.ended = true;
-        Progress::Done((self.stats, self.kinds, self.joint))
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -176,18 +177,14 @@ where
     type Output = (PlanStats, QconnectStats, Option<Connection>);
 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done((self.stats, self.kinds, self.joint)));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
-        }
-        self.rounds += 1;
         if self.start_tree.len() >= self.cfg.nodes || self.goal_tree.len() >= self.cfg.nodes {
             return Ok(self.end(Status::TreeFull));
         }
-        let Qconnect { oracle, start_tree, goal_tree, cfg, amp, entries, posteriors, stats, kinds, .. } =
-            self;
+        let Qconnect { oracle, start_tree, goal_tree, cfg, amp, entries, posteriors, run, kinds, .. } = self;
+        let stats = &mut run.stats;
         let (oracle, start_tree, goal_tree) = (&mut **oracle, &mut **start_tree, &mut **goal_tree);
         let steering = Steering { goal_bias: 0.0, range: cfg.range };
         let n = amp.len();
@@ -266,24 +263,20 @@ where
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.rounds >= self.cfg.budget.databases
-            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+        self.run.spent()
     }
 
-    fn stop(&mut self) -> Self::Output {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        (self.stats, self.kinds, self.joint)
+    fn stop(&mut self) -> (PlanStats, QconnectStats, Option<Connection>) {
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.databases.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

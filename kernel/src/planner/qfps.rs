@@ -12,9 +12,9 @@
 
 use super::round::{lent_database, Amplifier};
 use super::{
-    check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+    check_goal, check_start, drive, Budget, BuildError, ConfigError, Goal, Incremental, PlanError, PlanStats,
+    Progress, Run, RunError, Status, WorkspaceError,
 };
-use super::{BuildError, ConfigError, RunError, WorkspaceError};
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;
 use crate::oracle::PathOracle;
@@ -104,11 +104,9 @@ pub struct Qfps<'a, P: ?Sized> {
     amp: Amplifier<'a>,
     waypoints: &'a mut [Point],
     out: &'a mut [Point],
-    stats: PlanStats,
+    run: Run,
     /// The path's length in `out` once found (0 before, and when the run ends without one).
     len: usize,
-    /// Set once the run has ended.
-    ended: bool,
 }
 
 impl<'a, P: PathOracle + ?Sized> Qfps<'a, P> {
@@ -154,16 +152,20 @@ impl<'a, P: PathOracle + ?Sized> Qfps<'a, P> {
             amp,
             waypoints,
             out,
-            stats: PlanStats::new(),
+            run: Run::new(cfg.budget.databases, cfg.budget.oracle_calls),
             len: 0,
-            ended: false,
         })
     }
 
+    /// The run's result so far.
+    fn output(&self) -> (PlanStats, usize) {
+        (self.run.stats, self.len)
+    }
+
+    /// End the run with `status`; its result.
     fn end(&mut self, status: Status) -> Progress<(PlanStats, usize)> {
-        self.stats.status = status;
-        self.ended = true;
-        Progress::Done((self.stats, self.len))
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -171,13 +173,11 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
     type Output = (PlanStats, usize);
 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<(PlanStats, usize)>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done((self.stats, self.len)));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
-        }
-        let Qfps { paths, start, goal, cfg, amp, waypoints, out, stats, .. } = self;
+        let Qfps { paths, start, goal, cfg, amp, waypoints, out, run, .. } = self;
+        let stats = &mut run.stats;
         let paths = &mut **paths;
         let (start, g, k_pts, n) = (*start, *goal, cfg.waypoints, amp.len());
         let (w, h) = (paths.grid().width() as f32, paths.grid().height() as f32);
@@ -245,24 +245,20 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.stats.databases >= self.cfg.budget.databases
-            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+        self.run.spent()
     }
 
     fn stop(&mut self) -> (PlanStats, usize) {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        (self.stats, self.len)
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.databases.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

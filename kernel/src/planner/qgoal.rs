@@ -14,10 +14,9 @@ use super::round::{Amplifier, Database};
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{
-    admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Sampling,
-    Status,
+    admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, Goal, Incremental, PlanError,
+    PlanStats, Progress, Run, RunError, Sampling, Status,
 };
-use super::{resolve_nodes, BuildError, RunError};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -69,12 +68,15 @@ pub struct Qgoal<'a, O: ?Sized, T: ?Sized> {
     amp: Amplifier<'a>,
     entries: Database<'a, BridgeEntry>,
     posterior: &'a mut Posterior,
-    stats: PlanStats,
+    /// Its steps are rounds (database rounds and goal steps), against `budget.databases`.
+    run: Run,
     kind: KindStats,
-    /// Rounds so far (database rounds and goal steps), against `budget.databases`.
-    rounds: u64,
-    /// Set once the run has ended.
-    ended: bool,
+}
+
+/// The calls a round may spend: one stays in reserve for the goal attempt that may follow an
+/// admission.
+fn call_budget(cfg: &QgoalConfig) -> u64 {
+    cfg.budget.oracle_calls.saturating_sub(1)
 }
 
 impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
@@ -91,25 +93,24 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
         let Opened { amp, entries, posteriors } = ws.open()?;
         let posterior = &mut posteriors.grow_start;
         posterior.init(amp.len());
-        let mut stats = PlanStats::new();
-        let ended = tree.root() == cfg.goal.point;
-        if ended {
-            stats.goal_node = Some(0);
-            stats.status = Status::Complete;
+        let mut run = Run::new(cfg.budget.databases, call_budget(cfg));
+        if tree.root() == cfg.goal.point {
+            run.stats.goal_node = Some(0);
+            run = run.ended_as(Status::Complete);
         }
         let kind = KindStats::default();
-        Ok(Qgoal { oracle, tree, cfg: *cfg, amp, entries, posterior, stats, kind, rounds: 0, ended })
+        Ok(Qgoal { oracle, tree, cfg: *cfg, amp, entries, posterior, run, kind })
     }
 
-    /// One call stays in reserve for the goal attempt that may follow an admission.
-    fn call_budget(&self) -> u64 {
-        self.cfg.budget.oracle_calls.saturating_sub(1)
+    /// The run's result so far.
+    fn output(&self) -> (PlanStats, KindStats) {
+        (self.run.stats, self.kind)
     }
 
+    /// End the run with `status`; its result.
     fn end(&mut self, status: Status) -> Progress<(PlanStats, KindStats)> {
-        self.stats.status = status;
-        self.ended = true;
-        Progress::Done((self.stats, self.kind))
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -117,15 +118,12 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, 
     type Output = (PlanStats, KindStats);
 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done((self.stats, self.kind)));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
-        }
-        self.rounds += 1;
-        let budget = self.call_budget();
-        let Qgoal { oracle, tree, cfg, amp, entries, posterior, stats, kind, .. } = self;
+        let budget = call_budget(&self.cfg);
+        let Qgoal { oracle, tree, cfg, amp, entries, posterior, run, kind, .. } = self;
+        let stats = &mut run.stats;
         let (oracle, tree) = (&mut **oracle, &mut **tree);
         let (w, h) = (oracle.grid().width(), oracle.grid().height());
         let (bias, steering) = (cfg.steering.goal_bias, cfg.steering);
@@ -141,8 +139,8 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, 
                 if oracle.reachable(from, to, rng)?
                     && admit(tree, (to, parent), cfg.nodes, Some(&cfg.goal), stats, oracle, rng)?
                 {
-                    self.ended = true;
-                    return Ok(Progress::Done((self.stats, self.kind)));
+                    self.run.finish();
+                    return Ok(Progress::Done(self.output()));
                 }
             }
             return Ok(Progress::Running);
@@ -159,8 +157,8 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, 
             Outcome::Found(i) => {
                 let e = *entries.get(i);
                 if admit(tree, (e.point, e.parent), cfg.nodes, Some(&cfg.goal), stats, oracle, rng)? {
-                    self.ended = true;
-                    return Ok(Progress::Done((self.stats, self.kind)));
+                    self.run.finish();
+                    return Ok(Progress::Done(self.output()));
                 }
             }
             Outcome::Missed => {}
@@ -170,24 +168,20 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qgoal<'_, 
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.rounds >= self.cfg.budget.databases
-            || self.stats.oracle_calls >= self.call_budget()
+        self.run.spent()
     }
 
-    fn stop(&mut self) -> Self::Output {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        (self.stats, self.kind)
+    fn stop(&mut self) -> (PlanStats, KindStats) {
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.databases.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

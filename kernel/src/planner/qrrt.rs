@@ -9,9 +9,9 @@ use super::round::{lent_database, Amplifier, Database};
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
 use super::tree::{Metric, TreeStore};
 use super::{
-    admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+    admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status, WorkspaceError, FILL_TREE,
 };
-use super::{resolve_nodes, BuildError, ConfigError, RunError, WorkspaceError, FILL_TREE};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::math;
@@ -224,9 +224,7 @@ pub struct Qrrt<'a, O: ?Sized, T: ?Sized> {
     posterior: Option<&'a mut Posterior>,
     /// The strategy's search, chosen once in `new` (see [`SearchFn`]).
     search: SearchFn<O, T>,
-    stats: PlanStats,
-    /// Set once the run has ended.
-    ended: bool,
+    run: Run,
 }
 
 /// What one round's search needs: the run's oracle, tree, config, database, register,
@@ -372,23 +370,27 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
         if let (Strategy::Adaptive(_), Some(p)) = (cfg.strategy, posterior.as_deref_mut()) {
             p.init(n);
         }
-        let mut stats = PlanStats::new();
-        let ended = tree.len() >= cfg.nodes && cfg.goal.is_none();
-        if ended {
-            stats.status = Status::Complete;
+        let mut run = Run::new(cfg.budget.databases, cfg.budget.oracle_calls);
+        if tree.len() >= cfg.nodes && cfg.goal.is_none() {
+            run = run.ended_as(Status::Complete);
         }
         let search: SearchFn<O, T> = match cfg.strategy {
             Strategy::Bbht => search_bbht::<O, T>,
             Strategy::Fixed(_) => search_fixed::<O, T>,
             Strategy::Adaptive(_) => search_adaptive::<O, T>,
         };
-        Ok(Qrrt { oracle, tree, cfg: *cfg, amp, entries, posterior, search, stats, ended })
+        Ok(Qrrt { oracle, tree, cfg: *cfg, amp, entries, posterior, search, run })
     }
 
+    /// The run's result so far.
+    fn output(&self) -> PlanStats {
+        self.run.stats
+    }
+
+    /// End the run with `status`; its result.
     fn end(&mut self, status: Status) -> Progress<PlanStats> {
-        self.stats.status = status;
-        self.ended = true;
-        Progress::Done(self.stats)
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -397,13 +399,11 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
 
     #[inline(never)]
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done(self.stats));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
-        }
-        let Qrrt { oracle, tree, cfg, amp, entries, posterior, search, stats, .. } = self;
+        let Qrrt { oracle, tree, cfg, amp, entries, posterior, search, run, .. } = self;
+        let stats = &mut run.stats;
         let (oracle, tree) = (&mut **oracle, &mut **tree);
         let (width, height) = (oracle.grid().width(), oracle.grid().height());
         let n = amp.len();
@@ -456,32 +456,28 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
                 e.parent = tree.nearest(e.point, cfg.metric);
             }
             if admit(tree, (e.point, e.parent), cfg.nodes, cfg.goal.as_ref(), stats, oracle, rng)? {
-                self.ended = true;
-                return Ok(Progress::Done(self.stats));
+                self.run.finish();
+                return Ok(Progress::Done(self.output()));
             }
         }
         Ok(Progress::Running)
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.stats.databases >= self.cfg.budget.databases
-            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+        self.run.spent()
     }
 
     fn stop(&mut self) -> PlanStats {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        self.stats
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.databases.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

@@ -21,8 +21,10 @@ use super::round::{Amplifier, Database};
 use super::spatial::BucketIndex;
 use super::star::{self, StarConfig, StarTree};
 use super::tree::Metric;
-use super::{drive, Incremental, PlanError, PlanStats, Progress, Status};
-use super::{resolve_nodes, BuildError, RunError, WorkspaceError};
+use super::{
+    drive, resolve_nodes, BuildError, Incremental, PlanError, PlanStats, Progress, Run, RunError, Status,
+    WorkspaceError,
+};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::point::Point;
@@ -51,12 +53,9 @@ pub struct Qstar<'a, 'b, 'c, O: ?Sized> {
     amp: Amplifier<'a>,
     entries: Database<'a, BridgeEntry>,
     posterior: &'a mut Posterior,
-    stats: PlanStats,
+    /// Its steps are rounds, against `budget.databases`.
+    run: Run,
     kind: KindStats,
-    /// Rounds so far, against `budget.databases`.
-    rounds: u64,
-    /// Set once the run has ended.
-    ended: bool,
 }
 
 impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
@@ -84,30 +83,23 @@ impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
         let Opened { amp, entries, posteriors } = ws.open()?;
         let posterior = &mut posteriors.grow_start;
         posterior.init(amp.len());
-        let mut stats = PlanStats::new();
+        let mut run = Run::new(sc.budget.databases, sc.budget.oracle_calls);
         if tree.nodes().first() == Some(&sc.goal.point) {
-            stats.goal_node = Some(0);
+            run.stats.goal_node = Some(0);
         }
         let kind = KindStats::default();
-        Ok(Qstar {
-            oracle,
-            tree,
-            index,
-            cfg: *cfg,
-            amp,
-            entries,
-            posterior,
-            stats,
-            kind,
-            rounds: 0,
-            ended: false,
-        })
+        Ok(Qstar { oracle, tree, index, cfg: *cfg, amp, entries, posterior, run, kind })
     }
 
-    fn end(&mut self, ended: Status) -> Progress<(PlanStats, KindStats)> {
-        self.stats.status = if self.stats.goal_node.is_some() { Status::Complete } else { ended };
-        self.ended = true;
-        Progress::Done((self.stats, self.kind))
+    /// The run's result so far.
+    fn output(&self) -> (PlanStats, KindStats) {
+        (self.run.stats, self.kind)
+    }
+
+    /// End the run with `status`; its result.
+    fn end(&mut self, status: Status) -> Progress<(PlanStats, KindStats)> {
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -115,17 +107,14 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
     type Output = (PlanStats, KindStats);
 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<Self::Output>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done((self.stats, self.kind)));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
-        }
-        self.rounds += 1;
         if self.tree.len() >= self.cfg.star.nodes {
             return Ok(self.end(Status::TreeFull));
         }
-        let Qstar { oracle, tree, index, cfg, amp, entries, posterior, stats, kind, .. } = self;
+        let Qstar { oracle, tree, index, cfg, amp, entries, posterior, run, kind, .. } = self;
+        let stats = &mut run.stats;
         let (oracle, tree) = (&mut **oracle, &mut **tree);
         let sc = &cfg.star;
         let (w, h) = (oracle.grid().width(), oracle.grid().height());
@@ -180,24 +169,20 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.rounds >= self.cfg.star.budget.databases
-            || self.stats.oracle_calls >= self.cfg.star.budget.oracle_calls
+        self.run.spent()
     }
 
-    fn stop(&mut self) -> Self::Output {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        (self.stats, self.kind)
+    fn stop(&mut self) -> (PlanStats, KindStats) {
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.star.budget.databases.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

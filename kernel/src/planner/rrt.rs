@@ -6,9 +6,9 @@ use super::candidate::Sampling;
 use super::steer::Steering;
 use super::tree::{Metric, TreeStore};
 use super::{
-    admit, check_tree_plan, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+    admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status, FILL_TREE,
 };
-use super::{resolve_nodes, BuildError, ConfigError, RunError, FILL_TREE};
 use crate::grid::Grid;
 use crate::oracle::Reachability;
 use crate::rng::Rng;
@@ -59,9 +59,7 @@ pub struct Rrt<'a, O: ?Sized, T: ?Sized> {
     oracle: &'a mut O,
     tree: &'a mut T,
     cfg: RrtConfig,
-    stats: PlanStats,
-    /// Set once the run has ended.
-    ended: bool,
+    run: Run,
 }
 
 impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Rrt<'a, O, T> {
@@ -74,18 +72,16 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Rrt<'a, O, T> {
         if cfg!(not(feature = "steering")) && cfg.steering != Steering::NONE {
             return Err(ConfigError::SteeringNotBuilt.into());
         }
-        let mut stats = PlanStats::new();
-        let ended = tree.len() >= cfg.nodes && cfg.goal.is_none();
-        if ended {
-            stats.status = Status::Complete;
+        let mut run = Run::new(cfg.budget.samples, cfg.budget.oracle_calls);
+        if tree.len() >= cfg.nodes && cfg.goal.is_none() {
+            run = run.ended_as(Status::Complete);
         }
-        Ok(Rrt { oracle, tree, cfg: *cfg, stats, ended })
+        Ok(Rrt { oracle, tree, cfg: *cfg, run })
     }
 
-    fn end(&mut self, status: Status) -> Progress<PlanStats> {
-        self.stats.status = status;
-        self.ended = true;
-        Progress::Done(self.stats)
+    /// The run's result so far.
+    fn output(&self) -> PlanStats {
+        self.run.stats
     }
 }
 
@@ -94,48 +90,42 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Rrt<'_, O,
 
     #[inline(never)]
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done(self.stats));
-        }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
         let cfg = &self.cfg;
         let (width, height) = (self.oracle.grid().width(), self.oracle.grid().height());
         let goal = cfg.goal.map(|g| g.point);
         let (t, parent) =
             cfg.steering.candidate(&*self.tree, cfg.metric, cfg.sampling, goal, width, height, rng)?;
-        self.stats.samples += 1;
-        self.stats.oracle_calls += 1;
+        let stats = &mut self.run.stats;
+        stats.samples += 1;
+        stats.oracle_calls += 1;
         let from = self.tree.node(parent)?;
         if self.oracle.reachable(from, t, rng)?
-            && admit(self.tree, (t, parent), cfg.nodes, cfg.goal.as_ref(), &mut self.stats, self.oracle, rng)?
+            && admit(self.tree, (t, parent), cfg.nodes, cfg.goal.as_ref(), stats, self.oracle, rng)?
         {
-            self.ended = true;
-            return Ok(Progress::Done(self.stats));
+            self.run.finish();
+            return Ok(Progress::Done(self.output()));
         }
         Ok(Progress::Running)
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.stats.samples >= self.cfg.budget.samples
-            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+        self.run.spent()
     }
 
     fn stop(&mut self) -> PlanStats {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        self.stats
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.samples.saturating_add(1)
+        self.run.max_steps()
     }
 }
 

@@ -18,9 +18,9 @@
 use super::steer::Steering;
 use super::tree::TreeError;
 use super::{
-    check_goal, check_start, drive, Budget, Goal, Incremental, PlanError, PlanStats, Progress, Status,
+    check_goal, check_start, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status,
 };
-use super::{resolve_nodes, BuildError, ConfigError, RunError};
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
@@ -373,9 +373,7 @@ pub struct Star<'a, 'b, O: ?Sized> {
     oracle: &'a mut O,
     tree: &'a mut StarTree<'b>,
     cfg: StarConfig,
-    stats: PlanStats,
-    /// Set once the run has ended.
-    ended: bool,
+    run: Run,
 }
 
 impl<'a, 'b, O: Reachability + ?Sized> Star<'a, 'b, O> {
@@ -385,17 +383,22 @@ impl<'a, 'b, O: Reachability + ?Sized> Star<'a, 'b, O> {
         let cfg = &StarConfig { nodes: resolve_nodes(cfg.nodes, tree.capacity()), ..*cfg };
         check_plan(oracle, cfg, tree)?;
         let start = tree.nodes().first().copied().unwrap_or_default();
-        let mut stats = PlanStats::new();
+        let mut run = Run::new(cfg.budget.samples, cfg.budget.oracle_calls);
         if start == cfg.goal.point {
-            stats.goal_node = Some(0);
+            run.stats.goal_node = Some(0);
         }
-        Ok(Star { oracle, tree, cfg: *cfg, stats, ended: false })
+        Ok(Star { oracle, tree, cfg: *cfg, run })
     }
 
-    fn end(&mut self, ended: Status) -> Progress<PlanStats> {
-        self.stats.status = if self.stats.goal_node.is_some() { Status::Complete } else { ended };
-        self.ended = true;
-        Progress::Done(self.stats)
+    /// The run's result so far.
+    fn output(&self) -> PlanStats {
+        self.run.stats
+    }
+
+    /// End the run with `status`; its result.
+    fn end(&mut self, status: Status) -> Progress<PlanStats> {
+        self.run.end(status);
+        Progress::Done(self.output())
     }
 }
 
@@ -403,13 +406,11 @@ impl<O: Reachability + ?Sized> Incremental for Star<'_, '_, O> {
     type Output = PlanStats;
 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
-        if self.ended {
-            return Ok(Progress::Done(self.stats));
+        if !self.run.begin() {
+            return Ok(Progress::Done(self.output()));
         }
-        if self.spent() {
-            return Ok(self.end(Status::BudgetExhausted));
-        }
-        let Star { oracle, tree, cfg, stats, .. } = self;
+        let Star { oracle, tree, cfg, run, .. } = self;
+        let stats = &mut run.stats;
         let (oracle, tree) = (&mut **oracle, &mut **tree);
         if tree.len() >= cfg.nodes {
             return Ok(self.end(Status::TreeFull));
@@ -431,24 +432,20 @@ impl<O: Reachability + ?Sized> Incremental for Star<'_, '_, O> {
     }
 
     fn stats(&self) -> &PlanStats {
-        &self.stats
+        &self.run.stats
     }
 
     fn spent(&self) -> bool {
-        self.ended
-            || self.stats.samples >= self.cfg.budget.samples
-            || self.stats.oracle_calls >= self.cfg.budget.oracle_calls
+        self.run.spent()
     }
 
     fn stop(&mut self) -> PlanStats {
-        if !self.ended {
-            self.end(Status::BudgetExhausted);
-        }
-        self.stats
+        self.run.stop();
+        self.output()
     }
 
     fn max_steps(&self) -> u64 {
-        self.cfg.budget.samples.saturating_add(1)
+        self.run.max_steps()
     }
 }
 
