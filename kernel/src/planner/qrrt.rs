@@ -19,7 +19,6 @@ use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::quantum::{words_for, Amp, MAX_QUBITS};
 use crate::rng::Rng;
-use core::fmt;
 
 /// q-RRT settings. The database size comes from the workspace.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -255,12 +254,6 @@ enum Searched {
 /// a `match` that, for a caller whose config is a constant, folds to one function: firmware
 /// that runs one strategy links that strategy's code only (the M0 build's 40 KiB depend on it).
 type SearchFn<O, T> = for<'r, 'a> fn(Round<'r, 'a, O, T>, &mut Rng) -> Result<Searched, RunError>;
-
-impl<O: ?Sized, T: ?Sized> fmt::Debug for Round<'_, '_, O, T> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("Round")
-    }
-}
 
 /// A lazy entry is checked from the root: unreachable from there as from any parent.
 fn edge<T: TreeStore + ?Sized>(tree: &T, e: &Entry) -> (Point, Point) {
