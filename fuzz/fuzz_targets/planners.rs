@@ -121,7 +121,7 @@ fuzz_target!(|input: Input| {
         _ => Interleave::Every { grows: u32::from(input.r % 5) },
     };
     let range = if input.metric_l1 { f32::INFINITY } else { 1.0 + f32::from(input.r % 8) };
-    let cfg = QconnectConfig { nodes, metric, range, search, interleave, budget };
+    let cfg = QconnectConfig { nodes, metric, range, search, interleave, direct: nodes % 2 == 0, budget };
     let (mut amps, mut entries, mut mask) =
         ([Amp::new(0.0, 0.0); 32], [BridgeEntry::default(); 32], [0u32; 1]);
     let mut posteriors = Box::new(Posteriors::EMPTY);

@@ -302,6 +302,9 @@ pub struct QuantumGoalRequest {
     pub design: GoalBiasDesign,
     /// When q-RRT-Connect's bridge rounds run.
     pub interleave: Interleave,
+    /// q-RRT-Connect's direct classical connection attempts (issue 34; `--no-direct` turns
+    /// them off).
+    pub direct: bool,
 }
 
 impl QuantumGoalRequest {
@@ -313,6 +316,7 @@ impl QuantumGoalRequest {
             exact: false,
             design: GoalBiasDesign::default(),
             interleave: Interleave::default(),
+            direct: true,
         }
     }
 
@@ -573,6 +577,10 @@ pub struct PlanReport {
     /// `bridge`), each with its realised reachable share.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rounds: Option<BTreeMap<&'static str, RoundKind>>,
+    /// q-RRT-Connect's direct classical connection attempts (one oracle call each, included
+    /// in `oracle_calls`); absent when they are off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direct_attempts: Option<u64>,
     /// Goal bias in use (classical planners with a goal).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_bias: Option<f32>,
@@ -634,8 +642,13 @@ pub struct RoundKind {
     /// The realised reachable share `marked / entries`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub share: Option<f64>,
-    /// Oracle calls spent (a bridge iterate or check costs 2, SPEC 6).
+    /// Oracle calls spent: `2j - 1` per iterate of a `j`-query oracle (a bridge's 3) and the
+    /// queries each final check asked (a bridge's 1 or 2), SPEC 6.
     pub oracle_calls: u64,
+    /// Grover iterates applied in these rounds.
+    pub iterates: u64,
+    /// Queries the final checks asked.
+    pub check_queries: u64,
     /// Rounds whose measured entry passed its check.
     pub found: u64,
 }
@@ -648,6 +661,8 @@ impl From<KindStats> for RoundKind {
             entries: k.entries,
             share: (k.entries > 0).then(|| k.marked as f64 / k.entries as f64),
             oracle_calls: k.calls,
+            iterates: k.iterates,
+            check_queries: k.check_queries,
             found: k.found,
         }
     }
@@ -919,6 +934,7 @@ pub fn run_prepared(
         goal_nodes: None,
         goal_parents: None,
         rounds: None,
+        direct_attempts: None,
         goal_bias: None,
         range: None,
         rule: None,
@@ -1449,6 +1465,7 @@ fn quantum_connect_trees(
         range: s.steering.range,
         search: q.search(),
         interleave: q.interleave,
+        direct: q.direct,
         budget,
     };
     let mut bufs = GoalBuffers::new(q.qubits);
@@ -1460,6 +1477,7 @@ fn quantum_connect_trees(
         ("grow_goal", RoundKind::from(kinds.grow_goal)),
         ("bridge", RoundKind::from(kinds.bridge)),
     ]));
+    report.direct_attempts = q.direct.then_some(kinds.direct.attempts);
     trees_into(report, &ts, &tg, joint)?;
     Ok(stats)
 }

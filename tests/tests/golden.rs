@@ -119,6 +119,7 @@ fn fixture_scen(
         runs: 1,
         design: Default::default(),
         interleave: Default::default(),
+        direct: true,
     }
 }
 
@@ -186,8 +187,40 @@ fn scenario_run_quantum_goal_planners_golden() {
         } else {
             &["grow_start"]
         };
-        assert_eq!(kinds, want, "{}", r.planner);
+        if kinds.is_empty() && r.planner.starts_with("qrrt-connect") {
+            // Its first direct connection, start to goal, solved it: one call, no round.
+            assert!(r.solved && r.oracle_calls - r.simplify_oracle_calls == 1, "{r:?}");
+        } else {
+            assert_eq!(kinds, want, "{}", r.planner);
+        }
         assert!(r.oracle_calls - r.simplify_oracle_calls <= 5_000, "{} over its budget", r.planner);
     }
     check_golden(&fixtures_dir().join("golden/scen-quantum-goal-gen-72-r55-s7.csv"), &scen::csv(&results));
+}
+
+/// Issue 39: an unlimited range has no number OMPL would show, so the logs leave the
+/// property out; no log line prints an infinite or undefined number.
+#[test]
+fn ompl_logs_leave_out_an_unlimited_range() {
+    use qrrt_harness::io::ompl::{problem_logs, LogHeader};
+    use qrrt_harness::jobs::scen::ScenConfig;
+    use qrrt_harness::planning::Algo;
+    let cfg = ScenConfig {
+        goal_bias: Some(0.0),
+        range: Some(f32::INFINITY),
+        simplify: false,
+        shard: (1, 8),
+        ..fixture_scen(vec![Algo::Rrt, Algo::QrrtConnect], 6, 1024, 100_000)
+    };
+    let results = run_fixture_scen(&cfg);
+    let h = LogHeader { host: "h".into(), started: 0, scen: "s".into(), stem: "s".into(), threads: 1 };
+    let logs = problem_logs(&cfg, &results, &h);
+    assert!(!logs.is_empty());
+    for (name, text) in &logs {
+        assert!(!text.contains("range ="), "{name}: an unlimited range is printed");
+        for word in text.split(|c: char| c.is_whitespace() || c == ';') {
+            let w = word.to_ascii_lowercase();
+            assert!(w != "inf" && w != "nan" && w != "-inf", "{name}: {word:?}");
+        }
+    }
 }

@@ -1,11 +1,12 @@
 //! The goal-directed quantum planners (issue 21): goal-biased q-RRT, q-RRT-Connect and q-RRT*. Their
-//! accounting (SPEC 6: a bridge iterate and its check cost 2 calls), their bounds (budget,
+//! accounting (SPEC 6: a bridge iterate costs 3 calls, its check the queries it asked,
+//! counted here by an oracle of the test's own), their bounds (budget,
 //! tree cap), their refusals, and their determinism. Edges and paths against the f64
 //! reference are in `goal_planners.rs`.
 
 use qrrt_harness::io::maps::{self, HostLattice};
 use qrrt_harness::planning::{self, Algo, PlanRequest, QuantumGoalRequest, TreeRequest};
-use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
+use qrrt_kernel::oracle::{LtiOracle, LtiSystem, OracleError, Reachability};
 use qrrt_kernel::planner::qconnect::{self, Interleave, QconnectConfig};
 use qrrt_kernel::planner::qgoal::{self, GoalBiasDesign, QgoalConfig};
 use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace, Posteriors, Search};
@@ -39,6 +40,32 @@ fn request(algo: Algo, start: Point, goal: Point, nodes: usize, seed: u64) -> Pl
     req
 }
 
+/// An oracle that counts, on its own, what the planner asks of it: `reachable` (mask
+/// evaluations and classical attempts) and `check` (final checks, one per query asked).
+struct Counting<'a> {
+    inner: LtiOracle<'a, HostLattice>,
+    reachable: u64,
+    checks: u64,
+}
+
+impl Reachability for Counting<'_> {
+    type Grid = HostLattice;
+    fn grid(&self) -> &HostLattice {
+        self.inner.grid()
+    }
+    fn reachable(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
+        self.reachable += 1;
+        self.inner.reachable(p, t, rng)
+    }
+    fn evaluations(&self) -> u64 {
+        self.reachable
+    }
+    fn check(&mut self, p: Point, t: Point, rng: &mut Rng) -> Result<bool, OracleError> {
+        self.checks += 1;
+        self.inner.reachable(p, t, rng)
+    }
+}
+
 struct Bufs {
     amps: Vec<Amp>,
     entries: Vec<BridgeEntry>,
@@ -62,18 +89,20 @@ impl Bufs {
 }
 
 /// Every call is accounted to a kind of round (and, for goal-biased q-RRT, to its goal steps
-/// and goal attempts); bridge rounds cost an even number of calls; shares lie in [0, 1].
+/// and goal attempts). SPEC 6 against an oracle that counts for itself: q-RRT-Connect's
+/// calls are 3 per bridge iterate, 1 per grow iterate, one per query its final checks asked
+/// (the oracle's own count of `check`) and one per direct attempt (the oracle's `reachable`
+/// answers beyond the mask evaluations); shares lie in [0, 1].
 #[test]
-fn calls_add_up_by_kind_and_bridges_cost_two_per_query() {
+fn calls_add_up_by_kind_and_bridges_cost_three_per_iterate() {
     let lattice = fixture("gen-72-r55-s7");
-    let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
     let grid = qrrt_harness::agreement::ref_grid(&lattice);
     let (labels, sizes) = grid.components();
     let big = (0..sizes.len()).max_by_key(|&l| sizes[l]).unwrap() as u32;
     let cells: Vec<usize> = (0..labels.len()).filter(|&i| labels[i] == Some(big)).collect();
     let at = |i: usize| Point::new((i % grid.width) as f32 + 0.5, (i / grid.width) as f32 + 0.5);
     let (start, goal) = (at(cells[0]), at(*cells.last().unwrap()));
-    let mut solved = 0;
+    let (mut solved, mut bridged_iterates) = (0, 0);
     for seed in 1..=6u64 {
         for search in [Search::default(), Search::Exact] {
             let interleave =
@@ -84,34 +113,49 @@ fn calls_add_up_by_kind_and_bridges_cost_two_per_query() {
                 range: 20.0,
                 search,
                 interleave,
+                direct: seed % 3 != 0,
                 budget: Budget::default(),
             };
+            let inner = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+            let mut oracle = Counting { inner, reachable: 0, checks: 0 };
             let (mut a, mut b): (Tree<2000>, Tree<2000>) = (Tree::new(start), Tree::new(goal));
             let mut bufs = Bufs::new(7);
             let mut rng = Rng::seed_from_u64(seed);
             let (stats, kinds, joint) =
                 qconnect::plan(&mut oracle, &cfg, bufs.ws(), &mut a, &mut b, &mut rng, |_| true).unwrap();
+            let direct = oracle.reachable - stats.oracle_evaluations;
+            assert_eq!(direct, kinds.direct.attempts, "seed {seed}: direct attempts");
+            if !cfg.direct {
+                assert_eq!(direct, 0);
+            }
+            let grow_iterates = kinds.grow_start.iterates + kinds.grow_goal.iterates;
+            assert_eq!(stats.grover_iterations, grow_iterates + kinds.bridge.iterates);
+            assert_eq!(
+                stats.oracle_calls,
+                3 * kinds.bridge.iterates + grow_iterates + oracle.checks + direct,
+                "seed {seed}, {search:?}"
+            );
+            // Each final check asked 1 or 2 queries: a bridge check stops at its first "no".
+            let bridge_checks = kinds.bridge.check_queries;
+            assert!(bridge_checks >= 2 * kinds.bridge.found);
+            assert!(bridge_checks <= 2 * kinds.bridge.rounds);
             let by_kind = kinds.grow_start.calls + kinds.grow_goal.calls + kinds.bridge.calls;
-            assert_eq!(stats.oracle_calls, by_kind, "seed {seed}");
-            assert_eq!(kinds.bridge.calls % 2, 0);
+            assert_eq!(stats.oracle_calls, by_kind + kinds.direct.attempts, "seed {seed}");
             assert_eq!(
                 stats.databases,
                 kinds.grow_start.rounds + kinds.grow_goal.rounds + kinds.bridge.rounds
             );
             for k in [kinds.grow_start, kinds.grow_goal, kinds.bridge] {
-                assert!(k.marked <= k.entries && k.entries == k.rounds * 128);
+                assert!(k.marked <= k.entries);
                 assert!(k.found <= k.rounds);
             }
             // Grow rounds that found an entry added exactly that many nodes; a bridge adds one
-            // to each tree.
-            let bridges = u64::from(joint.is_some());
-            assert_eq!(a.len() as u64, 1 + kinds.grow_start.found + bridges);
+            // to each tree, a direct connection one to the start tree.
+            let bridges = kinds.bridge.found;
+            assert_eq!(a.len() as u64, 1 + kinds.grow_start.found + bridges + kinds.direct.found);
             assert_eq!(b.len() as u64, 1 + kinds.grow_goal.found + bridges);
-            if search == Search::Exact {
-                // The bound never misses: every round it starts has m > 0 and ends found or
-                // with a failed measurement; rounds without marked entries cost nothing.
-                assert!(stats.oracle_calls <= 2 * stats.grover_iterations + 2 * stats.databases);
-            }
+            assert_eq!(joint.is_some(), bridges + kinds.direct.found == 1);
+            bridged_iterates += kinds.bridge.iterates;
             solved += usize::from(stats.status == Status::Complete);
         }
         let steering = Steering { goal_bias: 0.05, range: 20.0 };
@@ -127,6 +171,7 @@ fn calls_add_up_by_kind_and_bridges_cost_two_per_query() {
             };
             let mut t: Tree<2000> = Tree::new(start);
             let mut bufs = Bufs::new(7);
+            let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
             let (stats, kind) =
                 qgoal::plan(&mut oracle, &cfg, bufs.ws(), &mut t, &mut Rng::seed_from_u64(seed), |_| true)
                     .unwrap();
@@ -141,6 +186,7 @@ fn calls_add_up_by_kind_and_bridges_cost_two_per_query() {
         }
     }
     assert!(solved >= 20, "{solved} of 24 runs solved");
+    assert!(bridged_iterates > 0, "some bridge rounds amplified, so the 3-call price was exercised");
 }
 
 /// No round starts whose calls would cross the budget: every budget holds exactly.
@@ -181,6 +227,7 @@ fn bad_input_is_refused_before_any_work() {
         range: 5.0,
         search: Search::default(),
         interleave: Interleave::default(),
+        direct: true,
         budget: Budget::default(),
     };
     let mut bufs = Bufs::new(5);

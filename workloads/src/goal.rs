@@ -156,6 +156,7 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
             range: steering.range,
             search: Search::default(),
             interleave: Default::default(),
+            direct: true,
             budget: Budget { databases: 100_000, ..BUDGET },
         };
         let (mut a, mut b) = (Tree::<M>::new(super::M4F.start), Tree::<M>::new(GOAL));
@@ -165,7 +166,8 @@ pub fn run_m4f_goal<S: Sink>(sink: &mut S, which: Goals) -> Result<(), Error> {
         stats_line(&mut d, "goal-qconnect", &stats, a.len() + b.len());
         let kind = |d: &mut Digest<'_, S>, name: &str, k: &KindStats| {
             d.s("goal-qconnect ").s(name).s(" rounds").dec(k.rounds).s(" marked").dec(k.marked);
-            d.s(" calls").dec(k.calls).s(" found").dec(k.found).nl();
+            d.s(" calls").dec(k.calls).s(" iterates").dec(k.iterates);
+            d.s(" check_queries").dec(k.check_queries).s(" found").dec(k.found).nl();
         };
         kind(&mut d, "grow_start", &kinds.grow_start);
         kind(&mut d, "grow_goal", &kinds.grow_goal);

@@ -5,6 +5,12 @@ use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::oracle::LtiSystem;
 use qrrt_kernel::Point;
 
+/// The goal radius of every subcommand that takes `--goal-radius` (`plan`, `scen`): a node
+/// within it of the goal tries the exact goal (one oracle call, SPEC 1). 4 cells, the value
+/// `bench/ompl` gives OMPL's planners and qrrt's alike (issue 34: one default, in
+/// docs/cli.md).
+pub const DEFAULT_GOAL_RADIUS: f32 = 4.0;
+
 /// A probability, rate or concentration: a number in `[0, 1]`.
 pub fn probability(s: &str) -> Result<f32, String> {
     let v: f32 = s.trim().parse().map_err(|_| format!("expected a number in [0, 1], got {s:?}"))?;

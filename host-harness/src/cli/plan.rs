@@ -170,7 +170,7 @@ pub struct PlanArgs {
     /// Goal point x,y (required by qfps).
     #[arg(long, value_parser = point)]
     goal: Option<Point>,
-    /// Goal radius in cells [default: 1].
+    /// Goal radius in cells: a node within it tries the exact goal (one call) [default: 4].
     #[arg(long, requires = "goal", value_parser = positive)]
     goal_radius: Option<f32>,
     /// rrt, qrrt: candidates at this L1 distance from their parent (section V-D).
@@ -243,6 +243,10 @@ pub struct PlanArgs {
     /// percentage of the grow rounds' calls [default: 25].
     #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
     bridge_percent: Option<u16>,
+    /// qrrt-connect: no direct classical connection attempts (start to goal first, then from
+    /// every new node to the other tree's nearest; one call each).
+    #[arg(long)]
+    no_direct: bool,
     /// qrrt-connect: a bridge round after every N grow rounds instead.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     bridge_every: Option<u32>,
@@ -287,7 +291,7 @@ impl PlanArgs {
         const GOAL_DIRECTED: &[Algo] =
             &[Algo::Rrt, Algo::RrtConnect, Algo::RrtStar, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar];
         const QUANTUM: &[Algo] = &[Algo::Qrrt, Algo::Qfps, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar];
-        let given: [(&str, bool, &[Algo]); 24] = [
+        let given: [(&str, bool, &[Algo]); 25] = [
             ("--nodes", self.nodes.is_some(), TREES),
             ("--qubits", self.qubits.is_some(), QUANTUM),
             ("--rule", self.rule.is_some(), &[Algo::Qrrt, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar]),
@@ -306,6 +310,7 @@ impl PlanArgs {
             ("--bias-design", self.bias_design.is_some(), &[Algo::QrrtGoal, Algo::QrrtStar]),
             ("--bridge-percent", self.bridge_percent.is_some(), &[Algo::QrrtConnect]),
             ("--bridge-every", self.bridge_every.is_some(), &[Algo::QrrtConnect]),
+            ("--no-direct", self.no_direct, &[Algo::QrrtConnect]),
             ("--simplify", self.simplify, TREES),
             ("--time-limit", self.time_limit.is_some(), GOAL_DIRECTED),
             ("--l1-distance", self.l1_distance.is_some(), &[Algo::Rrt, Algo::Qrrt]),
@@ -365,7 +370,7 @@ impl PlanArgs {
         let tree = || TreeRequest {
             nodes: self.nodes.unwrap_or(11),
             metric: self.metric.map(Metric::from).unwrap_or(Metric::L2),
-            goal: self.goal.map(|g| (g, self.goal_radius.unwrap_or(1.0))),
+            goal: self.goal.map(|g| (g, self.goal_radius.unwrap_or(super::args::DEFAULT_GOAL_RADIUS))),
             l1: match (self.l1_distance, self.oracle_budget) {
                 (Some(d), _) => L1Request::Distance(d),
                 (None, Some(nx)) => L1Request::OracleBudget(nx),
@@ -415,6 +420,7 @@ impl PlanArgs {
                     exact: quantum_goal_exact(self.rule)?,
                     design: self.bias_design.map(GoalBiasDesign::from).unwrap_or_default(),
                     interleave: interleave(self.bridge_percent, self.bridge_every),
+                    direct: !self.no_direct,
                     ..QuantumGoalRequest::new(tree())
                 };
                 q.planner(self.algo).ok_or("not a quantum goal planner")?
@@ -423,7 +429,7 @@ impl PlanArgs {
                 let goal = self.goal.ok_or("--algo qfps needs --goal x,y")?;
                 let base = QfpsRequest::to(goal);
                 Planner::Qfps(QfpsRequest {
-                    goal: (goal, self.goal_radius.unwrap_or(1.0)),
+                    goal: (goal, self.goal_radius.unwrap_or(super::args::DEFAULT_GOAL_RADIUS)),
                     qubits: self.qubits.unwrap_or(base.qubits),
                     waypoints: self.waypoints.unwrap_or(base.waypoints),
                     deviation: self.deviation.unwrap_or(base.deviation),

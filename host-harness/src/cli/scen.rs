@@ -41,7 +41,7 @@ pub struct ScenArgs {
     #[arg(long, default_value_t = 200_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
     max_oracle_calls: u64,
     /// Radius around the goal within which a node tries the goal itself (one oracle call).
-    #[arg(long, default_value_t = 4.0, value_parser = super::args::positive)]
+    #[arg(long, default_value_t = super::args::DEFAULT_GOAL_RADIUS, value_parser = super::args::positive)]
     goal_radius: f32,
     /// Worker threads [default: all cores]. Results do not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
@@ -90,6 +90,10 @@ pub struct ScenArgs {
     /// qrrt-connect: a bridge round after every N grow rounds instead.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
     bridge_every: Option<u32>,
+    /// qrrt-connect: no direct classical connection attempts (start to goal first, then from
+    /// every new node to the other tree's nearest; one call each).
+    #[arg(long)]
+    no_direct: bool,
     /// Also write OMPL's benchmark logs into this folder, one experiment per problem
     /// (`<scenario stem>-<index>.log`, for ompl_benchmark_statistics and Planner Arena).
     #[arg(long)]
@@ -141,6 +145,7 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
         runs: a.runs as usize,
         design: a.bias_design.map(Into::into).unwrap_or_default(),
         interleave: super::plan::interleave(a.bridge_percent, a.bridge_every),
+        direct: !a.no_direct,
     };
     let mine = scen::shard(&problems, cfg.shard);
     if mine.is_empty() {

@@ -97,8 +97,12 @@ fn common_properties(cfg: &ScenConfig, algo: Algo, first: Option<&ScenResult>) -
         if let Some(b) = r.goal_bias {
             v.push(format!("goal_bias = {b}"));
         }
-        if algo.is_classical_tree() || algo.is_quantum_goal() {
-            v.push(format!("range = {}", r.range.map_or("inf".to_string(), |x| x.to_string())));
+        // An unlimited range has no number OMPL would show: the property is left out
+        // (issue 39; docs/ompl.md).
+        if let Some(range) = r.range.filter(|x| x.is_finite()) {
+            if algo.is_classical_tree() || algo.is_quantum_goal() {
+                v.push(format!("range = {range}"));
+            }
         }
     }
     match algo {
@@ -110,6 +114,7 @@ fn common_properties(cfg: &ScenConfig, algo: Algo, first: Option<&ScenResult>) -
                     Interleave::Balanced { percent } => format!("bridge_percent = {percent}"),
                     Interleave::Every { grows } => format!("bridge_every = {grows}"),
                 });
+                v.push(format!("direct_connections = {}", u8::from(cfg.direct)));
             } else if algo != Algo::Qrrt {
                 let design = if cfg.design == GoalBiasDesign::Entries { "entries" } else { "attempt" };
                 v.push(format!("goal_bias_design = {design}"));

@@ -85,9 +85,11 @@ pub fn read_ompl(path: &Path) -> Result<Vec<OmplRun>, GoalAdvantageError> {
 }
 
 /// The ideal ratio of amplified to classical calls for a bridge of share `p`, with a share
-/// `p_a` reachable from the start tree.
+/// `p_a` reachable from the start tree: `pi/4 sqrt(1/p)` iterates at 3 calls and a check of
+/// both queries (SPEC 6) against `1 / p` classical draws at `1 + p_a` calls each (the second
+/// query is asked only when the first passes).
 pub fn ideal_ratio(p: f64, p_a: f64) -> f64 {
-    2.0 * (std::f64::consts::FRAC_PI_4 * (1.0 / p).sqrt() + 1.0) * p / (1.0 + p_a)
+    (3.0 * std::f64::consts::FRAC_PI_4 * (1.0 / p).sqrt() + 2.0) * p / (1.0 + p_a)
 }
 
 /// One quantum run against the baseline on the same problem.
@@ -304,7 +306,7 @@ pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Re
         chart
             .draw_series(LineSeries::new(ideal, black.stroke_width(2)))
             .map_err(e)?
-            .label(format!("ideal, bridge: 2(pi/4 sqrt(1/p)+1) p/(1+p_A), p_A = {p_a:.3}"))
+            .label(format!("ideal, bridge: (3 pi/4 sqrt(1/p)+2) p/(1+p_A), p_A = {p_a:.3}"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], black.stroke_width(2)));
         let grey = RGBColor(120, 120, 120);
         chart
@@ -335,13 +337,13 @@ pub fn plot(set: &str, points: &[GoalPoint], rows: &[SetRow], path: &Path) -> Re
 mod tests {
     use super::*;
 
-    /// The ideal ratio: 2 (pi/4 sqrt(1/p) + 1) p / (1 + p_A), below 1 for small bridges and
-    /// above 1 once the bridge share is large (at p_A = 0.1 it crosses near p = 0.2).
+    /// The ideal ratio: (3 pi/4 sqrt(1/p) + 2) p / (1 + p_A), below 1 for small bridges and
+    /// above 1 once the bridge share is large (at p_A = 0.1 it crosses near p = 0.12).
     #[test]
     fn ideal_ratio_crosses_one_where_the_bridge_share_is_large() {
         let r = ideal_ratio(1e-4, 0.0);
-        assert!((r - 2.0 * (std::f64::consts::FRAC_PI_4 * 100.0 + 1.0) * 1e-4).abs() < 1e-12);
-        assert!(ideal_ratio(0.15, 0.1) < 1.0 && ideal_ratio(0.25, 0.1) > 1.0);
+        assert!((r - (3.0 * std::f64::consts::FRAC_PI_4 * 100.0 + 2.0) * 1e-4).abs() < 1e-12);
+        assert!(ideal_ratio(0.1, 0.1) < 1.0 && ideal_ratio(0.15, 0.1) > 1.0);
         assert!(ideal_ratio(1e-3, 0.5) < ideal_ratio(1e-3, 0.0));
     }
 

@@ -163,6 +163,9 @@ pub struct ScenConfig {
     /// When qrrt-connect's bridge rounds run.
     #[serde(with = "crate::io::names::interleave")]
     pub interleave: Interleave,
+    /// qrrt-connect's direct classical connection attempts (`--no-direct`: off). A manifest
+    /// written before them (and before 3-call bridges) lacks the field and is refused.
+    pub direct: bool,
 }
 
 impl ScenConfig {
@@ -188,7 +191,8 @@ impl ScenConfig {
                     Interleave::Balanced { percent } => format!("_b{percent}"),
                     Interleave::Every { grows } => format!("_e{grows}"),
                 };
-                format!("qrrt-connect{schedule}{exact}")
+                let direct = if self.direct { "" } else { "_nodirect" };
+                format!("qrrt-connect{schedule}{direct}{exact}")
             }
             other => other.name().into(),
         }
@@ -216,6 +220,7 @@ impl ScenConfig {
                     exact: self.rule == QrrtRule::Exact,
                     design: self.design,
                     interleave: self.interleave,
+                    direct: self.direct,
                     ..QuantumGoalRequest::new(t)
                 };
                 PlanRequest::new(q.planner(algo).ok_or(ScenError::NotQuantumGoal)?)

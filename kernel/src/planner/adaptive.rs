@@ -186,15 +186,24 @@ impl Posterior {
 
     /// The `k` that minimises the expected oracle calls per admitted node, `(k + 1) / s(k)`,
     /// with `s(k)` raised by `optimism` posterior standard deviations (the smallest `k` on
-    /// ties).
+    /// ties): [`Posterior::choose_priced`] with one call per iterate and per check.
     pub fn choose_with(&self, optimism: f32) -> u32 {
+        self.choose_priced(optimism, 1.0, 1.0)
+    }
+
+    /// The `k` that minimises `(per_iterate k + per_check) / s(k)`, the expected calls per
+    /// admitted node of an oracle whose iterate costs `per_iterate` calls and whose check
+    /// costs at most `per_check` (SPEC 6: a bridge's `3 k + 2`), with `s(k)` raised by
+    /// `optimism` posterior standard deviations (the smallest `k` on ties). With both prices
+    /// 1 it is [`Posterior::choose_with`], bit for bit.
+    pub fn choose_priced(&self, optimism: f32, per_iterate: f32, per_check: f32) -> u32 {
         let mut best = (0u32, f32::INFINITY);
         for (j, &k) in self.ks.iter().enumerate().take(self.count) {
             let (s, s2) = self.success_moments(j);
             let sd = math::sqrt(if s2 > s * s { s2 - s * s } else { 0.0 });
             let s = s + optimism * sd;
             if s > 0.0 {
-                let cost = (k as f32 + 1.0) / s;
+                let cost = (per_iterate * k as f32 + per_check) / s;
                 if cost < best.1 {
                     best = (k, cost);
                 }

@@ -8,9 +8,17 @@
 //!   Iterates and the final check cost 1 call each.
 //! * **Bridge round**: `N` uniform draws `t`, each with its nearest start-tree node `a` and
 //!   nearest goal-tree node `b`. An entry is marked when `reach(a, t)` and `reach(t, b)`: a
-//!   two-query oracle, so every iterate and the final check cost 2 calls (SPEC 6). A found
+//!   two-query oracle, so every iterate costs 3 calls (compute `reach(a, t)` into an
+//!   ancilla, the phase of `reach(t, b)` controlled on it, uncompute) and the final check 1 or
+//!   2 (it stops at the first "no"; SPEC 6). A found
 //!   bridge joins `t` to both trees, and the plan is complete: start tree to `t`, goal tree
 //!   from `t` to the exact goal ([`super::connect::join_path`]).
+//! * **Direct connections** ([`QconnectConfig::direct`], issue 34): the classical connection
+//!   attempts RRT-Connect makes, one call each: `reach(start, goal)` before the first round,
+//!   and after every grow round that adds a node, from it to the other tree's nearest node
+//!   (`reach(x, b)` for a new start-tree node `x`, `reach(a, y)` for a new goal-tree node
+//!   `y`). Where classical search is cheap (an open map) they end the plan before amplitude
+//!   amplification's fixed cost is paid; where it is not they cost one call per node.
 //! * **Interleaving** ([`Interleave`]): grow rounds alternate between the trees; bridge rounds
 //!   come in between, by a call-balanced rule or on a fixed period.
 //! * **`k`**: one prior-free posterior per kind of round (start grow, goal grow, bridge), or
@@ -63,7 +71,8 @@ impl Default for Interleave {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct QconnectConfig {
-    /// Most nodes in each tree (a bridge adds one to each); the run ends `tree_full` when a
+    /// Most nodes in each tree (a bridge adds one to each, a direct connection one to the
+    /// start tree); the run ends `tree_full` when a
     /// tree fills first.
     pub nodes: usize,
     /// Nearest-node metric.
@@ -74,6 +83,9 @@ pub struct QconnectConfig {
     pub search: Search,
     /// When bridge rounds run.
     pub interleave: Interleave,
+    /// Direct classical connection attempts (one call each): start to goal before the first
+    /// round, and from every node a grow round adds to the other tree's nearest node.
+    pub direct: bool,
     /// Rounds (`databases`) and oracle calls (a hard bound: no round starts whose iterates
     /// and check would cross it).
     pub budget: Budget,
@@ -89,6 +101,18 @@ pub struct QconnectStats {
     pub grow_goal: KindStats,
     /// Bridge rounds.
     pub bridge: KindStats,
+    /// Direct classical connection attempts.
+    pub direct: DirectStats,
+}
+
+/// Counters of q-RRT-Connect's direct classical connection attempts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct DirectStats {
+    /// Attempts made (one oracle call each).
+    pub attempts: u64,
+    /// Attempts that joined the trees (at most one: it ends the plan).
+    pub found: u64,
 }
 
 /// q-RRT-Connect as an [`Incremental`] planner: one step is one round (a bridge round, or a
@@ -186,6 +210,14 @@ where
         let Qconnect { oracle, start_tree, goal_tree, cfg, amp, entries, posteriors, run, kinds, .. } = self;
         let stats = &mut run.stats;
         let (oracle, start_tree, goal_tree) = (&mut **oracle, &mut **start_tree, &mut **goal_tree);
+        if cfg.direct && stats.databases == 0 && kinds.direct.attempts == 0 {
+            // RRT-Connect's first connection: the start straight to the goal.
+            let budget = cfg.budget.oracle_calls;
+            if let Some(joint) = direct(oracle, start_tree, goal_tree, 0, 0, budget, stats, kinds, rng)? {
+                self.joint = Some(joint);
+                return Ok(self.end(Status::Complete));
+            }
+        }
         let steering = Steering { goal_bias: 0.0, range: cfg.range };
         let n = amp.len();
         let (w, h) = (oracle.grid().width(), oracle.grid().height());
@@ -228,10 +260,11 @@ where
             let outcome =
                 round(amp, n, m, cfg.search, post, 2, budget, stats, &mut kinds.bridge, rng, |i, rng| {
                     let (a, t, b) = legs(entries.get(i));
-                    // The check asks both queries (2 calls, SPEC 6).
-                    let first = oracle.check(a, t, rng)?;
-                    let second = oracle.check(t, b, rng)?;
-                    Ok(first && second)
+                    // The check asks the queries in order and stops at the first "no" (SPEC 6).
+                    if !oracle.check(a, t, rng)? {
+                        return Ok((false, 1));
+                    }
+                    Ok((oracle.check(t, b, rng)?, 2))
                 })?;
             return match outcome {
                 Outcome::Found(i) => {
@@ -256,8 +289,24 @@ where
             let (post, kind) = (&mut posteriors.grow_goal, &mut kinds.grow_goal);
             grow_round(oracle, goal_tree, false, entries, amp, steering, cfg, post, kind, stats, rng)?
         };
-        if matches!(outcome, Outcome::OverBudget) {
-            return Ok(self.end(Status::BudgetExhausted));
+        match outcome {
+            Outcome::OverBudget => return Ok(self.end(Status::BudgetExhausted)),
+            Outcome::Found(_) if cfg.direct => {
+                // RRT-Connect's connection: the new node to the other tree's nearest node.
+                let (a, b) = if forward {
+                    let x = start_tree.len().saturating_sub(1);
+                    (x, usize::from(goal_tree.nearest(start_tree.node_or_root(x as u16), cfg.metric)))
+                } else {
+                    let y = goal_tree.len().saturating_sub(1);
+                    (usize::from(start_tree.nearest(goal_tree.node_or_root(y as u16), cfg.metric)), y)
+                };
+                let budget = cfg.budget.oracle_calls;
+                if let Some(joint) = direct(oracle, start_tree, goal_tree, a, b, budget, stats, kinds, rng)? {
+                    self.joint = Some(joint);
+                    return Ok(self.end(Status::Complete));
+                }
+            }
+            Outcome::Found(_) | Outcome::Missed => {}
         }
         Ok(Progress::Running)
     }
@@ -301,6 +350,46 @@ where
     F: FnMut(&PlanStats) -> bool,
 {
     Ok(drive(Qconnect::new(oracle, cfg, ws, start_tree, goal_tree)?, rng, keep_going)?)
+}
+
+/// One direct classical connection attempt from start-tree node `a` to goal-tree node `b`:
+/// `reach(a, b)` at one call, made when the call fits `budget` and the start tree has room
+/// for `b`'s point. A passing attempt adds `b`'s point to the start tree as `a`'s child, and
+/// the trees meet there.
+#[allow(clippy::too_many_arguments)]
+fn direct<O, A, B>(
+    oracle: &mut O,
+    start_tree: &mut A,
+    goal_tree: &B,
+    a: usize,
+    b: usize,
+    budget: u64,
+    stats: &mut PlanStats,
+    kinds: &mut QconnectStats,
+    rng: &mut Rng,
+) -> Result<Option<Connection>, RunError>
+where
+    O: Reachability + ?Sized,
+    A: TreeStore + ?Sized,
+    B: TreeStore + ?Sized,
+{
+    let (Ok(a16), Ok(b16)) = (u16::try_from(a), u16::try_from(b)) else { return Ok(None) };
+    if stats.oracle_calls >= budget || start_tree.len() >= start_tree.capacity() {
+        return Ok(None);
+    }
+    let (from, to) = (start_tree.node_or_root(a16), goal_tree.node_or_root(b16));
+    if from == to {
+        // The trees already share the point: they meet there, at no call.
+        return Ok(Some(Connection { start_node: a16, goal_node: b16 }));
+    }
+    stats.oracle_calls += 1;
+    kinds.direct.attempts += 1;
+    if !oracle.reachable(from, to, rng)? {
+        return Ok(None);
+    }
+    kinds.direct.found += 1;
+    let start_node = start_tree.push(to, a16)?;
+    Ok(Some(Connection { start_node, goal_node: b16 }))
 }
 
 /// One grow round of `tree` (`forward`: the start tree, edges `reach(parent, t)`; else the

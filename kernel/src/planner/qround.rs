@@ -1,7 +1,9 @@
 //! What the goal-directed quantum planners ([`super::qgoal`], [`super::qconnect`],
 //! [`super::qstar`]) share: the lent buffers, the search strategy, per-kind counters, the
 //! steered database, and one amplified round whose oracle combines `j` reachability queries
-//! (SPEC 6: a Grover iterate costs `j` calls, and so does the final check).
+//! (SPEC 6: a Grover iterate of it costs `2j - 1` calls, compute, controlled phase and
+//! uncompute; its final check asks the queries in order, stops at the first "no", and costs
+//! the queries it asked).
 
 use super::adaptive::{AdaptiveConfig, Posterior};
 use super::round::{lent_database, Amplifier, Database};
@@ -57,8 +59,12 @@ pub struct KindStats {
     pub entries: u64,
     /// Marked entries over them; `marked / entries` is the realised share.
     pub marked: u64,
-    /// Oracle calls spent (iterates and final checks, `j` each).
+    /// Oracle calls spent (`2j - 1` per iterate, and the queries each final check asked).
     pub calls: u64,
+    /// Grover iterates applied over those rounds (each costs `2j - 1` calls).
+    pub iterates: u64,
+    /// Queries the final checks asked (1 to `j` each: a check stops at its first "no").
+    pub check_queries: u64,
     /// Rounds whose measured entry passed its final check.
     pub found: u64,
 }
@@ -198,7 +204,7 @@ where
     })?;
     round(amp, n, m, search, posterior, 1, budget, stats, kind, rng, |i, rng| {
         let (from, to) = edge(entries.get(i));
-        Ok(from != to && oracle.check(from, to, rng)?)
+        Ok((from != to && oracle.check(from, to, rng)?, 1))
     })
 }
 
@@ -213,9 +219,11 @@ pub(crate) enum Outcome {
 }
 
 /// One amplified round over a database of `n` entries whose phase mask holds `m` marked
-/// entries (built by the caller with [`Amplifier::mark`]): `k` from `search`, `Q^k` at
-/// `weight` calls per iterate, one measurement, and the final check `check` at `weight`
-/// calls. Nothing starts whose calls would cross `budget`.
+/// entries (built by the caller with [`Amplifier::mark`]), for an oracle of `queries`
+/// reachability queries (`j`, at least 1): `k` from `search`, `Q^k` at `2j - 1` calls per
+/// iterate (SPEC 6), one measurement, and the final check `check`, which answers whether the
+/// entry passed and how many queries it asked (1 to `j`; each is a call). Nothing starts
+/// whose iterates and a check asking all `j` queries would cross `budget`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn round<C>(
     amp: &mut Amplifier<'_>,
@@ -223,7 +231,7 @@ pub(crate) fn round<C>(
     m: usize,
     search: Search,
     posterior: &mut Posterior,
-    weight: u64,
+    queries: u64,
     budget: u64,
     stats: &mut PlanStats,
     kind: &mut KindStats,
@@ -231,27 +239,32 @@ pub(crate) fn round<C>(
     check: C,
 ) -> Result<Outcome, RunError>
 where
-    C: FnOnce(usize, &mut Rng) -> Result<bool, RunError>,
+    C: FnOnce(usize, &mut Rng) -> Result<(bool, u64), RunError>,
 {
+    let queries = queries.max(1);
+    let per_iterate = 2 * queries - 1;
     stats.databases += 1;
     kind.rounds += 1;
     kind.entries += n as u64;
     kind.marked += m as u64;
     let k = match search {
-        Search::Adaptive(a) => posterior.choose_with(a.optimism),
+        Search::Adaptive(a) => posterior.choose_priced(a.optimism, per_iterate as f32, queries as f32),
         Search::Exact if m == 0 => return Ok(Outcome::Missed),
         Search::Exact => theory::i_max(n as f32, m as f32)?,
     };
-    let price = weight * (u64::from(k) + 1);
-    if stats.oracle_calls.saturating_add(price) > budget {
+    let iterates = per_iterate.saturating_mul(u64::from(k));
+    if stats.oracle_calls.saturating_add(iterates).saturating_add(queries) > budget {
         return Ok(Outcome::OverBudget);
     }
     let i = amp.amplify_and_measure(k, stats, rng)?;
-    // amplify_and_measure counted one call per iterate; a j-query oracle costs j.
-    stats.oracle_calls += weight.saturating_sub(1) * u64::from(k);
-    stats.oracle_calls += weight;
-    kind.calls += price;
-    let ok = check(i, rng)?;
+    // amplify_and_measure counted one call per iterate; a j-query iterate costs 2j - 1.
+    stats.oracle_calls += (per_iterate - 1) * u64::from(k);
+    let (ok, asked) = check(i, rng)?;
+    let asked = asked.clamp(1, queries);
+    stats.oracle_calls += asked;
+    kind.calls += iterates + asked;
+    kind.iterates += u64::from(k);
+    kind.check_queries += asked;
     if let Search::Adaptive(a) = search {
         posterior.update(k, ok, a.drift);
     }
@@ -261,5 +274,87 @@ where
     } else {
         stats.failed_final_checks += 1;
         Ok(Outcome::Missed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One round on a 2^5 database with entries 3 and 17 marked, told `told_m` marked
+    /// entries; returns the outcome's index (or none), the stats and the kind's counters.
+    fn one_round(search: Search, queries: u64, told_m: usize) -> (Option<usize>, PlanStats, KindStats) {
+        let (mut amps, mut mask) = ([Amp::new(0.0, 0.0); 32], [0u32; 1]);
+        let mut amp = Amplifier::new(&mut amps, &mut mask, 5).unwrap();
+        let mut stats = PlanStats::new();
+        amp.mark(&mut stats, |i| Ok(i == 3 || i == 17)).unwrap();
+        let mut post = Posterior::new(32);
+        // A posterior that has seen small shares, so that it amplifies (k > 0).
+        for _ in 0..20 {
+            post.update(0, false, 0.0);
+        }
+        let mut kind = KindStats::default();
+        let mut rng = Rng::seed_from_u64(9);
+        let out = round(
+            &mut amp,
+            32,
+            told_m,
+            search,
+            &mut post,
+            queries,
+            1000,
+            &mut stats,
+            &mut kind,
+            &mut rng,
+            |i, _| {
+                // A check that asks one query when the entry fails the first, else all.
+                let ok = i == 3 || i == 17;
+                Ok((ok, if ok { queries } else { 1 }))
+            },
+        )
+        .unwrap();
+        let found = match out {
+            Outcome::Found(i) => Some(i),
+            Outcome::Missed | Outcome::OverBudget => None,
+        };
+        (found, stats, kind)
+    }
+
+    /// The adaptive search never reads the marked count it is handed (only the simulator
+    /// knows it): told 0, 2 or 30 marked entries, the round is the same round, and it pays
+    /// for its iterates and check even when told none. The exact bound does read it.
+    #[test]
+    fn adaptive_search_never_reads_m_and_pays_for_empty_rounds() {
+        let adaptive = Search::default();
+        let (found, stats, kind) = one_round(adaptive, 1, 2);
+        assert!(kind.iterates > 0, "the posterior amplifies");
+        for told in [0usize, 30] {
+            let (f, s, k) = one_round(adaptive, 1, told);
+            assert_eq!(
+                (f, s.oracle_calls, s.grover_iterations),
+                (found, stats.oracle_calls, stats.grover_iterations)
+            );
+            assert_eq!((k.iterates, k.calls, k.found), (kind.iterates, kind.calls, kind.found));
+            assert_eq!(k.marked, told as u64, "only the bookkeeping sees m");
+        }
+        // Told none, the round still costs its k iterates and a check.
+        let (_, s, k) = one_round(adaptive, 1, 0);
+        assert_eq!(s.oracle_calls, k.iterates + 1);
+        // The exact bound skips a database it is told is empty, at no cost.
+        let (f, s, k) = one_round(Search::Exact, 1, 0);
+        assert_eq!((f, s.oracle_calls, k.calls), (None, 0, 0));
+    }
+
+    /// SPEC 6: a two-query iterate costs 3 calls, and the check the queries it asked.
+    #[test]
+    fn two_query_rounds_cost_three_per_iterate_and_the_queries_asked() {
+        for search in [Search::default(), Search::Exact] {
+            let (found, s, k) = one_round(search, 2, 2);
+            let asked = if found.is_some() { 2 } else { 1 };
+            assert!(k.iterates > 0);
+            assert_eq!(s.grover_iterations, k.iterates);
+            assert_eq!(s.oracle_calls, 3 * k.iterates + asked);
+            assert_eq!((k.calls, k.check_queries), (s.oracle_calls, asked));
+        }
     }
 }
