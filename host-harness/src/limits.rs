@@ -2,6 +2,8 @@
 //! before anything is allocated or looped over. A refusal names the flag, the value, the
 //! limit and the reason.
 
+use qrrt_kernel::planner::rules::IterationRule;
+use qrrt_kernel::planner::Budget;
 use qrrt_kernel::Point;
 
 /// Bytes in a GiB.
@@ -28,6 +30,11 @@ pub const MAX_SCEN_WORK: u64 = 1 << 31;
 pub const MAX_SHOTS: u64 = 1_000_000_000;
 /// Most cases per concentration of `qrrt experiment` (and of `figure pstar`, `bench plan`).
 pub const MAX_CASES: u64 = 100_000;
+/// Most amplitude updates the Grover iterates of one q-RRT plan with a rule that models the
+/// map may take, at the least (2^32: 4 to 12 s at the 1 to 3 ns per amplitude measured on
+/// 2 cores, issue 39: `--rule l1 --l1-distance 24` at r = 0.999999 gives k = 320,757 per
+/// database of 2^12, and took 12.6 s for its first 4 databases).
+pub const MAX_PLAN_WORK: u64 = 1 << 32;
 /// Most oracle pairs per lattice of `qrrt validate` and `figure l1`.
 pub const MAX_PAIRS: u64 = 10_000_000;
 
@@ -60,6 +67,24 @@ pub enum LimitError {
         work: u64,
         /// Iterates allowed at this size.
         most: u64,
+    },
+    /// A q-RRT plan whose model rule's iterates alone pass [`MAX_PLAN_WORK`].
+    #[error(
+        "--rule {rule} gives k = {first} iterates for the first database of 2^{qubits} entries, and \
+         {databases} databases need at least {work} amplitude updates; at most {MAX_PLAN_WORK} \
+         (about 10 s): lower --qubits, --nodes, --max-oracle-calls or the L1 distance, or use --rule adaptive"
+    )]
+    PlanWork {
+        /// The rule.
+        rule: &'static str,
+        /// Its `k` for the first database.
+        first: u32,
+        /// Qubits.
+        qubits: u32,
+        /// Databases the bound counts (one per node beyond the root, within the budgets).
+        databases: u64,
+        /// Amplitude updates at the least.
+        work: u64,
     },
     /// A `qrrt map scen` over [`MAX_SCEN_WORK`].
     #[error(
@@ -123,6 +148,37 @@ pub fn grover_work(iterations: u32, qubits: u32) -> Result<(), LimitError> {
     let work = u64::from(iterations).saturating_mul(per_iterate);
     if work > MAX_GROVER_WORK {
         return Err(LimitError::GroverWork { iterations, qubits, work, most: MAX_GROVER_WORK / per_iterate });
+    }
+    Ok(())
+}
+
+/// Refuse a q-RRT plan whose rule `rule` (named `name`) needs more than [`MAX_PLAN_WORK`]
+/// amplitude updates at the least: each of the `nodes - 1` databases a tree needs (fewer
+/// under `max_databases`) applies its `k` iterates (the rule's own, the tree at most one node
+/// larger per database) to `2^qubits` amplitudes, and the oracle-call budget caps the
+/// iterates. Rules that read the database ([`IterationRule::model_iterations`] is `None`)
+/// are not priced here: their `k` is bounded by the database itself.
+pub fn plan_work(
+    rule: &IterationRule,
+    name: &'static str,
+    qubits: u32,
+    nodes: usize,
+    l1_distance: Option<f32>,
+    budget: &Budget,
+) -> Result<(), LimitError> {
+    let per = 1u64 << qubits.min(62);
+    let databases = (nodes.saturating_sub(1) as u64).min(budget.databases);
+    let (mut iterates, mut first) = (0u64, None);
+    for c in 1..=databases {
+        // A rule outside its domain is refused, with its reason, when the plan starts.
+        let Ok(Some(k)) = rule.model_iterations(c, c as usize, l1_distance) else { return Ok(()) };
+        first.get_or_insert(k);
+        iterates = iterates.saturating_add(u64::from(k)).min(budget.oracle_calls);
+        let work = iterates.saturating_mul(per);
+        if work > MAX_PLAN_WORK {
+            let first = first.unwrap_or(k);
+            return Err(LimitError::PlanWork { rule: name, first, qubits, databases, work });
+        }
     }
     Ok(())
 }

@@ -807,8 +807,9 @@ pub fn explain_message(e: PlanError, lattice: &HostLattice, start: Point, goal: 
         }
         PlanError::Config(ConfigError::SamplingDistanceInvalid) => "--l1-distance must be positive and finite".into(),
         PlanError::Run(RunError::SamplingBudgetExhausted) => format!(
-            "--l1-near redraw: {} draws in a row fell nearer than D to the tree; D is too large for this map",
-            qrrt_kernel::planner::candidate::REDRAW_BUDGET
+            "--l1-near redraw: the draws ran out ({} in a row for one entry, or {} per entry for a database) nearer than D to the tree; D is too large for this map",
+            qrrt_kernel::planner::candidate::REDRAW_BUDGET,
+            qrrt_kernel::planner::candidate::DATABASE_DRAWS_PER_ENTRY
         ),
         PlanError::Config(ConfigError::RuleNeedsL1Sampling) => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
         PlanError::Config(ConfigError::DeviationInvalid) => "--deviation must be non-negative and finite".into(),
@@ -1016,6 +1017,21 @@ pub fn run_prepared(
                 return Err(PlanningError::L1Planner(req.planner.algo().name()));
             }
             report.l1_distance = l1_distance;
+            if let Planner::Qrrt(q) = &req.planner {
+                // Issue 39: a model rule's k can be huge (r near 1); refuse what cannot finish.
+                if let Strategy::Fixed(rule) =
+                    q.rule.strategy(Environment { concentration, length }, q.adaptive)
+                {
+                    crate::limits::plan_work(
+                        &rule,
+                        q.rule.name(),
+                        q.qubits,
+                        tree.nodes,
+                        l1_distance,
+                        &req.budget,
+                    )?;
+                }
+            }
             let sampling = match (l1_distance, tree.l1_shape) {
                 (None, _) => Sampling::Uniform,
                 (Some(distance), L1Shape::Push) => Sampling::L1Sphere { distance },

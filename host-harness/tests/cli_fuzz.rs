@@ -34,6 +34,40 @@ const FAST: &[&str] = &[
 
 /// Per-run wall-clock limit.
 const TIME_LIMIT: Duration = Duration::from_secs(30);
+/// A regular file in each case's folder, for output paths under it.
+const BAD_OUT_FILE: &str = "plain-file";
+/// A FIFO in each case's folder, read while the run lasts.
+const FIFO: &str = "fifo";
+/// A refusal of a bad output path must come within this (issue 39: before any work).
+const OUT_REFUSAL: Duration = Duration::from_secs(2);
+
+/// A reader of the case's FIFO for the run's whole life: it opens the FIFO (which waits for a
+/// writer) and reads to its end; [`FifoReader::finish`] unblocks it when the run never opened
+/// the FIFO.
+struct FifoReader {
+    path: PathBuf,
+    thread: std::thread::JoinHandle<usize>,
+}
+
+impl FifoReader {
+    fn start(path: &Path) -> Self {
+        let p = path.to_path_buf();
+        let thread = std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            std::fs::File::open(&p).and_then(|mut f| f.read_to_end(&mut buf)).unwrap_or(0)
+        });
+        FifoReader { path: path.to_path_buf(), thread }
+    }
+
+    /// After the run: open the FIFO for writing without waiting (O_NONBLOCK), which lets a
+    /// reader still waiting in open() go on to read nothing; then join it.
+    fn finish(self) {
+        use std::os::unix::fs::OpenOptionsExt;
+        const O_NONBLOCK: i32 = 0o4000;
+        drop(std::fs::OpenOptions::new().write(true).custom_flags(O_NONBLOCK).open(&self.path));
+        let _ = self.thread.join();
+    }
+}
 
 struct Lcg(u64);
 
@@ -64,7 +98,17 @@ fn value(rng: &mut Lcg, name: &str, values: &[String], tmp: &Path) -> String {
     let bad = root().join("tests/bad-inputs");
     let is_out = ["out", "svg", "ompl-log"].contains(&name);
     if is_out {
-        return tmp.join(format!("o{}", rng.below(4))).display().to_string();
+        // Mostly a fresh path; else what issue 39 says must be refused at once (a path under
+        // a regular file, a missing folder, a folder for a file), a FIFO (the run gets a
+        // reader, as a shell pipeline gives it) or standard output.
+        return match rng.below(10) {
+            0 => tmp.join(BAD_OUT_FILE).join("x").display().to_string(),
+            1 => tmp.join("nosuch").join("x").display().to_string(),
+            2 => tmp.display().to_string(),
+            3 => tmp.join(FIFO).display().to_string(),
+            4 => "-".into(),
+            _ => tmp.join(format!("o{}", rng.below(4))).display().to_string(),
+        };
     }
     let files: Vec<String> = ["maze.map", "gen-32-r30-s1.map", "empty.map", "blocked.map", "corridor.map"]
         .iter()
@@ -266,6 +310,9 @@ fn campaign(pins: &[(&str, Vec<String>)], cases: usize, what: &str) {
     for case in 0..cases {
         let _ = std::fs::remove_dir_all(&tmp);
         std::fs::create_dir_all(&tmp).unwrap();
+        std::fs::write(tmp.join(BAD_OUT_FILE), "a regular file\n").unwrap();
+        let fifo = tmp.join(FIFO);
+        assert!(Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()), "mkfifo");
         let (c, pinned) = commands[rng.below(commands.len())];
         let mut args: Vec<String> =
             c["path"].as_array().unwrap().iter().map(|p| p.as_str().unwrap().into()).collect();
@@ -295,7 +342,15 @@ fn campaign(pins: &[(&str, Vec<String>)], cases: usize, what: &str) {
                 args.push(value(&mut rng, &name, &values, &tmp));
             }
         }
+        let reader = args.iter().any(|a| Path::new(a) == fifo).then(|| FifoReader::start(&fifo));
         let (code, out, err, elapsed) = run(&args, &tmp);
+        if let Some(r) = reader {
+            r.finish();
+        }
+        let bad_out = args.iter().any(|a| {
+            a.starts_with(&tmp.join(BAD_OUT_FILE).display().to_string())
+                || a.starts_with(&tmp.join("nosuch").display().to_string())
+        });
         *codes.entry(code).or_insert(0) += 1;
         let mut why = Vec::new();
         match code {
@@ -310,6 +365,9 @@ fn campaign(pins: &[(&str, Vec<String>)], cases: usize, what: &str) {
         }
         if err.contains("panicked") {
             why.push("a panic".into());
+        }
+        if bad_out && code == Some(2) && elapsed > OUT_REFUSAL {
+            why.push(format!("a bad output path refused only after {elapsed:?}"));
         }
         if has_undefined_number(&out) {
             why.push("NaN or inf in stdout".into());

@@ -188,7 +188,7 @@ mod instr {
 fn bench_growth(quick: bool, out: &std::path::Path) -> Result<(), Failure> {
     use qrrt_harness::jobs::growth;
     let cfg = if quick { growth::GrowthConfig::quick() } else { growth::GrowthConfig::full() };
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    super::out_dir(out)?;
     let points = cfg.qubits.len() + cfg.sides.len() + cfg.nodes.len() + cfg.grover_qubits.len();
     let bar = super::args::progress(points as u64, "growth");
     let t = std::time::Instant::now();

@@ -102,7 +102,7 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Fail
         maps.push((name, qrrt_harness::io::maps::load(p)?));
     }
     let out = &a.out;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    super::out_dir(out)?;
     let bar = super::args::progress(maps.len() as u64 * a.cases, "maps cases");
     let t = std::time::Instant::now();
     let results = experiment::run_maps(&maps, cfg, &|| bar.inc(1))?;
@@ -124,6 +124,7 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Fail
 }
 
 pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
+    super::out_dir(&a.out)?;
     if let Some(q) = a.qubits.iter().find(|&&q| q > MAX_PLAN_QUBITS) {
         return Err(format!("--qubits {q} is over {MAX_PLAN_QUBITS}").into());
     }
@@ -184,7 +185,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
 /// `summary.csv`, `timing.csv` and (when cases ran) the two figures. `qrrt experiment` and
 /// `qrrt merge` both end here, so a merged run's files are the unsharded run's.
 pub fn write_outputs(out: &Path, manifest: &Manifest, results: &[CaseResult]) -> Result<(), Failure> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    super::out_dir(out)?;
     let rows = experiment::summarize(results, &manifest.config.concentrations);
     emit(&experiment::table(&rows))?;
     write_file(&out.join("run.json"), to_json(manifest)?.as_bytes())?;

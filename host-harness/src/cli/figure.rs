@@ -138,7 +138,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
                     return Err(format!("--ompl {name}=...: no --set named {name}").into());
                 }
             }
-            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            super::out_dir(&out)?;
             let mut all_rows = Vec::new();
             for (name, dir) in &sets {
                 let file = dir.join("results.json");
@@ -162,7 +162,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
         }
         FigureCommand::Advantage { size, concentrations, cases, map_cases, nodes, qubits, seed, out } => {
             use qrrt_harness::jobs::advantage;
-            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            super::out_dir(&out)?;
             let cfg = experiment::ExperimentConfig {
                 size,
                 nodes: nodes as usize,
@@ -174,7 +174,10 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
             };
             let shared = if map_cases > 0 { qrrt_harness::io::maps::shared_maps() } else { Vec::new() };
             if map_cases > 0 && shared.is_empty() {
-                eprintln!("qrrt figure advantage: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only");
+                super::warn(
+                    "figure advantage: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only"
+                        .into(),
+                );
             }
             let mut maps = Vec::new();
             for p in &shared {
@@ -201,7 +204,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
             emitln(&format!("wrote {} and advantage.json", path.display()))?;
         }
         FigureCommand::Pstar { size, concentration, nodes, qubits, cases, seed, out } => {
-            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            super::out_dir(&out)?;
             let bar = super::args::progress(cases, "figure pstar cases");
             let shares = experiment::pstar_shares(
                 size,
@@ -243,7 +246,7 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
                     "--distances {d}: no two points of a {size} x {size} lattice are more than {farthest} apart in L1"
                 ).into());
             }
-            std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+            super::out_dir(&out)?;
             let bar = super::args::progress(
                 (concentrations.len() * distances.len()) as u64,
                 "figure l1 (r, D) points",

@@ -68,6 +68,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
             emitln(&serde_json::to_string(&maps::stats(&lattice))?)?;
         }
         MapCommand::Random { size, concentration, seed, generator, out } => {
+            super::out_file(&out)?;
             let mut lattice = maps::lattice(size.max(1), size.max(1))?;
             let mut rng = Rng::seed_from_u64(seed);
             random_lattice(&mut lattice, size, size, concentration, generator.into(), &mut rng)
@@ -75,6 +76,7 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
             write_file(&out, maps::to_text(&lattice).as_bytes())?;
         }
         MapCommand::Scen { file, pairs, per_bucket, seed, out } => {
+            super::out_file(&out)?;
             let lattice = maps::load(&file)?;
             qrrt_harness::limits::scen_work(pairs, lattice.width(), lattice.height())?;
             let name = file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();

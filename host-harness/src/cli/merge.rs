@@ -35,7 +35,7 @@ fn run_report(a: &MergeArgs) -> Result<ExitCode, Failure> {
         parts.push((d.display().to_string(), m));
     }
     let merged = report::merge(parts)?;
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    super::out_dir(&out)?;
     for d in &a.dirs {
         let entries = std::fs::read_dir(d).map_err(|e| format!("cannot read {}: {e}", d.display()))?;
         for entry in entries {
@@ -62,7 +62,7 @@ fn run_scen(a: &MergeArgs) -> Result<ExitCode, Failure> {
     let n = parts.len();
     let (manifest, results) = shard::merge_scen(parts)?;
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&manifest.stem));
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    super::out_dir(&out)?;
     emitln(&format!("merged {n} scenario shards of {}", manifest.file))?;
     super::scen::write_outputs(&out, &manifest, &results)?;
     Ok(ExitCode::SUCCESS)

@@ -99,12 +99,33 @@ pub fn main() -> ExitCode {
         Command::CliSpec => cli_spec(),
     };
     match result {
-        Ok(code) => code,
+        Ok(code) => {
+            // A run that went through prints its warnings last; a failed one only its error.
+            for w in take_warnings() {
+                let _ = writeln!(std::io::stderr(), "qrrt: warning: {w}");
+            }
+            code
+        }
         Err(msg) => {
-            eprintln!("qrrt: error: {msg}");
+            let _ = writeln!(std::io::stderr(), "qrrt: error: {msg}");
             ExitCode::from(2)
         }
     }
+}
+
+/// Warnings of this run, printed when it ends well (issue 39: a failure is one line).
+static WARNINGS: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Keep a warning for the end of the run (`qrrt: warning: ...` on stderr, only if the run
+/// succeeds).
+pub(crate) fn warn(message: String) {
+    if let Ok(mut w) = WARNINGS.lock() {
+        w.push(message);
+    }
+}
+
+fn take_warnings() -> Vec<String> {
+    WARNINGS.lock().map(|mut w| std::mem::take(&mut *w)).unwrap_or_default()
 }
 
 /// Help and version go to stdout with status 0; a parse error becomes one line, status 2.
@@ -129,7 +150,7 @@ fn clap_error(e: clap::Error) -> ExitCode {
                 .collect();
             let message = message.join(" ");
             let message = message.strip_prefix("error: ").unwrap_or(&message);
-            eprintln!("qrrt: error: {message} (see `qrrt --help`)");
+            let _ = writeln!(std::io::stderr(), "qrrt: error: {message} (see `qrrt --help`)");
             ExitCode::from(2)
         }
     }
@@ -163,6 +184,16 @@ pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, Fai
 
 /// Write a file atomically (a temporary file in the same folder, then a rename), naming it in
 /// the error.
+/// Make an output folder and check that it takes files (before any work: issue 39).
+pub(crate) fn out_dir(dir: &std::path::Path) -> Result<(), Failure> {
+    Ok(qrrt_harness::io::output::prepare_dir(dir)?)
+}
+
+/// Check that an output file can be written (before any work: issue 39).
+pub(crate) fn out_file(path: &std::path::Path) -> Result<(), Failure> {
+    Ok(qrrt_harness::io::output::check_file(path)?)
+}
+
 pub(crate) fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), Failure> {
     Ok(qrrt_harness::io::output::write_atomic(path, bytes)?)
 }

@@ -461,6 +461,9 @@ impl PlanArgs {
 
 pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
     args.refuse_foreign_options()?;
+    if let Some(path) = &args.svg {
+        super::out_file(path)?;
+    }
     let mut rng = Rng::seed_from_u64(args.seed);
     let (lattice, concentration) = match (&args.map, args.random) {
         (Some(path), _) => (maps::load(path)?, args.concentration),
@@ -493,23 +496,23 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
         )
     );
     let report = planning::run(&lattice, &req, &mut rng)?;
-    // Warnings go out only once the run went ahead: a refusal stays one line (issue 27).
+    // Warnings are printed when the run ends well: a failure stays one line (issues 27, 39).
     if args.map.is_some() && models_the_map && args.algo == Algo::Qrrt {
         let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
         let l = ((lattice.width() as f64) * (lattice.height() as f64)).sqrt();
-        eprintln!(
-            "qrrt: warning: this --rule assumes a random lattice of concentration r = {r} and length L = {l:.0} \
+        super::warn(format!(
+            "this --rule assumes a random lattice of concentration r = {r} and length L = {l:.0} \
              (Eq. pstar or Eq. L1); a real map is not one, and its reachable share can be far from the model's: \
              --rule adaptive needs no such assumption"
-        );
+        ));
     }
     if report.infeasible_edges > 0 {
-        eprintln!(
-            "qrrt: warning: {} of {} tree edges fail the exact oracle (the imperfect oracle admitted them{})",
+        super::warn(format!(
+            "{} of {} tree edges fail the exact oracle (the imperfect oracle admitted them{})",
             report.infeasible_edges,
             report.nodes.len().saturating_sub(1),
             if args.no_final_check { " without a final check" } else { "" }
-        );
+        ));
     }
     if let Some(path) = &args.svg {
         let edges = Edges::Lti(qrrt_harness::agreement::closed_loop_f64(&req.system));

@@ -70,6 +70,7 @@ pub fn finish(out: &Path, manifest: &ReportManifest) -> Result<ExitCode, Failure
 }
 
 pub fn run(a: ReportArgs) -> Result<ExitCode, Failure> {
+    super::out_dir(&a.out)?;
     for f in &a.only {
         report::group(f).map_err(|e| format!("--only {f}: {e}"))?;
     }
@@ -94,7 +95,7 @@ pub fn run(a: ReportArgs) -> Result<ExitCode, Failure> {
         rule: a.rule.rule(7),
         periodic: a.periodic,
     };
-    std::fs::create_dir_all(&a.out).map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
+    super::out_dir(&a.out)?;
     let pool = super::args::pool(a.jobs.map(u64::from))?;
     let start = Instant::now();
     let mut entries = Vec::new();

@@ -102,6 +102,12 @@ pub struct ScenArgs {
 
 pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
     let stem = a.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scen".into());
+    // The outputs first, before any problem is read or planned (issue 39).
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&stem));
+    super::out_dir(&out)?;
+    if let Some(dir) = &a.ompl_log {
+        super::out_dir(dir).map_err(|e| format!("--ompl-log: {e}"))?;
+    }
     let map_dir = match &a.map_dir {
         Some(d) => d.clone(),
         None => a.file.parent().map(PathBuf::from).unwrap_or_default(),
@@ -157,8 +163,6 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
         )
         .into());
     }
-    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&stem));
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let pool = super::args::pool(a.jobs)?;
     let started = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let total = (mine.len() * cfg.algos.len() * cfg.runs) as u64;
@@ -189,8 +193,6 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
             stem: stem.clone(),
             threads: pool.current_num_threads(),
         };
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("--ompl-log {}: cannot create it: {e}", dir.display()))?;
         let logs = ompl::problem_logs(&cfg, &results, &h);
         for (name, text) in &logs {
             write_file(&dir.join(name), text.as_bytes())?;

@@ -53,7 +53,7 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode, Failure> {
         }
     }
     if shared.is_empty() {
-        eprintln!("qrrt validate: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only");
+        super::warn("validate: ../shared/maps not found (set QRRT_SHARED_MAPS): random lattices only".into());
     }
     for path in shared {
         let lattice = maps::load(&path)?;

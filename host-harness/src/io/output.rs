@@ -73,6 +73,12 @@ pub enum WriteError {
         /// Its folder.
         dir: PathBuf,
     },
+    /// A folder was wanted and the path is something else.
+    #[error("cannot write into {}: it is not a folder", .path.display())]
+    NotFolder {
+        /// The path.
+        path: PathBuf,
+    },
     /// Standard output failed (a closed pipe is not a failure).
     #[error("cannot write to standard output: {0}")]
     Stdout(std::io::Error),
@@ -172,4 +178,53 @@ fn write_stdout(bytes: &[u8]) -> Result<(), WriteError> {
         Err(e) if e.kind() != ErrorKind::BrokenPipe => Err(WriteError::Stdout(e)),
         _ => Ok(()),
     }
+}
+
+/// Check, before any work, that [`write_atomic`] can write `path` (issue 39): `-`, a FIFO or
+/// another special file are taken as they are (a FIFO is not opened: that would wait for its
+/// reader); a folder is refused; a regular file, a link's target or a new file needs a folder
+/// that exists and takes a new file (a probe file is made there and removed).
+pub fn check_file(path: &Path) -> Result<(), WriteError> {
+    if path.as_os_str() == "-" {
+        return Ok(());
+    }
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => Err(WriteError::Folder { path: path.into() }),
+        Ok(m) if !m.is_file() => Ok(()),
+        Ok(_) | Err(_) => {
+            let target = match std::fs::canonicalize(path) {
+                Ok(t) => t,
+                Err(_) => resolve(path)?,
+            };
+            let dir = folder_of(&target);
+            if dir.exists() && !dir.is_dir() {
+                return Err(WriteError::NotFolder { path: dir });
+            }
+            if !dir.is_dir() {
+                return Err(WriteError::NoFolder { path: target, dir });
+            }
+            probe(&dir).map_err(|e| fail(path, &target, e))
+        }
+    }
+}
+
+/// Make the output folder `dir` with its parents, before any work, and check that it takes
+/// new files (issue 39): a path under a regular file, a read-only place or a file given as a
+/// folder is refused with its reason.
+pub fn prepare_dir(dir: &Path) -> Result<(), WriteError> {
+    // The nearest part of the path that exists must be a folder (`file.csv/x` names a file).
+    if let Some(there) = dir.ancestors().find(|a| !a.as_os_str().is_empty() && a.exists()) {
+        if !there.is_dir() {
+            return Err(WriteError::NotFolder { path: there.into() });
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|source| WriteError::Io { path: dir.into(), source })?;
+    probe(dir).map_err(|source| WriteError::Io { path: dir.into(), source })
+}
+
+/// Create and remove a probe file in `dir`: whether the folder takes new files.
+fn probe(dir: &Path) -> std::io::Result<()> {
+    let p = dir.join(format!(".qrrt-probe-{}", std::process::id()));
+    std::fs::File::create(&p)?;
+    std::fs::remove_file(&p)
 }

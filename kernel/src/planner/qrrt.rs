@@ -4,7 +4,7 @@
 //! classical check before the entry joins the tree (line 16).
 
 use super::adaptive::Posterior;
-use super::candidate::{candidate, Sampling};
+use super::candidate::{candidate_within, Sampling, DATABASE_DRAWS_PER_ENTRY};
 use super::round::{lent_database, Amplifier, Database};
 use super::rules::{Environment, IterationRule, RoundView, Strategy};
 use super::tree::{Metric, TreeStore};
@@ -407,6 +407,7 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
         // admitted (the same draws, marks and tree; an oracle that does not screen, such as
         // [`crate::oracle::LtiOracle`], compiles to the plain loop).
         let screen = matches!(cfg.sampling, Sampling::Uniform) && oracle.screens_targets();
+        let mut allowance = (n as u64).saturating_mul(DATABASE_DRAWS_PER_ENTRY);
         for e in entries.iter_mut() {
             *e = if screen {
                 let point = uniform_point(width, height, rng);
@@ -414,7 +415,8 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
                     if oracle.unreachable_target(point) { 0 } else { tree.nearest(point, cfg.metric) };
                 Entry { point, parent }
             } else {
-                let (point, parent) = candidate(&*tree, cfg.metric, cfg.sampling, width, height, rng)?;
+                let (point, parent) =
+                    candidate_within(&*tree, cfg.metric, cfg.sampling, (width, height), &mut allowance, rng)?;
                 Entry { point, parent }
             };
         }

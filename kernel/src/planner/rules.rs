@@ -157,42 +157,53 @@ impl IterationRule {
     /// (quantum counting's `2^t - 1`; zero otherwise).
     pub(crate) fn iterations(&self, view: &RoundView, rng: &mut Rng) -> Result<(u32, u64), RunError> {
         let (n, m) = (view.entries, view.marked);
+        if let Some(k) = self.model_iterations(view.databases, view.tree_len, view.l1_distance)? {
+            return Ok((k, 0));
+        }
         let k = match *self {
-            IterationRule::Paper(env) => {
-                iterations_for_share(theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?)
-            }
-            IterationRule::Reference(env) => {
-                averaged_k(env, view.databases as f32, PStarCoefficients::REFERENCE)?
-            }
-            IterationRule::PrintedLine10(env) => {
-                averaged_k(env, view.tree_len as f32, PStarCoefficients::REFERENCE)?
-            }
-            IterationRule::Fitted(env, c) => averaged_k(env, view.databases as f32, c)?,
-            IterationRule::P2(env) => iterations_for_share(theory::p2_star(
-                env.concentration,
-                env.length,
-                view.tree_len as u32,
-                PStarCoefficients::PAPER,
-            )?),
-            IterationRule::Exact => {
-                if m == 0 {
-                    0
-                } else {
-                    theory::i_max(n as f32, m as f32)?
-                }
-            }
             IterationRule::Counting { bits } => {
                 let est = counting::count(n as u64, m as u64, bits, rng)?;
                 let k = if est.estimate < 0.5 { 0 } else { theory::i_max(n as f32, est.estimate as f32)? };
                 return Ok((k, est.oracle_calls));
             }
+            IterationRule::Exact if m > 0 => theory::i_max(n as f32, m as f32)?,
+            _ => 0,
+        };
+        Ok((k, 0))
+    }
+
+    /// The iterate count a rule that models the map (every rule but [`IterationRule::Exact`]
+    /// and [`IterationRule::Counting`], which read the database: `None`) gives database
+    /// number `databases` (from 1) when the tree holds `tree_len` nodes, with L1 sampling at
+    /// `l1_distance`. A host can price a run from it before the run starts (issue 39).
+    pub fn model_iterations(
+        &self,
+        databases: u64,
+        tree_len: usize,
+        l1_distance: Option<f32>,
+    ) -> Result<Option<u32>, TheoryError> {
+        Ok(Some(match *self {
+            IterationRule::Paper(env) => {
+                iterations_for_share(theory::p_star(env.concentration, env.length, PStarCoefficients::PAPER)?)
+            }
+            IterationRule::Reference(env) => averaged_k(env, databases as f32, PStarCoefficients::REFERENCE)?,
+            IterationRule::PrintedLine10(env) => {
+                averaged_k(env, tree_len as f32, PStarCoefficients::REFERENCE)?
+            }
+            IterationRule::Fitted(env, c) => averaged_k(env, databases as f32, c)?,
+            IterationRule::P2(env) => iterations_for_share(theory::p2_star(
+                env.concentration,
+                env.length,
+                tree_len as u32,
+                PStarCoefficients::PAPER,
+            )?),
             IterationRule::L1 { concentration } => iterations_for_share(theory::l1_connectivity(
                 concentration,
                 // `check` required the distance; NaN is outside the equation's domain.
-                view.l1_distance.unwrap_or(f32::NAN),
+                l1_distance.unwrap_or(f32::NAN),
             )?),
-        };
-        Ok((k, 0))
+            IterationRule::Exact | IterationRule::Counting { .. } => return Ok(None),
+        }))
     }
 }
 
