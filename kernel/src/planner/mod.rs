@@ -1,18 +1,24 @@
 //! The planner layer: classical RRT (the paper's baseline, section V-B), q-RRT (Algorithm 2)
 //! and q-FPS (Algorithm 1), over the oracle layer's traits.
 //!
-//! * [`tree`]: the tree (inline or lent) and nearest-parent search (section IV-A);
-//! * [`spatial`]: the bucket index that makes the search near-constant for large trees;
-//! * [`mod@candidate`]: how candidate points are drawn (Algorithm 2 lines 4-5, section V-D);
-//! * [`rules`]: fixed-`k` iteration rules (SPEC 3), kept apart from search strategies (BBHT,
-//!   and [`adaptive`], which learns `k` from the final checks);
-//! * `round` (private): the quantum round both quantum planners share: database, phase
-//!   mask, amplification, measurement, final check;
-//! * [`rrt`], [`qrrt`], [`qfps`]: the paper's planners;
-//! * [`steer`], [`connect`], [`star`], [`simplify`]: SPEC 6's goal-directed classical planners
-//!   as OMPL runs them (goal bias and range, RRT-Connect, RRT*, path simplification);
-//! * [`qround`], [`qgoal`], [`qconnect`], [`qstar`]: their quantum forms (goal-biased q-RRT,
-//!   q-RRT-Connect with amplified bridges, q-RRT*), with SPEC 6's accounting.
+//! The files are in three folders, one per family:
+//!
+//! * [`trees`]: what every planner grows and draws: [`tree`] (the tree, inline or lent, and
+//!   nearest-parent search, section IV-A), [`spatial`] (the bucket index that makes the
+//!   search near-constant for large trees), [`mod@candidate`] (how candidate points are
+//!   drawn, Algorithm 2 lines 4-5, section V-D), [`steer`] (SPEC 6's goal bias and range)
+//!   and [`simplify`] (OMPL's path simplification);
+//! * [`classical`]: [`rrt`] (the paper's baseline, section V-B, and OMPL's RRT), [`connect`]
+//!   (RRT-Connect) and [`star`] (RRT*);
+//! * [`quantum`]: [`rules`] (fixed-`k` iteration rules, SPEC 3) and [`adaptive`] (which
+//!   learns `k` from the final checks), `round` (private: the quantum round q-RRT and q-FPS
+//!   share: database, phase mask, amplification, measurement, final check), [`qrrt`]
+//!   (Algorithm 2), [`qfps`] (Algorithm 1), and the goal-directed forms over [`qround`]:
+//!   [`qgoal`] (goal-biased q-RRT), [`qconnect`] (q-RRT-Connect with amplified bridges and
+//!   direct connections), [`qstar`] (q-RRT*), with SPEC 6's accounting.
+//!
+//! Every module keeps its path here as well (`planner::qconnect` is
+//! `planner::quantum::qconnect`), so that callers need not know the folders.
 //!
 //! A planner takes an oracle (which owns its grid), a config, caller-lent or owned buffers,
 //! and the run's generator; nothing else. Oracle-call accounting follows SPEC 3 exactly: one
@@ -20,24 +26,15 @@
 //! `2^t - 1` calls, one classical RRT sample = 1 call. The classical evaluations the simulator
 //! makes to build a phase mask are counted separately in [`PlanStats::oracle_evaluations`].
 
-pub mod adaptive;
-pub mod candidate;
-pub mod connect;
+pub mod classical;
 mod error;
-pub mod qconnect;
-pub mod qfps;
-pub mod qgoal;
-pub mod qround;
-pub mod qrrt;
-pub mod qstar;
-mod round;
-pub mod rrt;
-pub mod rules;
-pub mod simplify;
-pub mod spatial;
-pub mod star;
-pub mod steer;
-pub mod tree;
+pub mod quantum;
+pub mod trees;
+
+pub use classical::{connect, rrt, star};
+use quantum::round;
+pub use quantum::{adaptive, qconnect, qfps, qgoal, qround, qrrt, qstar, rules};
+pub use trees::{candidate, simplify, spatial, steer, tree};
 
 pub use candidate::{candidate, Sampling};
 pub use error::{BuildError, ConfigError, PlanError, RunError, WorkspaceError};

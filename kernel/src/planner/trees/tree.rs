@@ -4,7 +4,7 @@
 //! Node 0 is the root and its own parent; every other node's parent has a smaller index
 //! (nodes are only ever appended), so `parents[i] < i` for `i > 0` (SPEC section 5).
 
-use super::spatial::BucketIndex;
+use crate::planner::spatial::BucketIndex;
 use crate::point::Point;
 use core::fmt;
 use heapless::Vec;

@@ -10,18 +10,18 @@
 //! to the goal ([`join_path`]): every leg `reach(x_i, x_i+1)`. Every step asks one oracle
 //! call (SPEC 3 and 6).
 
-use super::tree::{Metric, TreeError, TreeStore};
-use super::{
-    check_goal, check_start, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
-    PlanError, PlanStats, Progress, Run, RunError, Status,
-};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
+use crate::planner::tree::{Metric, TreeError, TreeStore};
+use crate::planner::{
+    check_goal, check_start, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status,
+};
 use crate::point::Point;
 use crate::rng::Rng;
 
-use super::steer::Steering;
+use crate::planner::steer::Steering;
 
 /// RRT-Connect settings.
 #[derive(Debug, Clone, Copy, PartialEq)]

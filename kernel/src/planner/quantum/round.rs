@@ -3,8 +3,8 @@
 //! a phase mask over the database, `W|0>`, `k` Grover iterates, a Born-rule measurement, and
 //! the final classical check of the measured entry.
 
-use super::{PlanStats, RunError, WorkspaceError};
 use crate::oracle::OracleError;
+use crate::planner::{PlanStats, RunError, WorkspaceError};
 use crate::quantum::bbht::{self, SearchStatus};
 use crate::quantum::{words_for, Amp, MarkedSet, QaaError, StateVector, MAX_QUBITS};
 use crate::rng::Rng;

@@ -7,18 +7,18 @@
 //! Once a node lands within the goal radius the goal itself is tried from it, one classical
 //! call (as q-RRT and RRT do); the plan is complete when the exact goal is a node.
 
-use super::adaptive::Posterior;
-use super::qround::BridgeEntry;
-use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
-use super::round::{Amplifier, Database};
-use super::steer::Steering;
-use super::tree::{Metric, TreeStore};
-use super::{
+use crate::grid::Grid;
+use crate::oracle::Reachability;
+use crate::planner::adaptive::Posterior;
+use crate::planner::qround::BridgeEntry;
+use crate::planner::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
+use crate::planner::round::{Amplifier, Database};
+use crate::planner::steer::Steering;
+use crate::planner::tree::{Metric, TreeStore};
+use crate::planner::{
     admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, Goal, Incremental, PlanError,
     PlanStats, Progress, Run, RunError, Sampling, Status,
 };
-use crate::grid::Grid;
-use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::rng::Rng;
 

@@ -3,19 +3,19 @@
 //! [`Strategy`] (lines 8-14), a Born-rule measurement (line 15) and, by default, a final
 //! classical check before the entry joins the tree (line 16).
 
-use super::adaptive::Posterior;
-use super::candidate::{candidate_within, Sampling, DATABASE_DRAWS_PER_ENTRY};
-use super::round::{lent_database, Amplifier, Database};
-use super::rules::{Environment, IterationRule, RoundView, Strategy};
-use super::tree::{Metric, TreeStore};
-use super::{
-    admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
-    PlanError, PlanStats, Progress, Run, RunError, Status, WorkspaceError, FILL_TREE,
-};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
+use crate::planner::adaptive::Posterior;
+use crate::planner::candidate::{candidate_within, Sampling, DATABASE_DRAWS_PER_ENTRY};
+use crate::planner::round::{lent_database, Amplifier, Database};
+use crate::planner::rules::{Environment, IterationRule, RoundView, Strategy};
+use crate::planner::tree::{Metric, TreeStore};
+use crate::planner::{
+    admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status, WorkspaceError, FILL_TREE,
+};
 use crate::point::Point;
 use crate::quantum::{words_for, Amp, MAX_QUBITS};
 use crate::rng::Rng;

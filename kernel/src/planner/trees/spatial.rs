@@ -26,7 +26,7 @@
 //! a compact tree (q-RRT's databases sample the whole map while the tree grows in one part
 //! of it) costs the rings across the tree, not the empty area between them (issue 25).
 
-use super::tree::{Metric, TreeError};
+use crate::planner::tree::{Metric, TreeError};
 use crate::point::Point;
 
 /// "No node" in the bucket heads and links.
@@ -263,11 +263,11 @@ impl<'a> BucketIndex<'a> {
     }
 
     /// The node of `nodes` nearest to `p` under `metric`: the smallest index among those with
-    /// the least key, 0 when no key is finite (exactly [`super::tree::linear_nearest`]).
+    /// the least key, 0 when no key is finite (exactly [`crate::planner::tree::linear_nearest`]).
     /// `nodes` must be the nodes inserted, by index.
     pub fn nearest(&self, nodes: &[Point], p: Point, metric: Metric) -> u16 {
         if !(p.x.is_finite() && p.y.is_finite()) {
-            return super::tree::linear_nearest(nodes, p, metric);
+            return crate::planner::tree::linear_nearest(nodes, p, metric);
         }
         let (qx, qy) = self.bucket_of(p);
         let mut best = Best { key: f32::INFINITY, index: None };

@@ -7,8 +7,8 @@
 //! Rules that model the environment carry what they assume about it ([`Environment`]), so a
 //! rule that needs no knowledge cannot read any.
 
-use super::{ConfigError, RunError};
 use crate::math;
+use crate::planner::{ConfigError, RunError};
 use crate::quantum::counting;
 use crate::rng::Rng;
 use crate::theory::{self, iterations_for_share, PStarCoefficients, TheoryError};
@@ -92,8 +92,8 @@ pub enum Strategy {
     /// `9 sqrt(N)` calls before a fresh one is built.
     Bbht,
     /// The adaptive rule: `k` from a posterior over the marked share, learnt from the final
-    /// checks ([`super::adaptive`]). Needs no knowledge of the map and the final check on.
-    Adaptive(super::adaptive::AdaptiveConfig),
+    /// checks ([`crate::planner::adaptive`]). Needs no knowledge of the map and the final check on.
+    Adaptive(crate::planner::adaptive::AdaptiveConfig),
 }
 
 /// What a rule may look at when it picks `k` for one database.

@@ -2,15 +2,15 @@
 //! one oracle call, admit the point if reachable. With [`Steering`] it is RRT as OMPL runs it
 //! (SPEC 6): goal bias and range.
 
-use super::candidate::Sampling;
-use super::steer::Steering;
-use super::tree::{Metric, TreeStore};
-use super::{
+use crate::grid::Grid;
+use crate::oracle::Reachability;
+use crate::planner::candidate::Sampling;
+use crate::planner::steer::Steering;
+use crate::planner::tree::{Metric, TreeStore};
+use crate::planner::{
     admit, check_tree_plan, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
     PlanError, PlanStats, Progress, Run, RunError, Status, FILL_TREE,
 };
-use crate::grid::Grid;
-use crate::oracle::Reachability;
 use crate::rng::Rng;
 
 /// Classical RRT settings.

@@ -12,7 +12,7 @@
 //!   ancilla, the phase of `reach(t, b)` controlled on it, uncompute) and the final check 1 or
 //!   2 (it stops at the first "no"; SPEC 6). A found
 //!   bridge joins `t` to both trees, and the plan is complete: start tree to `t`, goal tree
-//!   from `t` to the exact goal ([`super::connect::join_path`]).
+//!   from `t` to the exact goal ([`crate::planner::connect::join_path`]).
 //! * **Direct connections** ([`QconnectConfig::direct`], issue 34): the classical connection
 //!   attempts RRT-Connect makes, one call each: `reach(start, goal)` before the first round,
 //!   and after every grow round that adds a node, from it to the other tree's nearest node
@@ -24,21 +24,21 @@
 //! * **`k`**: one prior-free posterior per kind of round (start grow, goal grow, bridge), or
 //!   the exact-`m` bound ([`Search`]).
 
-use super::connect::{check_trees, Connection};
-use super::qround::Posteriors;
-use super::qround::{
-    fill, round, single_query_round, BridgeEntry, GoalWorkspace, KindStats, Opened, Outcome, Search,
-};
-use super::round::{Amplifier, Database};
-use super::steer::Steering;
-use super::tree::{Metric, TreeStore};
-use super::{
-    drive, resolve_nodes, Budget, BuildError, Incremental, PlanError, PlanStats, Progress, Run, RunError,
-    Status,
-};
 use crate::grid::sample::uniform_point;
 use crate::grid::Grid;
 use crate::oracle::Reachability;
+use crate::planner::connect::{check_trees, Connection};
+use crate::planner::qround::Posteriors;
+use crate::planner::qround::{
+    fill, round, single_query_round, BridgeEntry, GoalWorkspace, KindStats, Opened, Outcome, Search,
+};
+use crate::planner::round::{Amplifier, Database};
+use crate::planner::steer::Steering;
+use crate::planner::tree::{Metric, TreeStore};
+use crate::planner::{
+    drive, resolve_nodes, Budget, BuildError, Incremental, PlanError, PlanStats, Progress, Run, RunError,
+    Status,
+};
 use crate::rng::Rng;
 
 /// When bridge rounds run between grow rounds (never two bridge rounds in a row).
@@ -403,7 +403,7 @@ fn grow_round<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     amp: &mut Amplifier<'_>,
     steering: Steering,
     cfg: &QconnectConfig,
-    posterior: &mut super::adaptive::Posterior,
+    posterior: &mut crate::planner::adaptive::Posterior,
     kind: &mut KindStats,
     stats: &mut PlanStats,
     rng: &mut Rng,

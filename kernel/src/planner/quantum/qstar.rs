@@ -13,20 +13,20 @@
 //! Anytime, as RRT*: the run goes on after the goal joined, until its tree, its budget or
 //! `keep_going` ends it.
 
-use super::adaptive::Posterior;
-use super::qgoal::GoalBiasDesign;
-use super::qround::BridgeEntry;
-use super::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
-use super::round::{Amplifier, Database};
-use super::spatial::BucketIndex;
-use super::star::{self, StarConfig, StarTree};
-use super::tree::Metric;
-use super::{
+use crate::grid::Grid;
+use crate::oracle::Reachability;
+use crate::planner::adaptive::Posterior;
+use crate::planner::qgoal::GoalBiasDesign;
+use crate::planner::qround::BridgeEntry;
+use crate::planner::qround::{fill, single_query_round, GoalWorkspace, KindStats, Opened, Outcome, Search};
+use crate::planner::round::{Amplifier, Database};
+use crate::planner::spatial::BucketIndex;
+use crate::planner::star::{self, StarConfig, StarTree};
+use crate::planner::tree::Metric;
+use crate::planner::{
     drive, resolve_nodes, BuildError, Incremental, PlanError, PlanStats, Progress, Run, RunError, Status,
     WorkspaceError,
 };
-use crate::grid::Grid;
-use crate::oracle::Reachability;
 use crate::point::Point;
 use crate::rng::Rng;
 
@@ -122,7 +122,7 @@ impl<O: Reachability + ?Sized> Incremental for Qstar<'_, '_, '_, O> {
         let (bias, steering) = (sc.steering.goal_bias, sc.steering);
         let nearest = |tree: &StarTree<'_>, ix: &Option<&mut BucketIndex<'_>>, p: Point| match ix {
             Some(ix) => ix.nearest(tree.nodes(), p, Metric::L2),
-            None => super::tree::linear_nearest(tree.nodes(), p, Metric::L2),
+            None => crate::planner::tree::linear_nearest(tree.nodes(), p, Metric::L2),
         };
         let before = tree.len();
         if cfg.design == GoalBiasDesign::Attempt && bias > 0.0 && rng.chance(bias) {

@@ -1,8 +1,8 @@
 //! Candidate points (Algorithm 2 lines 4-5, and section V-D's L1 variants).
 
-use super::tree::{Metric, TreeStore};
-use super::{ConfigError, RunError};
 use crate::grid::sample::{clamp_half_open, uniform_point};
+use crate::planner::tree::{Metric, TreeStore};
+use crate::planner::{ConfigError, RunError};
 use crate::point::Point;
 use crate::rng::Rng;
 

@@ -15,15 +15,15 @@
 //! Rewiring changes parents, so a [`StarTree`]'s parent indices need not be smaller than
 //! their children's; the host reorders the tree for SPEC 5 output.
 
-use super::steer::Steering;
-use super::tree::TreeError;
-use super::{
-    check_goal, check_start, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
-    PlanError, PlanStats, Progress, Run, RunError, Status,
-};
 use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
+use crate::planner::steer::Steering;
+use crate::planner::tree::TreeError;
+use crate::planner::{
+    check_goal, check_start, drive, resolve_nodes, Budget, BuildError, ConfigError, Goal, Incremental,
+    PlanError, PlanStats, Progress, Run, RunError, Status,
+};
 use crate::point::Point;
 use crate::rng::Rng;
 use heapless::Vec;

@@ -1,17 +1,17 @@
-//! What the goal-directed quantum planners ([`super::qgoal`], [`super::qconnect`],
-//! [`super::qstar`]) share: the lent buffers, the search strategy, per-kind counters, the
+//! What the goal-directed quantum planners ([`crate::planner::qgoal`], [`crate::planner::qconnect`],
+//! [`crate::planner::qstar`]) share: the lent buffers, the search strategy, per-kind counters, the
 //! steered database, and one amplified round whose oracle combines `j` reachability queries
 //! (SPEC 6: a Grover iterate of it costs `2j - 1` calls, compute, controlled phase and
 //! uncompute; its final check asks the queries in order, stops at the first "no", and costs
 //! the queries it asked).
 
-use super::adaptive::{AdaptiveConfig, Posterior};
-use super::round::{lent_database, Amplifier, Database};
-use super::steer::Steering;
-use super::PlanStats;
-use super::{RunError, WorkspaceError};
 use crate::grid::sample::uniform_point;
 use crate::oracle::Reachability;
+use crate::planner::adaptive::{AdaptiveConfig, Posterior};
+use crate::planner::round::{lent_database, Amplifier, Database};
+use crate::planner::steer::Steering;
+use crate::planner::PlanStats;
+use crate::planner::{RunError, WorkspaceError};
 use crate::point::Point;
 use crate::quantum::{Amp, QaaError, MAX_QUBITS};
 use crate::rng::Rng;
@@ -21,7 +21,7 @@ use crate::theory;
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Search {
-    /// The prior-free posterior of [`super::adaptive`], one per kind of round: it reads only
+    /// The prior-free posterior of [`crate::planner::adaptive`], one per kind of round: it reads only
     /// its own `k`s and the final checks' outcomes.
     Adaptive(AdaptiveConfig),
     /// A bound, not a planner: `k = i_max(N, m)` from the true marked count `m` (which only a

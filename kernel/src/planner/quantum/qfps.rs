@@ -10,14 +10,14 @@
 //! corner-conservative walk). Checking one path is one oracle evaluation (mask building) or
 //! one oracle call (final check).
 
-use super::round::{lent_database, Amplifier};
-use super::{
-    check_goal, check_start, drive, Budget, BuildError, ConfigError, Goal, Incremental, PlanError, PlanStats,
-    Progress, Run, RunError, Status, WorkspaceError,
-};
 use crate::grid::sample::clamp_half_open;
 use crate::grid::Grid;
 use crate::oracle::PathOracle;
+use crate::planner::round::{lent_database, Amplifier};
+use crate::planner::{
+    check_goal, check_start, drive, Budget, BuildError, ConfigError, Goal, Incremental, PlanError, PlanStats,
+    Progress, Run, RunError, Status, WorkspaceError,
+};
 use crate::point::Point;
 use crate::quantum::{counting, Amp, QaaError};
 use crate::rng::Rng;

@@ -15,9 +15,9 @@
 //! The path only changes by replacing a section with legs the oracle accepted, so every leg
 //! of the result is `reach(x_i, x_i+1)`.
 
-use super::RunError;
 use crate::math::f64m;
 use crate::oracle::Reachability;
+use crate::planner::RunError;
 use crate::point::Point;
 use crate::rng::Rng;
 use heapless::Vec;

@@ -3,11 +3,11 @@
 //! `range` from its nearest node is moved to distance `range` on the segment from that node
 //! toward it.
 
-use super::candidate::{candidate, Sampling};
-use super::tree::{Metric, TreeStore};
-use super::{ConfigError, RunError};
 use crate::grid::sample::{clamp_half_open, uniform_point};
 use crate::math;
+use crate::planner::candidate::{candidate, Sampling};
+use crate::planner::tree::{Metric, TreeStore};
+use crate::planner::{ConfigError, RunError};
 use crate::point::Point;
 use crate::rng::Rng;
 
@@ -121,7 +121,7 @@ impl Default for Steering {
 
 #[cfg(all(test, feature = "steering"))]
 mod tests {
-    use super::*;
+    use crate::planner::*;
 
     #[test]
     fn steer_stops_at_range_and_checks_its_inputs() {

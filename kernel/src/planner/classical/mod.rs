@@ -1,0 +1,6 @@
+//! The classical planners: RRT (the paper's baseline, section V-B, and OMPL's with goal bias
+//! and range), RRT-Connect and RRT* (SPEC 6, as OMPL runs them).
+
+pub mod connect;
+pub mod rrt;
+pub mod star;

@@ -1,0 +1,13 @@
+//! The quantum planners: q-RRT (Algorithm 2) with its iteration rules and the adaptive
+//! search, q-FPS (Algorithm 1), and the goal-directed forms (goal-biased q-RRT,
+//! q-RRT-Connect, q-RRT*) over one amplified round with SPEC 6's accounting.
+
+pub mod adaptive;
+pub mod qconnect;
+pub mod qfps;
+pub mod qgoal;
+pub mod qround;
+pub mod qrrt;
+pub mod qstar;
+pub(crate) mod round;
+pub mod rules;
