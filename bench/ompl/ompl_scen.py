@@ -3,9 +3,10 @@ on Moving AI scenarios, with the LTI oracle of lti.py as OMPL's motion validator
 rule as qrrt's (SPEC 1 and 6) and OMPL's PathSimplifier on every found path. One JSON object a
 run on stdout.
 
-    python ompl_scen.py SCEN MAP_DIR EVERY PLANNERS BUDGET STAR_BUDGET GOAL_RADIUS SEED
+    python ompl_scen.py SCEN MAP_DIR EVERY PLANNERS BUDGET STAR_BUDGET GOAL_RADIUS SEED [OFFSET]
 
-EVERY keeps the problems whose 0-based index is a multiple of it (qrrt scen --shard 1/EVERY).
+EVERY keeps the problems whose 0-based index is OFFSET (default 0) modulo it (qrrt scen
+--shard OFFSET+1/EVERY).
 BUDGET caps each RRT and RRTConnect run's checks, STAR_BUDGET each RRTstar run's (RRTstar is
 anytime: it runs until its budget). A check is one reachability query: a motion check, a goal
 attempt, or a state validity check that fails (RRTConnect's goal tree asks isValid before its
@@ -98,9 +99,14 @@ def run(map_path, problem, planner_name, budget, radius, seed):
     st = space.allocState()
     st[0], st[1] = start
     pdef.addStartState(st)
-    g = Goal(si, oracle, goal, radius, planner_name != "RRTConnect")
+    g = Goal(si, oracle, goal, radius, not planner_name.startswith("RRTConnect"))
     pdef.setGoal(g)
-    planner = {"RRT": og.RRT, "RRTConnect": og.RRTConnect, "RRTstar": og.RRTstar}[planner_name](si)
+    kind = {"RRT": og.RRT, "RRTConnect": og.RRTConnect, "RRTConnectFar": og.RRTConnect, "RRTstar": og.RRTstar}
+    planner = kind[planner_name](si)
+    if planner_name == "RRTConnectFar":
+        # RRTConnect whose range is the map's diagonal: its connection step reaches any
+        # point in one motion check, as qrrt-connect's direct attempts and bridges do.
+        planner.setRange(math.hypot(oracle.width, oracle.height))
     planner.setProblemDefinition(pdef)
     planner.setup()
     ptc = ob.PlannerTerminationCondition(lambda: oracle.calls >= budget)
@@ -145,6 +151,7 @@ def run(map_path, problem, planner_name, budget, radius, seed):
 def main():
     scen, map_dir, every, planners, budget, star_budget, radius, seed = sys.argv[1:9]
     every, budget, star_budget, radius, seed = int(every), int(budget), int(star_budget), float(radius), int(seed)
+    offset = int(sys.argv[9]) if len(sys.argv) > 9 else 0
     ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(seed)
     with open(scen) as f:
@@ -155,7 +162,7 @@ def main():
         cols = line.split("\t")
         if len(cols) < 9:
             continue
-        if index % every == 0:
+        if index % every == offset:
             problems.append(
                 {
                     "index": index,

@@ -9,14 +9,14 @@ mod request;
 mod stars;
 mod trees;
 
-pub use error::*;
-pub use report::*;
-pub use request::*;
-pub use trees::steering_for;
 use check::infeasible_edges;
+pub use error::*;
 use fps::find_path;
 use quantum_goal::{quantum_connect_trees, quantum_goal_tree, GoalBuffers};
+pub use report::*;
+pub use request::*;
 use stars::grow_star;
+pub use trees::steering_for;
 use trees::{plan_tree, tree_into, trees_into, TreeSetup};
 
 use crate::io::maps::{self, HostLattice};
