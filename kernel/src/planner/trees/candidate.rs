@@ -78,14 +78,28 @@ pub fn candidate<T: TreeStore + ?Sized>(
     height: u32,
     rng: &mut Rng,
 ) -> Result<(Point, u16), RunError> {
-    let mut allowance = u64::from(REDRAW_BUDGET);
-    candidate_within(tree, metric, sampling, (width, height), &mut allowance, rng)
+    let mut unused = 0;
+    draw::<T, false>(tree, metric, sampling, (width, height), &mut unused, rng)
 }
 
 /// [`candidate`] with a shared allowance of draws: each draw spends one of `allowance`, and
 /// none is made once it is 0 ([`RunError::SamplingBudgetExhausted`]); at most
 /// [`REDRAW_BUDGET`] for this candidate.
 pub fn candidate_within<T: TreeStore + ?Sized>(
+    tree: &T,
+    metric: Metric,
+    sampling: Sampling,
+    size: (u32, u32),
+    allowance: &mut u64,
+    rng: &mut Rng,
+) -> Result<(Point, u16), RunError> {
+    draw::<T, true>(tree, metric, sampling, size, allowance, rng)
+}
+
+/// The one loop of [`candidate`] and [`candidate_within`]: `SHARED` spends `allowance` (a
+/// constant, so RRT's one-draw samples carry no count).
+#[inline(always)]
+fn draw<T: TreeStore + ?Sized, const SHARED: bool>(
     tree: &T,
     metric: Metric,
     sampling: Sampling,
@@ -96,8 +110,10 @@ pub fn candidate_within<T: TreeStore + ?Sized>(
     let (w, h) = (width as f32, height as f32);
     // One loop, one nearest-node search in the code: only the redraw goes round more than once.
     for _ in 0..REDRAW_BUDGET {
-        let Some(left) = allowance.checked_sub(1) else { break };
-        *allowance = left;
+        if SHARED {
+            let Some(left) = allowance.checked_sub(1) else { break };
+            *allowance = left;
+        }
         let t = uniform_point(width, height, rng);
         let parent = tree.nearest(t, metric);
         if matches!(sampling, Sampling::Uniform) {
