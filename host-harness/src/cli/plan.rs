@@ -240,7 +240,7 @@ pub struct PlanArgs {
     #[arg(long, value_enum)]
     bias_design: Option<DesignArg>,
     /// qrrt-connect: run a bridge round whenever the bridge rounds have spent at most this
-    /// percentage of the grow rounds' calls [default: 25].
+    /// percentage of the grow rounds' calls [default: 10].
     #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
     bridge_percent: Option<u16>,
     /// qrrt-connect: no direct classical connection attempts (start to goal first, then from

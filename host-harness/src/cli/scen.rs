@@ -84,7 +84,7 @@ pub struct ScenArgs {
     #[arg(long, value_enum)]
     bias_design: Option<super::plan::DesignArg>,
     /// qrrt-connect: a bridge round whenever the bridge rounds have spent at most this
-    /// percentage of the grow rounds' calls [default: 25].
+    /// percentage of the grow rounds' calls [default: 10].
     #[arg(long, conflicts_with = "bridge_every", value_parser = clap::value_parser!(u16).range(1..=10_000))]
     bridge_percent: Option<u16>,
     /// qrrt-connect: a bridge round after every N grow rounds instead.

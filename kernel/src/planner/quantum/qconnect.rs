@@ -59,11 +59,13 @@ pub enum Interleave {
 }
 
 impl Default for Interleave {
-    /// `Balanced { percent: 25 }`: of 4 to 400 % and fixed periods of 1, 2 and 4 grow rounds,
-    /// the lowest geometric mean over five maps of the median calls against RRT-Connect's
-    /// (`bench/quantum-goal/run`, `docs/results/quantum-goal.md`).
+    /// `Balanced { percent: 10 }`: of 10 to 200 % and fixed periods of 2 and 4 grow rounds,
+    /// the lowest geometric mean over the tuning set's eight maps of the median calls against
+    /// RRT-Connect's, with 3-call bridges and direct connections (`bench/quantum-goal/run`,
+    /// `docs/results/quantum-goal.md`; 25 % was the choice when bridges cost 2 calls and no
+    /// direct connection was made).
     fn default() -> Self {
-        Interleave::Balanced { percent: 25 }
+        Interleave::Balanced { percent: 10 }
     }
 }
 
