@@ -133,7 +133,8 @@ fuzz_target!(|input: Input| {
     {
         assert!(stats.oracle_calls <= budget.oracle_calls, "{stats:?} over {budget:?}");
         assert!(stats.databases <= budget.databases);
-        assert_eq!(stats.oracle_calls, kinds.grow_start.calls + kinds.grow_goal.calls + kinds.bridge.calls);
+        let by_kind = kinds.grow_start.calls + kinds.grow_goal.calls + kinds.bridge.calls;
+        assert_eq!(stats.oracle_calls, by_kind + kinds.direct.attempts);
         let mut exact = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
         for (i, (&n, &p)) in a.nodes().iter().zip(a.parents()).enumerate().skip(1) {
             assert!((p as usize) < i);
