@@ -112,9 +112,8 @@ pub fn explain_message(e: PlanError, lattice: &HostLattice, start: Point, goal: 
         }
         PlanError::Config(ConfigError::SamplingDistanceInvalid) => "--l1-distance must be positive and finite".into(),
         PlanError::Run(RunError::SamplingBudgetExhausted) => format!(
-            "--l1-near redraw: the draws ran out ({} in a row for one entry, or {} per entry for a database) nearer than D to the tree; D is too large for this map",
-            qrrt_kernel::planner::candidate::REDRAW_BUDGET,
-            qrrt_kernel::planner::candidate::DATABASE_DRAWS_PER_ENTRY
+            "--l1-near redraw: {} draws in a row fell nearer than D to the tree; D is too large for this map",
+            qrrt_kernel::planner::candidate::REDRAW_BUDGET
         ),
         PlanError::Config(ConfigError::RuleNeedsL1Sampling) => "--rule l1 needs --l1-distance D or --oracle-budget NX".into(),
         PlanError::Config(ConfigError::DeviationInvalid) => "--deviation must be non-negative and finite".into(),

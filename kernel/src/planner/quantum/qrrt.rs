@@ -8,7 +8,7 @@ use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
 use crate::planner::adaptive::Posterior;
-use crate::planner::candidate::{candidate_within, Sampling, DATABASE_DRAWS_PER_ENTRY};
+use crate::planner::candidate::{candidate, Sampling};
 use crate::planner::round::{lent_database, Amplifier, Database};
 use crate::planner::rules::{Environment, IterationRule, RoundView, Strategy};
 use crate::planner::tree::{Metric, TreeStore};
@@ -407,7 +407,6 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
         // admitted (the same draws, marks and tree; an oracle that does not screen, such as
         // [`crate::oracle::LtiOracle`], compiles to the plain loop).
         let screen = matches!(cfg.sampling, Sampling::Uniform) && oracle.screens_targets();
-        let mut allowance = (n as u64).saturating_mul(DATABASE_DRAWS_PER_ENTRY);
         for e in entries.iter_mut() {
             *e = if screen {
                 let point = uniform_point(width, height, rng);
@@ -415,8 +414,7 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
                     if oracle.unreachable_target(point) { 0 } else { tree.nearest(point, cfg.metric) };
                 Entry { point, parent }
             } else {
-                let (point, parent) =
-                    candidate_within(&*tree, cfg.metric, cfg.sampling, (width, height), &mut allowance, rng)?;
+                let (point, parent) = candidate(&*tree, cfg.metric, cfg.sampling, width, height, rng)?;
                 Entry { point, parent }
             };
         }

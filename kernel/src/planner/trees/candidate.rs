@@ -61,12 +61,6 @@ impl Sampling {
 /// Draws [`Sampling::L1SphereRedraw`] makes for one candidate before it gives up.
 pub const REDRAW_BUDGET: u32 = 1024;
 
-/// Draws [`Sampling::L1SphereRedraw`] makes for one whole database, per entry, before it
-/// gives up (issue 39): each candidate may still take up to [`REDRAW_BUDGET`] in a row, but a
-/// database of `N` entries takes at most `16 N` in all, so that a distance `D` that almost
-/// nothing passes fails in the time of 16 database fills instead of 1,024.
-pub const DATABASE_DRAWS_PER_ENTRY: u64 = 16;
-
 /// Draw one candidate `(t, parent)` in a `width x height` map (Algorithm 2 lines 4-5, or
 /// section V-D). Only [`Sampling::L1SphereRedraw`] can fail
 /// ([`RunError::SamplingBudgetExhausted`]).
@@ -78,42 +72,9 @@ pub fn candidate<T: TreeStore + ?Sized>(
     height: u32,
     rng: &mut Rng,
 ) -> Result<(Point, u16), RunError> {
-    let mut unused = 0;
-    draw::<T, false>(tree, metric, sampling, (width, height), &mut unused, rng)
-}
-
-/// [`candidate`] with a shared allowance of draws: each draw spends one of `allowance`, and
-/// none is made once it is 0 ([`RunError::SamplingBudgetExhausted`]); at most
-/// [`REDRAW_BUDGET`] for this candidate.
-pub fn candidate_within<T: TreeStore + ?Sized>(
-    tree: &T,
-    metric: Metric,
-    sampling: Sampling,
-    size: (u32, u32),
-    allowance: &mut u64,
-    rng: &mut Rng,
-) -> Result<(Point, u16), RunError> {
-    draw::<T, true>(tree, metric, sampling, size, allowance, rng)
-}
-
-/// The one loop of [`candidate`] and [`candidate_within`]: `SHARED` spends `allowance` (a
-/// constant, so RRT's one-draw samples carry no count).
-#[inline(always)]
-fn draw<T: TreeStore + ?Sized, const SHARED: bool>(
-    tree: &T,
-    metric: Metric,
-    sampling: Sampling,
-    (width, height): (u32, u32),
-    allowance: &mut u64,
-    rng: &mut Rng,
-) -> Result<(Point, u16), RunError> {
     let (w, h) = (width as f32, height as f32);
     // One loop, one nearest-node search in the code: only the redraw goes round more than once.
     for _ in 0..REDRAW_BUDGET {
-        if SHARED {
-            let Some(left) = allowance.checked_sub(1) else { break };
-            *allowance = left;
-        }
         let t = uniform_point(width, height, rng);
         let parent = tree.nearest(t, metric);
         if matches!(sampling, Sampling::Uniform) {
