@@ -39,6 +39,7 @@ pub const DEFAULT_SIMPLIFY_BUDGET: u64 = 10_000;
 pub const SIMPLIFY_ROOM: usize = 4096;
 /// Largest database of the host build.
 pub const MAX_PLAN_QUBITS: u32 = 20;
+
 /// The default start: the centre of a uniformly random cell of the largest component.
 pub fn default_start<G: Grid + ?Sized>(lattice: &G, rng: &mut Rng) -> Result<Point, PlanningError> {
     let mut labels = vec![0u32; lattice.cells()];
