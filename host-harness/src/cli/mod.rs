@@ -3,6 +3,7 @@
 
 mod args;
 mod bench;
+mod chain;
 mod digest;
 mod experiment;
 mod figure;
@@ -62,6 +63,8 @@ enum Command {
     /// holds the exact goal); prints a summary by bucket and writes results.json,
     /// results.csv, summary.txt, two SVG plots and, with --ompl-log, OMPL's benchmark log.
     Scen(scen::ScenArgs),
+    /// OMPL's kinematic-chain benchmark (SPEC 8): qrrt's planners on d links in the horn.
+    Chain(chain::ChainArgs),
     /// Every figure of the paper in its own settings (SVG) and DIR/README.md comparing the
     /// paper's numbers with ours within stated tolerances. Exit status 4 when a comparison
     /// fails.
@@ -94,6 +97,7 @@ pub fn main() -> ExitCode {
         Command::Digest(a) => digest::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Scen(a) => scen::run(a),
+        Command::Chain(a) => chain::run(a),
         Command::Report(a) => report::run(a),
         Command::Merge(a) => merge::run(a),
         Command::CliSpec => cli_spec(),

@@ -10,10 +10,12 @@
 //! * [`ompl`]: OMPL's benchmark logs, one experiment per problem;
 //! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
 
+pub mod chain_svg;
 pub mod fixtures;
 pub mod maps;
 pub mod names;
 pub mod ompl;
+pub mod ompl_chain;
 pub mod output;
 pub mod pairs;
 pub mod plot;

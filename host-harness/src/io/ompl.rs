@@ -51,9 +51,9 @@ pub const STATUS_LABELS: [&str; 10] = [
 ];
 
 /// OMPL's `TIMEOUT`.
-const TIMEOUT: usize = 4;
+pub(crate) const TIMEOUT: usize = 4;
 /// OMPL's `EXACT_SOLUTION`.
-const EXACT_SOLUTION: usize = 6;
+pub(crate) const EXACT_SOLUTION: usize = 6;
 
 /// The run-level facts of a scenario run's logs.
 #[derive(Debug, Clone)]
@@ -87,7 +87,7 @@ pub fn utc_date(unix: u64) -> String {
 }
 
 /// One token: OMPL's parser keeps the last word of some header lines.
-fn token(s: &str) -> String {
+pub(crate) fn token(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join("_")
 }
 

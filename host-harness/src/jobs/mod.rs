@@ -9,6 +9,7 @@
 //! * [`scengen`]: scenario files for any map (octile Dijkstra).
 
 pub mod advantage;
+pub mod chain;
 pub mod experiment;
 pub mod goal_advantage;
 pub mod growth;

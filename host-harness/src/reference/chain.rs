@@ -124,3 +124,19 @@ pub fn check_motion(a: &[f64], b: &[f64], env: &[Seg]) -> bool {
     let nd = (distance(a, b) / longest).ceil() as u32;
     (1..nd).all(|j| is_valid(&interpolate(a, b, f64::from(j) / f64::from(nd)), env))
 }
+
+/// [`check_motion`] in `RealVectorStateSpace`'s terms: `nd` from the Euclidean distance over
+/// the angles, the interior states on the straight line (no wrap).
+pub fn check_motion_linear(a: &[f64], b: &[f64], env: &[Seg]) -> bool {
+    if !is_valid(b, env) {
+        return false;
+    }
+    let longest = 0.01 * 2.0 * PI * (a.len() as f64).sqrt();
+    let dist = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
+    let nd = (dist / longest).ceil() as u32;
+    (1..nd).all(|j| {
+        let t = f64::from(j) / f64::from(nd);
+        let s: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
+        is_valid(&s, env)
+    })
+}

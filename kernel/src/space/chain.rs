@@ -95,6 +95,12 @@ pub fn crosses(s0: &Segment, s1: &Segment) -> bool {
     !(((s_numer - denom > -eps) == positive) || ((t_numer - denom > eps) == positive))
 }
 
+/// `ceil(q)` as a `u32`, saturating (NaN is 0).
+fn ceil_u32(q: f32) -> u32 {
+    let down = math::floor(q);
+    math::to_u32_sat(if down < q { down + 1.0 } else { down })
+}
+
 /// The kinematic chain in the horn (the module doc).
 #[derive(Debug, Clone, PartialEq)]
 pub struct KinematicChain {
@@ -156,6 +162,14 @@ impl KinematicChain {
             *a = PI - 0.001;
         }
         s
+    }
+
+    /// The chain's joints (the link end points), origin first: `links + 1` points, the rest
+    /// of the array at the origin.
+    pub fn joints(&self, s: &ChainState) -> [(f32, f32); MAX_LINKS + 1] {
+        let mut out = [(0.0, 0.0); MAX_LINKS + 1];
+        self.points(s, &mut out);
+        out
     }
 
     /// The chain's link end points, origin first; `out` gets `links + 1` points.
@@ -238,11 +252,35 @@ impl KinematicChain {
         true
     }
 
+    /// `RealVectorStateSpace`'s distance: Euclidean over the angles (no wrap).
+    pub fn euclidean_distance(&self, a: &ChainState, b: &ChainState) -> f32 {
+        let sum: f32 = a.iter().zip(b.iter()).take(self.links).map(|(x, y)| (x - y) * (x - y)).sum();
+        math::sqrt(sum)
+    }
+
+    /// `RealVectorStateSpace`'s interpolation: straight, no wrap.
+    pub fn lerp(&self, a: &ChainState, b: &ChainState, t: f32) -> ChainState {
+        let mut out = [0.0; MAX_LINKS];
+        for ((o, &from), &to) in out.iter_mut().zip(a.iter()).zip(b.iter()).take(self.links) {
+            *o = from + (to - from) * t;
+        }
+        out
+    }
+
+    /// [`KinematicChain::check_motion`] in `RealVectorStateSpace`'s terms (the space OMPL's
+    /// Python bindings can run, which cannot override a state space's distance): `nd` from the
+    /// Euclidean distance, the interior states on the straight line.
+    pub fn check_motion_linear(&self, a: &ChainState, b: &ChainState) -> bool {
+        if a.iter().take(self.links).any(|v| !v.is_finite()) || !self.is_valid(b) {
+            return false;
+        }
+        let nd = ceil_u32(self.euclidean_distance(a, b) / self.longest_segment);
+        (1..nd).all(|j| self.is_valid(&self.lerp(a, b, j as f32 / nd as f32)))
+    }
+
     /// OMPL's `validSegmentCount`: `ceil(distance / longest valid segment)`.
     pub fn segment_count(&self, a: &ChainState, b: &ChainState) -> u32 {
-        let q = self.distance(a, b) / self.longest_segment;
-        let down = math::floor(q);
-        math::to_u32_sat(if down < q { down + 1.0 } else { down })
+        ceil_u32(self.distance(a, b) / self.longest_segment)
     }
 
     /// OMPL's `DiscreteMotionValidator::checkMotion` from `a` (assumed valid) to `b`: `b`,

@@ -13,14 +13,28 @@ use core::f32::consts::PI;
 #[derive(Debug, Clone)]
 pub struct ChainSpace {
     chain: KinematicChain,
+    linear: bool,
     motion_checks: u64,
     state_checks: u64,
 }
 
 impl ChainSpace {
-    /// The chain as a space.
+    /// The chain as OMPL's demo defines its space (`KinematicChainSpace`): the chain
+    /// distance, short-way interpolation.
     pub fn new(chain: KinematicChain) -> Self {
-        ChainSpace { chain, motion_checks: 0, state_checks: 0 }
+        ChainSpace { chain, linear: false, motion_checks: 0, state_checks: 0 }
+    }
+
+    /// The chain in `RealVectorStateSpace`'s terms: Euclidean distance over the angles and
+    /// straight interpolation, no wrap (what OMPL's Python bindings run, since they cannot
+    /// override a state space's distance; `bench/chain`'s like-for-like comparison).
+    pub fn linear(chain: KinematicChain) -> Self {
+        ChainSpace { chain, linear: true, motion_checks: 0, state_checks: 0 }
+    }
+
+    /// Whether this is the [`ChainSpace::linear`] space.
+    pub fn is_linear(&self) -> bool {
+        self.linear
     }
 
     /// The chain.
@@ -52,11 +66,19 @@ impl Space for ChainSpace {
     }
 
     fn distance(&self, a: &ChainState, b: &ChainState) -> f32 {
-        self.chain.distance(a, b)
+        if self.linear {
+            self.chain.euclidean_distance(a, b)
+        } else {
+            self.chain.distance(a, b)
+        }
     }
 
     fn interpolate(&self, a: &ChainState, b: &ChainState, t: f32) -> ChainState {
-        self.chain.interpolate(a, b, t)
+        if self.linear {
+            self.chain.lerp(a, b, t)
+        } else {
+            self.chain.interpolate(a, b, t)
+        }
     }
 
     /// The bounds' diagonal, `2 pi sqrt(d)` (OMPL's `RealVectorStateSpace` extent).
@@ -79,7 +101,7 @@ impl Space for ChainSpace {
 
     fn check_motion(&mut self, a: &ChainState, b: &ChainState, _rng: &mut Rng) -> Result<bool, OracleError> {
         self.motion_checks += 1;
-        Ok(self.chain.check_motion(a, b))
+        Ok(if self.linear { self.chain.check_motion_linear(a, b) } else { self.chain.check_motion(a, b) })
     }
 
     /// OMPL's discrete motion validator assumes its first state valid.
