@@ -235,3 +235,44 @@ fn space_planners_refuse_bad_input() {
     assert!(SpaceTree::new(&mut [] as &mut [ChainState], &mut [], chain.start()).is_err());
     assert!(space.max_extent() > 14.0 && space.max_extent() < 14.1);
 }
+
+/// `qrrt chain`'s job: the same seed gives the same runs (time aside), every solved path runs
+/// from the benchmark's start to its goal with no leg the reference rejects, and the CSV has
+/// `qrrt scen`'s columns.
+#[test]
+fn the_chain_job_is_deterministic_and_its_paths_pass_the_reference() {
+    use qrrt_harness::jobs::{chain as job, scen};
+    use qrrt_harness::planning::Algo;
+    for linear in [false, true] {
+        let cfg = job::ChainConfig {
+            links: 6,
+            algos: vec![Algo::Rrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect],
+            runs: 2,
+            seed: 7,
+            max_oracle_calls: 50_000,
+            max_nodes: 4096,
+            qubits: 5,
+            time_limit: None,
+            goal_bias: None,
+            range: None,
+            linear,
+        };
+        let a = job::run_all(&cfg, &|| {}).unwrap();
+        let b = job::run_all(&cfg, &|| {}).unwrap();
+        assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+        let chain = KinematicChain::horn(6).unwrap();
+        let (start, goal) = (chain.start(), chain.goal());
+        for r in &a {
+            assert_eq!(r.infeasible_edges, 0, "{} run {}", r.planner, r.run);
+            assert!(r.oracle_calls <= cfg.max_oracle_calls, "{}", r.planner);
+            if r.solved {
+                assert_eq!(r.path.first().unwrap().as_slice(), &start[..6]);
+                assert_eq!(r.path.last().unwrap().as_slice(), &goal[..6]);
+            }
+        }
+        assert!(a.iter().filter(|r| r.solved).count() >= 6, "most runs solve d = 6");
+        let csv = job::csv(&chain, &a);
+        assert_eq!(csv.lines().next(), scen::csv(&[]).lines().next(), "qrrt scen's columns");
+        assert_eq!(csv.lines().count(), a.len() + 1);
+    }
+}

@@ -62,7 +62,7 @@ pub struct ChainArgs {
     ompl_log: Option<PathBuf>,
     /// Instead of planning, write N random motions and the kernel's answers to
     /// DIR/motions.csv (`a_0..a_{d-1}, b_0..b_{d-1}, valid`; bench/chain's agreement check).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     dump_motions: Option<u64>,
     /// Also draw the first solved run of the first planner (or its start and goal) here.
     #[arg(long)]

@@ -359,8 +359,8 @@ pub type Motion = (Vec<f32>, Vec<f32>, bool);
 
 /// `n` random motions and the kernel's answers, for the Python checker's agreement test
 /// (bench/chain): half from the benchmark's start perturbed by up to 0.4 per angle to a
-/// copy perturbed again, half from a uniform state toward another, steered to at most the
-/// default range. Each row is `(a, b, valid)`, the first `d` angles of each state.
+/// copy perturbed again, half from a valid uniform state toward another, steered to a
+/// uniform share of the default range. Each row is `(a, b, valid)`, the first `d` angles of each state.
 pub fn random_motions(links: usize, linear: bool, n: usize, seed: u64) -> Result<Vec<Motion>, ChainError> {
     let chain = KinematicChain::horn(links)?;
     let space = if linear { ChainSpace::linear(chain.clone()) } else { ChainSpace::new(chain.clone()) };
@@ -375,9 +375,21 @@ pub fn random_motions(links: usize, linear: bool, n: usize, seed: u64) -> Result
             b.iter_mut().take(links).for_each(|v| *v += (rng.unit_f32() - 0.5) * 0.8);
             (a, b)
         } else {
-            let a = qrrt_kernel::space::Space::sample(&space, &mut rng);
+            // A valid uniform state (OMPL's motion check assumes its first state valid; at
+            // most 10,000 draws, else the start), toward another, a uniform share of the
+            // range: a motion of exactly the range puts distance / segment on an integer,
+            // where f32 and f64 can round the segment count apart (20 against 21 at d = 5).
+            let mut a = chain.start();
+            for _ in 0..10_000 {
+                let s = qrrt_kernel::space::Space::sample(&space, &mut rng);
+                if chain.is_valid(&s) {
+                    a = s;
+                    break;
+                }
+            }
             let to = qrrt_kernel::space::Space::sample(&space, &mut rng);
-            (a, qrrt_kernel::space::Space::steer(&space, &a, &to, range))
+            let share = rng.unit_f32();
+            (a, qrrt_kernel::space::Space::steer(&space, &a, &to, range * share))
         };
         let ok = if linear { chain.check_motion_linear(&a, &b) } else { chain.check_motion(&a, &b) };
         out.push((a.iter().take(links).copied().collect(), b.iter().take(links).copied().collect(), ok));

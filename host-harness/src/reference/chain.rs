@@ -115,28 +115,39 @@ pub fn interpolate(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
         .collect()
 }
 
-/// OMPL's discrete motion check at its default resolution (1 % of `2 pi sqrt(d)`).
-pub fn check_motion(a: &[f64], b: &[f64], env: &[Seg]) -> bool {
-    if !is_valid(b, env) {
-        return false;
+/// The segment counts a motion of `dist` may have at segment length `longest`: OMPL's
+/// `ceil(dist / longest)`, and, when the quotient lies within `1e-4` of an integer `n` (a
+/// motion steered to exactly the range lands there: 0.2 / 0.01 = 20 segments), both `n` and
+/// `n + 1`, since an `f32` computation of the quotient may fall on either side.
+pub fn segment_counts(dist: f64, longest: f64) -> Vec<u32> {
+    let q = dist / longest;
+    let n = q.round();
+    if (q - n).abs() < 1e-4 {
+        vec![n as u32, n as u32 + 1]
+    } else {
+        vec![q.ceil() as u32]
     }
-    let longest = 0.01 * 2.0 * PI * (a.len() as f64).sqrt();
-    let nd = (distance(a, b) / longest).ceil() as u32;
-    (1..nd).all(|j| is_valid(&interpolate(a, b, f64::from(j) / f64::from(nd)), env))
 }
 
-/// [`check_motion`] in `RealVectorStateSpace`'s terms: `nd` from the Euclidean distance over
-/// the angles, the interior states on the straight line (no wrap).
+/// Whether `b` and the `nd - 1` interior states `interp(j / nd)` are valid.
+fn valid_at(b: &[f64], nd: u32, env: &[Seg], interp: impl Fn(f64) -> Vec<f64>) -> bool {
+    is_valid(b, env) && (1..nd).all(|j| is_valid(&interp(f64::from(j) / f64::from(nd)), env))
+}
+
+/// OMPL's discrete motion check at its default resolution (1 % of `2 pi sqrt(d)`), from `a`
+/// (assumed valid) to `b`: true when it passes at one of [`segment_counts`].
+pub fn check_motion(a: &[f64], b: &[f64], env: &[Seg]) -> bool {
+    let longest = 0.01 * 2.0 * PI * (a.len() as f64).sqrt();
+    segment_counts(distance(a, b), longest)
+        .into_iter()
+        .any(|nd| valid_at(b, nd, env, |t| interpolate(a, b, t)))
+}
+
+/// [`check_motion`] in `RealVectorStateSpace`'s terms: the segment count from the Euclidean
+/// distance over the angles, the interior states on the straight line (no wrap).
 pub fn check_motion_linear(a: &[f64], b: &[f64], env: &[Seg]) -> bool {
-    if !is_valid(b, env) {
-        return false;
-    }
     let longest = 0.01 * 2.0 * PI * (a.len() as f64).sqrt();
     let dist = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
-    let nd = (dist / longest).ceil() as u32;
-    (1..nd).all(|j| {
-        let t = f64::from(j) / f64::from(nd);
-        let s: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect();
-        is_valid(&s, env)
-    })
+    let lerp = |t: f64| a.iter().zip(b).map(|(x, y)| x + (y - x) * t).collect::<Vec<f64>>();
+    segment_counts(dist, longest).into_iter().any(|nd| valid_at(b, nd, env, lerp))
 }
