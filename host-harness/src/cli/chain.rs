@@ -54,10 +54,10 @@ pub struct ChainArgs {
     /// Worker threads [default: all cores]. Results do not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
     jobs: Option<u64>,
-    /// Output folder [default: out/chain/d<D>].
+    /// Output folder [default: out/chain/dD, D the links].
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Also write OMPL's benchmark log to this file (experiment KinematicChain-<d>).
+    /// Also write OMPL's benchmark log to this file (experiment KinematicChain-d, d the links).
     #[arg(long)]
     ompl_log: Option<PathBuf>,
     /// Instead of planning, write N random motions and the kernel's answers to

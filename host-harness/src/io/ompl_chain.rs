@@ -1,4 +1,4 @@
-//! OMPL's benchmark log of a `qrrt chain` run: one experiment `KinematicChain-<d>`, as OMPL's
+//! OMPL's benchmark log of a `qrrt chain` run: one experiment `KinematicChain-d`, as OMPL's
 //! `demos/KinematicChainBenchmark.cpp` names its own, so that `ompl_benchmark_statistics`
 //! merges qrrt's planners and OMPL's into one database.
 

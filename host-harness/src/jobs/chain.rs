@@ -82,13 +82,13 @@ impl ChainConfig {
 }
 
 /// One run's result: the columns of `qrrt scen`'s results (so the same tools read both),
-/// with the chain in the problem's place (`map` = `horn-<d>`, `bucket` = `d`, start and goal
+/// with the chain in the problem's place (`map` = `horn-d`, `bucket` = `d`, start and goal
 /// the chain tips' positions), and the chain's own counters.
 #[derive(Debug, Clone, Serialize)]
 pub struct ChainResult {
     /// Links `d`.
     pub links: usize,
-    /// `horn-<d>` (`horn-<d>-linear` in the linear space).
+    /// `horn-d` (`horn-d-linear` in the linear space).
     pub map: String,
     /// Planner name.
     pub planner: String,

@@ -1,5 +1,5 @@
 //! q-RRT-Connect over a [`Space`]: a start tree and a goal tree, grown in turn by amplified
-//! rounds ([`grow_round`]: `N` uniform draws steered to at most `range` from their nearest
+//! rounds (`grow_round`: `N` uniform draws steered to at most `range` from their nearest
 //! node, marked when the edge is valid in the tree's direction), and after each round that
 //! adds a node, RRT-Connect's classical connection of the other tree toward it (steps of at
 //! most `range`, one call each, until it is reached or a step fails).

@@ -3,7 +3,7 @@
 //! most `range` from its nearest node; an entry is marked when its motion is valid; `k`
 //! Grover iterates from the [`Search`], one measurement, and the final classical check. With
 //! a goal the plan is complete when the exact goal joins the tree; without one when the tree
-//! holds `nodes` nodes. [`grow_round`] is also q-RRT-Connect's grow round.
+//! holds `nodes` nodes. Its `grow_round` is also q-RRT-Connect's grow round.
 
 use crate::planner::adaptive::Posterior;
 use crate::planner::qround::{round, KindStats, Outcome, Posteriors, Search};
