@@ -14,7 +14,7 @@ use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::space::chain::{ChainState, KinematicChain, MAX_LINKS};
 use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
-use qrrt_kernel::space::{ChainSpace, LatticeSpace, Space, SpaceTree};
+use qrrt_kernel::space::{ChainPose, ChainSpace, LatticeSpace, Space, SpaceTree};
 use qrrt_kernel::{Point, Rng};
 use qrrt_tests::fixtures_dir;
 
@@ -117,25 +117,28 @@ fn f64s(s: &ChainState, d: usize) -> Vec<f64> {
 
 /// Every edge of both trees in its direction (start tree parent to child, goal tree child to
 /// parent after the child's own check) and the joined path, against the f64 reference.
-fn check_chain(d: usize, a: &SpaceTree<'_, ChainState>, b: &SpaceTree<'_, ChainState>, joint: Connection) {
+fn check_chain(d: usize, a: &SpaceTree<'_, ChainPose>, b: &SpaceTree<'_, ChainPose>, joint: Connection) {
     let env = reference::horn(d);
     for (i, (s, &p)) in a.states().iter().zip(a.parents()).enumerate().skip(1) {
         assert!((p as usize) < i);
-        let parent = f64s(&a.node(p), d);
-        assert!(reference::check_motion(&parent, &f64s(s, d), &env), "d = {d}: start-tree edge {i}");
+        let parent = f64s(&a.node(p).angles, d);
+        assert!(reference::check_motion(&parent, &f64s(&s.angles, d), &env), "d = {d}: start-tree edge {i}");
     }
     for (i, (s, &p)) in b.states().iter().zip(b.parents()).enumerate().skip(1) {
         assert!((p as usize) < i);
-        let child = f64s(s, d);
+        let child = f64s(&s.angles, d);
         assert!(reference::is_valid(&child, &env), "d = {d}: goal-tree node {i}");
-        assert!(reference::check_motion(&child, &f64s(&b.node(p), d), &env), "d = {d}: goal-tree edge {i}");
+        assert!(
+            reference::check_motion(&child, &f64s(&b.node(p).angles, d), &env),
+            "d = {d}: goal-tree edge {i}"
+        );
     }
     let (sa, sb) = (a.node(joint.start_node), b.node(joint.goal_node));
-    assert_eq!(f64s(&sa, d), f64s(&sb, d), "the trees meet in one state");
+    assert_eq!(f64s(&sa.angles, d), f64s(&sb.angles, d), "the trees meet in one state");
 }
 
-fn chain_trees(chain: &KinematicChain, cap: usize) -> (Vec<ChainState>, Vec<u16>, Vec<ChainState>, Vec<u16>) {
-    (vec![chain.start(); cap], vec![0; cap], vec![chain.goal(); cap], vec![0; cap])
+fn chain_trees(space: &ChainSpace, cap: usize) -> (Vec<ChainPose>, Vec<u16>, Vec<ChainPose>, Vec<u16>) {
+    (vec![space.start(); cap], vec![0; cap], vec![space.goal(); cap], vec![0; cap])
 }
 
 /// RRT-Connect and q-RRT-Connect over the chain solve `d = 5` with OMPL's range, and every
@@ -147,11 +150,11 @@ fn chain_plans_are_valid_edge_by_edge() {
     let chain = KinematicChain::horn(d).unwrap();
     for seed in [1u64, 2] {
         let mut space = ChainSpace::new(chain.clone());
-        let c = SpaceConfig::ompl(&space, Some(chain.goal()));
+        let c = SpaceConfig::ompl(&space, Some(space.goal()));
         let c = SpaceConfig { budget: Budget { oracle_calls: 200_000, ..Budget::default() }, ..c };
-        let (mut s1, mut p1, mut s2, mut p2) = chain_trees(&chain, 20_000);
-        let mut a = SpaceTree::new(&mut s1, &mut p1, chain.start()).unwrap();
-        let mut b = SpaceTree::new(&mut s2, &mut p2, chain.goal()).unwrap();
+        let (mut s1, mut p1, mut s2, mut p2) = chain_trees(&space, 20_000);
+        let mut a = SpaceTree::new(&mut s1, &mut p1, space.start()).unwrap();
+        let mut b = SpaceTree::new(&mut s2, &mut p2, space.goal()).unwrap();
         let (stats, joint) =
             sp::connect::plan(&mut space, &c, &mut a, &mut b, &mut Rng::seed_from_u64(seed), |_| true)
                 .unwrap();
@@ -164,9 +167,9 @@ fn chain_plans_are_valid_edge_by_edge() {
             (vec![Amp::new(0.0, 0.0); 64], vec![0u32; words_for(64)], vec![SpaceEntry::default(); 64]);
         let mut post = Box::new(Posteriors::EMPTY);
         let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post).unwrap();
-        let (mut s1, mut p1, mut s2, mut p2) = chain_trees(&chain, 20_000);
-        let mut a = SpaceTree::new(&mut s1, &mut p1, chain.start()).unwrap();
-        let mut b = SpaceTree::new(&mut s2, &mut p2, chain.goal()).unwrap();
+        let (mut s1, mut p1, mut s2, mut p2) = chain_trees(&space, 20_000);
+        let mut a = SpaceTree::new(&mut s1, &mut p1, space.start()).unwrap();
+        let mut b = SpaceTree::new(&mut s2, &mut p2, space.goal()).unwrap();
         let (stats, joint, q) =
             sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut Rng::seed_from_u64(seed), |_| true)
                 .unwrap();
@@ -191,20 +194,23 @@ fn chain_qrrt_keeps_edges_valid_and_its_budget() {
     let env = reference::horn(d);
     for calls in [50u64, 400, 3000] {
         let mut space = ChainSpace::new(chain.clone());
-        let c = SpaceConfig::ompl(&space, Some(chain.goal()));
+        let c = SpaceConfig::ompl(&space, Some(space.goal()));
         let c = SpaceConfig { budget: Budget { oracle_calls: calls, ..Budget::default() }, ..c };
         let (mut amps, mut mask, mut entries) =
             (vec![Amp::new(0.0, 0.0); 32], vec![0u32; 1], vec![SpaceEntry::default(); 32]);
         let mut post = Box::new(Posteriors::EMPTY);
         let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post).unwrap();
-        let (mut s1, mut p1) = (vec![chain.start(); 4096], vec![0u16; 4096]);
-        let mut t = SpaceTree::new(&mut s1, &mut p1, chain.start()).unwrap();
+        let (mut s1, mut p1) = (vec![space.start(); 4096], vec![0u16; 4096]);
+        let mut t = SpaceTree::new(&mut s1, &mut p1, space.start()).unwrap();
         let (stats, _) =
             sp::qrrt::plan(&mut space, &c, &mut t, ws, &mut Rng::seed_from_u64(calls), |_| true).unwrap();
         assert!(stats.oracle_calls <= calls, "{} calls on {calls}", stats.oracle_calls);
         assert!(t.len() > 1, "the tree grew");
         for (i, (s, &p)) in t.states().iter().zip(t.parents()).enumerate().skip(1) {
-            assert!(reference::check_motion(&f64s(&t.node(p), d), &f64s(s, d), &env), "edge {i}");
+            assert!(
+                reference::check_motion(&f64s(&t.node(p).angles, d), &f64s(&s.angles, d), &env),
+                "edge {i}"
+            );
         }
     }
 }
@@ -214,14 +220,14 @@ fn chain_qrrt_keeps_edges_valid_and_its_budget() {
 fn space_planners_refuse_bad_input() {
     let chain = KinematicChain::horn(5).unwrap();
     let mut space = ChainSpace::new(chain.clone());
-    let (mut s1, mut p1) = (vec![chain.start(); 8], vec![0u16; 8]);
-    let good = SpaceConfig::ompl(&space, Some(chain.goal()));
+    let (mut s1, mut p1) = (vec![space.start(); 8], vec![0u16; 8]);
+    let good = SpaceConfig::ompl(&space, Some(space.goal()));
     for (c, want) in [
         (SpaceConfig { goal_bias: 1.5, ..good }, ConfigError::GoalBiasInvalid),
         (SpaceConfig { range: 0.0, ..good }, ConfigError::RangeInvalid),
         (SpaceConfig { range: f32::NAN, ..good }, ConfigError::RangeInvalid),
     ] {
-        let mut t = SpaceTree::new(&mut s1, &mut p1, chain.start()).unwrap();
+        let mut t = SpaceTree::new(&mut s1, &mut p1, space.start()).unwrap();
         let got = sp::rrt::plan(&mut space, &c, &mut t, &mut Rng::seed_from_u64(1), |_| true);
         assert_eq!(got, Err(PlanError::Config(want)));
     }
@@ -229,10 +235,10 @@ fn space_planners_refuse_bad_input() {
     let mut bad = [0.0f32; MAX_LINKS];
     bad.iter_mut().take(5).for_each(|v| *v = 1.6);
     assert!(!chain.is_valid(&bad));
-    let mut t = SpaceTree::new(&mut s1, &mut p1, bad).unwrap();
+    let mut t = SpaceTree::new(&mut s1, &mut p1, space.pose(&bad)).unwrap();
     let got = sp::rrt::plan(&mut space, &good, &mut t, &mut Rng::seed_from_u64(1), |_| true);
     assert_eq!(got, Err(PlanError::Config(ConfigError::StartBlocked)));
-    assert!(SpaceTree::new(&mut [] as &mut [ChainState], &mut [], chain.start()).is_err());
+    assert!(SpaceTree::new(&mut [] as &mut [ChainPose], &mut [], space.start()).is_err());
     assert!(space.max_extent() > 14.0 && space.max_extent() < 14.1);
 }
 
@@ -274,5 +280,20 @@ fn the_chain_job_is_deterministic_and_its_paths_pass_the_reference() {
         let csv = job::csv(&chain, &a);
         assert_eq!(csv.lines().next(), scen::csv(&[]).lines().next(), "qrrt scen's columns");
         assert_eq!(csv.lines().count(), a.len() + 1);
+    }
+}
+
+/// The chain pose's cached joints give OMPL's chain distance (the sum of the joints'
+/// distances is its formula rearranged), to `f32` rounding.
+#[test]
+fn chain_nearness_from_cached_joints_is_the_chain_distance() {
+    for d in [5usize, 20, MAX_LINKS] {
+        let space = ChainSpace::new(KinematicChain::horn(d).unwrap());
+        let mut rng = Rng::seed_from_u64(d as u64);
+        for _ in 0..2000 {
+            let (a, b) = (space.sample(&mut rng), space.sample(&mut rng));
+            let (fast, ompl) = (space.nearness(&a, &b), space.distance(&a, &b));
+            assert!((fast - ompl).abs() <= 1e-4 * ompl.max(1.0), "d = {d}: {fast} against {ompl}");
+        }
     }
 }

@@ -14,7 +14,7 @@ use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::space::chain::{ChainError, ChainState, KinematicChain};
 use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
-use qrrt_kernel::space::{ChainSpace, SpaceTree};
+use qrrt_kernel::space::{ChainPose, ChainSpace, SpaceTree};
 use qrrt_kernel::Rng;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -137,10 +137,10 @@ fn seed_of(cfg: &ChainConfig, algo: Algo, run: usize) -> u64 {
 }
 
 /// A tree's path from node `i` back to its root.
-fn to_root(tree: &SpaceTree<'_, ChainState>, i: u16) -> Vec<ChainState> {
+fn to_root(tree: &SpaceTree<'_, ChainPose>, i: u16) -> Vec<ChainState> {
     let mut out = vec![0u16; tree.len()];
     let n = tree.path_to_root(i, &mut out).unwrap_or(0);
-    out.iter().take(n).map(|&j| tree.node(j)).collect()
+    out.iter().take(n).map(|&j| tree.node(j).angles).collect()
 }
 
 /// Run `algo` once.
@@ -148,7 +148,7 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
     let chain = KinematicChain::horn(cfg.links)?;
     let mut space =
         if cfg.linear { ChainSpace::linear(chain.clone()) } else { ChainSpace::new(chain.clone()) };
-    let (start, goal) = (chain.start(), chain.goal());
+    let (start, goal) = (space.start(), space.goal());
     let defaults = SpaceConfig::ompl(&space, Some(goal));
     let goal_bias = cfg.goal_bias.unwrap_or(defaults.goal_bias);
     let range = cfg.range.unwrap_or(defaults.range);
@@ -164,7 +164,7 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
         (vec![start; cap], vec![0u16; cap], vec![goal; cap], vec![0u16; cap]);
     let n = 1usize << cfg.qubits;
     let (mut amps, mut mask, mut entries) =
-        (vec![Amp::new(0.0, 0.0); n], vec![0u32; words_for(n)], vec![SpaceEntry::<ChainState>::default(); n]);
+        (vec![Amp::new(0.0, 0.0); n], vec![0u32; words_for(n)], vec![SpaceEntry::<ChainPose>::default(); n]);
     let mut post = Box::new(Posteriors::EMPTY);
     let fail = |error| ChainRunError::Plan { planner: algo.name(), error };
     let mut a = SpaceTree::new(&mut s1, &mut p1, start).map_err(|e| fail(PlanError::Run(e.into())))?;
@@ -379,17 +379,17 @@ pub fn random_motions(links: usize, linear: bool, n: usize, seed: u64) -> Result
             // most 10,000 draws, else the start), toward another, a uniform share of the
             // range: a motion of exactly the range puts distance / segment on an integer,
             // where f32 and f64 can round the segment count apart (20 against 21 at d = 5).
-            let mut a = chain.start();
+            let mut a = space.start();
             for _ in 0..10_000 {
                 let s = qrrt_kernel::space::Space::sample(&space, &mut rng);
-                if chain.is_valid(&s) {
+                if chain.is_valid(&s.angles) {
                     a = s;
                     break;
                 }
             }
             let to = qrrt_kernel::space::Space::sample(&space, &mut rng);
             let share = rng.unit_f32();
-            (a, qrrt_kernel::space::Space::steer(&space, &a, &to, range * share))
+            (a.angles, qrrt_kernel::space::Space::steer(&space, &a, &to, range * share).angles)
         };
         let ok = if linear { chain.check_motion_linear(&a, &b) } else { chain.check_motion(&a, &b) };
         out.push((a.iter().take(links).copied().collect(), b.iter().take(links).copied().collect(), ok));

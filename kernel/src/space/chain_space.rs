@@ -7,6 +7,22 @@ use crate::space::chain::{ChainState, KinematicChain, MAX_LINKS};
 use crate::space::Space;
 use core::f32::consts::PI;
 
+/// A chain configuration with its joints: the angles, and the link end points they put the
+/// chain at (computed once when the pose is made, so that the nearest-node search compares
+/// joints with no trigonometry: OMPL's chain distance is the sum of the joints' distances).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainPose {
+    /// The joint angles (the first `d` are used).
+    pub angles: ChainState,
+    joints: [(f32, f32); MAX_LINKS + 1],
+}
+
+impl Default for ChainPose {
+    fn default() -> Self {
+        ChainPose { angles: [0.0; MAX_LINKS], joints: [(0.0, 0.0); MAX_LINKS + 1] }
+    }
+}
+
 /// A [`KinematicChain`] as a [`Space`], with counters of the checks it answered (the
 /// planners' simulated evaluations included: the counters are the simulator's work, the
 /// planners' `oracle_calls` their accounting).
@@ -37,6 +53,21 @@ impl ChainSpace {
         self.linear
     }
 
+    /// The pose of `angles`.
+    pub fn pose(&self, angles: &ChainState) -> ChainPose {
+        ChainPose { angles: *angles, joints: self.chain.joints(angles) }
+    }
+
+    /// The benchmark's start pose.
+    pub fn start(&self) -> ChainPose {
+        self.pose(&self.chain.start())
+    }
+
+    /// The benchmark's goal pose.
+    pub fn goal(&self) -> ChainPose {
+        self.pose(&self.chain.goal())
+    }
+
     /// The chain.
     pub fn chain(&self) -> &KinematicChain {
         &self.chain
@@ -54,31 +85,48 @@ impl ChainSpace {
 }
 
 impl Space for ChainSpace {
-    type State = ChainState;
+    type State = ChainPose;
 
     /// Each of the `d` angles uniform in `[-pi, pi)` (the unused tail stays 0).
-    fn sample(&self, rng: &mut Rng) -> ChainState {
+    fn sample(&self, rng: &mut Rng) -> ChainPose {
         let mut s = [0.0; MAX_LINKS];
         for a in s.iter_mut().take(self.chain.links()) {
             *a = -PI + 2.0 * PI * rng.unit_f32();
         }
-        s
+        self.pose(&s)
     }
 
-    fn distance(&self, a: &ChainState, b: &ChainState) -> f32 {
+    fn distance(&self, a: &ChainPose, b: &ChainPose) -> f32 {
         if self.linear {
-            self.chain.euclidean_distance(a, b)
+            self.chain.euclidean_distance(&a.angles, &b.angles)
         } else {
-            self.chain.distance(a, b)
+            self.chain.distance(&a.angles, &b.angles)
         }
     }
 
-    fn interpolate(&self, a: &ChainState, b: &ChainState, t: f32) -> ChainState {
+    /// The chain distance from the cached joints (the sum of the joints' distances, which
+    /// is OMPL's formula rearranged), or the Euclidean distance over the angles.
+    fn nearness(&self, a: &ChainPose, b: &ChainPose) -> f32 {
         if self.linear {
-            self.chain.lerp(a, b, t)
-        } else {
-            self.chain.interpolate(a, b, t)
+            return self.chain.euclidean_distance(&a.angles, &b.angles);
         }
+        let links = self.chain.links();
+        a.joints
+            .iter()
+            .zip(b.joints.iter())
+            .skip(1)
+            .take(links)
+            .map(|(p, q)| crate::math::sqrt((p.0 - q.0) * (p.0 - q.0) + (p.1 - q.1) * (p.1 - q.1)))
+            .sum()
+    }
+
+    fn interpolate(&self, a: &ChainPose, b: &ChainPose, t: f32) -> ChainPose {
+        let s = if self.linear {
+            self.chain.lerp(&a.angles, &b.angles, t)
+        } else {
+            self.chain.interpolate(&a.angles, &b.angles, t)
+        };
+        self.pose(&s)
     }
 
     /// The bounds' diagonal, `2 pi sqrt(d)` (OMPL's `RealVectorStateSpace` extent).
@@ -87,21 +135,26 @@ impl Space for ChainSpace {
     }
 
     /// OMPL's `equalStates`: every angle within twice the machine epsilon.
-    fn same(&self, a: &ChainState, b: &ChainState) -> bool {
-        a.iter()
-            .zip(b.iter())
+    fn same(&self, a: &ChainPose, b: &ChainPose) -> bool {
+        a.angles
+            .iter()
+            .zip(b.angles.iter())
             .take(self.chain.links())
             .all(|(x, y)| crate::math::abs(x - y) < 2.0 * f32::EPSILON)
     }
 
-    fn check_state(&mut self, s: &ChainState, _rng: &mut Rng) -> Result<bool, OracleError> {
+    fn check_state(&mut self, s: &ChainPose, _rng: &mut Rng) -> Result<bool, OracleError> {
         self.state_checks += 1;
-        Ok(self.chain.is_valid(s))
+        Ok(self.chain.is_valid(&s.angles))
     }
 
-    fn check_motion(&mut self, a: &ChainState, b: &ChainState, _rng: &mut Rng) -> Result<bool, OracleError> {
+    fn check_motion(&mut self, a: &ChainPose, b: &ChainPose, _rng: &mut Rng) -> Result<bool, OracleError> {
         self.motion_checks += 1;
-        Ok(if self.linear { self.chain.check_motion_linear(a, b) } else { self.chain.check_motion(a, b) })
+        Ok(if self.linear {
+            self.chain.check_motion_linear(&a.angles, &b.angles)
+        } else {
+            self.chain.check_motion(&a.angles, &b.angles)
+        })
     }
 
     /// OMPL's discrete motion validator assumes its first state valid.

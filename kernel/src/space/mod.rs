@@ -25,7 +25,7 @@ pub mod lattice;
 pub mod planners;
 pub mod tree;
 
-pub use chain_space::ChainSpace;
+pub use chain_space::{ChainPose, ChainSpace};
 pub use lattice::LatticeSpace;
 pub use tree::SpaceTree;
 
