@@ -151,7 +151,13 @@ pub(crate) fn grow<Sp: Space + ?Sized>(
     let near = tree.nearest(&*space, target);
     let from = tree.node(near);
     let to = space.steer(&from, target, range);
-    if space.same(&to, &from) {
+    // No progress is a trapped step, as OMPL's own `equalStates` check makes it: a step that
+    // did not move, or (in a space whose interpolation is not a geodesic of its distance, the
+    // chain's) one whose state is no nearer the target than where it started. Such a step
+    // would leave the same node nearest, and the connection would add the same state again
+    // and again until the tree is full (measured: a d = 20 chain run added 65,536 nodes).
+    let reached = space.same(&to, target);
+    if space.same(&to, &from) || (!reached && space.nearness(&to, target) >= space.nearness(&from, target)) {
         return Ok((Grow::Trapped, near));
     }
     let (valid, asked) = edge_valid(space, &from, &to, forward, rng).map_err(RunError::from)?;
@@ -160,5 +166,5 @@ pub(crate) fn grow<Sp: Space + ?Sized>(
         return Ok((Grow::Trapped, near));
     }
     let index = tree.push(to, near)?;
-    Ok((if space.same(&to, target) { Grow::Reached(index) } else { Grow::Advanced }, index))
+    Ok((if reached { Grow::Reached(index) } else { Grow::Advanced }, index))
 }
