@@ -12,7 +12,9 @@ OMPL 2.0.1's Python bindings cannot override a state space's distance or interpo
 KinematicChainSpace cannot be built from Python; the chain runs in RealVectorStateSpace's
 terms, which qrrt runs too (qrrt chain --space linear). EST and STRIDE are not bound in the
 wheel. The bound MotionValidator trampoline answers OMPL's lastValid overload without the
-last valid state, so KPIECE1 never keeps a partial motion.
+last valid state, so KPIECE1 never keeps a partial motion. PRM is offered but bench/chain
+leaves it out: its roadmap thread calls the Python checker while the solving thread holds the
+GIL, and a d = 5 run deadlocked (0 % CPU) when its time limit ended the solve.
 """
 import json
 import math

@@ -91,8 +91,12 @@ def main():
               "| ratio | qrrt rrt-connect / OMPL RRTConnect | qrrt rrt / OMPL RRT |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     series = {}
+    runs_csv = ["side,space,links,planner,solved,oracle_calls,time_s"]
     for d in ds:
-        g = {k: summary(v) for k, v in groups(load(out, d)).items()}
+        rows = load(out, d)
+        runs_csv += [f"{r['side']},{r['space']},{d},{r['planner']},{int(r['solved'])},{r['calls']},{r['time']:.4f}"
+                     for r in rows]
+        g = {k: summary(v) for k, v in groups(rows).items()}
         for (side, space, planner), s in sorted(g.items()):
             lines.append(f"| {d} | {side} | {space} | {planner} | {s['runs']} | {100 * s['solved']:.0f} % | "
                          f"{s['median']:.0f} | {s['median_solved']:.0f} | {s['time']:.2f} |")
@@ -111,6 +115,7 @@ def main():
     text = "## Median oracle calls per run\n\n" + "\n".join(lines) + "\n\n## Ratios (linear space)\n\n" + \
         "\n".join(ratios) + "\n"
     open(os.path.join(out, "table.md"), "w").write(text)
+    open(os.path.join(out, "runs.csv"), "w").write("\n".join(runs_csv) + "\n")
     print(text)
     if series:
         svg(series, ds, os.path.join(out, "checks.svg"))
