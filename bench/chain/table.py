@@ -26,13 +26,15 @@ def load(out, d):
         for r, t in zip(res, times):
             rows.append({"side": "qrrt", "space": space, "planner": r["planner"], "solved": r["solved"],
                          "calls": r["oracle_calls"], "time": t})
-    path = os.path.join(out, f"ompl-linear-{d}.jsonl")
-    if os.path.exists(path):
+    for suffix, label in (("", ""), ("-long", " (150 s)")):
+        path = os.path.join(out, f"ompl-linear-{d}{suffix}.jsonl")
+        if not os.path.exists(path):
+            continue
         for line in open(path):
             if line.strip():
                 r = json.loads(line)
-                rows.append({"side": "ompl", "space": "linear", "planner": r["planner"], "solved": r["solved"],
-                             "calls": r["oracle_calls"], "time": r["time_s"]})
+                rows.append({"side": "ompl", "space": "linear", "planner": r["planner"] + label,
+                             "solved": r["solved"], "calls": r["oracle_calls"], "time": r["time_s"]})
     return rows
 
 
@@ -89,6 +91,7 @@ def main():
              "|---|---|---|---|---|---|---|---|---|"]
     ratios = ["| d | best quantum (linear) | its median | OMPL RRTConnect | ratio | best OMPL planner | its median "
               "| ratio | qrrt rrt-connect / OMPL RRTConnect | qrrt rrt / OMPL RRT |",
+              # (OMPL RRTConnect is its 150 s runs where they exist.)
               "|---|---|---|---|---|---|---|---|---|---|"]
     series = {}
     runs_csv = ["side,space,links,planner,solved,oracle_calls,time_s"]
@@ -102,11 +105,13 @@ def main():
                          f"{s['median']:.0f} | {s['median_solved']:.0f} | {s['time']:.2f} |")
             if space == "linear":
                 series.setdefault(("OMPL " if side == "ompl" else "qrrt ") + planner, {})[d] = s["median"]
-        q = [(g[k]["median"], k[2]) for k in g if k[0] == "qrrt" and k[1] == "linear" and k[2] in QUANTUM]
-        o = [(g[k]["median"], k[2]) for k in g if k[0] == "ompl"]
-        rc = g.get(("ompl", "linear", "RRTConnect"))
+        # The best planner of a side: the highest solved share, then the fewest median calls (a
+        # run the time limit stopped early would otherwise look cheap).
+        q = [(g[k]["median"], k[2], -g[k]["solved"]) for k in g if k[0] == "qrrt" and k[1] == "linear" and k[2] in QUANTUM]
+        o = [(g[k]["median"], k[2], -g[k]["solved"]) for k in g if k[0] == "ompl"]
+        rc = g.get(("ompl", "linear", "RRTConnect (150 s)")) or g.get(("ompl", "linear", "RRTConnect"))
         if q and o and rc:
-            bq, bo = min(q), min(o)
+            bq, bo = min(q, key=lambda t: (t[2], t[0])), min(o, key=lambda t: (t[2], t[0]))
             mine_rc = g.get(("qrrt", "linear", "rrt-connect"))
             mine_rrt, o_rrt = g.get(("qrrt", "linear", "rrt")), g.get(("ompl", "linear", "RRT"))
             f = lambda a, b: f"{a['median'] / b['median']:.2f}" if a and b and b["median"] > 0 else "-"
