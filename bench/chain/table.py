@@ -54,33 +54,36 @@ def summary(runs):
 
 
 def svg(series, ds, path):
-    w, h, left, bottom, top = 720, 440, 70, 50, 30
-    vals = [v for s in series.values() for v in s.values() if v > 0]
+    w, h, left, bottom, top = 860, 460, 70, 50, 40
+    vals = [v for s in series.values() for v, _ in s.values() if v > 0]
     lo, hi = math.floor(math.log10(min(vals))), math.ceil(math.log10(max(vals)))
     hi = max(hi, lo + 1)
-    x = lambda d: left + (w - left - 170) * (ds.index(d) / max(1, len(ds) - 1))
+    x = lambda d: left + (w - left - 290) * (ds.index(d) / max(1, len(ds) - 1))
     y = lambda v: top + (h - top - bottom) * (1 - (math.log10(v) - lo) / (hi - lo))
     colours = ["#1f5fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#7f7f7f",
                "#bcbd22"]
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif">',
              f'<rect width="{w}" height="{h}" fill="white"/>',
-             f'<text x="{left}" y="18" font-size="14">Kinematic chain (linear space): median oracle calls per run '
-             f'(unsolved runs at their spent calls)</text>']
+             f'<text x="{left}" y="18" font-size="14">Kinematic chain, linear space: median oracle calls per run</text>',
+             f'<text x="{left}" y="34" font-size="11">unsolved runs count at the calls they spent; labels: solved '
+             f'share where below 100 %; dashed: OMPL</text>']
     for e in range(lo, hi + 1):
         yy = y(10 ** e)
-        parts.append(f'<line x1="{left}" x2="{w - 170}" y1="{yy:.1f}" y2="{yy:.1f}" stroke="#ddd"/>')
+        parts.append(f'<line x1="{left}" x2="{w - 290}" y1="{yy:.1f}" y2="{yy:.1f}" stroke="#ddd"/>')
         parts.append(f'<text x="{left - 8}" y="{yy + 4:.1f}" font-size="11" text-anchor="end">1e{e}</text>')
     for d in ds:
         parts.append(f'<text x="{x(d):.1f}" y="{h - bottom + 18}" font-size="11" text-anchor="middle">d = {d}</text>')
     for i, (name, s) in enumerate(series.items()):
         c = colours[i % len(colours)]
-        pts = [(x(d), y(v)) for d, v in sorted(s.items(), key=lambda kv: ds.index(kv[0])) if v > 0]
+        pts = [(x(d), y(v), sh) for d, (v, sh) in sorted(s.items(), key=lambda kv: ds.index(kv[0])) if v > 0]
         dash = ' stroke-dasharray="5,3"' if name.startswith("OMPL") else ""
-        parts.append(f'<polyline points="{" ".join(f"{a:.1f},{b:.1f}" for a, b in pts)}" fill="none" '
+        parts.append(f'<polyline points="{" ".join(f"{a:.1f},{b:.1f}" for a, b, _ in pts)}" fill="none" '
                      f'stroke="{c}" stroke-width="2"{dash}/>')
-        for a, b in pts:
+        for a, b, sh in pts:
             parts.append(f'<circle cx="{a:.1f}" cy="{b:.1f}" r="3" fill="{c}"/>')
-        parts.append(f'<text x="{w - 160}" y="{top + 16 * i + 10}" font-size="12" fill="{c}">{name}</text>')
+            if sh < 1:
+                parts.append(f'<text x="{a + 5:.1f}" y="{b - 4:.1f}" font-size="9" fill="{c}">{100 * sh:.0f}%</text>')
+        parts.append(f'<text x="{w - 200}" y="{top + 16 * i + 10}" font-size="12" fill="{c}">{name}</text>')
     parts.append("</svg>")
     open(path, "w").write("\n".join(parts) + "\n")
 
@@ -104,7 +107,7 @@ def main():
             lines.append(f"| {d} | {side} | {space} | {planner} | {s['runs']} | {100 * s['solved']:.0f} % | "
                          f"{s['median']:.0f} | {s['median_solved']:.0f} | {s['time']:.2f} |")
             if space == "linear":
-                series.setdefault(("OMPL " if side == "ompl" else "qrrt ") + planner, {})[d] = s["median"]
+                series.setdefault(("OMPL " if side == "ompl" else "qrrt ") + planner, {})[d] = (s["median"], s["solved"])
         # The best planner of a side: the highest solved share, then the fewest median calls (a
         # run the time limit stopped early would otherwise look cheap).
         q = [(g[k]["median"], k[2], -g[k]["solved"]) for k in g if k[0] == "qrrt" and k[1] == "linear" and k[2] in QUANTUM]
