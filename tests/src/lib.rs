@@ -84,3 +84,15 @@ pub fn skip_without_shared_maps(test: &str) {
         "{test}: ../shared/maps not found; skipping the real-map part (set QRRT_SHARED_MAPS to run it)"
     );
 }
+
+/// A start and a goal in one component of `grid`: the first and last free cells (row-major)
+/// of the largest component, at their centres. `None` for a map with no free cell.
+pub fn endpoints(
+    grid: &qrrt_harness::reference::RefGrid,
+) -> Option<(qrrt_kernel::Point, qrrt_kernel::Point)> {
+    let (labels, sizes) = grid.components();
+    let big = (0..sizes.len()).max_by_key(|&l| (sizes[l], std::cmp::Reverse(l)))? as u32;
+    let cells: Vec<usize> = (0..labels.len()).filter(|&i| labels.get(i) == Some(&Some(big))).collect();
+    let at = |i: usize| qrrt_kernel::Point::new((i % grid.width) as f32 + 0.5, (i / grid.width) as f32 + 0.5);
+    Some((at(*cells.first()?), at(*cells.last()?)))
+}

@@ -79,16 +79,6 @@ fn request(algo: Algo, start: Point, goal: Point, seed: u64) -> PlanRequest {
     req
 }
 
-/// A start and a goal in one component: the first and last free cells (row-major) of the
-/// largest component, at their centres.
-fn endpoints(grid: &RefGrid) -> (Point, Point) {
-    let (labels, sizes) = grid.components();
-    let big = (0..sizes.len()).max_by_key(|&l| (sizes[l], std::cmp::Reverse(l))).unwrap() as u32;
-    let cells: Vec<usize> = (0..labels.len()).filter(|&i| labels[i] == Some(big)).collect();
-    let at = |i: usize| Point::new((i % grid.width) as f32 + 0.5, (i / grid.width) as f32 + 0.5);
-    (at(cells[0]), at(*cells.last().unwrap()))
-}
-
 #[test]
 fn every_edge_and_path_leg_passes_the_reference_in_its_direction() {
     let mut edges = 0;
@@ -96,7 +86,7 @@ fn every_edge_and_path_leg_passes_the_reference_in_its_direction() {
     for name in ["maze", "gen-72-r55-s7", "gen-48-r45-s3"] {
         let lattice = fixture(name);
         let grid = ref_grid(&lattice);
-        let (start, goal) = endpoints(&grid);
+        let (start, goal) = qrrt_tests::endpoints(&grid).unwrap();
         for algo in
             [Algo::Rrt, Algo::RrtConnect, Algo::RrtStar, Algo::QrrtGoal, Algo::QrrtConnect, Algo::QrrtStar]
         {
@@ -156,7 +146,7 @@ fn steering_and_connect_refuse_bad_input_and_keep_their_budgets() {
     let lattice = fixture("gen-72-r55-s7");
     let grid = ref_grid(&lattice);
     let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
-    let (start, goal) = endpoints(&grid);
+    let (start, goal) = qrrt_tests::endpoints(&grid).unwrap();
     let mut rng = Rng::seed_from_u64(1);
     for (steering, want) in [
         (Steering { goal_bias: -0.1, range: 5.0 }, PlanError::Config(ConfigError::GoalBiasInvalid)),
@@ -188,7 +178,7 @@ fn quantum_planners_never_cross_the_call_budget() {
     use qrrt_harness::planning::{QfpsRequest, QrrtRule};
     let lattice = fixture("gen-72-r55-s7");
     let grid = ref_grid(&lattice);
-    let (start, goal) = endpoints(&grid);
+    let (start, goal) = qrrt_tests::endpoints(&grid).unwrap();
     for budget in [1u64, 40, 700, 5_000] {
         let mut reqs = vec![
             PlanRequest::qrrt(400, 8, QrrtRule::Adaptive),
@@ -220,7 +210,7 @@ fn amplified_insertion_keeps_the_tree_valid() {
     for name in ["maze", "gen-48-r45-s3"] {
         let lattice = fixture(name);
         let grid = ref_grid(&lattice);
-        let (start, goal) = endpoints(&grid);
+        let (start, goal) = qrrt_tests::endpoints(&grid).unwrap();
         for seed in 1..=2 {
             let mut req = request(Algo::QrrtStar, start, goal, seed);
             let plain = planning::run(&lattice, &req, &mut Rng::seed_from_u64(seed)).unwrap();

@@ -4,7 +4,7 @@
 
 use qrrt_harness::agreement::ref_grid;
 use qrrt_harness::io::maps::{self, HostLattice};
-use qrrt_harness::reference::{chain as reference, RefGrid};
+use qrrt_harness::reference::chain as reference;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem};
 use qrrt_kernel::planner::connect::{self, ConnectConfig, Connection};
 use qrrt_kernel::planner::qround::{Posteriors, Search};
@@ -20,15 +20,6 @@ use qrrt_tests::fixtures_dir;
 
 fn fixture(name: &str) -> HostLattice {
     maps::load(&fixtures_dir().join(format!("lattices/{name}.map"))).unwrap()
-}
-
-/// The first and last free cell of the largest component, at their centres.
-fn endpoints(grid: &RefGrid) -> (Point, Point) {
-    let (labels, sizes) = grid.components();
-    let big = (0..sizes.len()).max_by_key(|&l| (sizes[l], std::cmp::Reverse(l))).unwrap() as u32;
-    let cells: Vec<usize> = (0..labels.len()).filter(|&i| labels[i] == Some(big)).collect();
-    let at = |i: usize| Point::new((i % grid.width) as f32 + 0.5, (i / grid.width) as f32 + 0.5);
-    (at(cells[0]), at(*cells.last().unwrap()))
 }
 
 fn cfg<S>(goal: Option<S>, range: f32, calls: u64) -> SpaceConfig<S> {
@@ -49,7 +40,7 @@ fn cfg<S>(goal: Option<S>, range: f32, calls: u64) -> SpaceConfig<S> {
 fn generic_rrt_on_a_lattice_is_the_lattice_rrt_bit_for_bit() {
     for (name, seed) in [("gen-72-r55-s7", 3u64), ("gen-72-r55-s7", 11), ("gen-32-r30-s1", 4)] {
         let lattice = fixture(name);
-        let (start, _) = endpoints(&ref_grid(&lattice));
+        let (start, _) = qrrt_tests::endpoints(&ref_grid(&lattice)).unwrap();
         let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
         let mut tree: Tree<64> = Tree::new(start);
         let lat = RrtConfig { nodes: 64, metric: Metric::L2, ..RrtConfig::paper() };
@@ -78,7 +69,7 @@ fn generic_rrt_on_a_lattice_is_the_lattice_rrt_bit_for_bit() {
 fn generic_connect_on_a_lattice_is_the_lattice_connect_bit_for_bit() {
     for (name, seed, range) in [("gen-72-r55-s7", 5u64, 6.0f32), ("gen-72-r55-s7", 9, 20.0)] {
         let lattice = fixture(name);
-        let (start, goal) = endpoints(&ref_grid(&lattice));
+        let (start, goal) = qrrt_tests::endpoints(&ref_grid(&lattice)).unwrap();
         let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
         let lat = ConnectConfig { nodes: 2000, metric: Metric::L2, range, budget: Budget::default() };
         let (mut a, mut b): (Tree<2000>, Tree<2000>) = (Tree::new(start), Tree::new(goal));

@@ -201,11 +201,72 @@ fn properties(r: &ScenResult) -> Vec<(&'static str, String)> {
     v
 }
 
+/// The facts of a log's runs: the master seed, the time limit per run (0: none), the runs
+/// per planner and the seconds they took together.
+pub(crate) struct RunFacts {
+    pub(crate) seed: u64,
+    pub(crate) time_limit: f64,
+    pub(crate) runs: usize,
+    pub(crate) total: f64,
+}
+
+/// A log's header, as OMPL's `Benchmark::saveResultsToStream` writes it: the version, the
+/// experiment and its properties, the host and date, the setup text (`description`, one or
+/// more lines), the threads, the run facts, and the status enum.
+pub(crate) fn log_header(
+    experiment: &str,
+    props: &[String],
+    description: &str,
+    h: &LogHeader,
+    run: &RunFacts,
+) -> String {
+    let mut out = format!("qrrt version {}\nExperiment {experiment}\n", env!("CARGO_PKG_VERSION"));
+    out += &format!("{} experiment properties\n", props.len());
+    for line in props {
+        out += line;
+        out += "\n";
+    }
+    out += &format!("Running on {}\nStarting at {}\n", token(&h.host), utc_date(h.started));
+    out += &format!("<<<|\n{description}\n|>>>\n<<<|\n{} threads\n|>>>\n", h.threads);
+    out += &format!("{} is the random seed\n{} seconds per run\n0 MB per run\n", run.seed, run.time_limit);
+    out += &format!("{} runs per planner\n{} seconds spent to collect the data\n", run.runs, run.total);
+    out += "1 enum type\nstatus";
+    for label in STATUS_LABELS {
+        out += "|";
+        out += label;
+    }
+    out += "\n";
+    out
+}
+
+/// One planner's block: its name, common properties, run property names and one line of
+/// values per run.
+pub(crate) fn planner_block(name: &str, common: &[String], runs: &[Vec<(&'static str, String)>]) -> String {
+    let mut out = format!("{name}\n{} common properties\n", common.len());
+    for c in common {
+        out += c;
+        out += "\n";
+    }
+    let names: Vec<&str> = runs.first().map(|r| r.iter().map(|p| p.0).collect()).unwrap_or_default();
+    out += &format!("{} properties for each run\n", names.len());
+    for n in &names {
+        out += n;
+        out += "\n";
+    }
+    out += &format!("{} runs\n", runs.len());
+    for r in runs {
+        for (_, value) in r {
+            out += value;
+            out += "; ";
+        }
+        out += "\n";
+    }
+    out += ".\n";
+    out
+}
+
 /// One problem's log: its experiment, with every planner's runs in `cfg.algos` order.
 fn problem_log(cfg: &ScenConfig, p: &Problem, results: &[&ScenResult], h: &LogHeader) -> String {
-    let mut out = String::new();
-    out += &format!("qrrt version {}\n", env!("CARGO_PKG_VERSION"));
-    out += &format!("Experiment {}-{}\n", token(&h.stem), p.index);
     let props = [
         format!("scenario_file TEXT = {}", token(&h.scen)),
         format!("scenario_line INTEGER = {}", p.line),
@@ -221,62 +282,21 @@ fn problem_log(cfg: &ScenConfig, p: &Problem, results: &[&ScenResult], h: &LogHe
         format!("max_oracle_calls INTEGER = {}", cfg.max_oracle_calls),
         format!("goal_radius REAL = {}", cfg.goal_radius),
     ];
-    out += &format!("{} experiment properties\n", props.len());
-    for line in &props {
-        out += line;
-        out += "\n";
-    }
-    out += &format!("Running on {}\n", token(&h.host));
-    out += &format!("Starting at {}\n", utc_date(h.started));
-    out += "<<<|\n";
-    out += "qrrt scen: a Moving AI scenario problem, the LTI reachability oracle of the paper (SPEC 2).\n";
-    out += "A run is solved when its path reaches the exact goal point, every leg joined by the oracle.\n";
-    out += "Limits are tree nodes, oracle calls and (if given) time. memory and valid segment fraction\n";
-    out += "are not measured (NULL). Dates are UTC.\n";
-    out += "|>>>\n";
-    out += "<<<|\n";
-    out += &format!("{} threads\n", h.threads);
-    out += "|>>>\n";
-    out += &format!("{} is the random seed\n", cfg.seed);
-    out += &format!("{} seconds per run\n", cfg.time_limit.unwrap_or(0.0));
-    out += "0 MB per run\n";
-    out += &format!("{} runs per planner\n", cfg.runs.max(1));
     let total: f64 = results.iter().map(|r| r.time_s).sum();
-    out += &format!("{total} seconds spent to collect the data\n");
-    out += "1 enum type\n";
-    out += "status";
-    for label in STATUS_LABELS {
-        out += "|";
-        out += label;
-    }
-    out += "\n";
+    let description = "qrrt scen: a Moving AI scenario problem, the LTI reachability oracle of the paper (SPEC 2).\n\
+                       A run is solved when its path reaches the exact goal point, every leg joined by the oracle.\n\
+                       Limits are tree nodes, oracle calls and (if given) time. memory and valid segment fraction\n\
+                       are not measured (NULL). Dates are UTC.";
+    let run =
+        RunFacts { seed: cfg.seed, time_limit: cfg.time_limit.unwrap_or(0.0), runs: cfg.runs.max(1), total };
+    let mut out = log_header(&format!("{}-{}", token(&h.stem), p.index), &props, description, h, &run);
     out += &format!("{} planners\n", cfg.algos.len());
     for &algo in &cfg.algos {
         let name = cfg.planner_name(algo);
         let mine: Vec<&&ScenResult> = results.iter().filter(|r| r.planner == name).collect();
-        out += &format!("{name}\n");
         let common = common_properties(cfg, algo, mine.first().map(|r| **r));
-        out += &format!("{} common properties\n", common.len());
-        for c in &common {
-            out += c;
-            out += "\n";
-        }
-        let names: Vec<&str> =
-            mine.first().map(|r| properties(r)).unwrap_or_default().iter().map(|p| p.0).collect();
-        out += &format!("{} properties for each run\n", names.len());
-        for n in &names {
-            out += n;
-            out += "\n";
-        }
-        out += &format!("{} runs\n", mine.len());
-        for r in mine {
-            for (_, value) in properties(r) {
-                out += &value;
-                out += "; ";
-            }
-            out += "\n";
-        }
-        out += ".\n";
+        let runs: Vec<Vec<(&'static str, String)>> = mine.iter().map(|r| properties(r)).collect();
+        out += &planner_block(&name, &common, &runs);
     }
     out
 }

@@ -2,7 +2,7 @@
 //! `demos/KinematicChainBenchmark.cpp` names its own, so that `ompl_benchmark_statistics`
 //! merges qrrt's planners and OMPL's into one database.
 
-use crate::io::ompl::{token, utc_date, LogHeader, EXACT_SOLUTION, STATUS_LABELS, TIMEOUT};
+use crate::io::ompl::{log_header, planner_block, LogHeader, RunFacts, EXACT_SOLUTION, TIMEOUT};
 use crate::jobs::chain::{ChainConfig, ChainResult};
 use qrrt_kernel::planner::Status;
 
@@ -40,72 +40,29 @@ fn properties(r: &ChainResult) -> Vec<(&'static str, String)> {
 
 /// The log of one chain benchmark (every planner's runs, in `cfg.algos` order).
 pub fn chain_log(cfg: &ChainConfig, results: &[ChainResult], h: &LogHeader) -> String {
-    let mut out = String::new();
-    out += &format!("qrrt version {}\n", env!("CARGO_PKG_VERSION"));
-    out += &format!("Experiment KinematicChain-{}\n", cfg.links);
     let props = [
         format!("num_links INTEGER = {}", cfg.links),
         format!("space TEXT = {}", cfg.space_name()),
         format!("max_nodes INTEGER = {}", cfg.max_nodes),
         format!("max_oracle_calls INTEGER = {}", cfg.max_oracle_calls),
     ];
-    out += &format!("{} experiment properties\n", props.len());
-    for line in &props {
-        out += line;
-        out += "\n";
-    }
-    out += &format!("Running on {}\n", token(&h.host));
-    out += &format!("Starting at {}\n", utc_date(h.started));
-    out += "<<<|\n";
-    out += "qrrt chain: OMPL's KinematicChain benchmark (horn environment), qrrt's planners over its space seam.\n";
-    out += "oracle calls = motion checks + standalone state checks (+ Grover iterates). Dates are UTC.\n";
-    out += "|>>>\n";
-    out += "<<<|\n";
-    out += &format!("{} threads\n", h.threads);
-    out += "|>>>\n";
-    out += &format!("{} is the random seed\n", cfg.seed);
-    out += &format!("{} seconds per run\n", cfg.time_limit.unwrap_or(0.0));
-    out += "0 MB per run\n";
-    out += &format!("{} runs per planner\n", cfg.runs.max(1));
+    let description = "qrrt chain: OMPL's KinematicChain benchmark (horn environment), qrrt's planners over its space seam.\n\
+                       oracle calls = motion checks + standalone state checks (+ Grover iterates). Dates are UTC.";
     let total: f64 = results.iter().map(|r| r.time_s).sum();
-    out += &format!("{total} seconds spent to collect the data\n");
-    out += "1 enum type\nstatus";
-    for label in STATUS_LABELS {
-        out += "|";
-        out += label;
-    }
-    out += "\n";
+    let run =
+        RunFacts { seed: cfg.seed, time_limit: cfg.time_limit.unwrap_or(0.0), runs: cfg.runs.max(1), total };
+    let mut out = log_header(&format!("KinematicChain-{}", cfg.links), &props, description, h, &run);
     out += &format!("{} planners\n", cfg.algos.len());
     for algo in &cfg.algos {
         let name = algo.name();
         let mine: Vec<&ChainResult> = results.iter().filter(|r| r.planner == algo.name()).collect();
-        out += &format!("{name}\n");
         let mut common = vec![format!("range = {}", mine.first().map_or(0.0, |r| r.range))];
         if let Some(b) = mine.first().and_then(|r| r.goal_bias) {
             common.push(format!("goal_bias = {b}"));
         }
         common.sort();
-        out += &format!("{} common properties\n", common.len());
-        for c in &common {
-            out += c;
-            out += "\n";
-        }
-        let names: Vec<&str> =
-            mine.first().map(|r| properties(r)).unwrap_or_default().iter().map(|p| p.0).collect();
-        out += &format!("{} properties for each run\n", names.len());
-        for n in &names {
-            out += n;
-            out += "\n";
-        }
-        out += &format!("{} runs\n", mine.len());
-        for r in mine {
-            for (_, value) in properties(r) {
-                out += &value;
-                out += "; ";
-            }
-            out += "\n";
-        }
-        out += ".\n";
+        let runs: Vec<Vec<(&'static str, String)>> = mine.iter().map(|r| properties(r)).collect();
+        out += &planner_block(name, &common, &runs);
     }
     out
 }

@@ -8,23 +8,11 @@
 //! node, that state is in both trees: the path is the start tree's path to it, then the goal
 //! tree's from it to the goal.
 
-use crate::planner::connect::Connection;
+use crate::planner::connect::{Connection, Step};
 use crate::planner::{resolve_nodes, ConfigError, PlanError, PlanStats, Run, RunError, Status};
 use crate::rng::Rng;
 use crate::space::planners::{check_ends, grow, Grow, SpaceConfig};
 use crate::space::{Space, SpaceTree};
-
-/// What one connection attempt ended with.
-pub(crate) enum Step {
-    /// No join; go on.
-    Continue,
-    /// The trees met: the tree that extended's node, and the other's.
-    Joined(u16, u16),
-    /// A tree is full.
-    Full,
-    /// The call budget is spent.
-    Budget,
-}
 
 /// Grow `other` greedily toward `target` (node `added` of the tree that extended) until it
 /// is reached, a step fails, `other` fills or the budget is spent; each advance adds a node,
@@ -56,6 +44,23 @@ pub(crate) fn connect_other<Sp: Space + ?Sized>(
         }
     }
     Ok(Step::Full)
+}
+
+/// End the run on `step` (the trees met, a tree is full, the budget is spent): `Some` with
+/// the connection, in start-tree/goal-tree order, when it ended; `None` to go on. Shared by
+/// RRT-Connect and q-RRT-Connect over a space.
+pub(crate) fn settle(step: Step, start_side: bool, run: &mut Run) -> Option<Option<Connection>> {
+    let (status, joint) = match step {
+        Step::Continue => return None,
+        Step::Joined(a, b) => {
+            let (start_node, goal_node) = if start_side { (a, b) } else { (b, a) };
+            (Status::Complete, Some(Connection { start_node, goal_node }))
+        }
+        Step::Full => (Status::TreeFull, None),
+        Step::Budget => (Status::BudgetExhausted, None),
+    };
+    run.end(status);
+    Some(joint)
 }
 
 /// One iteration: extend `tree` (a start tree when `forward`) toward `r`, then connect
@@ -128,21 +133,8 @@ where
         } else {
             extend_then_connect(space, goal_tree, start_tree, false, &r, nodes, cfg, &mut run.stats, rng)?
         };
-        match step {
-            Step::Continue => {}
-            Step::Joined(a, b) => {
-                let (start_node, goal_node) = if start_side { (a, b) } else { (b, a) };
-                run.end(Status::Complete);
-                return Ok((run.stats, Some(Connection { start_node, goal_node })));
-            }
-            Step::Full => {
-                run.end(Status::TreeFull);
-                return Ok((run.stats, None));
-            }
-            Step::Budget => {
-                run.end(Status::BudgetExhausted);
-                return Ok((run.stats, None));
-            }
+        if let Some(joint) = settle(step, start_side, &mut run) {
+            return Ok((run.stats, joint));
         }
         start_side = !start_side;
     }

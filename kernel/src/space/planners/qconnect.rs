@@ -12,10 +12,11 @@
 
 use crate::planner::adaptive::Posterior;
 use crate::planner::connect::Connection;
-use crate::planner::qround::KindStats;
+use crate::planner::connect::Step;
+use crate::planner::qround::{KindStats, Posteriors};
 use crate::planner::{resolve_nodes, ConfigError, PlanError, PlanStats, Run, RunError, Status};
 use crate::rng::Rng;
-use crate::space::planners::connect::{connect_other, Step};
+use crate::space::planners::connect::{connect_other, settle};
 use crate::space::planners::qrrt::{grow_round, Opened, RoundEnd, SpaceWorkspace};
 use crate::space::planners::{check_ends, SpaceConfig};
 use crate::space::{Space, SpaceTree};
@@ -38,8 +39,9 @@ struct Sides<'t, 'x, 'y, S> {
     forward: bool,
 }
 
-/// One round: an amplified grow round of `sides.tree`, then, when it added a node, the
-/// classical connection of `sides.other` toward it (its calls added to `connect_calls`).
+/// One round: an amplified grow round of `sides.tree` (with its side's posterior and
+/// counters), then, when it added a node, the classical connection of `sides.other` toward
+/// it (its calls added to `qs.connect_calls`).
 #[allow(clippy::too_many_arguments)]
 fn quantum_iteration<Sp: Space + ?Sized>(
     space: &mut Sp,
@@ -47,13 +49,17 @@ fn quantum_iteration<Sp: Space + ?Sized>(
     nodes: usize,
     cfg: &SpaceConfig<Sp::State>,
     ws: &mut Opened<'_, Sp::State>,
-    post: &mut Posterior,
-    kind: &mut KindStats,
-    connect_calls: &mut u64,
+    posteriors: &mut Posteriors,
+    qs: &mut SpaceQconnectStats,
     stats: &mut PlanStats,
     rng: &mut Rng,
 ) -> Result<Step, RunError> {
     let Sides { tree, other, forward } = sides;
+    let (post, kind): (&mut Posterior, &mut KindStats) = if forward {
+        (&mut posteriors.grow_start, &mut qs.grow_start)
+    } else {
+        (&mut posteriors.grow_goal, &mut qs.grow_goal)
+    };
     if tree.len() >= nodes {
         return Ok(Step::Full);
     }
@@ -65,7 +71,7 @@ fn quantum_iteration<Sp: Space + ?Sized>(
             let before = stats.oracle_calls;
             let step =
                 connect_other(space, other, !forward, added, &target, nodes, cfg.range, max, stats, rng)?;
-            *connect_calls += stats.oracle_calls - before;
+            qs.connect_calls += stats.oracle_calls - before;
             step
         }
         RoundEnd::Missed => Step::Continue,
@@ -115,51 +121,14 @@ where
             return Ok((run.stats, None, qs));
         }
         let step = if start_side {
-            let (post, kind) = (&mut posteriors.grow_start, &mut qs.grow_start);
             let sides = Sides { tree: &mut *start_tree, other: &mut *goal_tree, forward: true };
-            quantum_iteration(
-                space,
-                sides,
-                nodes,
-                cfg,
-                &mut ws,
-                post,
-                kind,
-                &mut qs.connect_calls,
-                &mut run.stats,
-                rng,
-            )?
+            quantum_iteration(space, sides, nodes, cfg, &mut ws, posteriors, &mut qs, &mut run.stats, rng)?
         } else {
-            let (post, kind) = (&mut posteriors.grow_goal, &mut qs.grow_goal);
             let sides = Sides { tree: &mut *goal_tree, other: &mut *start_tree, forward: false };
-            quantum_iteration(
-                space,
-                sides,
-                nodes,
-                cfg,
-                &mut ws,
-                post,
-                kind,
-                &mut qs.connect_calls,
-                &mut run.stats,
-                rng,
-            )?
+            quantum_iteration(space, sides, nodes, cfg, &mut ws, posteriors, &mut qs, &mut run.stats, rng)?
         };
-        match step {
-            Step::Continue => {}
-            Step::Joined(a, b) => {
-                let (start_node, goal_node) = if start_side { (a, b) } else { (b, a) };
-                run.end(Status::Complete);
-                return Ok((run.stats, Some(Connection { start_node, goal_node }), qs));
-            }
-            Step::Full => {
-                run.end(Status::TreeFull);
-                return Ok((run.stats, None, qs));
-            }
-            Step::Budget => {
-                run.end(Status::BudgetExhausted);
-                return Ok((run.stats, None, qs));
-            }
+        if let Some(joint) = settle(step, start_side, &mut run) {
+            return Ok((run.stats, joint, qs));
         }
         start_side = !start_side;
     }
