@@ -79,6 +79,7 @@ pub mod quantum;
 pub mod rng;
 pub mod space;
 pub mod theory;
+pub mod voxel;
 
 pub use grid::{Grid, Lattice};
 pub use point::Point;

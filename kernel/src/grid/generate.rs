@@ -44,7 +44,7 @@ pub fn authors_blocked_count(r: f32, cells: usize) -> Result<usize, GridError> {
     Ok((k as usize).min(cells.saturating_sub(2)))
 }
 
-fn check_concentration(r: f32) -> Result<(), GridError> {
+pub(crate) fn check_concentration(r: f32) -> Result<(), GridError> {
     if (0.0..=1.0).contains(&r) {
         Ok(())
     } else {
@@ -52,11 +52,31 @@ fn check_concentration(r: f32) -> Result<(), GridError> {
     }
 }
 
+/// Cells addressed by row-major index: what Floyd's sampling reads and writes (the plane's
+/// [`BitGrid`] and [`crate::voxel::VoxelGrid`]).
+pub(crate) trait IndexBits {
+    /// Whether the cell of index `i` is blocked.
+    fn is_blocked_index(&self, i: usize) -> bool;
+    /// Block or free the cell of index `i`.
+    fn set_blocked_index(&mut self, i: usize, blocked: bool) -> Result<(), GridError>;
+}
+
+impl<S: AsRef<[u32]> + AsMut<[u32]>> IndexBits for BitGrid<S> {
+    #[inline]
+    fn is_blocked_index(&self, i: usize) -> bool {
+        BitGrid::is_blocked_index(self, i)
+    }
+    #[inline]
+    fn set_blocked_index(&mut self, i: usize, blocked: bool) -> Result<(), GridError> {
+        BitGrid::set_blocked_index(self, i, blocked)
+    }
+}
+
 /// Block `k <= m` distinct cells, uniformly without replacement, among the row-major indices
 /// `offset .. offset + m` (Floyd: for `j` in `m-k .. m`, pick `t` in `[0, j]`; block `t`, or
 /// `j` if `t` is taken; the lattice's own bits are the "already chosen" set).
-fn block_distinct<S: AsRef<[u32]> + AsMut<[u32]>>(
-    lattice: &mut BitGrid<S>,
+pub(crate) fn block_distinct<B: IndexBits + ?Sized>(
+    lattice: &mut B,
     k: usize,
     offset: usize,
     m: usize,

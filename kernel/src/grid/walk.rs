@@ -32,14 +32,15 @@ impl Clock for Linear {
     }
 }
 
-/// Grid-line crossings of one monotone axis, generated lazily in time order.
-struct Axis<C: Clock> {
+/// Grid-line crossings of one monotone axis, generated lazily in time order (also the
+/// `D`-dimensional walk's, [`crate::voxel::walk`]).
+pub(crate) struct Axis<C: Clock> {
     /// Next grid line to cross.
     k: i64,
     /// Number of crossings left.
     left: u32,
     /// +1 or -1: column change per crossing.
-    dir: i64,
+    pub(crate) dir: i64,
     from: f32,
     to: f32,
     clock: C,
@@ -51,7 +52,8 @@ struct Axis<C: Clock> {
 }
 
 impl<C: Clock> Axis<C> {
-    fn new(from: f32, to: f32, clock: C) -> Self {
+    /// The crossings of an axis going from `from` to `to`.
+    pub(crate) fn new(from: f32, to: f32, clock: C) -> Self {
         let fp = math::floor(from) as i64;
         let ft = math::floor(to) as i64;
         if to > from {
@@ -67,7 +69,7 @@ impl<C: Clock> Axis<C> {
 
     /// Time of the next crossing (`None` when done), as [`Axis::time`] computed it.
     #[inline(never)]
-    fn next_time(&mut self) -> Option<f32> {
+    pub(crate) fn next_time(&mut self) -> Option<f32> {
         if self.left == 0 {
             return None;
         }
@@ -86,7 +88,8 @@ impl<C: Clock> Axis<C> {
         self.clock.time(self.k as f32, self.from, self.to)
     }
 
-    fn advance(&mut self) {
+    /// Consume the next crossing.
+    pub(crate) fn advance(&mut self) {
         self.left -= 1;
         self.k += self.dir;
         self.cached = false;
