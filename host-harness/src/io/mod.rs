@@ -8,6 +8,7 @@
 //! * [`shard`]: run manifests and `qrrt merge`;
 //! * [`names`]: how settings are spelled in the manifests;
 //! * [`ompl`]: OMPL's benchmark logs, one experiment per problem;
+//! * [`voxels`]: Moving AI 3-D voxel maps and scenarios;
 //! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
 
 pub mod chain_svg;
@@ -21,3 +22,4 @@ pub mod pairs;
 pub mod plot;
 pub mod shard;
 pub mod svg;
+pub mod voxels;

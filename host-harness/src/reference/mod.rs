@@ -12,6 +12,7 @@
 
 pub mod chain;
 pub mod quantum;
+pub mod voxel;
 
 use std::collections::VecDeque;
 
