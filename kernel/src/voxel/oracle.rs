@@ -81,6 +81,19 @@ impl<'a, S: AsRef<[u32]>, const D: usize> VoxelOracle<'a, S, D> {
         Ok(VoxelOracle { grid, sums: Some(sums), rates, evaluations: 0, paths: FastPaths::default() })
     }
 
+    /// An oracle over a table already built for `grid` ([`VolumeSums::from_table`]); a table
+    /// of other sides is [`GridError::TooLarge`].
+    pub fn with_table(
+        grid: &'a VoxelGrid<S, D>,
+        rates: Rates<D>,
+        sums: VolumeSums<'a, D>,
+    ) -> Result<Self, GridError> {
+        if sums.dims() != grid.dims() {
+            return Err(GridError::TooLarge { need: grid.cells(), have: VolumeSums::len_for(&sums.dims()) });
+        }
+        Ok(VoxelOracle { grid, sums: Some(sums), rates, evaluations: 0, paths: FastPaths::default() })
+    }
+
     /// The lattice.
     pub fn grid(&self) -> &'a VoxelGrid<S, D> {
         self.grid

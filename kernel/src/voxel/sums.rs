@@ -61,6 +61,20 @@ impl<'a, const D: usize> VolumeSums<'a, D> {
         Ok(VolumeSums { table, sides })
     }
 
+    /// A table that [`VolumeSums::build`] wrote earlier for a lattice of `dims`, read again
+    /// (one table shared by many oracles). Only the length is checked
+    /// ([`GridError::BufferTooSmall`]): another lattice's table gives wrong counts.
+    pub fn from_table(dims: &[u32; D], table: &'a [u32]) -> Result<Self, GridError> {
+        let need = Self::len_for(dims);
+        let table = table.get(..need).ok_or(GridError::BufferTooSmall { need, have: table.len() })?;
+        Ok(VolumeSums { table, sides: dims.map(|l| l as usize + 1) })
+    }
+
+    /// The sides of the lattice the table was built for.
+    pub fn dims(&self) -> [u32; D] {
+        self.sides.map(|s| s.saturating_sub(1) as u32)
+    }
+
     /// The blocked cells in the box of cells `lo ..= hi` on every axis (both inside the
     /// lattice and `lo <= hi`; otherwise the count is of the box clamped to the table).
     pub fn blocked_in(&self, lo: &[u32; D], hi: &[u32; D]) -> u32 {
