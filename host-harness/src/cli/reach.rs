@@ -1,4 +1,5 @@
-//! `qrrt reach --map FILE --pairs PAIRS.csv`: one `1` or `0` per query line.
+//! `qrrt reach --map FILE --pairs PAIRS.csv`: one `1` or `0` per query line (on a `.3dmap`,
+//! lines of 6 numbers and SPEC 7's oracle).
 
 use super::args::SystemArgs;
 use super::emit;
@@ -17,7 +18,8 @@ pub struct ReachArgs {
     /// The map file.
     #[arg(long)]
     map: PathBuf,
-    /// CSV of `px,py,tx,ty` lines (floats); `-` reads standard input. Blank and `#` lines
+    /// CSV of `px,py,tx,ty` lines (floats; `px,py,pz,tx,ty,tz` on a `.3dmap`); `-` reads
+    /// standard input. Blank and `#` lines
     /// get an empty output line, so output line n answers input line n.
     #[arg(long)]
     pairs: PathBuf,
@@ -37,6 +39,12 @@ pub fn run(args: ReachArgs) -> Result<ExitCode, Failure> {
             std::fs::read(pairs).map_err(|e| format!("cannot read pairs {}: {e}", pairs.display()))?;
         (bytes, pairs.display().to_string())
     };
+    if super::map::is_3dmap(&args.map) {
+        if args.system.given() {
+            return Err("--a, --b, --k: a 3-D map uses SPEC 7's closed loop diag(-2.7, -4, -2.7) (a 2-D option on a 3-D map)".into());
+        }
+        return reach_3d(&args.map, &bytes, &source);
+    }
     let parsed = qrrt_harness::io::pairs::parse(&bytes, &source)?;
     let mut oracle = LtiOracle::new(&lattice, &args.system.system())?;
     let (w, h) = (lattice.width(), lattice.height());
@@ -54,6 +62,37 @@ pub fn run(args: ReachArgs) -> Result<ExitCode, Failure> {
                 )
             }
             other => format!("{source}:{n}: {other}"),
+        })?;
+        out.push_str(if ans { "1\n" } else { "0\n" });
+    }
+    emit(&out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `qrrt reach` on a `.3dmap`: SPEC 7's oracle, the box fast path on.
+fn reach_3d(map: &std::path::Path, bytes: &[u8], source: &str) -> Result<ExitCode, Failure> {
+    use qrrt_kernel::voxel::sums::VolumeSums;
+    use qrrt_kernel::voxel::{Rates, VoxelOracle};
+    let grid = qrrt_harness::io::voxels::load_3dmap(map)?;
+    let parsed = qrrt_harness::io::pairs::parse_fields(bytes, source, 6)?;
+    let mut table = vec![0u32; VolumeSums::len_for(&grid.dims())];
+    let mut oracle = VoxelOracle::with_sums(&grid, Rates::spec(), &mut table)?;
+    let [x, y, z] = grid.dims();
+    let mut out = String::with_capacity(parsed.len() * 2);
+    for (i, line) in parsed.into_iter().enumerate() {
+        let Some(v) = line else {
+            out.push('\n');
+            continue;
+        };
+        let (p, t) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+        let ans = oracle.query(&p, &t).map_err(|e| match e {
+            OracleError::PointOutside => {
+                format!(
+                    "{source}:{}: point outside the map [0, {x}) x [0, {y}) x [0, {z}): {p:?} -> {t:?}",
+                    i + 1
+                )
+            }
+            other => format!("{source}:{}: {other}", i + 1),
         })?;
         out.push_str(if ans { "1\n" } else { "0\n" });
     }

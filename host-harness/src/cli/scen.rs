@@ -17,14 +17,14 @@ use std::time::{Instant, SystemTime, UNIX_EPOCH};
 /// rrt and qrrt) finishes in under 10 minutes on 2 cores (docs/maps.md, "Moving AI scenarios").
 #[derive(Args)]
 pub struct ScenArgs {
-    /// A Moving AI scenario file (version 1).
+    /// A Moving AI scenario file (version 1), or a 3-D one (`.3dscen`, SPEC 7).
     file: PathBuf,
     /// Folder of the maps the scenarios name [default: the scenario file's folder].
     #[arg(long)]
     map_dir: Option<PathBuf>,
-    /// Planners, comma-separated.
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "rrt,qrrt")]
-    algo: Vec<Algo>,
+    /// Planners, comma-separated [default: rrt,qrrt; on a `.3dscen` rrt-connect,qrrt-connect].
+    #[arg(long, value_enum, value_delimiter = ',')]
+    algo: Option<Vec<Algo>>,
     /// q-RRT iteration rule (`adaptive` needs no knowledge of the map).
     #[arg(long, value_enum, default_value_t = RuleArg::Adaptive)]
     rule: RuleArg,
@@ -107,7 +107,9 @@ pub struct ScenArgs {
     ompl_log: Option<PathBuf>,
 }
 
-pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
+mod voxel;
+
+pub fn run(mut a: ScenArgs) -> Result<ExitCode, Failure> {
     let stem = a.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scen".into());
     // The outputs first, before any problem is read or planned (issue 39).
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&stem));
@@ -119,9 +121,13 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
         Some(d) => d.clone(),
         None => a.file.parent().map(PathBuf::from).unwrap_or_default(),
     };
+    if voxel::is_3dscen(&a.file) {
+        return voxel::run(a, &out, &map_dir);
+    }
+    let algos_given = a.algo.take().unwrap_or_else(|| vec![Algo::Rrt, Algo::Qrrt]);
     // RRT*'s tree keeps child links in u16 with one value reserved: 65,535 nodes at most.
     for star in [Algo::RrtStar, Algo::QrrtStar] {
-        if a.algo.contains(&star) && a.max_nodes > u64::from(u16::MAX) {
+        if algos_given.contains(&star) && a.max_nodes > u64::from(u16::MAX) {
             return Err(format!(
                 "--max-nodes {}: {} holds at most {} nodes",
                 a.max_nodes,
@@ -131,12 +137,12 @@ pub fn run(a: ScenArgs) -> Result<ExitCode, Failure> {
             .into());
         }
     }
-    if a.algo.iter().any(|x| x.is_quantum_goal()) {
+    if algos_given.iter().any(|x| x.is_quantum_goal()) {
         super::plan::quantum_goal_exact(Some(a.rule))?;
     }
     let (problems, lattices) = scen::load(&a.file, &map_dir)?;
     let mut algos = Vec::new();
-    for &algo in &a.algo {
+    for &algo in &algos_given {
         if !algos.contains(&algo) {
             algos.push(algo);
         }

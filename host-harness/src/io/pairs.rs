@@ -32,6 +32,14 @@ pub enum PairsProblem {
     /// Not 4 fields.
     #[error("expected 4 comma-separated numbers px,py,tx,ty, found {0}")]
     Fields(usize),
+    /// Not `2 D` fields on a `D`-dimensional map (`want` fields).
+    #[error("expected {want} comma-separated numbers (the start's {d} coordinates, then the target's), found {found}", d = .want / 2)]
+    FieldsN {
+        /// Fields a line needs.
+        want: usize,
+        /// Fields it has.
+        found: usize,
+    },
     /// A field that is not a number.
     #[error("bad number {0:?}")]
     BadNumber(String),
@@ -43,33 +51,50 @@ pub enum PairsProblem {
 /// Parse pairs text given as bytes (a file or standard input). Errors name `source`, the
 /// 1-based line and the problem: not UTF-8, not 4 fields, a bad or non-finite number.
 pub fn parse(bytes: &[u8], source: &str) -> Result<Vec<PairLine>, PairsError> {
+    Ok(parse_fields(bytes, source, 4)?
+        .into_iter()
+        .map(|l| match l.as_deref() {
+            Some(&[a, b, c, d]) => PairLine::Query([a, b, c, d]),
+            _ => PairLine::Skip,
+        })
+        .collect())
+}
+
+/// [`parse`] for lines of `n` numbers (`2 D` on a `D`-dimensional map): `None` for a blank or
+/// comment line.
+pub fn parse_fields(bytes: &[u8], source: &str, n: usize) -> Result<Vec<Option<Vec<f32>>>, PairsError> {
     let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
     if body.is_empty() {
         return Ok(Vec::new());
     }
     let mut out = Vec::new();
     for (i, raw) in body.split(|&b| b == b'\n').enumerate() {
-        let n = i + 1;
-        let err = |problem| PairsError { source_name: source.to_string(), line: n, problem };
+        let line_no = i + 1;
+        let err = |problem| PairsError { source_name: source.to_string(), line: line_no, problem };
         let raw = raw.strip_suffix(b"\r").unwrap_or(raw);
         let line = std::str::from_utf8(raw).map_err(|e| err(PairsProblem::NotUtf8(e.valid_up_to() + 1)))?;
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
-            out.push(PairLine::Skip);
+            out.push(None);
             continue;
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != 4 {
-            return Err(err(PairsProblem::Fields(fields.len())));
+        if fields.len() != n {
+            let problem = if n == 4 {
+                PairsProblem::Fields(fields.len())
+            } else {
+                PairsProblem::FieldsN { want: n, found: fields.len() }
+            };
+            return Err(err(problem));
         }
-        let mut v = [0f32; 4];
+        let mut v = vec![0f32; n];
         for (slot, f) in v.iter_mut().zip(&fields) {
             *slot = f.parse::<f32>().map_err(|_| err(PairsProblem::BadNumber(f.to_string())))?;
             if !slot.is_finite() {
                 return Err(err(PairsProblem::NotFinite(f.to_string())));
             }
         }
-        out.push(PairLine::Query(v));
+        out.push(Some(v));
     }
     Ok(out)
 }

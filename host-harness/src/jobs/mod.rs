@@ -6,7 +6,9 @@
 //! * [`growth`]: how cost grows with n, L, M and N (`qrrt bench growth`);
 //! * [`advantage`]: the quantum advantage figure;
 //! * [`goal_advantage`]: the same for the goal-directed quantum planners against RRT-Connect;
-//! * [`scengen`]: scenario files for any map (octile Dijkstra).
+//! * [`scengen`]: scenario files for any map (octile Dijkstra);
+//! * [`voxel`], [`voxel_scen`]: the space planners on `D`-dimensional lattices, and 3-D scenarios;
+//! * [`voxelgen`]: 3-D buildings and their `.3dscen` scenarios.
 
 pub mod advantage;
 pub mod chain;
@@ -17,3 +19,6 @@ pub mod parallel;
 pub mod report;
 pub mod scen;
 pub mod scengen;
+pub mod voxel;
+pub mod voxel_scen;
+pub mod voxelgen;

@@ -1,0 +1,251 @@
+//! Planning on `D`-dimensional lattices (SPEC 7, issue 35): the space planners (RRT,
+//! RRT-Connect, goal-biased q-RRT and q-RRT-Connect, [`qrrt_kernel::space::planners`]) over the
+//! kernel's [`VoxelSpace`], one oracle call per motion check. Every path is checked leg by leg
+//! with the plain `f64` reference ([`crate::reference::voxel`]).
+
+use crate::planning::Algo;
+use crate::reference::voxel::RefVoxels;
+use qrrt_kernel::planner::connect::Connection;
+use qrrt_kernel::planner::qround::{Posteriors, Search};
+use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status, FILL_TREE};
+use qrrt_kernel::quantum::{words_for, Amp};
+use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
+use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
+use qrrt_kernel::space::SpaceTree;
+use qrrt_kernel::voxel::sums::VolumeSums;
+use qrrt_kernel::voxel::{Rates, VoxelGrid, VoxelOracle, VoxelPoint, VoxelSpace};
+use qrrt_kernel::Rng;
+use serde::Serialize;
+use std::time::Instant;
+
+/// The planners that run on voxel lattices.
+pub const VOXEL_ALGOS: [Algo; 5] =
+    [Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect];
+
+/// Why a voxel plan cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum VoxelRunError {
+    /// A planner voxel lattices do not run.
+    #[error(
+        "--algo {0}: voxel maps run rrt, rrt-connect, qrrt-goal and qrrt-connect (and qrrt to grow a tree)"
+    )]
+    Algo(&'static str),
+    /// The table or the tree could not be set up.
+    #[error("{0}")]
+    Setup(String),
+    /// A planner refused its inputs or failed.
+    #[error("{planner}: {error}")]
+    Plan {
+        /// The planner.
+        planner: &'static str,
+        /// What it said.
+        error: PlanError,
+    },
+}
+
+/// One plan's settings.
+#[derive(Debug, Clone, Copy)]
+pub struct VoxelPlanConfig {
+    /// Oracle-call budget.
+    pub max_oracle_calls: u64,
+    /// Most nodes per tree (`FILL_TREE`: the buffers' size, `max_nodes`).
+    pub nodes: usize,
+    /// Buffer size of each tree.
+    pub max_nodes: usize,
+    /// Database qubits of the quantum planners.
+    pub qubits: u32,
+    /// Wall-clock limit, seconds.
+    pub time_limit: Option<f64>,
+    /// Goal bias of rrt and qrrt-goal [default: OMPL's 0.05]; rrt and qrrt without a goal
+    /// use none.
+    pub goal_bias: Option<f32>,
+    /// Range [default: 0.2 x the lattice's diagonal, OMPL's].
+    pub range: Option<f32>,
+    /// How the quantum planners choose `k`.
+    pub search: Search,
+}
+
+/// One plan's outcome.
+#[derive(Debug, Clone, Serialize)]
+pub struct VoxelRun {
+    /// Planner name.
+    pub planner: String,
+    /// The run's seed.
+    pub seed: u64,
+    /// Whether the path reaches the exact goal (or, without a goal, the tree is complete).
+    pub solved: bool,
+    /// How the plan ended (SPEC 5 spelling).
+    #[serde(serialize_with = "crate::planning::status_name")]
+    pub status: Status,
+    /// Oracle calls (motion checks, state checks, Grover iterates).
+    pub oracle_calls: u64,
+    /// The simulator's classical evaluations for phase masks.
+    pub oracle_evaluations: u64,
+    /// Nodes over both trees.
+    pub nodes: usize,
+    /// Euclidean length of the path (solved goal runs).
+    pub path_length: Option<f64>,
+    /// Legs of the path, or edges of the tree, that the `f64` reference rejects (0 for a
+    /// correct planner).
+    pub infeasible_edges: u64,
+    /// Goal bias in use.
+    pub goal_bias: Option<f32>,
+    /// Range in use.
+    pub range: f32,
+    /// The path, start to goal (goal runs), or the tree's nodes (tree runs).
+    pub path: Vec<Vec<f32>>,
+    /// Wall time of the plan, seconds (not serialised: it differs between runs).
+    #[serde(skip)]
+    pub time_s: f64,
+}
+
+fn to_root<const D: usize>(tree: &SpaceTree<'_, VoxelPoint<D>>, i: u16) -> Vec<VoxelPoint<D>> {
+    let mut out = vec![0u16; tree.len()];
+    let n = tree.path_to_root(i, &mut out).unwrap_or(0);
+    out.iter().take(n).map(|&j| tree.node(j)).collect()
+}
+
+fn f64s<const D: usize>(p: &VoxelPoint<D>) -> Vec<f64> {
+    p.iter().map(|&x| f64::from(x)).collect()
+}
+
+/// The summed-volume table of `grid` (host storage).
+pub fn table<S: AsRef<[u32]>, const D: usize>(grid: &VoxelGrid<S, D>) -> Result<Vec<u32>, VoxelRunError> {
+    let mut t = vec![0u32; VolumeSums::len_for(&grid.dims())];
+    VolumeSums::build(grid, &mut t).map_err(|e| VoxelRunError::Setup(e.to_string()))?;
+    Ok(t)
+}
+
+/// Plan once with `algo` from `start` (to `goal`, or growing a tree of `cfg.nodes` nodes when
+/// `goal` is `None`), on `grid` with its `table`; every leg or edge is checked with `refv`.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
+    grid: &VoxelGrid<S, D>,
+    table: &[u32],
+    refv: &RefVoxels,
+    start: VoxelPoint<D>,
+    goal: Option<VoxelPoint<D>>,
+    algo: Algo,
+    cfg: &VoxelPlanConfig,
+    seed: u64,
+) -> Result<VoxelRun, VoxelRunError> {
+    let setup = |e: qrrt_kernel::grid::GridError| VoxelRunError::Setup(e.to_string());
+    let sums = VolumeSums::from_table(&grid.dims(), table).map_err(setup)?;
+    let mut oracle = VoxelOracle::with_table(grid, Rates::spec(), sums).map_err(setup)?;
+    let mut space = VoxelSpace::new(&mut oracle);
+    let defaults = SpaceConfig::ompl(&space, goal);
+    let goal_bias = if goal.is_some() { cfg.goal_bias.unwrap_or(defaults.goal_bias) } else { 0.0 };
+    let range = cfg.range.unwrap_or(defaults.range);
+    let budget = Budget { oracle_calls: cfg.max_oracle_calls, samples: u64::MAX, databases: u64::MAX };
+    let c = SpaceConfig { goal_bias, range, search: cfg.search, budget, nodes: cfg.nodes, ..defaults };
+    let mut rng = Rng::seed_from_u64(seed);
+    let t = Instant::now();
+    let limit = cfg.time_limit;
+    let keep_going = |_: &PlanStats| limit.is_none_or(|l| t.elapsed().as_secs_f64() < l);
+    let cap = cfg.max_nodes;
+    let target = goal.unwrap_or(start);
+    let (mut s1, mut p1, mut s2, mut p2) =
+        (vec![start; cap], vec![0u16; cap], vec![target; cap], vec![0u16; cap]);
+    let n = 1usize << cfg.qubits;
+    let (mut amps, mut mask, mut entries) = (
+        vec![Amp::new(0.0, 0.0); n],
+        vec![0u32; words_for(n)],
+        vec![SpaceEntry { state: start, parent: 0 }; n],
+    );
+    let mut post = Box::new(Posteriors::EMPTY);
+    let fail = |error| VoxelRunError::Plan { planner: algo.name(), error };
+    let mut a = SpaceTree::new(&mut s1, &mut p1, start).map_err(|e| fail(PlanError::Run(e.into())))?;
+    let rates: Vec<f64> = Rates::<D>::spec().get().iter().map(|&x| f64::from(x)).collect();
+    let leg_bad = |x: &VoxelPoint<D>, y: &VoxelPoint<D>| !refv.reach(&rates, &f64s(x), &f64s(y)).reachable;
+    let (stats, path, nodes, infeasible) = match (algo, goal) {
+        (Algo::Rrt | Algo::Qrrt | Algo::QrrtGoal, _) => {
+            let stats = if algo == Algo::Rrt {
+                sp::rrt::plan(&mut space, &c, &mut a, &mut rng, keep_going).map_err(fail)?
+            } else {
+                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
+                    .map_err(|e| fail(PlanError::Workspace(e)))?;
+                sp::qrrt::plan(&mut space, &c, &mut a, ws, &mut rng, keep_going).map_err(fail)?.0
+            };
+            if goal.is_some() {
+                let mut path = stats.goal_node.map(|g| to_root(&a, g)).unwrap_or_default();
+                path.reverse();
+                let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
+                (stats, path, a.len(), bad)
+            } else {
+                let nodes: Vec<VoxelPoint<D>> = (0..a.len()).map(|i| a.node(i as u16)).collect();
+                let bad = (1..a.len())
+                    .filter(|&i| {
+                        let parent = a.parent(i as u16).unwrap_or(0);
+                        leg_bad(&a.node(parent), &a.node(i as u16))
+                    })
+                    .count();
+                (stats, nodes, a.len(), bad)
+            }
+        }
+        (Algo::RrtConnect | Algo::QrrtConnect, Some(g)) => {
+            let mut b = SpaceTree::new(&mut s2, &mut p2, g).map_err(|e| fail(PlanError::Run(e.into())))?;
+            let (stats, joint) = if algo == Algo::RrtConnect {
+                sp::connect::plan(&mut space, &c, &mut a, &mut b, &mut rng, keep_going).map_err(fail)?
+            } else {
+                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
+                    .map_err(|e| fail(PlanError::Workspace(e)))?;
+                let (s, j, _) = sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut rng, keep_going)
+                    .map_err(fail)?;
+                (s, j)
+            };
+            let path = joint
+                .map(|Connection { start_node, goal_node }| {
+                    let mut p = to_root(&a, start_node);
+                    p.reverse();
+                    p.extend(to_root(&b, goal_node).into_iter().skip(1));
+                    p
+                })
+                .unwrap_or_default();
+            let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
+            (stats, path, a.len() + b.len(), bad)
+        }
+        (other, _) => return Err(VoxelRunError::Algo(other.name())),
+    };
+    let time_s = t.elapsed().as_secs_f64();
+    let solved = stats.status == Status::Complete && (goal.is_none() || !path.is_empty());
+    let length = goal.is_some().then(|| {
+        path.windows(2)
+            .map(|w| f64s(&w[0]).iter().zip(f64s(&w[1])).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt())
+            .sum::<f64>()
+    });
+    Ok(VoxelRun {
+        planner: algo.name().to_string(),
+        seed,
+        solved,
+        status: stats.status,
+        oracle_calls: stats.oracle_calls,
+        oracle_evaluations: stats.oracle_evaluations,
+        nodes,
+        path_length: if solved { length } else { None },
+        infeasible_edges: infeasible as u64,
+        goal_bias: (goal.is_some() && matches!(algo, Algo::Rrt | Algo::QrrtGoal)).then_some(goal_bias),
+        range,
+        path: path.iter().map(|p| p.to_vec()).collect(),
+        time_s,
+    })
+}
+
+/// The defaults of a goal run: the tree to its buffers' size.
+pub fn goal_config(
+    max_oracle_calls: u64,
+    max_nodes: usize,
+    qubits: u32,
+    time_limit: Option<f64>,
+    search: Search,
+) -> VoxelPlanConfig {
+    VoxelPlanConfig {
+        max_oracle_calls,
+        nodes: FILL_TREE,
+        max_nodes,
+        qubits,
+        time_limit,
+        goal_bias: None,
+        range: None,
+        search,
+    }
+}
