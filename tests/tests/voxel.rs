@@ -47,7 +47,7 @@ fn points<const D: usize>(dims: [u32; D], rng: &mut Rng, near: Option<&[f32; D]>
 fn plane_voxel_oracle_answers_as_the_plane() {
     let closed = ClosedLoop::new(&LtiSystem::PAPER).unwrap();
     let mut rng = Rng::seed_from_u64(35);
-    let mut pairs = 0;
+    let (mut pairs, mut near_ties) = (0, 0);
     for (l, r) in [(16u32, 0.2f32), (32, 0.35), (64, 0.45), (48, 0.6)] {
         let mut plane = Lattice256::new(1, 1).unwrap();
         random_lattice(&mut plane, l, l, r, Generator::Exact, &mut Rng::seed_from_u64(u64::from(l))).unwrap();
@@ -56,16 +56,30 @@ fn plane_voxel_oracle_answers_as_the_plane() {
         let mut table = vec![0u32; qrrt_kernel::grid::sums::BlockedSums::len_for(l, l)];
         let mut fast = FastLtiOracle::new(&plane, closed, &mut table).unwrap();
         let mut vtable = vec![0u32; VolumeSums::len_for(&[l, l])];
+        let refv = reference(&vox);
         let mut voxel = VoxelOracle::with_sums(&vox, Rates::spec(), &mut vtable).unwrap();
         for i in 0..20_000 {
             let p = points([l, l], &mut rng, None);
             let t = points([l, l], &mut rng, (i % 2 == 0).then_some(&p));
             let want = fast.query(Point::new(p[0], p[1]), Point::new(t[0], t[1]));
-            assert_eq!(voxel.query(&p, &t), want, "L = {l}, r = {r}: {p:?} -> {t:?}");
+            let got = voxel.query(&p, &t);
             pairs += 1;
+            if got == want {
+                continue;
+            }
+            // The voxel walk counts an f32 near-tie as a corner crossing (TIE_TIME): it may
+            // say blocked where the plane says free, only where the curve passes a corner
+            // closer than 1e-3 cells.
+            assert_eq!((got, want), (Ok(false), Ok(true)), "L = {l}, r = {r}: {p:?} -> {t:?}");
+            let f = |q: &[f32; 2]| q.iter().map(|&x| f64::from(x)).collect::<Vec<_>>();
+            let margin = refv.reach(&[-2.7, -4.0], &f(&p), &f(&t)).tie_margin;
+            assert!(margin < 1e-3, "L = {l}, r = {r}: {p:?} -> {t:?} differs {margin} cells from a corner");
+            near_ties += 1;
         }
     }
+    eprintln!("{pairs} pairs, {near_ties} near-tie corners the voxel walk refuses and the plane's passes");
     assert_eq!(pairs, 80_000);
+    assert!(near_ties * 1000 <= pairs);
 }
 
 /// Kernel against reference in `D` dimensions: (pairs, reachable, near-tie disagreements).
@@ -104,6 +118,9 @@ fn agree<const D: usize>(sides: &[u32], rs: &[f32], per: usize, seed: u64) -> (u
                 totals.0 += 1;
                 totals.1 += usize::from(want);
                 if k != want {
+                    // Near-ties count as corner crossings (TIE_TIME), so the kernel never
+                    // passes a curve the reference blocks.
+                    assert!(!k, "D = {D}, L = {l}, r = {r}: free in the kernel, blocked in the reference");
                     assert!(
                         margin < 1e-3,
                         "D = {D}, L = {l}, r = {r}: a disagreement {margin} cells from any edge"

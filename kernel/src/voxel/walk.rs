@@ -12,6 +12,12 @@
 use super::{VoxelCell, VoxelGrid, VoxelPoint};
 use crate::grid::walk::{Axis, Clock};
 
+/// Two crossings closer in time than `TIE_TIME * (1 + s)` are a tie (an edge or corner
+/// crossing, every touching cell checked). It is about 100 times `f32`'s rounding of a
+/// crossing time, and moves an answer only where the curve passes within about `1e-4` cells
+/// of an edge or corner, and then only from free to blocked (conservative).
+pub const TIE_TIME: f32 = 1.0 / 65_536.0;
+
 /// Whether every cell entered going from `p` (in free cell `start`) to `t` is inside `grid`
 /// and free, axis `k` timed by `clock(k)`. Each iteration consumes at least one crossing, and
 /// there are at most `sum L_k` of them, so the budget is never the reason the loop ends (if it
@@ -41,11 +47,14 @@ pub(crate) fn free_walk<S: AsRef<[u32]>, C: Clock, const D: usize>(
             }
         }
         let Some(m) = first else { return true };
-        // The axes that cross at time m, and their directions.
+        // The axes that cross at time m (within TIE_TIME: an f32 near-tie counts as a tie, so
+        // rounding never decides which side of an edge the curve passes), and their
+        // directions.
+        let near = m + TIE_TIME * (1.0 + crate::math::abs(m));
         let mut ties = 0u32;
         let mut dirs = [0i64; D];
         for (k, (a, d)) in axes.iter_mut().zip(dirs.iter_mut()).enumerate() {
-            if a.next_time() == Some(m) {
+            if a.next_time().is_some_and(|s| s <= near) {
                 ties |= 1 << k;
                 *d = a.dir;
             }
