@@ -20,11 +20,25 @@ pub(crate) fn experiment_rule(s: &str) -> Result<RuleArg, Failure> {
     }
 }
 
+mod voxel;
+
+/// `--dim`: a dimension this build has.
+fn dimension(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(d @ 2..=4) => Ok(d),
+        _ => Err(format!("{s}: this build has lattices of D = 2, 3 and 4")),
+    }
+}
+
 #[derive(Args)]
 pub struct ExperimentArgs {
-    /// Lattice side L (1 to 4096).
-    #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=4096))]
-    size: u32,
+    /// Lattice dimension D (SPEC 7): 2, the paper's plane, or 3 and 4 (q-RRT against RRT on
+    /// D-dimensional random lattices; rules adaptive and exact).
+    #[arg(long, default_value_t = 2, value_parser = dimension)]
+    dim: usize,
+    /// Lattice side L (1 to 4096) [default: 72; 24 at D = 3, 12 at D = 4].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    size: Option<u32>,
     /// Tree size M (1 to 4096).
     #[arg(long, default_value_t = 11, value_parser = clap::value_parser!(u64).range(1..=4096))]
     nodes: u64,
@@ -33,15 +47,17 @@ pub struct ExperimentArgs {
     qubits: Vec<u32>,
     /// q-RRT iteration rules, comma-separated, run on the same cases and seeds: paper,
     /// reference, line10, p2, fitted, exact, counting (7 bits), bbht, adaptive.
-    #[arg(long, value_delimiter = ',', default_value = "reference", value_parser = experiment_rule)]
-    rule: Vec<RuleArg>,
-    /// Concentrations, comma-separated, each in [0, 1].
-    #[arg(long, value_delimiter = ',', default_value = "0.45,0.5,0.55,0.6,0.65,0.7", value_parser = super::args::probability)]
-    concentrations: Vec<f32>,
-    /// Cases per concentration (1 to 100000). The default, 2000, brings the SE of the q-RRT
-    /// mean to about 0.5 % over the sweep and 1.6 % at each r (the paper ran 50).
-    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=100_000))]
-    cases: u64,
+    /// [default: reference; adaptive at D = 3 and 4]
+    #[arg(long, value_delimiter = ',', value_parser = experiment_rule)]
+    rule: Option<Vec<RuleArg>>,
+    /// Concentrations, comma-separated, each in [0, 1] [default: 0.45,...,0.7 by 0.05; at
+    /// D = 3 0.3,0.4,0.5,0.6,0.65; at D = 4 0.4,0.5,0.6,0.7,0.75].
+    #[arg(long, value_delimiter = ',', value_parser = super::args::probability)]
+    concentrations: Option<Vec<f32>>,
+    /// Cases per concentration (1 to 100000) [default: 2000, which brings the SE of the q-RRT
+    /// mean to about 0.5 % over the sweep and 1.6 % at each r (the paper ran 50)].
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    cases: Option<u64>,
     /// Master seed.
     #[arg(long, default_value_t = 2023, value_parser = super::args::seed, allow_hyphen_values = true)]
     seed: u64,
@@ -107,7 +123,7 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Fail
     }
     let out = &a.out;
     super::out_dir(out)?;
-    let bar = super::args::progress(maps.len() as u64 * a.cases, "maps cases");
+    let bar = super::args::progress(maps.len() as u64 * cfg.cases as u64, "maps cases");
     let t = std::time::Instant::now();
     let results = experiment::run_maps(&maps, cfg, &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -115,7 +131,7 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Fail
         "q-RRT rules on {} maps, M = {}, {} random starts per map, seed {} ({:.1} s on {} threads)",
         maps.len(),
         a.nodes,
-        a.cases,
+        cfg.cases,
         a.seed,
         t.elapsed().as_secs_f64(),
         rayon::current_num_threads()
@@ -128,19 +144,25 @@ fn run_maps(a: &ExperimentArgs, cfg: &ExperimentConfig) -> Result<ExitCode, Fail
 }
 
 pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
+    if a.dim != 2 {
+        return voxel::run(&a);
+    }
+    let size = a.size.unwrap_or(72);
+    let cases = a.cases.unwrap_or(2000);
     super::out_dir(&a.out)?;
     if let Some(q) = a.qubits.iter().find(|&&q| q > MAX_PLAN_QUBITS) {
         return Err(format!("--qubits {q} is over {MAX_PLAN_QUBITS}").into());
     }
-    let mut rules: Vec<_> = a.rule.iter().map(|r| r.rule(7)).collect();
+    let mut rules: Vec<_> =
+        a.rule.as_deref().unwrap_or(&[RuleArg::Reference]).iter().map(|r| r.rule(7)).collect();
     super::args::with_coefficients(&mut rules, a.coefficients.as_deref())?;
     let cfg = ExperimentConfig {
-        size: a.size,
+        size,
         nodes: a.nodes as usize,
         qubits: a.qubits.clone(),
         rules,
-        concentrations: a.concentrations.clone(),
-        cases: a.cases as usize,
+        concentrations: a.concentrations.clone().unwrap_or_else(|| vec![0.45, 0.5, 0.55, 0.6, 0.65, 0.7]),
+        cases: cases as usize,
         seed: a.seed,
         rrt: !a.no_rrt,
         metric: a.metric.into(),
@@ -167,7 +189,7 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
         return run_maps(&a, &cfg);
     }
     let jobs = experiment::shard_jobs(&cfg).len() as u64;
-    let bar = super::args::progress(jobs, &format!("L={} M={} cases", a.size, a.nodes));
+    let bar = super::args::progress(jobs, &format!("L={size} M={} cases", a.nodes));
     let t = std::time::Instant::now();
     let results = experiment::run(&cfg, &|| bar.inc(1))?;
     bar.finish_and_clear();
@@ -179,14 +201,14 @@ pub fn run(a: ExperimentArgs) -> Result<ExitCode, Failure> {
             Some(w) => format!("Pq-RRT vs parallel RRT, P = {w} workers"),
             None => "q-RRT vs RRT".to_string(),
         },
-        a.size,
+        size,
         a.nodes,
         match cfg.metric {
             qrrt_kernel::planner::Metric::L1 => "L1",
             _ => "Euclidean",
         },
         cfg.rules.iter().map(|r| r.name()).collect::<Vec<_>>().join(","),
-        a.cases,
+        cases,
         a.seed,
         t.elapsed().as_secs_f64(),
         rayon::current_num_threads()

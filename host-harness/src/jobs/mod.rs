@@ -8,6 +8,7 @@
 //! * [`goal_advantage`]: the same for the goal-directed quantum planners against RRT-Connect;
 //! * [`scengen`]: scenario files for any map (octile Dijkstra);
 //! * [`voxel`], [`voxel_scen`]: the space planners on `D`-dimensional lattices, and 3-D scenarios;
+//! * [`voxel_experiment`]: the paper's experiment on 3-D and 4-D random lattices;
 //! * [`voxelgen`]: 3-D buildings and their `.3dscen` scenarios.
 
 pub mod advantage;
@@ -20,5 +21,6 @@ pub mod report;
 pub mod scen;
 pub mod scengen;
 pub mod voxel;
+pub mod voxel_experiment;
 pub mod voxel_scen;
 pub mod voxelgen;

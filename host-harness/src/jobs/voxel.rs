@@ -83,6 +83,10 @@ pub struct VoxelRun {
     pub oracle_evaluations: u64,
     /// Nodes over both trees.
     pub nodes: usize,
+    /// Databases built (quantum planners) or samples drawn (classical ones).
+    pub rounds: u64,
+    /// Mean share of marked entries over the databases (quantum planners).
+    pub reachable_share: Option<f64>,
     /// Euclidean length of the path (solved goal runs).
     pub path_length: Option<f64>,
     /// Legs of the path, or edges of the tree, that the `f64` reference rejects (0 for a
@@ -114,6 +118,14 @@ pub fn table<S: AsRef<[u32]>, const D: usize>(grid: &VoxelGrid<S, D>) -> Result<
     let mut t = vec![0u32; VolumeSums::len_for(&grid.dims())];
     VolumeSums::build(grid, &mut t).map_err(|e| VoxelRunError::Setup(e.to_string()))?;
     Ok(t)
+}
+
+/// The plain `f64` reference's copy of `grid`.
+pub fn reference_of<S: AsRef<[u32]>, const D: usize>(grid: &VoxelGrid<S, D>) -> RefVoxels {
+    RefVoxels {
+        dims: grid.dims().iter().map(|&l| l as usize).collect(),
+        blocked: (0..grid.cells()).map(|i| grid.is_blocked_index(i)).collect(),
+    }
 }
 
 /// Plan once with `algo` from `start` (to `goal`, or growing a tree of `cfg.nodes` nodes when
@@ -207,6 +219,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         (other, _) => return Err(VoxelRunError::Algo(other.name())),
     };
     let time_s = t.elapsed().as_secs_f64();
+    let quantum = matches!(algo, Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect);
     let solved = stats.status == Status::Complete && (goal.is_none() || !path.is_empty());
     let length = goal.is_some().then(|| {
         path.windows(2)
@@ -221,6 +234,9 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         oracle_calls: stats.oracle_calls,
         oracle_evaluations: stats.oracle_evaluations,
         nodes,
+        rounds: if quantum { stats.databases } else { stats.samples },
+        reachable_share: (quantum && stats.databases > 0)
+            .then(|| stats.marked_total as f64 / (stats.databases as f64 * n as f64)),
         path_length: if solved { length } else { None },
         infeasible_edges: infeasible as u64,
         goal_bias: (goal.is_some() && matches!(algo, Algo::Rrt | Algo::QrrtGoal)).then_some(goal_bias),

@@ -6,7 +6,6 @@ use super::experiment::case_seed;
 use super::voxel::{plan_once, VoxelPlanConfig, VoxelRun, VoxelRunError, VOXEL_ALGOS};
 use crate::io::voxels::{HostVoxels, VoxelProblem};
 use crate::planning::Algo;
-use crate::reference::voxel::RefVoxels;
 use crate::stats::median;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -68,10 +67,7 @@ pub fn run_all(
         return Err(VoxelRunError::Algo(bad.name()));
     }
     let table = super::voxel::table(grid)?;
-    let refv = RefVoxels {
-        dims: grid.dims().iter().map(|&l| l as usize).collect(),
-        blocked: (0..grid.cells()).map(|i| grid.is_blocked_index(i)).collect(),
-    };
+    let refv = super::voxel::reference_of(grid);
     let jobs: Vec<(usize, Algo, usize)> = problems
         .iter()
         .enumerate()
