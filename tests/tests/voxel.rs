@@ -167,3 +167,20 @@ fn components_agree_with_breadth_first_search() {
         }
     }
 }
+
+#[test]
+fn voxel_fixtures_regenerate_byte_for_byte() {
+    use qrrt_harness::io::voxels::{load_3dmap, to_3dmap, to_3dscen, voxels};
+    use qrrt_harness::jobs::voxelgen::{building, scenarios};
+    let dir = qrrt_tests::fixtures_dir().join("voxels");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    let b = building([16, 16, 12], 2, 2, &mut Rng::seed_from_u64(1)).unwrap();
+    assert_eq!(to_3dmap(&b), read("building-16.3dmap"));
+    let loaded = load_3dmap(&dir.join("building-16.3dmap")).unwrap();
+    assert_eq!(loaded.words(), b.words());
+    let problems = scenarios(&loaded, 8, &mut Rng::seed_from_u64(1)).unwrap();
+    assert_eq!(to_3dscen("building-16.3dmap", &problems), read("building-16.3dscen"));
+    let mut g = voxels([12u32; 3]).unwrap();
+    random_voxels(&mut g, [12; 3], 0.3, Generator::Exact, &mut Rng::seed_from_u64(2)).unwrap();
+    assert_eq!(to_3dmap(&g), read("gen-12-r30-s2.3dmap"));
+}

@@ -82,15 +82,49 @@ pub fn progress(len: u64, message: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// A point `x,y` of finite coordinates.
-pub fn point(s: &str) -> Result<Point, String> {
-    let (a, b) = s.split_once(',').ok_or_else(|| format!("expected x,y, got {s:?}"))?;
-    let x: f32 = a.trim().parse().map_err(|_| format!("bad number {a:?} in {s:?}"))?;
-    let y: f32 = b.trim().parse().map_err(|_| format!("bad number {b:?} in {s:?}"))?;
-    if !x.is_finite() || !y.is_finite() {
+/// A point of any dimension: `x,y` on the plane, `x,y,z` on a 3-D map (finite numbers).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coords(pub Vec<f32>);
+
+impl Coords {
+    /// The point on the plane; `flag` names the option in the error.
+    pub fn plane(&self, flag: &str) -> Result<Point, String> {
+        match self.0.as_slice() {
+            [x, y] => Ok(Point::new(*x, *y)),
+            v => Err(format!("{flag} takes x,y on a 2-D map, got {} numbers", v.len())),
+        }
+    }
+
+    /// The point in `D` dimensions; `flag` names the option in the error.
+    pub fn voxel<const D: usize>(&self, flag: &str) -> Result<[f32; D], String> {
+        <[f32; D]>::try_from(self.0.as_slice())
+            .map_err(|_| format!("{flag} takes {D} numbers on a {D}-D map, got {}", self.0.len()))
+    }
+}
+
+impl std::fmt::Display for Coords {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let parts: Vec<String> = self.0.iter().map(|x| x.to_string()).collect();
+        f.write_str(&parts.join(","))
+    }
+}
+
+/// A point `x,y` (or `x,y,z`, ...: 2 to 8 finite numbers).
+pub fn coords(s: &str) -> Result<Coords, String> {
+    if !s.contains(',') {
+        return Err(format!("expected x,y (or x,y,z on a 3-D map), got {s:?}"));
+    }
+    let v = s
+        .split(',')
+        .map(|a| a.trim().parse::<f32>().map_err(|_| format!("bad number {a:?} in {s:?}")))
+        .collect::<Result<Vec<f32>, String>>()?;
+    if v.iter().any(|x| !x.is_finite()) {
         return Err(format!("coordinates must be finite, got {s:?}"));
     }
-    Ok(Point::new(x, y))
+    if v.len() > qrrt_kernel::voxel::MAX_DIM {
+        return Err(format!("at most {} coordinates, got {}", qrrt_kernel::voxel::MAX_DIM, v.len()));
+    }
+    Ok(Coords(v))
 }
 
 /// A 2 x 2 matrix `m11,m12,m21,m22` of finite numbers.

@@ -1,7 +1,7 @@
 //! `qrrt plan`: one planner run, SPEC 5 JSON or a summary line, optionally an SVG picture.
 //! Every option belongs to the planners it applies to; giving it to another is refused.
 
-use super::args::{non_negative, point, positive, probability, GeneratorArg, SystemArgs};
+use super::args::{non_negative, positive, probability, Coords, GeneratorArg, SystemArgs};
 use super::Failure;
 use super::{emitln, write_file};
 use clap::{ArgGroup, Args, ValueEnum};
@@ -15,11 +15,12 @@ use qrrt_kernel::planner::qconnect::Interleave;
 use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::qgoal::GoalBiasDesign;
 use qrrt_kernel::planner::{Budget, Metric};
-use qrrt_kernel::{Point, Rng};
+use qrrt_kernel::Rng;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 mod options;
+mod voxel;
 
 /// q-RRT iteration rules and strategies (SPEC 3; `l1` is section V-D's Eq. L1).
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -148,6 +149,9 @@ pub struct PlanArgs {
     /// Random-lattice generator.
     #[arg(long, value_enum, requires = "random")]
     generator: Option<GeneratorArg>,
+    /// Dimension of the --random lattice (SPEC 7): 2, or 3 for an L x L x L voxel lattice.
+    #[arg(long, requires = "random", value_parser = clap::value_parser!(u32).range(2..=3))]
+    dim: Option<u32>,
     /// Planner.
     #[arg(long, value_enum, default_value_t = Algo::Qrrt)]
     algo: Algo,
@@ -166,12 +170,13 @@ pub struct PlanArgs {
     /// rrt, qrrt: nearest-parent metric [default: l2].
     #[arg(long, value_enum)]
     metric: Option<MetricArg>,
-    /// Start point x,y (default: centre of a random cell of the largest component).
-    #[arg(long, value_parser = point)]
-    start: Option<Point>,
-    /// Goal point x,y (required by qfps).
-    #[arg(long, value_parser = point)]
-    goal: Option<Point>,
+    /// Start point x,y (x,y,z on a .3dmap) [default: centre of a random cell of the largest
+    /// component].
+    #[arg(long, value_parser = super::args::coords)]
+    start: Option<Coords>,
+    /// Goal point x,y (x,y,z on a .3dmap; required by qfps and the goal-directed planners).
+    #[arg(long, value_parser = super::args::coords)]
+    goal: Option<Coords>,
     /// Goal radius in cells: a node within it tries the exact goal (one call) [default: 4].
     #[arg(long, requires = "goal", value_parser = positive)]
     goal_radius: Option<f32>,
@@ -300,11 +305,13 @@ impl PlanArgs {
     }
 
     fn request(&self, concentration: Option<f32>) -> Result<PlanRequest, Failure> {
+        let start = self.start.as_ref().map(|c| c.plane("--start")).transpose()?;
+        let goal = self.goal.as_ref().map(|c| c.plane("--goal")).transpose()?;
         let bits = self.counting_bits.unwrap_or(7);
         let tree = || TreeRequest {
             nodes: self.nodes.unwrap_or(11),
             metric: self.metric.map(Metric::from).unwrap_or(Metric::L2),
-            goal: self.goal.map(|g| (g, self.goal_radius.unwrap_or(super::args::DEFAULT_GOAL_RADIUS))),
+            goal: goal.map(|g| (g, self.goal_radius.unwrap_or(super::args::DEFAULT_GOAL_RADIUS))),
             l1: match (self.l1_distance, self.oracle_budget) {
                 (Some(d), _) => L1Request::Distance(d),
                 (None, Some(nx)) => L1Request::OracleBudget(nx),
@@ -371,7 +378,7 @@ impl PlanArgs {
                 }
             }
             Algo::Qfps => {
-                let goal = self.goal.ok_or("--algo qfps needs --goal x,y")?;
+                let goal = goal.ok_or("--algo qfps needs --goal x,y")?;
                 let base = QfpsRequest::to(goal);
                 Planner::Qfps(QfpsRequest {
                     goal: (goal, self.goal_radius.unwrap_or(super::args::DEFAULT_GOAL_RADIUS)),
@@ -386,7 +393,7 @@ impl PlanArgs {
         let d = Budget::default();
         Ok(PlanRequest {
             planner,
-            start: self.start,
+            start,
             concentration,
             budget: Budget {
                 databases: self.max_databases.unwrap_or(d.databases),
@@ -406,6 +413,9 @@ impl PlanArgs {
 
 pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
     args.refuse_foreign_options()?;
+    if args.map.as_deref().is_some_and(super::map::is_3dmap) || args.dim == Some(3) {
+        return voxel::run(&args);
+    }
     if let Some(path) = &args.svg {
         super::out_file(path)?;
     }

@@ -28,7 +28,6 @@ pub struct ReachArgs {
 }
 
 pub fn run(args: ReachArgs) -> Result<ExitCode, Failure> {
-    let lattice = maps::load(&args.map)?;
     let pairs = &args.pairs;
     let (bytes, source) = if pairs.as_os_str() == "-" {
         let mut buf = Vec::new();
@@ -45,6 +44,7 @@ pub fn run(args: ReachArgs) -> Result<ExitCode, Failure> {
         }
         return reach_3d(&args.map, &bytes, &source);
     }
+    let lattice = maps::load(&args.map)?;
     let parsed = qrrt_harness::io::pairs::parse(&bytes, &source)?;
     let mut oracle = LtiOracle::new(&lattice, &args.system.system())?;
     let (w, h) = (lattice.width(), lattice.height());

@@ -8,7 +8,7 @@
 //! * [`shard`]: run manifests and `qrrt merge`;
 //! * [`names`]: how settings are spelled in the manifests;
 //! * [`ompl`]: OMPL's benchmark logs, one experiment per problem;
-//! * [`voxels`]: Moving AI 3-D voxel maps and scenarios;
+//! * [`voxels`]: Moving AI 3-D voxel maps and scenarios; [`voxel_svg`]: 3-D runs as projections;
 //! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
 
 pub mod chain_svg;
@@ -22,4 +22,5 @@ pub mod pairs;
 pub mod plot;
 pub mod shard;
 pub mod svg;
+pub mod voxel_svg;
 pub mod voxels;

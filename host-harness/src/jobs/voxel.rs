@@ -98,6 +98,9 @@ pub struct VoxelRun {
     pub range: f32,
     /// The path, start to goal (goal runs), or the tree's nodes (tree runs).
     pub path: Vec<Vec<f32>>,
+    /// Tree runs: each node's parent (the root its own); empty for goal runs.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub parents: Vec<u16>,
     /// Wall time of the plan, seconds (not serialised: it differs between runs).
     #[serde(skip)]
     pub time_s: f64,
@@ -147,7 +150,8 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let mut space = VoxelSpace::new(&mut oracle);
     let defaults = SpaceConfig::ompl(&space, goal);
     let goal_bias = if goal.is_some() { cfg.goal_bias.unwrap_or(defaults.goal_bias) } else { 0.0 };
-    let range = cfg.range.unwrap_or(defaults.range);
+    // A tree run is the paper's Algorithm 2: a sample joins its nearest node directly.
+    let range = cfg.range.unwrap_or(if goal.is_some() { defaults.range } else { f32::INFINITY });
     let budget = Budget { oracle_calls: cfg.max_oracle_calls, samples: u64::MAX, databases: u64::MAX };
     let c = SpaceConfig { goal_bias, range, search: cfg.search, budget, nodes: cfg.nodes, ..defaults };
     let mut rng = Rng::seed_from_u64(seed);
@@ -169,6 +173,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let mut a = SpaceTree::new(&mut s1, &mut p1, start).map_err(|e| fail(PlanError::Run(e.into())))?;
     let rates: Vec<f64> = Rates::<D>::spec().get().iter().map(|&x| f64::from(x)).collect();
     let leg_bad = |x: &VoxelPoint<D>, y: &VoxelPoint<D>| !refv.reach(&rates, &f64s(x), &f64s(y)).reachable;
+    let mut parents = Vec::new();
     let (stats, path, nodes, infeasible) = match (algo, goal) {
         (Algo::Rrt | Algo::Qrrt | Algo::QrrtGoal, _) => {
             let stats = if algo == Algo::Rrt {
@@ -185,6 +190,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
                 (stats, path, a.len(), bad)
             } else {
                 let nodes: Vec<VoxelPoint<D>> = (0..a.len()).map(|i| a.node(i as u16)).collect();
+                parents = (0..a.len()).map(|i| a.parent(i as u16).unwrap_or(0)).collect();
                 let bad = (1..a.len())
                     .filter(|&i| {
                         let parent = a.parent(i as u16).unwrap_or(0);
@@ -242,6 +248,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         goal_bias: (goal.is_some() && matches!(algo, Algo::Rrt | Algo::QrrtGoal)).then_some(goal_bias),
         range,
         path: path.iter().map(|p| p.to_vec()).collect(),
+        parents,
         time_s,
     })
 }

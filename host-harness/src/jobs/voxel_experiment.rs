@@ -78,7 +78,7 @@ fn sweep_seed(master: u64, dim: usize, ri: usize, case: usize) -> u64 {
 
 /// A random voxel of the largest component as a point at the voxel's centre, and whether
 /// that component touches both faces of the first axis.
-fn start_in_largest<const D: usize>(
+pub fn start_in_largest<const D: usize>(
     grid: &HostVoxels<D>,
     rng: &mut Rng,
 ) -> Result<(VoxelPoint<D>, bool), VoxelRunError> {

@@ -1,0 +1,189 @@
+//! `qrrt plan` on a 3-D voxel map (`--map X.3dmap`, or `--random L --dim 3`): the space
+//! planners over the kernel's voxel lattice (SPEC 7, issue 35). Options that only the plane
+//! has are refused in one line.
+
+use super::{Algo, PlanArgs, RuleArg};
+use crate::cli::{emitln, write_file, Failure};
+use qrrt_harness::io::voxel_svg::{self, Overlay};
+use qrrt_harness::io::voxels::{self, HostVoxels};
+use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VOXEL_ALGOS};
+use qrrt_harness::jobs::voxel_experiment::start_in_largest;
+use qrrt_kernel::planner::quantum::qround::Search;
+use qrrt_kernel::planner::{Budget, FILL_TREE};
+use qrrt_kernel::voxel::generate::random_voxels;
+use qrrt_kernel::Rng;
+use serde::Serialize;
+use std::process::ExitCode;
+
+/// Each goal run's tree cap when `--nodes` is not given (`qrrt scen`'s default).
+const GOAL_TREE_CAP: usize = 16_384;
+
+/// The first plane-only option given, named.
+fn plane_only(a: &PlanArgs) -> Option<&'static str> {
+    let given = [
+        (
+            a.rule.is_some_and(|r| !matches!(r, RuleArg::Adaptive | RuleArg::Exact)),
+            "--rule (3-D maps take adaptive or exact)",
+        ),
+        (a.metric.is_some(), "--metric"),
+        (a.goal_radius.is_some(), "--goal-radius (a 3-D goal is reached exactly)"),
+        (
+            a.l1_distance.is_some() || a.oracle_budget.is_some() || a.l1_ball || a.l1_near.is_some(),
+            "L1 sampling",
+        ),
+        (a.coefficients.is_some(), "--coefficients"),
+        (a.no_final_check, "--no-final-check"),
+        (
+            a.max_databases.is_some() || a.max_samples.is_some(),
+            "--max-databases and --max-samples (use --max-oracle-calls)",
+        ),
+        (a.bias_design.is_some(), "--bias-design"),
+        (a.bridge_percent.is_some() || a.bridge_every.is_some(), "--bridge-percent and --bridge-every"),
+        (a.no_direct, "--no-direct"),
+        (a.amplified_insert, "--amplified-insert"),
+        (a.simplify || a.no_simplify || a.max_simplify_calls.is_some(), "--simplify"),
+        (a.workers.is_some(), "--workers"),
+        (a.false_positive != 0.0 || a.false_negative != 0.0, "--false-positive and --false-negative"),
+        (a.system.given(), "--a, --b and --k (SPEC 7's closed loop is diag(-2.7, -4, -2.7))"),
+    ];
+    given.iter().find(|(on, _)| *on).map(|(_, name)| *name)
+}
+
+/// Where a 3-D point fails: outside the box or in a blocked voxel.
+fn check_point(grid: &HostVoxels<3>, flag: &str, p: &[f32; 3]) -> Result<(), Failure> {
+    let [x, y, z] = grid.dims();
+    let inside = p.iter().zip(grid.dims()).all(|(&c, l)| c >= 0.0 && c < l as f32);
+    if !inside {
+        return Err(format!("{flag} {},{},{} lies outside the {x} x {y} x {z} map", p[0], p[1], p[2]).into());
+    }
+    if !grid.point_is_free(p) {
+        return Err(format!("{flag} {},{},{} lies in a blocked voxel", p[0], p[1], p[2]).into());
+    }
+    Ok(())
+}
+
+/// The JSON of a 3-D plan.
+#[derive(Serialize)]
+struct VoxelPlanReport<'a> {
+    map: [u32; 3],
+    start: [f32; 3],
+    goal: Option<[f32; 3]>,
+    #[serde(flatten)]
+    run: &'a qrrt_harness::jobs::voxel::VoxelRun,
+}
+
+/// Run one 3-D plan.
+pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
+    if let Some(name) = plane_only(a) {
+        return Err(format!("{name}: not on a 3-D map").into());
+    }
+    if !VOXEL_ALGOS.contains(&a.algo) {
+        return Err(format!(
+            "--algo {}: 3-D maps run rrt, qrrt, rrt-connect, qrrt-goal and qrrt-connect",
+            a.algo.name()
+        )
+        .into());
+    }
+    if let Some(path) = &a.svg {
+        crate::cli::out_file(path)?;
+    }
+    let mut rng = Rng::seed_from_u64(a.seed);
+    let grid = match (&a.map, a.random) {
+        (Some(path), _) => voxels::load_3dmap(path)?,
+        (None, Some(l)) => {
+            let r = a.concentration.ok_or("--random needs --concentration r")?;
+            let mut g = voxels::voxels([l; 3]).map_err(|e| format!("--random {l} --dim 3: {e}"))?;
+            let generator = a.generator.unwrap_or(crate::cli::args::GeneratorArg::Exact).into();
+            random_voxels(&mut g, [l; 3], r, generator, &mut rng)
+                .map_err(|e| format!("--random {l}: {e}"))?;
+            g
+        }
+        (None, None) => return Err("give --map FILE or --random L".into()),
+    };
+    let start = match &a.start {
+        Some(c) => c.voxel::<3>("--start")?,
+        None => start_in_largest(&grid, &mut rng).map_err(|e| e.to_string())?.0,
+    };
+    check_point(&grid, "--start", &start)?;
+    let goal = a.goal.as_ref().map(|c| c.voxel::<3>("--goal")).transpose()?;
+    if let Some(g) = &goal {
+        check_point(&grid, "--goal", g)?;
+    }
+    let goal_directed = matches!(a.algo, Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect);
+    if goal_directed && goal.is_none() {
+        return Err(format!("--algo {} needs --goal x,y,z", a.algo.name()).into());
+    }
+    let qubits = a.qubits.unwrap_or(9);
+    if qubits > qrrt_harness::planning::MAX_PLAN_QUBITS {
+        return Err(format!("--qubits {qubits} is over {}", qrrt_harness::planning::MAX_PLAN_QUBITS).into());
+    }
+    let (nodes, max_nodes) = match (goal, a.nodes) {
+        (Some(_), cap) => (FILL_TREE, cap.unwrap_or(GOAL_TREE_CAP)),
+        (None, m) => (m.unwrap_or(11), m.unwrap_or(11)),
+    };
+    if max_nodes == 0 || max_nodes > usize::from(u16::MAX) {
+        return Err(format!("--nodes {max_nodes}: must be in [1, {}]", u16::MAX).into());
+    }
+    let cfg = VoxelPlanConfig {
+        max_oracle_calls: a.max_oracle_calls.unwrap_or(Budget::default().oracle_calls),
+        nodes,
+        max_nodes,
+        qubits,
+        time_limit: a.time_limit.map(f64::from),
+        goal_bias: a.goal_bias,
+        range: if a.no_range { Some(f32::INFINITY) } else { a.range },
+        search: if a.rule == Some(RuleArg::Exact) { Search::Exact } else { Search::default() },
+    };
+    let t = table(&grid)?;
+    let run = plan_once(&grid, &t, &reference_of(&grid), start, goal, a.algo, &cfg, a.seed)?;
+    if let Some(path) = &a.svg {
+        let point = |v: &Vec<f32>| [v.first(), v.get(1), v.get(2)].map(|c| c.copied().unwrap_or(0.0));
+        let nodes: Vec<[f32; 3]> = run.path.iter().map(point).collect();
+        let overlay = if run.parents.is_empty() {
+            Overlay { path: nodes, start: Some(start), goal, ..Overlay::default() }
+        } else {
+            let edges = run
+                .parents
+                .iter()
+                .zip(&nodes)
+                .skip(1)
+                .filter_map(|(&p, &c)| nodes.get(usize::from(p)).map(|&q| (q, c)))
+                .collect();
+            Overlay { edges, start: Some(start), goal, ..Overlay::default() }
+        };
+        let [x, y, z] = grid.dims();
+        let title = format!(
+            "{} on {x} x {y} x {z}: {} oracle calls, status {}",
+            run.planner,
+            run.oracle_calls,
+            run.status.as_str()
+        );
+        write_file(path, voxel_svg::render(&grid, &overlay, &title).as_bytes())?;
+    }
+    if a.json {
+        let report = VoxelPlanReport { map: grid.dims(), start, goal, run: &run };
+        emitln(&serde_json::to_string(&report)?)?;
+    } else {
+        let [x, y, z] = grid.dims();
+        emitln(&format!(
+            "{} on {x}x{y}x{z}: {} nodes, {} oracle calls ({} mask evaluations), status {}{}{}",
+            run.planner,
+            run.nodes,
+            run.oracle_calls,
+            run.oracle_evaluations,
+            run.status.as_str(),
+            run.path_length
+                .map(|l| format!(", path of {} nodes, length {l:.3}", run.path.len()))
+                .unwrap_or_default(),
+            run.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
+        ))?;
+    }
+    if run.infeasible_edges > 0 {
+        return Err(format!(
+            "{} edges fail the f64 reference: a kernel bug, please report it",
+            run.infeasible_edges
+        )
+        .into());
+    }
+    Ok(if run.solved { ExitCode::SUCCESS } else { ExitCode::from(3) })
+}
