@@ -162,6 +162,9 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let target = goal.unwrap_or(start);
     let (mut s1, mut p1, mut s2, mut p2) =
         (vec![start; cap], vec![0u16; cap], vec![target; cap], vec![0u16; cap]);
+    // Both trees kept sorted by their first coordinate: the same nearest nodes as a linear
+    // scan, found without visiting the whole tree.
+    let (mut o1, mut o2) = (vec![0u16; cap], vec![0u16; cap]);
     let n = 1usize << cfg.qubits;
     let (mut amps, mut mask, mut entries) = (
         vec![Amp::new(0.0, 0.0); n],
@@ -170,7 +173,8 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     );
     let mut post = Box::new(Posteriors::EMPTY);
     let fail = |error| VoxelRunError::Plan { planner: algo.name(), error };
-    let mut a = SpaceTree::new(&mut s1, &mut p1, start).map_err(|e| fail(PlanError::Run(e.into())))?;
+    let mut a = SpaceTree::with_order(&space, &mut s1, &mut p1, &mut o1, start)
+        .map_err(|e| fail(PlanError::Run(e.into())))?;
     let rates: Vec<f64> = Rates::<D>::spec().get().iter().map(|&x| f64::from(x)).collect();
     let leg_bad = |x: &VoxelPoint<D>, y: &VoxelPoint<D>| !refv.reach(&rates, &f64s(x), &f64s(y)).reachable;
     let mut parents = Vec::new();
@@ -201,7 +205,8 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
             }
         }
         (Algo::RrtConnect | Algo::QrrtConnect, Some(g)) => {
-            let mut b = SpaceTree::new(&mut s2, &mut p2, g).map_err(|e| fail(PlanError::Run(e.into())))?;
+            let mut b = SpaceTree::with_order(&space, &mut s2, &mut p2, &mut o2, g)
+                .map_err(|e| fail(PlanError::Run(e.into())))?;
             let (stats, joint) = if algo == Algo::RrtConnect {
                 sp::connect::plan(&mut space, &c, &mut a, &mut b, &mut rng, keep_going).map_err(fail)?
             } else {

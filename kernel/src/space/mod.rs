@@ -46,6 +46,15 @@ pub trait Space {
     fn nearness(&self, a: &Self::State, b: &Self::State) -> f32 {
         self.distance(a, b)
     }
+    /// A coordinate `c` whose squared difference never exceeds [`Space::nearness`]:
+    /// `(c(a) - c(b))^2 <= nearness(a, b)`, both computed in `f32`. A tree with an order buffer
+    /// ([`SpaceTree::with_order`]) keeps its nodes sorted by it and prunes its nearest-node
+    /// search exactly (the same node as the linear scan). The default, `None`, keeps the
+    /// linear scan.
+    #[inline]
+    fn sort_key(&self, _s: &Self::State) -> Option<f32> {
+        None
+    }
     /// The state a fraction `t` of the way from `a` to `b` (an `SO(2)` angle the short way).
     fn interpolate(&self, a: &Self::State, b: &Self::State, t: f32) -> Self::State;
     /// The space's maximum extent (OMPL's `getMaximumExtent`; the default range is 0.2 x it).

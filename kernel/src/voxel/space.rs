@@ -59,6 +59,12 @@ impl<S: AsRef<[u32]>, const D: usize> Space for VoxelSpace<'_, '_, S, D> {
         dist2(a, b)
     }
 
+    /// The first coordinate: [`dist2`] starts from its exact square and only adds
+    /// non-negative terms, so the bound holds in `f32`.
+    fn sort_key(&self, s: &VoxelPoint<D>) -> Option<f32> {
+        s.first().copied().filter(|x| x.is_finite())
+    }
+
     fn interpolate(&self, a: &VoxelPoint<D>, b: &VoxelPoint<D>, t: f32) -> VoxelPoint<D> {
         let mut p = [0.0f32; D];
         for (((x, &u), &v), &l) in p.iter_mut().zip(a.iter()).zip(b.iter()).zip(self.dims.iter()) {
@@ -104,5 +110,42 @@ impl<S: AsRef<[u32]>, const D: usize> Space for VoxelSpace<'_, '_, S, D> {
     /// `reach(a, b)` enters `a`'s cell: the query decides it.
     fn motion_checks_start(&self) -> bool {
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::SpaceTree;
+    use crate::voxel::oracle::Rates;
+    use crate::voxel::VoxelGrid;
+
+    #[test]
+    #[allow(clippy::unwrap_used, clippy::indexing_slicing)]
+    fn the_sorted_tree_finds_the_linear_scans_nearest_node() {
+        let grid = VoxelGrid::blank([0u32; 64], [16, 16, 8]).unwrap();
+        let mut oracle = VoxelOracle::new(&grid, Rates::spec());
+        let space = VoxelSpace::new(&mut oracle);
+        let mut rng = Rng::seed_from_u64(9);
+        let root = [8.0, 8.0, 4.0];
+        let (mut s1, mut p1) = ([root; 1500], [0u16; 1500]);
+        let (mut s2, mut p2, mut order) = ([root; 1500], [0u16; 1500], [0u16; 1500]);
+        let mut plain = SpaceTree::new(&mut s1, &mut p1, root).unwrap();
+        let mut sorted = SpaceTree::with_order(&space, &mut s2, &mut p2, &mut order, root).unwrap();
+        for n in 0..1499 {
+            // Repeated keys and repeated states too: ties must go to the smaller index.
+            let q = match n % 5 {
+                0 => [root[0], space.sample(&mut rng)[1], 2.0],
+                1 => plain.node((n / 2) as u16),
+                _ => space.sample(&mut rng),
+            };
+            let near = plain.nearest(&space, &q);
+            assert_eq!(sorted.nearest(&space, &q), near, "node {n}: {q:?}");
+            plain.push(q, near).unwrap();
+            sorted.push_keyed(&space, q, near).unwrap();
+            let probe = space.sample(&mut rng);
+            assert_eq!(sorted.nearest(&space, &probe), plain.nearest(&space, &probe));
+        }
+        assert!(sorted.is_full());
     }
 }

@@ -165,6 +165,6 @@ pub(crate) fn grow<Sp: Space + ?Sized>(
     if !valid {
         return Ok((Grow::Trapped, near));
     }
-    let index = tree.push(to, near)?;
+    let index = tree.push_keyed(&*space, to, near)?;
     Ok((if reached { Grow::Reached(index) } else { Grow::Advanced }, index))
 }

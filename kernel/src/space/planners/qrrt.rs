@@ -128,7 +128,7 @@ pub(crate) fn grow_round<Sp: Space + ?Sized>(
         }
         Outcome::Found(i) => {
             let e = *ws.db.get(i);
-            RoundEnd::Added(tree.push(e.state, e.parent)?)
+            RoundEnd::Added(tree.push_keyed(&*space, e.state, e.parent)?)
         }
         Outcome::Missed => RoundEnd::Missed,
         Outcome::OverBudget => RoundEnd::OverBudget,

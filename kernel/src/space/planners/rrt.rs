@@ -56,7 +56,7 @@ where
             run.end(Status::TreeFull);
             return Ok(run.stats);
         }
-        let index = tree.push(to, near).map_err(crate::planner::RunError::from)?;
+        let index = tree.push_keyed(&*space, to, near).map_err(crate::planner::RunError::from)?;
         if let Some(g) = &cfg.goal {
             if space.same(&to, g) {
                 run.stats.goal_node = Some(index);
