@@ -1,5 +1,5 @@
-//! `qrrt bench plan`, `qrrt bench grover` and `qrrt bench nearest`: real work timed against a
-//! baseline measured in the same run.
+//! `qrrt bench plan`, `qrrt bench grover`, `qrrt bench nearest` and `qrrt bench voxel`: real
+//! work timed against a baseline measured in the same run.
 
 use super::emitln;
 use super::Failure;
@@ -16,8 +16,23 @@ pub struct BenchArgs {
     command: BenchCommand,
 }
 
+mod voxel;
+
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// The exact walk's time per cell crossed at D = 2, 3 and 4 (the voxel oracle) against the
+    /// plane's exact walk, the baseline, on empty lattices of about 65,536 cells.
+    Voxel {
+        /// Uniform pairs per lattice (1 to 10^6).
+        #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        pairs: u64,
+        /// Passes over the pairs; the best is reported (1 to 100).
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
+        reps: u32,
+        /// Seed.
+        #[arg(long, default_value_t = 7, value_parser = super::args::seed, allow_hyphen_values = true)]
+        seed: u64,
+    },
     /// Median time per planning case, q-RRT and RRT, at the paper's configuration.
     Plan {
         /// Cases (1 to 100000).
@@ -383,6 +398,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode, Failure> {
         BenchCommand::Grover { qubits, reps, batch } => bench_grover(qubits, reps as usize, batch)?,
         BenchCommand::Nearest { side, queries, seed } => bench_nearest(side, queries as usize, seed)?,
         BenchCommand::Workload { name } => bench_workload(name)?,
+        BenchCommand::Voxel { pairs, reps, seed } => voxel::run(pairs as usize, reps, seed)?,
         BenchCommand::Growth { quick, out } => bench_growth(quick, &out)?,
     }
     Ok(ExitCode::SUCCESS)
