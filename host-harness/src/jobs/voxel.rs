@@ -87,6 +87,10 @@ pub struct VoxelRun {
     pub rounds: u64,
     /// Mean share of marked entries over the databases (quantum planners).
     pub reachable_share: Option<f64>,
+    /// q-RRT-Connect: the calls of its classical connection steps (the rest are its
+    /// amplified grow rounds).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub connect_calls: Option<u64>,
     /// Euclidean length of the path (solved goal runs).
     pub path_length: Option<f64>,
     /// Legs of the path, or edges of the tree, that the `f64` reference rejects (0 for a
@@ -178,6 +182,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let rates: Vec<f64> = Rates::<D>::spec().get().iter().map(|&x| f64::from(x)).collect();
     let leg_bad = |x: &VoxelPoint<D>, y: &VoxelPoint<D>| !refv.reach(&rates, &f64s(x), &f64s(y)).reachable;
     let mut parents = Vec::new();
+    let mut connect_calls = None;
     let (stats, path, nodes, infeasible) = match (algo, goal) {
         (Algo::Rrt | Algo::Qrrt | Algo::QrrtGoal, _) => {
             let stats = if algo == Algo::Rrt {
@@ -212,8 +217,9 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
             } else {
                 let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
                     .map_err(|e| fail(PlanError::Workspace(e)))?;
-                let (s, j, _) = sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut rng, keep_going)
+                let (s, j, q) = sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut rng, keep_going)
                     .map_err(fail)?;
+                connect_calls = Some(q.connect_calls);
                 (s, j)
             };
             let path = joint
@@ -248,6 +254,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         rounds: if quantum { stats.databases } else { stats.samples },
         reachable_share: (quantum && stats.databases > 0)
             .then(|| stats.marked_total as f64 / (stats.databases as f64 * n as f64)),
+        connect_calls,
         path_length: if solved { length } else { None },
         infeasible_edges: infeasible as u64,
         goal_bias: (goal.is_some() && matches!(algo, Algo::Rrt | Algo::QrrtGoal)).then_some(goal_bias),

@@ -160,19 +160,20 @@ pub fn table(title: &str, rows: &[VoxelRow]) -> String {
     out
 }
 
-/// `qrrt scen`'s CSV columns, then `start_z` and `goal_z`.
+/// `qrrt scen`'s CSV columns, then `start_z`, `goal_z` and `connect_calls` (q-RRT-Connect's
+/// classical connection steps).
 pub fn csv(results: &[VoxelScenResult]) -> String {
     let mut out = String::from(
         "index,line,bucket,map,start_x,start_y,goal_x,goal_y,optimal,planner,seed,solved,status,oracle_calls,\
          oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges,simplified_length,\
-         simplified_ratio,simplify_oracle_calls,run,start_z,goal_z\n",
+         simplified_ratio,simplify_oracle_calls,run,start_z,goal_z,connect_calls\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for r in results {
         let p = &r.plan;
         let ratio = p.path_length.filter(|_| r.optimal > 0.0).map(|l| l / r.optimal);
         out += &format!(
-            "{},{},0,{},{},{},{},{},{:.6},{},{},{},{},{},{},{},0,{},{},{},,,0,{},{},{}\n",
+            "{},{},0,{},{},{},{},{},{:.6},{},{},{},{},{},{},{},0,{},{},{},,,0,{},{},{},{}\n",
             r.index,
             r.line,
             r.map,
@@ -193,7 +194,8 @@ pub fn csv(results: &[VoxelScenResult]) -> String {
             p.infeasible_edges,
             r.run,
             r.start[2],
-            r.goal[2]
+            r.goal[2],
+            p.connect_calls.map_or(String::new(), |c| c.to_string())
         );
     }
     out
