@@ -197,6 +197,9 @@ fn workloads(out: &mut Semihosting) -> bool {
         feature = "goal-qconnect"
     ))]
     let r = r.and_then(|()| qrrt_workloads::goal::run_m4f_goal(out, qrrt_workloads::goal::Goals::BUILT));
+    // The 3-D workload, in the measurement variant firmware/check builds.
+    #[cfg(feature = "voxel")]
+    let r = r.and_then(|()| qrrt_workloads::voxel::run_m4f_voxel(out));
     r.is_ok()
 }
 

@@ -10,6 +10,8 @@
 #![no_std]
 
 pub mod goal;
+#[cfg(feature = "voxel")]
+pub mod voxel;
 
 use qrrt_kernel::grid::sample::{clamp_half_open, point_in_cell, uniform_point};
 use qrrt_kernel::prelude::*;

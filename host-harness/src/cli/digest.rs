@@ -22,6 +22,10 @@ pub struct DigestArgs {
     /// variants run them after the board's own.
     #[arg(long, value_delimiter = ',')]
     goal: Vec<GoalArg>,
+    /// m4f: also the 3-D workload (q-RRT over a voxel lattice, issue 35), as the firmware's
+    /// voxel variant runs it after the board's own (and the goal workloads).
+    #[arg(long)]
+    voxel: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -52,6 +56,9 @@ pub fn run(a: DigestArgs) -> Result<ExitCode, Failure> {
         BoardArg::M0 if a.goal.is_empty() => qrrt_workloads::run_m0(&mut out),
         BoardArg::M0 => return Err("--goal applies to --board m4f only".into()),
     };
+    if a.voxel && matches!(a.board, BoardArg::M0) {
+        return Err("--voxel applies to --board m4f only".into());
+    }
     let r = r.and_then(|()| {
         if a.goal.is_empty() {
             return Ok(());
@@ -64,6 +71,7 @@ pub fn run(a: DigestArgs) -> Result<ExitCode, Failure> {
         };
         qrrt_workloads::goal::run_m4f_goal(&mut out, goals)
     });
+    let r = r.and_then(|()| if a.voxel { qrrt_workloads::voxel::run_m4f_voxel(&mut out) } else { Ok(()) });
     emit(&String::from_utf8_lossy(&out.0))?;
     r.map_err(|e| format!("workload failed: {e}"))?;
     Ok(ExitCode::SUCCESS)

@@ -137,8 +137,9 @@ impl<S: AsRef<[u32]>, const D: usize> VoxelGrid<S, D> {
         }
         let mut cell = [0u32; D];
         for (c, &l) in cell.iter_mut().zip(self.dims.iter()) {
-            *c = (i % l as usize) as u32;
-            i /= l as usize;
+            // Every side is at least 1 here (i < cells); checked, so no panic branch is linked.
+            *c = i.checked_rem(l as usize)? as u32;
+            i = i.checked_div(l as usize)?;
         }
         Some(cell)
     }
