@@ -107,6 +107,13 @@ pub fn run(args: MapArgs) -> Result<ExitCode, Failure> {
             emitln(&serde_json::to_string(&maps::stats(&lattice))?)?;
         }
         MapCommand::Random { size, dim: 3, concentration, seed, generator, out } => {
+            if size == 0 || size > voxels::MAX_RANDOM_SIDE_3D {
+                return Err(format!(
+                    "--size {size} --dim 3: the side must be in [1, {}]",
+                    voxels::MAX_RANDOM_SIDE_3D
+                )
+                .into());
+            }
             super::out_file(&out)?;
             let dims = [size; 3];
             let mut grid =

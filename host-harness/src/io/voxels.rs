@@ -25,6 +25,10 @@ pub type HostVoxels<const D: usize> = VoxelGrid<Vec<u32>, D>;
 /// Most voxels the host accepts: 2^28 (32 MiB of bits; components take 2 GiB at that size).
 pub const HOST_MAX_VOXELS: usize = 1 << 28;
 
+/// Largest side of a random cube (`map random --dim 3`, `plan --random L --dim 3`): `256^3`
+/// voxels, the cell count of the plane's largest random lattice (`4096^2`).
+pub const MAX_RANDOM_SIDE_3D: u32 = 256;
+
 /// Why a voxel file could not be read; each message is one line.
 #[derive(Debug, thiserror::Error)]
 pub enum VoxelFileError {

@@ -92,6 +92,13 @@ pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
         (Some(path), _) => voxels::load_3dmap(path)?,
         (None, Some(l)) => {
             let r = a.concentration.ok_or("--random needs --concentration r")?;
+            if l == 0 || l > voxels::MAX_RANDOM_SIDE_3D {
+                return Err(format!(
+                    "--random {l} --dim 3: the side must be in [1, {}]",
+                    voxels::MAX_RANDOM_SIDE_3D
+                )
+                .into());
+            }
             let mut g = voxels::voxels([l; 3]).map_err(|e| format!("--random {l} --dim 3: {e}"))?;
             let generator = a.generator.unwrap_or(crate::cli::args::GeneratorArg::Exact).into();
             random_voxels(&mut g, [l; 3], r, generator, &mut rng)
