@@ -75,7 +75,7 @@ impl<S: AsRef<[u32]> + AsMut<[u32]>> IndexBits for BitGrid<S> {
 /// Block `k <= m` distinct cells, uniformly without replacement, among the row-major indices
 /// `offset .. offset + m` (Floyd: for `j` in `m-k .. m`, pick `t` in `[0, j]`; block `t`, or
 /// `j` if `t` is taken; the lattice's own bits are the "already chosen" set).
-pub(crate) fn block_distinct<B: IndexBits + ?Sized>(
+fn block_distinct<B: IndexBits + ?Sized>(
     lattice: &mut B,
     k: usize,
     offset: usize,
@@ -103,10 +103,22 @@ pub fn random_lattice<S: AsRef<[u32]> + AsMut<[u32]>>(
     check_concentration(r)?;
     lattice.reset(width, height)?;
     let n = lattice.cells();
+    fill(lattice, n, r, generator, rng)
+}
+
+/// Block the `n` cells of `lattice` (by row-major index) as `generator` does at concentration
+/// `r` (already checked): the plane's lattices and [`crate::voxel`]'s share it.
+pub(crate) fn fill<B: IndexBits + ?Sized>(
+    lattice: &mut B,
+    n: usize,
+    r: f32,
+    generator: Generator,
+    rng: &mut Rng,
+) -> Result<(), GridError> {
     match generator {
         Generator::Exact => block_distinct(lattice, exact_blocked_count(r, n)?, 0, n, rng)?,
-        // Row-major index 0 is (0, 0) and n - 1 is (W-1, H-1): the cells 1..=n-2 lie between
-        // them (none in a 1 x 1 lattice).
+        // Row-major index 0 is the corner (0, ..., 0) and n - 1 the opposite corner: the cells
+        // 1..=n-2 lie between them (none in a single-cell lattice).
         Generator::Authors => {
             block_distinct(lattice, authors_blocked_count(r, n)?, 1, n.saturating_sub(2), rng)?
         }

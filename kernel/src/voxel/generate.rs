@@ -6,9 +6,7 @@
 //! index) free.
 
 use super::VoxelGrid;
-use crate::grid::generate::{
-    authors_blocked_count, block_distinct, check_concentration, exact_blocked_count, Generator, IndexBits,
-};
+use crate::grid::generate::{check_concentration, fill, Generator, IndexBits};
 use crate::grid::GridError;
 use crate::rng::Rng;
 
@@ -35,20 +33,7 @@ pub fn random_voxels<S: AsRef<[u32]> + AsMut<[u32]>, const D: usize>(
     check_concentration(r)?;
     lattice.reset(dims)?;
     let n = lattice.cells();
-    match generator {
-        Generator::Exact => block_distinct(lattice, exact_blocked_count(r, n)?, 0, n, rng),
-        Generator::Authors => {
-            block_distinct(lattice, authors_blocked_count(r, n)?, 1, n.saturating_sub(2), rng)
-        }
-        Generator::Bernoulli => {
-            for i in 0..n {
-                if rng.chance(r) {
-                    lattice.set_blocked_index(i, true)?;
-                }
-            }
-            Ok(())
-        }
-    }
+    fill(lattice, n, r, generator, rng)
 }
 
 #[cfg(test)]
