@@ -195,14 +195,8 @@ pub fn run(mut a: ScenArgs) -> Result<ExitCode, Failure> {
     ))?;
     let infeasible = write_outputs(&out, &manifest, &results)?;
     if let Some(dir) = &a.ompl_log {
-        let host = std::fs::read_to_string("/etc/hostname")
-            .ok()
-            .map(|h| h.trim().to_string())
-            .filter(|h| !h.is_empty())
-            .or_else(|| std::env::var("HOSTNAME").ok())
-            .unwrap_or_else(|| "UNKNOWN".into());
         let h = LogHeader {
-            host,
+            host: host_name(),
             started,
             scen: a.file.display().to_string(),
             stem: stem.clone(),
@@ -290,4 +284,14 @@ pub fn write_outputs(out: &Path, m: &ScenManifest, results: &[ScenResult]) -> Re
         out.display()
     ))?;
     Ok(infeasible)
+}
+
+/// The machine's name for OMPL's `Running on` line (`UNKNOWN` when it has none).
+pub(super) fn host_name() -> String {
+    std::fs::read_to_string("/etc/hostname")
+        .ok()
+        .map(|h| h.trim().to_string())
+        .filter(|h| !h.is_empty())
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_else(|| "UNKNOWN".into())
 }

@@ -17,6 +17,7 @@ pub mod maps;
 pub mod names;
 pub mod ompl;
 pub mod ompl_chain;
+pub mod ompl_voxel;
 pub mod output;
 pub mod pairs;
 pub mod plot;

@@ -6,6 +6,8 @@
 use super::super::{emit, emitln, to_json, write_file, Failure};
 use super::ScenArgs;
 use crate::cli::plan::RuleArg;
+use qrrt_harness::io::ompl::LogHeader;
+use qrrt_harness::io::ompl_voxel::voxel_problem_logs;
 use qrrt_harness::io::voxels;
 use qrrt_harness::jobs::voxel::goal_config;
 use qrrt_harness::jobs::voxel_scen::{self, VoxelScenConfig};
@@ -13,7 +15,7 @@ use qrrt_harness::planning::Algo;
 use qrrt_kernel::planner::qround::Search;
 use std::path::Path;
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
 /// Whether a path names a 3-D scenario (`.3dscen`).
 pub(super) fn is_3dscen(path: &Path) -> bool {
@@ -34,7 +36,6 @@ fn plane_only(a: &ScenArgs) -> Option<&'static str> {
         (a.no_direct, "--no-direct"),
         (a.amplified_insert, "--amplified-insert"),
         (a.workers.is_some(), "--workers"),
-        (a.ompl_log.is_some(), "--ompl-log (OMPL logs of 3-D scenarios are not written yet)"),
     ];
     checks.into_iter().find(|(given, _)| *given).map(|(_, name)| name)
 }
@@ -43,6 +44,10 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
     if let Some(opt) = plane_only(&a) {
         return Err(format!("{opt}: a 2-D option on a 3-D scenario").into());
     }
+    if let Some(dir) = &a.ompl_log {
+        super::super::out_dir(dir).map_err(|e| format!("--ompl-log: {e}"))?;
+    }
+    let started = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let mut algos = Vec::new();
     for algo in a.algo.clone().unwrap_or_else(|| vec![Algo::RrtConnect, Algo::QrrtConnect]) {
         if !matches!(algo, Algo::Rrt | Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect) {
@@ -123,6 +128,24 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
         out.display(),
         pool.current_num_threads()
     ))?;
+    if let Some(dir) = &a.ompl_log {
+        let h = LogHeader {
+            host: super::host_name(),
+            started,
+            scen: a.file.display().to_string(),
+            stem: a.file.file_stem().map_or_else(|| "scen".into(), |s| s.to_string_lossy().into_owned()),
+            threads: pool.current_num_threads(),
+        };
+        let logs = voxel_problem_logs(&cfg, &results, &h);
+        for (name, text) in &logs {
+            write_file(&dir.join(name), text.as_bytes())?;
+        }
+        emitln(&format!(
+            "wrote {} OMPL benchmark logs (one experiment per problem) in {}",
+            logs.len(),
+            dir.display()
+        ))?;
+    }
     if infeasible > 0 {
         return Err(
             format!("{infeasible} path legs failed the f64 reference: a bug, please report it").into()
