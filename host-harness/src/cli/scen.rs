@@ -195,22 +195,8 @@ pub fn run(mut a: ScenArgs) -> Result<ExitCode, Failure> {
     ))?;
     let infeasible = write_outputs(&out, &manifest, &results)?;
     if let Some(dir) = &a.ompl_log {
-        let h = LogHeader {
-            host: host_name(),
-            started,
-            scen: a.file.display().to_string(),
-            stem: stem.clone(),
-            threads: pool.current_num_threads(),
-        };
-        let logs = ompl::problem_logs(&cfg, &results, &h);
-        for (name, text) in &logs {
-            write_file(&dir.join(name), text.as_bytes())?;
-        }
-        emitln(&format!(
-            "wrote {} OMPL benchmark logs (one experiment per problem) in {}",
-            logs.len(),
-            dir.display()
-        ))?;
+        let h = log_header(&a.file, started, pool.current_num_threads());
+        write_logs(dir, &ompl::problem_logs(&cfg, &results, &h))?;
     }
     if infeasible > 0 {
         return Err(
@@ -286,8 +272,31 @@ pub fn write_outputs(out: &Path, m: &ScenManifest, results: &[ScenResult]) -> Re
     Ok(infeasible)
 }
 
+/// The run-level facts of a scenario file's OMPL logs.
+pub(super) fn log_header(file: &Path, started: u64, threads: usize) -> LogHeader {
+    LogHeader {
+        host: host_name(),
+        started,
+        scen: file.display().to_string(),
+        stem: file.file_stem().map_or_else(|| "scen".into(), |s| s.to_string_lossy().into_owned()),
+        threads,
+    }
+}
+
+/// Write each `(file name, text)` log into `dir` and say how many.
+pub(super) fn write_logs(dir: &Path, logs: &[(String, String)]) -> Result<(), Failure> {
+    for (name, text) in logs {
+        write_file(&dir.join(name), text.as_bytes())?;
+    }
+    emitln(&format!(
+        "wrote {} OMPL benchmark logs (one experiment per problem) in {}",
+        logs.len(),
+        dir.display()
+    ))
+}
+
 /// The machine's name for OMPL's `Running on` line (`UNKNOWN` when it has none).
-pub(super) fn host_name() -> String {
+fn host_name() -> String {
     std::fs::read_to_string("/etc/hostname")
         .ok()
         .map(|h| h.trim().to_string())

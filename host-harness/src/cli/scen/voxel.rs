@@ -6,7 +6,6 @@
 use super::super::{emit, emitln, to_json, write_file, Failure};
 use super::ScenArgs;
 use crate::cli::plan::RuleArg;
-use qrrt_harness::io::ompl::LogHeader;
 use qrrt_harness::io::ompl_voxel::voxel_problem_logs;
 use qrrt_harness::io::voxels;
 use qrrt_harness::jobs::voxel::goal_config;
@@ -129,22 +128,8 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
         pool.current_num_threads()
     ))?;
     if let Some(dir) = &a.ompl_log {
-        let h = LogHeader {
-            host: super::host_name(),
-            started,
-            scen: a.file.display().to_string(),
-            stem: a.file.file_stem().map_or_else(|| "scen".into(), |s| s.to_string_lossy().into_owned()),
-            threads: pool.current_num_threads(),
-        };
-        let logs = voxel_problem_logs(&cfg, &results, &h);
-        for (name, text) in &logs {
-            write_file(&dir.join(name), text.as_bytes())?;
-        }
-        emitln(&format!(
-            "wrote {} OMPL benchmark logs (one experiment per problem) in {}",
-            logs.len(),
-            dir.display()
-        ))?;
+        let h = super::log_header(&a.file, started, pool.current_num_threads());
+        super::write_logs(dir, &voxel_problem_logs(&cfg, &results, &h))?;
     }
     if infeasible > 0 {
         return Err(
