@@ -15,6 +15,11 @@ import sys
 QUANTUM = ("qrrt-goal", "qrrt-connect")
 
 
+
+def fixed(v, digits=0):
+    """`v` with `digits` decimals, or `-` when it is undefined (no solved run): never NaN."""
+    return "-" if math.isnan(v) else f"{v:.{digits}f}"
+
 def load(out, d):
     rows = []
     for space in ("linear", "chain"):
@@ -105,7 +110,7 @@ def main():
         g = {k: summary(v) for k, v in groups(rows).items()}
         for (side, space, planner), s in sorted(g.items()):
             lines.append(f"| {d} | {side} | {space} | {planner} | {s['runs']} | {100 * s['solved']:.0f} % | "
-                         f"{s['median']:.0f} | {s['median_solved']:.0f} | {s['time']:.2f} |")
+                         f"{s['median']:.0f} | {fixed(s['median_solved'])} | {s['time']:.2f} |")
             if space == "linear":
                 series.setdefault(("OMPL " if side == "ompl" else "qrrt ") + planner, {})[d] = (s["median"], s["solved"])
         # The best planner of a side: the highest solved share, then the fewest median calls (a

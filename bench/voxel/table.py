@@ -48,12 +48,12 @@ def main(root):
             mine = [r for r in rows if r["planner"] == name]
             solved = [r for r in mine if r["solved"] == "true"]
             med = statistics.median(int(r["oracle_calls"]) for r in mine)
-            meds = statistics.median(int(r["oracle_calls"]) for r in solved) if solved else float("nan")
+            meds = f'{statistics.median(int(r["oracle_calls"]) for r in solved):.0f}' if solved else "-"
             secs = statistics.median(r["time_s"] for r in mine)
             conn = [int(r["connect_calls"]) for r in mine if r.get("connect_calls")]
             share = f"{sum(conn) / sum(int(r['oracle_calls']) for r in mine):.2f}" if conn else ""
             print(f"| {folder.name} | {name} | {len(mine)} | {100 * len(solved) / len(mine):.0f} % "
-                  f"| {med:.0f} | {meds:.0f} | {secs:.3f} | {share} |")
+                  f"| {med:.0f} | {meds} | {secs:.3f} | {share} |")
         if "qrrt-connect" in planners and "rrt-connect" in planners:
             ratios.append((folder.name, *ratio_ci(rows, "qrrt-connect", "rrt-connect")))
     print()

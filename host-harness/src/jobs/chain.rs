@@ -4,9 +4,9 @@
 //! leg with the plain `f64` reference ([`crate::reference::chain`]).
 
 use crate::jobs::experiment::case_seed;
+use crate::jobs::run_table::{self, Columns, RunRow, RunSample};
 use crate::planning::Algo;
 use crate::reference::chain as reference;
-use crate::stats::median;
 use qrrt_kernel::planner::connect::Connection;
 use qrrt_kernel::planner::qround::{Posteriors, Search};
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status};
@@ -264,64 +264,30 @@ pub fn run_all(cfg: &ChainConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<ChainR
         .collect()
 }
 
-/// One planner's summary row.
-#[derive(Debug, Clone, Serialize)]
-pub struct ChainRow {
-    /// Planner.
-    pub planner: String,
-    /// Runs.
-    pub runs: usize,
-    /// Solved runs.
-    pub solved: usize,
-    /// Median oracle calls over all runs.
-    pub median_calls: f64,
-    /// Median oracle calls over the solved runs.
-    pub median_calls_solved: f64,
-    /// Median wall time per run, seconds.
-    pub median_time_s: f64,
-    /// Median path length over the solved runs.
-    pub median_length: f64,
-}
-
-/// The summary rows, in planner order.
-pub fn summarize(cfg: &ChainConfig, results: &[ChainResult]) -> Vec<ChainRow> {
+/// The summary rows, in planner order (the path measure: its length).
+pub fn summarize(cfg: &ChainConfig, results: &[ChainResult]) -> Vec<RunRow> {
     cfg.algos
         .iter()
         .map(|a| {
-            let mine: Vec<&ChainResult> = results.iter().filter(|r| r.planner == a.name()).collect();
-            let solved: Vec<&&ChainResult> = mine.iter().filter(|r| r.solved).collect();
-            ChainRow {
-                planner: a.name().to_string(),
-                runs: mine.len(),
-                solved: solved.len(),
-                median_calls: median(mine.iter().map(|r| r.oracle_calls as f64).collect()),
-                median_calls_solved: median(solved.iter().map(|r| r.oracle_calls as f64).collect()),
-                median_time_s: median(mine.iter().map(|r| r.time_s).collect()),
-                median_length: median(solved.iter().filter_map(|r| r.path_length).collect()),
-            }
+            let runs: Vec<RunSample> = results
+                .iter()
+                .filter(|r| r.planner == a.name())
+                .map(|r| RunSample {
+                    calls: r.oracle_calls,
+                    solved: r.solved,
+                    time_s: r.time_s,
+                    length: r.path_length,
+                })
+                .collect();
+            run_table::row(a.name(), &runs)
         })
         .collect()
 }
 
 /// The summary as a text table.
-pub fn table(links: usize, rows: &[ChainRow]) -> String {
-    let mut out = format!(
-        "kinematic chain, d = {links}\n{:<14} {:>5} {:>7} {:>13} {:>16} {:>11} {:>8}\n",
-        "planner", "runs", "solved", "median calls", "median (solved)", "median s", "length"
-    );
-    for r in rows {
-        out += &format!(
-            "{:<14} {:>5} {:>6.0}% {:>13.0} {:>16.0} {:>11.3} {:>8.3}\n",
-            r.planner,
-            r.runs,
-            100.0 * r.solved as f64 / r.runs.max(1) as f64,
-            r.median_calls,
-            r.median_calls_solved,
-            r.median_time_s,
-            r.median_length
-        );
-    }
-    out
+pub fn table(links: usize, rows: &[RunRow]) -> String {
+    let columns = Columns { time_digits: 3, length_header: "length", length_width: 8 };
+    run_table::table(&format!("kinematic chain, d = {links}"), columns, rows)
 }
 
 /// `qrrt scen`'s CSV columns, the chain in the problem's place.

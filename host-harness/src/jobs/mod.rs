@@ -8,6 +8,7 @@
 //! * [`goal_advantage`]: the same for the goal-directed quantum planners against RRT-Connect;
 //! * [`scengen`]: scenario files for any map (octile Dijkstra);
 //! * [`voxel`], [`voxel_scen`]: the space planners on `D`-dimensional lattices, and 3-D scenarios;
+//! * [`run_table`]: the per-planner summary `chain` and 3-D `scen` print;
 //! * [`voxel_experiment`]: the paper's experiment on 3-D and 4-D random lattices;
 //! * [`voxelgen`]: 3-D buildings and their `.3dscen` scenarios.
 
@@ -18,6 +19,7 @@ pub mod goal_advantage;
 pub mod growth;
 pub mod parallel;
 pub mod report;
+pub mod run_table;
 pub mod scen;
 pub mod scengen;
 pub mod voxel;

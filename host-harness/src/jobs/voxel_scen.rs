@@ -5,8 +5,8 @@
 use super::experiment::case_seed;
 use super::voxel::{plan_once, VoxelPlanConfig, VoxelRun, VoxelRunError, VOXEL_ALGOS};
 use crate::io::voxels::{HostVoxels, VoxelProblem};
+use crate::jobs::run_table::{self, Columns, RunRow, RunSample};
 use crate::planning::Algo;
-use crate::stats::median;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -94,70 +94,29 @@ pub fn run_all(
         .collect()
 }
 
-/// One planner's summary row.
-#[derive(Debug, Clone, Serialize)]
-pub struct VoxelRow {
-    /// Planner.
-    pub planner: String,
-    /// Runs.
-    pub runs: usize,
-    /// Solved runs.
-    pub solved: usize,
-    /// Median oracle calls over all runs.
-    pub median_calls: f64,
-    /// Median oracle calls over the solved runs.
-    pub median_calls_solved: f64,
-    /// Median wall time per run, seconds.
-    pub median_time_s: f64,
-    /// Median of path length over the file's optimal cost (solved runs).
-    pub median_length_ratio: f64,
-}
-
-/// The summary rows, in planner order.
-pub fn summarize(algos: &[Algo], results: &[VoxelScenResult]) -> Vec<VoxelRow> {
+/// The summary rows, in planner order (the path measure: length over the optimal cost).
+pub fn summarize(algos: &[Algo], results: &[VoxelScenResult]) -> Vec<RunRow> {
     algos
         .iter()
         .map(|a| {
-            let mine: Vec<&VoxelScenResult> = results.iter().filter(|r| r.plan.planner == a.name()).collect();
-            let solved: Vec<&&VoxelScenResult> = mine.iter().filter(|r| r.plan.solved).collect();
-            VoxelRow {
-                planner: a.name().to_string(),
-                runs: mine.len(),
-                solved: solved.len(),
-                median_calls: median(mine.iter().map(|r| r.plan.oracle_calls as f64).collect()),
-                median_calls_solved: median(solved.iter().map(|r| r.plan.oracle_calls as f64).collect()),
-                median_time_s: median(mine.iter().map(|r| r.plan.time_s).collect()),
-                median_length_ratio: median(
-                    solved
-                        .iter()
-                        .filter(|r| r.optimal > 0.0)
-                        .filter_map(|r| r.plan.path_length.map(|l| l / r.optimal))
-                        .collect(),
-                ),
-            }
+            let runs: Vec<RunSample> = results
+                .iter()
+                .filter(|r| r.plan.planner == a.name())
+                .map(|r| RunSample {
+                    calls: r.plan.oracle_calls,
+                    solved: r.plan.solved,
+                    time_s: r.plan.time_s,
+                    length: r.plan.path_length.filter(|_| r.optimal > 0.0).map(|l| l / r.optimal),
+                })
+                .collect();
+            run_table::row(a.name(), &runs)
         })
         .collect()
 }
 
 /// The summary as a text table.
-pub fn table(title: &str, rows: &[VoxelRow]) -> String {
-    let mut out = format!(
-        "{title}\n{:<14} {:>5} {:>7} {:>13} {:>16} {:>11} {:>13}\n",
-        "planner", "runs", "solved", "median calls", "median (solved)", "median s", "length/opt"
-    );
-    for r in rows {
-        out += &format!(
-            "{:<14} {:>5} {:>6.0}% {:>13.0} {:>16.0} {:>11.4} {:>13.3}\n",
-            r.planner,
-            r.runs,
-            100.0 * r.solved as f64 / r.runs.max(1) as f64,
-            r.median_calls,
-            r.median_calls_solved,
-            r.median_time_s,
-            r.median_length_ratio
-        );
-    }
-    out
+pub fn table(title: &str, rows: &[RunRow]) -> String {
+    run_table::table(title, Columns { time_digits: 4, length_header: "length/opt", length_width: 13 }, rows)
 }
 
 /// `qrrt scen`'s CSV columns, then `start_z`, `goal_z` and `connect_calls` (q-RRT-Connect's
