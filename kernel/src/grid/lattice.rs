@@ -172,14 +172,7 @@ impl<S: AsRef<[u32]> + AsMut<[u32]>> BitGrid<S> {
         if i >= self.cells() {
             return Err(GridError::CellOutside);
         }
-        let w = self.bits.as_mut().get_mut(i / 32).ok_or(GridError::CellOutside)?;
-        let mask = 1u32 << (i % 32);
-        if blocked {
-            *w |= mask;
-        } else {
-            *w &= !mask;
-        }
-        Ok(())
+        set_bit(self.bits.as_mut(), i, blocked)
     }
 
     /// Free every cell.
@@ -230,6 +223,20 @@ fn check_size(width: u32, height: u32, words: usize) -> Result<(), GridError> {
     let have = words.saturating_mul(32);
     if width > MAX_SIDE || height > MAX_SIDE || need > have {
         return Err(GridError::TooLarge { need, have });
+    }
+    Ok(())
+}
+
+/// Set or clear bit `i % 32` of word `i / 32` of `words` (the cell of row-major index `i`, in
+/// the plane's lattices and [`crate::voxel`]'s); [`GridError::CellOutside`] past the words.
+#[inline]
+pub(crate) fn set_bit(words: &mut [u32], i: usize, on: bool) -> Result<(), GridError> {
+    let w = words.get_mut(i / 32).ok_or(GridError::CellOutside)?;
+    let mask = 1u32 << (i % 32);
+    if on {
+        *w |= mask;
+    } else {
+        *w &= !mask;
     }
     Ok(())
 }

@@ -217,14 +217,7 @@ impl<S: AsRef<[u32]> + AsMut<[u32]>, const D: usize> VoxelGrid<S, D> {
         if i >= self.cells {
             return Err(GridError::CellOutside);
         }
-        let w = self.bits.as_mut().get_mut(i / 32).ok_or(GridError::CellOutside)?;
-        let bit = 1u32 << (i % 32);
-        if blocked {
-            *w |= bit;
-        } else {
-            *w &= !bit;
-        }
-        Ok(())
+        crate::grid::lattice::set_bit(self.bits.as_mut(), i, blocked)
     }
 
     /// Block or free `cell` ([`GridError::CellOutside`] outside the lattice).
