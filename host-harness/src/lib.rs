@@ -35,7 +35,14 @@ macro_rules! from_kernel {
     )*};
 }
 
+// The command line lives in the library so that other front ends (the Python package,
+// `python/`) parse the same options and reach the same code paths; its modules name the
+// library as `qrrt_harness`, as the binary did.
+extern crate self as qrrt_harness;
+
 pub mod agreement;
+#[doc(hidden)]
+pub mod cli;
 pub mod io;
 pub mod jobs;
 pub mod limits;

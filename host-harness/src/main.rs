@@ -1,8 +1,7 @@
 //! `qrrt`: the host command line of the qrrt project. Each subcommand lives in its own module
-//! under `cli/`, with its arguments and its `run`.
-
-mod cli;
+//! under `cli/` of the library (so that the Python package parses the same options), with its
+//! arguments and its `run`.
 
 fn main() -> std::process::ExitCode {
-    cli::main()
+    qrrt_harness::cli::main()
 }

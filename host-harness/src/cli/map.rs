@@ -89,7 +89,7 @@ enum MapCommand {
 }
 
 /// Whether a path names a 3-D voxel map (`.3dmap`).
-pub(crate) fn is_3dmap(path: &std::path::Path) -> bool {
+pub fn is_3dmap(path: &std::path::Path) -> bool {
     path.extension().is_some_and(|e| e.eq_ignore_ascii_case("3dmap"))
 }
 

@@ -8,9 +8,9 @@ mod digest;
 mod experiment;
 mod figure;
 mod grover;
-mod map;
+pub mod map;
 mod merge;
-mod plan;
+pub mod plan;
 mod reach;
 mod report;
 mod scen;
@@ -81,7 +81,17 @@ enum Command {
 
 /// Parse, run, and turn every failure into one line on stderr.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    main_from(std::env::args_os())
+}
+
+/// [`main`] on the given words (the first is the program's name), as the Python package's
+/// `qrrt.cli` runs a subcommand in its own process.
+pub fn main_from<I, T>(words: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(words) {
         Ok(cli) => cli,
         Err(e) => return clap_error(e),
     };
@@ -128,7 +138,8 @@ pub(crate) fn warn(message: String) {
     }
 }
 
-fn take_warnings() -> Vec<String> {
+/// The warnings kept so far, taken (the Python package turns them into Python warnings).
+pub fn take_warnings() -> Vec<String> {
     WARNINGS.lock().map(|mut w| std::mem::take(&mut *w)).unwrap_or_default()
 }
 
@@ -163,7 +174,7 @@ fn clap_error(e: clap::Error) -> ExitCode {
 /// A failure at the CLI edge: a library error or a refusal of the CLI's own, printed as its
 /// one-line message (`qrrt: error: ...`, exit status 2). The library's errors are typed
 /// (`thiserror`, one per module); here they only become text.
-pub(crate) type Failure = Box<dyn std::error::Error + Send + Sync>;
+pub type Failure = Box<dyn std::error::Error + Send + Sync>;
 
 /// Write `text` to stdout. A closed pipe (`qrrt ... | head`) is not an error: the reader has
 /// what it wanted.

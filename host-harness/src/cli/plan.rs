@@ -407,22 +407,91 @@ impl PlanArgs {
             simplify: self.simplify,
             simplify_budget: self.max_simplify_calls.unwrap_or(planning::DEFAULT_SIMPLIFY_BUDGET),
             time_limit: self.time_limit.map(std::time::Duration::from_secs_f32),
+            stop: None,
         })
     }
 }
 
+/// A map given by the caller instead of `--map` or `--random` (the Python package's maps,
+/// loaded or built in memory); `--map` then only names it in messages.
+#[derive(Clone, Copy)]
+pub enum GivenMap<'a> {
+    /// A plane lattice.
+    Plane(&'a qrrt_harness::io::maps::HostLattice),
+    /// A 3-D voxel map.
+    Voxel(&'a qrrt_harness::io::voxels::HostVoxels<3>),
+}
+
+/// What one `qrrt plan` run produced: the JSON object `--json` prints, the summary line it
+/// prints otherwise, and whether the plan is complete (exit 0, else 3).
+pub struct Outcome {
+    /// SPEC 5's JSON object (one line).
+    pub json: String,
+    /// The one-line summary.
+    pub summary: String,
+    /// Whether the plan is complete.
+    pub complete: bool,
+    /// A failure found after the plan ran (its output is still printed first).
+    pub after: Option<String>,
+}
+
+/// Parse the words after `qrrt plan` (no program or subcommand name) as the CLI does.
+pub fn parse(words: &[String]) -> Result<PlanArgs, clap::Error> {
+    use clap::{FromArgMatches, Parser};
+    #[derive(Parser)]
+    #[command(name = "qrrt plan", no_binary_name = true)]
+    struct Words {
+        #[command(flatten)]
+        plan: PlanArgs,
+    }
+    let m = <Words as clap::CommandFactory>::command().try_get_matches_from(words)?;
+    Ok(Words::from_arg_matches(&m)?.plan)
+}
+
+/// The names of `qrrt plan`'s options (without `--`), with whether each takes a value.
+pub fn option_names() -> Vec<(String, bool)> {
+    let cmd = PlanArgs::augment_args(clap::Command::new("plan"));
+    cmd.get_arguments()
+        .filter_map(|a| a.get_long().map(|l| (l.to_string(), a.get_action().takes_values())))
+        .filter(|(l, _)| l != "help")
+        .collect()
+}
+
 pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
+    let out = outcome(&args, None, None)?;
+    emitln(if args.json { &out.json } else { &out.summary })?;
+    if let Some(e) = out.after {
+        return Err(e.into());
+    }
+    Ok(if out.complete { ExitCode::SUCCESS } else { ExitCode::from(3) })
+}
+
+/// Run one plan as `qrrt plan` does, on `given` when there is one (else on `--map` or
+/// `--random`), ending early when `stop` is raised; writes `--svg` when asked.
+pub fn outcome(
+    args: &PlanArgs,
+    given: Option<GivenMap<'_>>,
+    stop: Option<planning::StopFlag>,
+) -> Result<Outcome, Failure> {
     args.refuse_foreign_options()?;
-    if args.map.as_deref().is_some_and(super::map::is_3dmap) || args.dim == Some(3) {
-        return voxel::run(&args);
+    let three_d = args.map.as_deref().is_some_and(super::map::is_3dmap) || args.dim == Some(3);
+    match given {
+        Some(GivenMap::Voxel(grid)) => return voxel::outcome(args, Some(grid), stop),
+        None if three_d => return voxel::outcome(args, None, stop),
+        _ => {}
     }
     if let Some(path) = &args.svg {
         super::out_file(path)?;
     }
     let mut rng = Rng::seed_from_u64(args.seed);
-    let (lattice, concentration) = match (&args.map, args.random) {
-        (Some(path), _) => (maps::load(path)?, args.concentration),
-        (None, Some(size)) => {
+    let loaded;
+    let (lattice, concentration) = match (given, &args.map, args.random) {
+        (Some(GivenMap::Plane(l)), _, _) => (l, args.concentration),
+        (_, Some(path), _) => {
+            loaded = maps::load(path)?;
+            (&loaded, args.concentration)
+        }
+        (_, None, Some(size)) => {
             let r = args.concentration.ok_or("--random needs --concentration r")?;
             if size == 0 || size > maps::HOST_MAX_SIDE {
                 return Err(
@@ -430,15 +499,16 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
                 );
             }
             let generator = args.generator.unwrap_or(GeneratorArg::Exact).into();
-            (planning::random_lattice(size, r, generator, &mut rng)?, Some(r))
+            loaded = planning::random_lattice(size, r, generator, &mut rng)?;
+            (&loaded, Some(r))
         }
-        (None, None) => return Err("give --map FILE or --random L".into()),
+        (_, None, None) => return Err("give --map FILE or --random L".into()),
     };
     if args.start.is_none() && lattice.blocked_count() == lattice.cells() {
         let what = args.map.as_ref().map_or_else(|| "--random".to_string(), |p| p.display().to_string());
         return Err(format!("{what}: every cell is blocked: there is no free cell to start from").into());
     }
-    let req = args.request(concentration)?;
+    let req = PlanRequest { stop, ..args.request(concentration)? };
     let models_the_map = matches!(
         args.rule,
         Some(
@@ -450,7 +520,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
                 | RuleArg::L1
         )
     );
-    let report = planning::run(&lattice, &req, &mut rng)?;
+    let report = planning::run(lattice, &req, &mut rng)?;
     // Warnings are printed when the run ends well: a failure stays one line (issues 27, 39).
     if args.map.is_some() && models_the_map && matches!(args.algo, Algo::Qrrt | Algo::Pqrrt) {
         let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
@@ -471,12 +541,10 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
     }
     if let Some(path) = &args.svg {
         let edges = Edges::Lti(qrrt_harness::agreement::closed_loop_f64(&req.system));
-        write_file(path, svg::render(&lattice, &report, edges).as_bytes())?;
+        write_file(path, svg::render(lattice, &report, edges).as_bytes())?;
     }
-    if args.json {
-        emitln(&serde_json::to_string(&report)?)?;
-    } else {
-        emitln(&format!(
+    let json = serde_json::to_string(&report)?;
+    let summary = format!(
             "{} on {}x{}: {} nodes{}, {} oracle calls ({} mask evaluations), {} databases, {} failed final checks, status {}{}{}{}{}",
             report.algorithm.name(),
             report.map.width,
@@ -499,8 +567,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode, Failure> {
                 .parallel_depth
                 .map(|d| format!(", parallel depth {d} with {} workers", report.workers.unwrap_or(1)))
                 .unwrap_or_default(),
-            report.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
-        ))?;
-    }
-    Ok(if report.is_complete() { ExitCode::SUCCESS } else { ExitCode::from(3) })
+        report.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
+    );
+    Ok(Outcome { json, summary, complete: report.is_complete(), after: None })
 }

@@ -44,7 +44,7 @@ pub enum VoxelRunError {
 }
 
 /// One plan's settings.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct VoxelPlanConfig {
     /// Oracle-call budget.
     pub max_oracle_calls: u64,
@@ -63,6 +63,8 @@ pub struct VoxelPlanConfig {
     pub range: Option<f32>,
     /// How the quantum planners choose `k`.
     pub search: Search,
+    /// Raised by another thread to end the plan early, as the time limit ends it.
+    pub stop: Option<crate::planning::StopFlag>,
 }
 
 /// One plan's outcome.
@@ -161,7 +163,8 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let mut rng = Rng::seed_from_u64(seed);
     let t = Instant::now();
     let limit = cfg.time_limit;
-    let keep_going = |_: &PlanStats| limit.is_none_or(|l| t.elapsed().as_secs_f64() < l);
+    let stopped = || cfg.stop.as_ref().is_some_and(crate::planning::StopFlag::is_raised);
+    let keep_going = |_: &PlanStats| limit.is_none_or(|l| t.elapsed().as_secs_f64() < l) && !stopped();
     let cap = cfg.max_nodes;
     let target = goal.unwrap_or(start);
     let (mut s1, mut p1, mut s2, mut p2) =
@@ -281,6 +284,7 @@ pub fn goal_config(
         time_limit,
         goal_bias: None,
         range: None,
+        stop: None,
         search,
     }
 }

@@ -116,6 +116,7 @@ pub fn run<const D: usize>(
         goal_bias: None,
         range: Some(diagonal),
         search: cfg.search,
+        stop: None,
     };
     let per_case: Result<Vec<Vec<VoxelCaseResult>>, VoxelRunError> = jobs
         .par_iter()

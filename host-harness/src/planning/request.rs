@@ -477,6 +477,38 @@ pub struct PlanRequest {
     pub simplify_budget: u64,
     /// Wall-clock limit of the planning (not of the simplification); `None`: none.
     pub time_limit: Option<std::time::Duration>,
+    /// Raised by another thread to end the planning early, as a time limit ends it (the
+    /// Python package's Ctrl-C); `None`: nothing can.
+    pub stop: Option<StopFlag>,
+}
+
+/// A flag another thread raises to end a plan early. The tree planners look at it between
+/// rounds (where they look at [`PlanRequest::time_limit`]) and end `budget_exhausted`.
+#[derive(Debug, Clone, Default)]
+pub struct StopFlag(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl StopFlag {
+    /// A flag not raised.
+    pub fn new() -> Self {
+        StopFlag::default()
+    }
+
+    /// Ask every plan that holds this flag to end.
+    pub fn raise(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Whether [`StopFlag::raise`] was called.
+    pub fn is_raised(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// Two flags are equal when they are one flag.
+impl PartialEq for StopFlag {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 impl PlanRequest {
@@ -494,6 +526,7 @@ impl PlanRequest {
             simplify: false,
             simplify_budget: DEFAULT_SIMPLIFY_BUDGET,
             time_limit: None,
+            stop: None,
         }
     }
 

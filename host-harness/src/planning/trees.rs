@@ -168,7 +168,8 @@ pub(super) fn plan_tree(
     rng: &mut Rng,
 ) -> Result<PlanStats, PlanError> {
     let deadline = req.time_limit.map(|d| std::time::Instant::now() + d);
-    let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d);
+    let stopped = || req.stop.as_ref().is_some_and(StopFlag::is_raised);
+    let mut keep_going = |_: &PlanStats| deadline.is_none_or(|d| std::time::Instant::now() < d) && !stopped();
     // The goal planners' goal was checked with the request (PlanningError::GoalNeeded).
     let mut stats = match (&req.planner, s.goal) {
         (Planner::RrtConnect(_), Some(g)) => {

@@ -2,8 +2,8 @@
 //! planners over the kernel's voxel lattice (SPEC 7, issue 35). Options that only the plane
 //! has are refused in one line.
 
-use super::{Algo, PlanArgs, RuleArg};
-use crate::cli::{emitln, write_file, Failure};
+use super::{Algo, Outcome, PlanArgs, RuleArg};
+use crate::cli::{write_file, Failure};
 use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
 use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VOXEL_ALGOS};
@@ -13,7 +13,6 @@ use qrrt_kernel::planner::{Budget, FILL_TREE};
 use qrrt_kernel::voxel::generate::random_voxels;
 use qrrt_kernel::Rng;
 use serde::Serialize;
-use std::process::ExitCode;
 
 /// Each goal run's tree cap when `--nodes` is not given (`qrrt scen`'s default).
 const GOAL_TREE_CAP: usize = 16_384;
@@ -72,8 +71,12 @@ struct VoxelPlanReport<'a> {
     run: &'a qrrt_harness::jobs::voxel::VoxelRun,
 }
 
-/// Run one 3-D plan.
-pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
+/// Run one 3-D plan on `given` (else on `--map` or `--random L --dim 3`).
+pub fn outcome(
+    a: &PlanArgs,
+    given: Option<&HostVoxels<3>>,
+    stop: Option<qrrt_harness::planning::StopFlag>,
+) -> Result<Outcome, Failure> {
     if let Some(name) = plane_only(a) {
         return Err(format!("{name}: not on a 3-D map").into());
     }
@@ -88,9 +91,14 @@ pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
         crate::cli::out_file(path)?;
     }
     let mut rng = Rng::seed_from_u64(a.seed);
-    let grid = match (&a.map, a.random) {
-        (Some(path), _) => voxels::load_3dmap(path)?,
-        (None, Some(l)) => {
+    let loaded;
+    let grid = match (given, &a.map, a.random) {
+        (Some(g), _, _) => g,
+        (None, Some(path), _) => {
+            loaded = voxels::load_3dmap(path)?;
+            &loaded
+        }
+        (None, None, Some(l)) => {
             let r = a.concentration.ok_or("--random needs --concentration r")?;
             if l == 0 || l > voxels::MAX_RANDOM_SIDE_3D {
                 return Err(format!(
@@ -103,18 +111,19 @@ pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
             let generator = a.generator.unwrap_or(crate::cli::args::GeneratorArg::Exact).into();
             random_voxels(&mut g, [l; 3], r, generator, &mut rng)
                 .map_err(|e| format!("--random {l}: {e}"))?;
-            g
+            loaded = g;
+            &loaded
         }
-        (None, None) => return Err("give --map FILE or --random L".into()),
+        (None, None, None) => return Err("give --map FILE or --random L".into()),
     };
     let start = match &a.start {
         Some(c) => c.voxel::<3>("--start")?,
-        None => start_in_largest(&grid, &mut rng).map_err(|e| e.to_string())?.0,
+        None => start_in_largest(grid, &mut rng).map_err(|e| e.to_string())?.0,
     };
-    check_point(&grid, "--start", &start)?;
+    check_point(grid, "--start", &start)?;
     let goal = a.goal.as_ref().map(|c| c.voxel::<3>("--goal")).transpose()?;
     if let Some(g) = &goal {
-        check_point(&grid, "--goal", g)?;
+        check_point(grid, "--goal", g)?;
     }
     let goal_directed = matches!(a.algo, Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect);
     if goal_directed && goal.is_none() {
@@ -140,9 +149,10 @@ pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
         goal_bias: a.goal_bias,
         range: if a.no_range { Some(f32::INFINITY) } else { a.range },
         search: if a.rule == Some(RuleArg::Exact) { Search::Exact } else { Search::default() },
+        stop,
     };
-    let t = table(&grid)?;
-    let run = plan_once(&grid, &t, &reference_of(&grid), start, goal, a.algo, &cfg, a.seed)?;
+    let t = table(grid)?;
+    let run = plan_once(grid, &t, &reference_of(grid), start, goal, a.algo, &cfg, a.seed)?;
     if let Some(path) = &a.svg {
         let point = |v: &Vec<f32>| [v.first(), v.get(1), v.get(2)].map(|c| c.copied().unwrap_or(0.0));
         let nodes: Vec<[f32; 3]> = run.path.iter().map(point).collect();
@@ -165,32 +175,25 @@ pub fn run(a: &PlanArgs) -> Result<ExitCode, Failure> {
             run.oracle_calls,
             run.status.as_str()
         );
-        write_file(path, voxel_svg::render(&grid, &overlay, &title).as_bytes())?;
+        write_file(path, voxel_svg::render(grid, &overlay, &title).as_bytes())?;
     }
-    if a.json {
-        let report = VoxelPlanReport { map: grid.dims(), start, goal, run: &run };
-        emitln(&serde_json::to_string(&report)?)?;
-    } else {
-        let [x, y, z] = grid.dims();
-        emitln(&format!(
-            "{} on {x}x{y}x{z}: {} nodes, {} oracle calls ({} mask evaluations), status {}{}{}",
-            run.planner,
-            run.nodes,
-            run.oracle_calls,
-            run.oracle_evaluations,
-            run.status.as_str(),
-            run.path_length
-                .map(|l| format!(", path of {} nodes, length {l:.3}", run.path.len()))
-                .unwrap_or_default(),
-            run.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
-        ))?;
-    }
-    if run.infeasible_edges > 0 {
-        return Err(format!(
-            "{} edges fail the f64 reference: a kernel bug, please report it",
-            run.infeasible_edges
-        )
-        .into());
-    }
-    Ok(if run.solved { ExitCode::SUCCESS } else { ExitCode::from(3) })
+    let report = VoxelPlanReport { map: grid.dims(), start, goal, run: &run };
+    let json = serde_json::to_string(&report)?;
+    let [x, y, z] = grid.dims();
+    let summary = format!(
+        "{} on {x}x{y}x{z}: {} nodes, {} oracle calls ({} mask evaluations), status {}{}{}",
+        run.planner,
+        run.nodes,
+        run.oracle_calls,
+        run.oracle_evaluations,
+        run.status.as_str(),
+        run.path_length
+            .map(|l| format!(", path of {} nodes, length {l:.3}", run.path.len()))
+            .unwrap_or_default(),
+        run.reachable_share.map(|p| format!(", reachable share {p:.4}")).unwrap_or_default()
+    );
+    let after = (run.infeasible_edges > 0).then(|| {
+        format!("{} edges fail the f64 reference: a kernel bug, please report it", run.infeasible_edges)
+    });
+    Ok(Outcome { json, summary, complete: run.solved, after })
 }
