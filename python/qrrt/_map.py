@@ -1,0 +1,163 @@
+"""qrrt.Map: a plane lattice or a 3-D voxel map."""
+
+from __future__ import annotations
+
+import os
+from typing import Sequence, Union
+
+import numpy as np
+
+from . import _qrrt
+from ._errors import InputError, MapError, QrrtTypeError
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class Map:
+    """A map the planners run on: a plane lattice (SPEC 1, a Moving AI ``.map``) or a 3-D
+    voxel map (SPEC 7, a Moving AI ``.3dmap``).
+
+    Make one with :meth:`load`, :meth:`from_array` or :meth:`random`. Arrays are indexed
+    ``a[y, x]`` (``a[z, y, x]`` in 3-D), so row ``y`` of the array is row ``y`` of the map;
+    ``True`` (or nonzero) is blocked. Points are ``(x, y)`` in cells, a cell's centre at
+    ``(x + 0.5, y + 0.5)``.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: "_qrrt.NativeMap"):
+        if not isinstance(native, _qrrt.NativeMap):
+            raise QrrtTypeError("make a Map with Map.load, Map.from_array or Map.random")
+        self._native = native
+
+    @classmethod
+    def load(cls, path: PathLike) -> "Map":
+        """Read a ``.map`` file, or a ``.3dmap`` file (by its extension)."""
+        if not isinstance(path, (str, os.PathLike)):
+            raise QrrtTypeError(f"Map.load takes a path, not {type(path).__name__}")
+        return cls(_qrrt.NativeMap.load(os.fspath(path)))
+
+    @classmethod
+    def from_array(cls, a) -> "Map":
+        """A map from a 2-D (``a[y, x]``) or 3-D (``a[z, y, x]``) boolean or integer array;
+        ``True`` or nonzero is blocked. Any memory layout is taken (it is copied)."""
+        if isinstance(a, Map):
+            return a
+        try:
+            arr = np.asarray(a)
+        except Exception as e:  # an object numpy cannot make an array of
+            raise QrrtTypeError(f"Map.from_array takes an array, not {type(a).__name__}: {e}") from None
+        if arr.dtype == object or not (arr.dtype == np.bool_ or np.issubdtype(arr.dtype, np.integer)):
+            raise QrrtTypeError(
+                f"a map array must be bool or integer (True or nonzero = blocked), not {arr.dtype}"
+            )
+        if arr.ndim not in (2, 3):
+            raise MapError(f"a map array is 2-D (a[y, x]) or 3-D (a[z, y, x]), not {arr.ndim}-D")
+        if arr.size == 0:
+            raise MapError(f"an array of shape {arr.shape} has no cell")
+        cells = np.ascontiguousarray(arr != 0, dtype=np.uint8)
+        dims = [int(s) for s in reversed(arr.shape)]
+        return cls(_qrrt.NativeMap.from_cells(dims, cells.tobytes()))
+
+    @classmethod
+    def random(cls, width: int, height: int, r: float, seed: int = 1, generator: str = "exact") -> "Map":
+        """A random ``width x height`` lattice of concentration ``r`` (SPEC 1's generators:
+        ``"exact"``, ``"bernoulli"`` or ``"authors"``), drawn from ``seed`` as
+        ``qrrt map random`` draws it."""
+        for name, v in (("width", width), ("height", height), ("seed", seed)):
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+                raise QrrtTypeError(f"Map.random: {name} must be an int, not {type(v).__name__}")
+        if isinstance(r, bool) or not isinstance(r, (int, float, np.integer, np.floating)):
+            raise QrrtTypeError(f"Map.random: r must be a number, not {type(r).__name__}")
+        if not isinstance(generator, str):
+            raise QrrtTypeError(f"Map.random: generator must be a str, not {type(generator).__name__}")
+        if not (0 <= seed < 2**64):
+            raise InputError(f"Map.random: seed {seed} must be in [0, 2^64)")
+        if not (0 < width < 2**32 and 0 < height < 2**32):
+            raise InputError(f"Map.random: a {width} x {height} map: each side must be at least 1")
+        if not np.isfinite(r):
+            raise InputError(f"Map.random: r = {r} is not a number in [0, 1]")
+        return cls(_qrrt.NativeMap.random(int(width), int(height), float(r), int(seed), generator))
+
+    @property
+    def dims(self) -> tuple:
+        """The sides as ``(width, height)`` or ``(x, y, z)``."""
+        return tuple(self._native.dims)
+
+    @property
+    def shape(self) -> tuple:
+        """The numpy shape of :meth:`to_array`: ``(height, width)`` or ``(z, y, x)``."""
+        return tuple(reversed(self._native.dims))
+
+    @property
+    def dim(self) -> int:
+        """2 for a plane lattice, 3 for a voxel map."""
+        return len(self._native.dims)
+
+    @property
+    def width(self) -> int:
+        """Cells along x."""
+        return self._native.dims[0]
+
+    @property
+    def height(self) -> int:
+        """Cells along y."""
+        return self._native.dims[1]
+
+    @property
+    def name(self) -> str:
+        """The file it came from, or what made it."""
+        return self._native.name
+
+    @property
+    def blocked_share(self) -> float:
+        """The share of blocked cells (the map's concentration ``r``)."""
+        return self._native.blocked_count() / int(np.prod(self.dims))
+
+    def to_array(self) -> np.ndarray:
+        """The map as a boolean array (``True`` = blocked), ``a[y, x]`` or ``a[z, y, x]``."""
+        return np.frombuffer(self._native.cells(), dtype=np.uint8).reshape(self.shape).astype(bool)
+
+    def is_free(self, point: Sequence[float]) -> bool:
+        """Whether a point (``(x, y)`` or ``(x, y, z)``, in cells) lies in a free cell."""
+        p = _point(point, self.dim, "point")
+        return self._native.point_is_free(list(p))
+
+    def save(self, path: PathLike) -> None:
+        """Write the map as a ``.map`` file (``.3dmap`` for a voxel map)."""
+        with open(os.fspath(path), "w", encoding="ascii") as f:
+            f.write(self._native.to_text())
+
+    def __repr__(self) -> str:
+        sides = " x ".join(str(d) for d in self.dims)
+        return f"Map({sides}, blocked share {self.blocked_share:.3f}, {self.name})"
+
+
+def _point(p, dim: int, what: str) -> tuple:
+    """A point of ``dim`` finite coordinates, or a clear exception."""
+    if isinstance(p, (str, bytes)) or p is None:
+        raise QrrtTypeError(f"{what} must be a sequence of {dim} numbers, not {type(p).__name__}")
+    try:
+        arr = np.asarray(p)
+    except Exception:
+        raise QrrtTypeError(f"{what} must be a sequence of {dim} numbers") from None
+    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.number)) or arr.dtype == np.bool_:
+        raise QrrtTypeError(f"{what} must be a sequence of {dim} numbers, not {arr.dtype} values")
+    if np.iscomplexobj(arr):
+        raise QrrtTypeError(f"{what} must hold real numbers")
+    if arr.shape != (dim,):
+        raise InputError(f"{what} must have {dim} coordinates on a {dim}-D map, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(f"{what} {arr.tolist()} has a coordinate that is not finite")
+    return tuple(float(v) for v in arr)
+
+
+def as_map(m) -> Map:
+    """A :class:`Map` from a Map, a path or an array."""
+    if isinstance(m, Map):
+        return m
+    if isinstance(m, (str, os.PathLike)):
+        return Map.load(m)
+    if isinstance(m, np.ndarray):
+        return Map.from_array(m)
+    raise QrrtTypeError(f"a map is a qrrt.Map, a path or a numpy array, not {type(m).__name__}")

@@ -1,0 +1,134 @@
+"""qrrt.plan_space: the planners on a box of R^d with the caller's motion checker."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Dict, Optional, Sequence
+
+import numpy as np
+
+from . import _qrrt
+from ._errors import InputError, QrrtTypeError
+
+SPACE_ALGOS = ("rrt", "rrt-connect", "qrrt", "qrrt-goal", "qrrt-connect")
+
+
+class SpaceResult:
+    """One :func:`plan_space` run: ``status``, ``solved``, ``path`` (``(K, d)`` float64, empty
+    when unsolved; ``None`` without a goal), ``nodes`` and ``parents`` (the start tree),
+    ``goal_nodes`` and ``goal_parents`` (the goal tree of ``rrt-connect`` and
+    ``qrrt-connect``), ``oracle_calls`` (motion checks + state checks + Grover iterates,
+    SPEC 8), ``motion_checks`` and ``state_checks`` (the callables' calls), ``path_length``,
+    ``seconds``, and the whole record as :attr:`record`."""
+
+    def __init__(self, record: Dict[str, Any], dim: int):
+        self.record = record
+        for k, v in record.items():
+            if k in ("nodes", "goal_nodes", "path"):
+                v = None if v is None else np.asarray(v, dtype=np.float64).reshape(-1, dim)
+            elif k in ("parents", "goal_parents"):
+                v = np.asarray(v, dtype=np.int64)
+            setattr(self, k, v)
+
+    def __repr__(self) -> str:
+        r = self.record
+        return (f"SpaceResult({r['algorithm']}: {r['status']}, {r['oracle_calls']} oracle calls, "
+                f"{r['motion_checks']} motion checks)")
+
+
+def _vector(name: str, v, n: Optional[int] = None) -> list:
+    if isinstance(v, (str, bytes)) or v is None:
+        raise QrrtTypeError(f"{name} must be a sequence of numbers, not {type(v).__name__}")
+    try:
+        a = np.asarray(v)
+    except Exception:
+        raise QrrtTypeError(f"{name} must be a sequence of numbers") from None
+    if a.dtype == object or a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
+        raise QrrtTypeError(f"{name} must hold real numbers, not {a.dtype}")
+    if a.ndim != 1:
+        raise InputError(f"{name} must be one-dimensional, got shape {a.shape}")
+    if n is not None and a.shape[0] != n:
+        raise InputError(f"{name} has {a.shape[0]} coordinates, the space {n}")
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"{name} {a.tolist()} has a value that is not finite")
+    return [float(x) for x in a]
+
+
+def _number(name: str, v, *, integer: bool = False, positive: bool = False, allow_inf: bool = False):
+    if v is None:
+        return None
+    kinds = (int, np.integer) if integer else (int, float, np.integer, np.floating)
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, kinds):
+        raise QrrtTypeError(f"{name} must be {'an int' if integer else 'a number'}, not {type(v).__name__}")
+    if not integer and (math.isnan(v) or (math.isinf(v) and not allow_inf)):
+        raise InputError(f"{name} = {v} is not a finite number")
+    if positive and v <= 0:
+        raise InputError(f"{name} = {v} must be positive")
+    return int(v) if integer else float(v)
+
+
+def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Callable[..., bool],
+               start: Sequence[float], goal: Optional[Sequence[float]] = None, *,
+               algo: str = "qrrt-connect", seed: int = 1, so2: Optional[Sequence[bool]] = None,
+               check_state: Optional[Callable[..., bool]] = None, nodes: Optional[int] = None,
+               qubits: int = 9, range: Optional[float] = None, goal_bias: Optional[float] = None,
+               max_oracle_calls: int = 100_000_000, time_limit: Optional[float] = None,
+               rule: str = "adaptive") -> SpaceResult:
+    """Plan in the box ``[lower, upper]`` of R^d from ``start`` to ``goal`` with the kernel's
+    space planners (SPEC 8), every motion checked by the caller's ``check_motion(a, b) ->
+    bool`` (``a`` and ``b`` are tuples of ``d`` floats). One call of a callable is one oracle
+    call.
+
+    * ``so2``: per coordinate, whether it is an SO(2) angle (it wraps in ``[-pi, pi)``, its
+      bounds are ignored, and interpolation takes the short way).
+    * ``check_state(s) -> bool``: a standalone state check. Without it, ``check_motion(a, b)``
+      must decide both ``a`` and ``b``, and a state check is ``check_motion(s, s)``. With it
+      (OMPL's motion validators), ``check_motion`` may assume ``a`` valid.
+    * ``algo``: ``"rrt"``, ``"rrt-connect"``, ``"qrrt"`` (a tree of ``nodes`` nodes, no goal
+      needed), ``"qrrt-goal"`` or ``"qrrt-connect"``.
+    * ``range`` (default 0.2 x the box's diagonal, OMPL's), ``goal_bias`` (default 0.05),
+      ``nodes`` (each tree's cap, default 16,384; the tree size for ``rrt``/``qrrt`` without a
+      goal, default 11), ``qubits`` (databases of 2^qubits entries), ``max_oracle_calls``,
+      ``time_limit`` (seconds), ``rule`` (``"adaptive"``, or ``"exact"``: the true marked
+      count, a bound that asks the checker of every entry without counting those calls).
+
+    An exception raised by a callable ends the plan and propagates; one that returns a
+    non-bool raises :class:`qrrt.CallbackError`. Ctrl-C ends the plan at once.
+    """
+    lo = _vector("lower", lower)
+    d = len(lo)
+    if d == 0 or d > _qrrt.MAX_DIM:
+        raise InputError(f"a space of {d} dimensions: qrrt plans in 1 to {_qrrt.MAX_DIM}")
+    hi = _vector("upper", upper, d)
+    flags = [False] * d if so2 is None else list(so2)
+    if len(flags) != d or not all(isinstance(f, (bool, np.bool_)) for f in flags):
+        raise QrrtTypeError(f"so2 must be {d} bools, one per coordinate")
+    if not callable(check_motion):
+        raise QrrtTypeError("check_motion must be callable: check_motion(a, b) -> bool")
+    if check_state is not None and not callable(check_state):
+        raise QrrtTypeError("check_state must be callable: check_state(s) -> bool")
+    s = _vector("start", start, d)
+    g = None if goal is None else _vector("goal", goal, d)
+    if not isinstance(algo, str):
+        raise QrrtTypeError(f"algo must be a str, not {type(algo).__name__}")
+    if algo not in SPACE_ALGOS:
+        raise InputError(f"algo {algo!r}: plan_space runs {', '.join(SPACE_ALGOS)}")
+    if not isinstance(rule, str) or rule not in ("adaptive", "exact"):
+        raise InputError(f"rule {rule!r}: plan_space takes 'adaptive' or 'exact'")
+    seed_v = _number("seed", seed, integer=True)
+    if not 0 <= seed_v < 2**64:
+        raise InputError(f"seed {seed} must be in [0, 2^64)")
+    nodes_v = _number("nodes", nodes, integer=True, positive=True)
+    qubits_v = _number("qubits", qubits, integer=True, positive=True)
+    calls_v = _number("max_oracle_calls", max_oracle_calls, integer=True, positive=True)
+    if calls_v >= 2**64:
+        raise InputError("max_oracle_calls must be below 2^64")
+    range_v = _number("range", range, positive=True, allow_inf=True)
+    bias_v = _number("goal_bias", goal_bias)
+    if bias_v is not None and not 0.0 <= bias_v <= 1.0:
+        raise InputError(f"goal_bias = {goal_bias} must lie in [0, 1]")
+    limit_v = _number("time_limit", time_limit, positive=True)
+    record = _qrrt.plan_space(lo, hi, [bool(f) for f in flags], check_motion, check_state, s, g,
+                              algo, seed_v, nodes_v, qubits_v, range_v, bias_v, calls_v, limit_v,
+                              rule == "exact")
+    return SpaceResult(record, d)

@@ -1,0 +1,333 @@
+"""qrrt's quantum planners as OMPL planners (issue 37 part 4).
+
+``QRRTConnect``, ``QRRTGoal`` and ``QRRT`` (and the classical ``RRTConnect`` and ``RRT`` of
+qrrt's kernel, for a like-for-like reading) are ``ompl.base.Planner`` subclasses. They plan on
+a ``RealVectorStateSpace``, an ``SO2StateSpace`` or an ``SE2StateSpace`` through the
+``SpaceInformation``'s state validity checker and motion validator, honour the planner
+termination condition at every check, and add an exact solution path to the
+``ProblemDefinition``. Each solve runs :func:`qrrt.plan_space` with ``check_motion`` =
+``si.checkMotion`` and ``check_state`` = ``si.isValid``.
+
+:func:`benchmark` runs them in ``ompl.tools.Benchmark`` beside OMPL's own planners, counting
+every planner's checks, and writes one log for ``ompl_benchmark_statistics``.
+
+Limits of OMPL 2.0.1's Python bindings that this module works around (each was seen here):
+
+* A state wrapper obtained from OMPL (``pdef.getStartState(0)``, ``goal.getState()``) frees
+  the C++ state when Python collects it, and the next run of a ``Benchmark`` then crashes in
+  OMPL; the planners keep every such wrapper for their lifetime.
+* A ``CompoundState`` has no accessors in Python, so of the compound spaces only
+  ``SE2StateSpace`` (``getX``, ``getY``, ``getYaw``) can be read and written; another compound
+  space is refused with :class:`qrrt.InputError`.
+* The post-run event receives a copy of the run's properties, so a property it sets never
+  reaches the log; :func:`benchmark` adds its ``oracle calls`` and ``checker calls`` columns
+  to the log the ``Benchmark`` wrote, run by run.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Callable, Dict, List, Optional, Sequence
+
+from ompl import base as ob
+from ompl import geometric as og
+
+from ._errors import InputError, QrrtError
+from ._space import plan_space
+
+
+class _Terminated(Exception):
+    """The planner termination condition fired inside a check."""
+
+
+class _Layout:
+    """How a state of one of the supported spaces maps to a vector of reals."""
+
+    def __init__(self, space):
+        self.space = space
+        if isinstance(space, ob.SE2StateSpace):
+            b = space.getBounds()
+            self.kind = "se2"
+            self.lower = [b.low[0], b.low[1], -math.pi]
+            self.upper = [b.high[0], b.high[1], math.pi]
+            self.so2 = [False, False, True]
+        elif isinstance(space, ob.SO2StateSpace):
+            self.kind = "so2"
+            self.lower, self.upper, self.so2 = [-math.pi], [math.pi], [True]
+        elif isinstance(space, ob.RealVectorStateSpace):
+            b = space.getBounds()
+            d = space.getDimension()
+            self.kind = "rv"
+            self.lower = [b.low[i] for i in range(d)]
+            self.upper = [b.high[i] for i in range(d)]
+            self.so2 = [False] * d
+        else:
+            raise InputError(
+                f"qrrt.ompl plans on RealVectorStateSpace, SO2StateSpace and SE2StateSpace, not "
+                f"{type(space).__name__} (OMPL 2.0.1's Python bindings cannot read other compound states)")
+
+    def read(self, s) -> List[float]:
+        if self.kind == "se2":
+            return [s.getX(), s.getY(), s.getYaw()]
+        if self.kind == "so2":
+            return [s.value]
+        return [s[i] for i in range(len(self.lower))]
+
+    def write(self, s, v: Sequence[float]) -> None:
+        if self.kind == "se2":
+            s.setX(v[0])
+            s.setY(v[1])
+            s.setYaw(v[2])
+        elif self.kind == "so2":
+            s.value = v[0]
+        else:
+            for i, x in enumerate(v):
+                s[i] = x
+
+
+class _QrrtPlanner(ob.Planner):
+    """The adapter: one :func:`qrrt.plan_space` run per ``solve``."""
+
+    ALGO = "qrrt-connect"
+    NAME = "QRRTConnect"
+
+    def __init__(self, si, name: Optional[str] = None, *, seed: int = 1, qubits: int = 9,
+                 range: Optional[float] = None, goal_bias: Optional[float] = None,
+                 max_oracle_calls: int = 100_000_000, nodes: Optional[int] = None):
+        super().__init__(si, name or self.NAME)
+        self._si = si
+        self.seed, self.qubits, self.range, self.goal_bias = seed, qubits, range, goal_bias
+        self.max_oracle_calls, self.nodes = max_oracle_calls, nodes
+        self.runs = 0
+        self.last = None
+        # Wrappers of OMPL-owned states, kept alive (see the module's notes).
+        self._keep: list = []
+
+    def solve(self, ptc):
+        pdef = self.getProblemDefinition()
+        si = self._si
+        self._keep.append(pdef)
+        if pdef is None or pdef.getStartStateCount() < 1:
+            return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+        goal = pdef.getGoal()
+        self._keep.append(goal)
+        if not isinstance(goal, ob.GoalState):
+            return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
+        layout = _Layout(si.getStateSpace())
+        start_state, goal_state = pdef.getStartState(0), goal.getState()
+        self._keep += [start_state, goal_state]
+        start, target = layout.read(start_state), layout.read(goal_state)
+        space = si.getStateSpace()
+        sa, sb = space.allocState(), space.allocState()
+
+        def check_motion(a, b):
+            if ptc():
+                raise _Terminated()
+            layout.write(sa, a)
+            layout.write(sb, b)
+            return bool(si.checkMotion(sa, sb))
+
+        def check_state(s):
+            if ptc():
+                raise _Terminated()
+            layout.write(sa, s)
+            return bool(si.isValid(sa))
+
+        seed = self.seed + self.runs
+        self.runs += 1
+        try:
+            result = plan_space(layout.lower, layout.upper, check_motion, start,
+                                None if self.ALGO == "qrrt" else target,
+                                algo=self.ALGO, seed=seed, so2=layout.so2, check_state=check_state,
+                                nodes=self.nodes, qubits=self.qubits, range=self.range,
+                                goal_bias=self.goal_bias, max_oracle_calls=self.max_oracle_calls)
+        except _Terminated:
+            self.last = None
+            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
+        except InputError as e:
+            self.last = None
+            if "start" in str(e):
+                return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+            if "goal" in str(e):
+                return ob.PlannerStatus(ob.PlannerStatus.INVALID_GOAL)
+            raise
+        self.last = result
+        if not result.solved:
+            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
+        path = og.PathGeometric(si)
+        for v in result.path:
+            layout.write(sa, [float(x) for x in v])
+            path.append(sa)
+        self._keep.append(path)
+        pdef.addSolutionPath(path)
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+    def clear(self):
+        super().clear()
+
+
+class QRRTConnect(_QrrtPlanner):
+    """q-RRT-Connect: two trees grown by amplified q-RRT rounds, joined by RRT-Connect's
+    classical connection (qrrt's ``qrrt-connect``)."""
+
+    ALGO, NAME = "qrrt-connect", "QRRTConnect"
+
+
+class QRRTGoal(_QrrtPlanner):
+    """Goal-biased q-RRT (qrrt's ``qrrt-goal``)."""
+
+    ALGO, NAME = "qrrt-goal", "QRRTGoal"
+
+
+class QRRT(_QrrtPlanner):
+    """q-RRT (Algorithm 2) toward the goal state: goal-biased q-RRT's rounds with no goal
+    bias."""
+
+    ALGO, NAME = "qrrt-goal", "QRRT"
+
+    def __init__(self, si, name: Optional[str] = None, **kw):
+        kw.setdefault("goal_bias", 0.0)
+        super().__init__(si, name, **kw)
+
+
+class KernelRRTConnect(_QrrtPlanner):
+    """qrrt's kernel RRT-Connect (OMPL's algorithm, qrrt's code), for a like-for-like
+    reading beside OMPL's own."""
+
+    ALGO, NAME = "rrt-connect", "qrrtRRTConnect"
+
+
+class _Counting(ob.MotionValidator):
+    """Counts every motion check of every planner, then asks the validator it wraps."""
+
+    def __init__(self, si, inner, checker):
+        super().__init__(si)
+        self.inner, self.checker = inner, checker
+        self.calls = 0
+        self.inner_state_checks = 0
+
+    def checkMotion(self, a, b, *rest):
+        self.calls += 1
+        before = self.checker.calls
+        ok = self.inner.checkMotion(a, b)
+        # The states a motion check looks at are its internal resolution, not calls (SPEC 8).
+        self.inner_state_checks += self.checker.calls - before
+        return ok
+
+
+def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: str,
+              experiment: str = "qrrt", max_mem_mb: float = 4096.0) -> Dict[str, List[Dict[str, int]]]:
+    """Run ``planners`` (OMPL's and qrrt's, all on ``setup``'s ``SpaceInformation``) in
+    ``ompl.tools.Benchmark`` for ``runs`` runs of at most ``time_limit`` seconds each, and
+    write its log to ``log`` with two more run properties:
+
+    * ``oracle calls``: SPEC 8's count, what the comparison reads. For OMPL's planners, their
+      motion checks plus their standalone state checks (the states a motion check looks at
+      inside are its resolution, not calls); for qrrt's, the planner's own count (a Grover
+      iterate is one call, its simulated mask evaluations none).
+    * ``checker calls``: the same two counts as the planner really made them in this run (for
+      qrrt's quantum planners this includes the simulator's evaluation of every database
+      entry, so it is the simulation's cost, not a quantum computer's).
+
+    ``setup`` is an ``ompl.geometric.SimpleSetup`` whose state validity checker is a Python
+    callable (it is wrapped to count). Returns the properties added, by planner name."""
+    from ompl import tools as ot
+
+    si = setup.getSpaceInformation()
+    checker = getattr(setup, "_qrrt_checker", None)
+    if checker is None:
+        raise QrrtError("give benchmark() a SimpleSetup made by qrrt.ompl.simple_setup (its checker is counted)")
+    counting = _Counting(si, si.getMotionValidator(), checker)
+    si.setMotionValidator(counting)
+    setup._qrrt_keep = counting
+    added: Dict[str, List[Dict[str, int]]] = {}
+    bench = ot.Benchmark(setup, experiment)
+    for p in planners:
+        bench.addPlanner(p)
+
+    def pre(planner):
+        counting.calls = 0
+        counting.inner_state_checks = 0
+        checker.calls = 0
+
+    def post(planner, run):
+        name = planner.getName()
+        standalone = checker.calls - counting.inner_state_checks
+        calls = counting.calls + standalone
+        own = next((p for p in planners if p.getName() == name and isinstance(p, _QrrtPlanner)), None)
+        oracle = calls if own is None else (own.last.oracle_calls if own.last is not None else calls)
+        added.setdefault(name, []).append({"oracle calls": int(oracle), "checker calls": int(calls)})
+
+    bench.setPreRunEvent(pre)
+    bench.setPostRunEvent(post)
+    req = ot.Request(float(time_limit), float(max_mem_mb), int(runs))
+    req.displayProgress = False
+    bench.benchmark(req)
+    bench.saveResultsToFile(log)
+    add_run_properties(log, added)
+    return added
+
+
+def add_run_properties(log: str, added: Dict[str, List[Dict[str, int]]]) -> None:
+    """Add INTEGER run properties to an OMPL benchmark log, planner by planner, run by run
+    (``added[name][run][property]``; a planner's block is ``geometric_<name>``)."""
+    with open(log) as f:
+        lines = f.read().split("\n")
+    out: List[str] = []
+    i = 0
+    current: Optional[str] = None
+    while i < len(lines):
+        line = lines[i]
+        if line.startswith("geometric_") or line.startswith("control_"):
+            current = line.split("_", 1)[1]
+        m = re.fullmatch(r"(\d+) properties for each run", line)
+        if m and current in added and added[current]:
+            n = int(m.group(1))
+            names = sorted(added[current][0])
+            out.append(f"{n + len(names)} properties for each run")
+            out += lines[i + 1:i + 1 + n]
+            out += [f"{k} INTEGER" for k in names]
+            i += 1 + n
+            rm = re.fullmatch(r"(\d+) runs", lines[i])
+            if not rm:
+                raise QrrtError(f"{log}: expected 'N runs' at line {i + 1}")
+            k = int(rm.group(1))
+            if k != len(added[current]):
+                raise QrrtError(f"{log}: {current} has {k} runs, the counters {len(added[current])}")
+            out.append(lines[i])
+            for j in range(k):
+                row = lines[i + 1 + j]
+                out.append(row + "".join(f"{added[current][j][name]}; " for name in names))
+            i += 1 + k
+            continue
+        out.append(line)
+        i += 1
+    with open(log, "w") as f:
+        f.write("\n".join(out))
+
+
+class _CountingChecker:
+    def __init__(self, fn: Callable):
+        self.fn = fn
+        self.calls = 0
+
+    def __call__(self, s):
+        self.calls += 1
+        return bool(self.fn(s))
+
+
+def simple_setup(space, is_valid: Callable, start: Sequence[float], goal: Sequence[float]):
+    """An ``ompl.geometric.SimpleSetup`` on ``space`` with ``is_valid(state)`` as its (counted)
+    state validity checker and the start and goal given as vectors of reals."""
+    ss = og.SimpleSetup(space)
+    checker = _CountingChecker(is_valid)
+    ss.setStateValidityChecker(checker)
+    layout = _Layout(space)
+    s, g = space.allocState(), space.allocState()
+    layout.write(s, list(start))
+    layout.write(g, list(goal))
+    ss.setStartAndGoalStates(s, g)
+    ss._qrrt_checker = checker
+    ss._qrrt_states = (s, g)
+    return ss
