@@ -64,8 +64,10 @@ class PlanResult:
     ``parents`` (``(N,)`` int64; the root is its own parent), ``path`` (``(K, 2)`` float32, or
     ``None`` without a goal; empty when the goal was not reached), ``goal_nodes`` and
     ``goal_parents`` (the goal tree of a bidirectional planner, else ``None``),
-    ``oracle_calls``, ``rounds`` (the quantum planners' rounds by kind, ``{}`` for the
-    others), ``path_length``, ``summary`` (the CLI's one-line summary) and ``json``.
+    ``node_count``, ``oracle_calls``, ``rounds`` (the quantum planners' rounds by kind, ``{}``
+    for the others), ``path_length``, ``summary`` (the CLI's one-line summary) and ``json``.
+    A 3-D plan's JSON is the voxel planners' (``qrrt plan`` on a ``.3dmap``): its ``nodes`` is
+    the tree when the run had no goal, else ``None``, and ``rounds`` counts its rounds.
     """
 
     def __init__(self, text: str, summary: str, complete: bool):
@@ -78,7 +80,7 @@ class PlanResult:
         self.status: str = j["status"]
         self.oracle_calls: int = j["oracle_calls"]
         self.path_length: Optional[float] = j.get("path_length")
-        self.rounds: Dict[str, Any] = j.get("rounds") or {}
+        self.rounds = j.get("rounds") or {}
 
         def arr(key: str) -> Optional[np.ndarray]:
             v = j.get(key)
@@ -90,11 +92,22 @@ class PlanResult:
             v = j.get(key)
             return None if v is None else np.asarray(v, dtype=np.int64)
 
-        self.nodes = arr("nodes")
-        self.parents = ints("parents")
-        self.path = arr("path") if "path" in j else None
-        self.goal_nodes = arr("goal_nodes")
-        self.goal_parents = ints("goal_parents")
+        if dim == 3:
+            # A 3-D plan's JSON (the voxel planners, SPEC 7): `nodes` counts the trees' nodes,
+            # and `path` holds the tree itself when the run had no goal (with `parents`).
+            tree = bool(j.get("parents"))
+            self.node_count: int = j.get("nodes", 0)
+            self.nodes = arr("path") if tree else None
+            self.parents = ints("parents") if tree else None
+            self.path = None if tree else arr("path")
+            self.goal_nodes = self.goal_parents = None
+        else:
+            self.nodes = arr("nodes")
+            self.parents = ints("parents")
+            self.node_count = len(self.nodes) + (0 if j.get("goal_nodes") is None else len(j["goal_nodes"]))
+            self.path = arr("path") if "path" in j else None
+            self.goal_nodes = arr("goal_nodes")
+            self.goal_parents = ints("goal_parents")
 
     def __repr__(self) -> str:
         return f"PlanResult({self.summary})"
@@ -174,6 +187,8 @@ def theory(*, qubits: Optional[int] = None, marked: Optional[int] = None,
         for name, val in (("qubits", qubits), ("marked", marked)):
             if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 0:
                 raise QrrtTypeError(f"theory: {name} must be a non-negative int")
+        if qubits > 62 or marked >= 2**64:
+            raise InputError(f"theory: qubits {qubits} must be at most 62 and marked below 2^64")
         return json.loads(_qrrt.theory_database(int(qubits), int(marked)))
     if concentration is None or size is None:
         raise InputError("theory: give qubits and marked, or concentration and size")
@@ -184,6 +199,11 @@ def theory(*, qubits: Optional[int] = None, marked: Optional[int] = None,
             raise InputError(f"theory: {name} = {val} is not finite")
     if nodes is not None and (isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or nodes < 0):
         raise QrrtTypeError("theory: nodes must be a non-negative int")
+    if nodes is not None and nodes >= 2**32:
+        raise InputError(f"theory: nodes {nodes} must be below 2^32")
+    if oracle_budget is not None and (isinstance(oracle_budget, bool)
+                                      or not isinstance(oracle_budget, (int, float, np.integer, np.floating))):
+        raise QrrtTypeError("theory: oracle_budget must be a number")
     return json.loads(_qrrt.theory_lattice(float(concentration), float(size),
                                            None if nodes is None else int(nodes), float(q), float(v),
                                            None if oracle_budget is None else float(oracle_budget)))
@@ -210,7 +230,7 @@ def _options_words(options: Dict[str, Any]) -> List[str]:
         if isinstance(value, (list, tuple)):
             if not value:
                 continue
-            out += ["--" + name.replace("_", "-")] + [str(v) for v in value]
+            out.append("--" + name.replace("_", "-") + "=" + ",".join(str(v) for v in value))
         elif isinstance(value, (bool, np.bool_)):
             out += ["--" + name.replace("_", "-")] if value else []
         elif value is not None:
@@ -220,7 +240,7 @@ def _options_words(options: Dict[str, Any]) -> List[str]:
 
 def experiment(out: Optional[str] = None, **options) -> Dict[str, Any]:
     """The paper's experiment, ``qrrt experiment`` with the keywords as its options (lists for
-    its multi-valued ones: ``concentrations=[0.5, 0.6]``). It writes ``out`` (a temporary
+    its comma-separated ones: ``concentrations=[0.5, 0.6]``). It writes ``out`` (a temporary
     folder when ``None``) and returns ``{"dir": out, "run": run.json, "results":
     results.json}``."""
     out = out or tempfile.mkdtemp(prefix="qrrt-experiment-")
@@ -234,7 +254,7 @@ def experiment(out: Optional[str] = None, **options) -> Dict[str, Any]:
 
 def scen(scen_file, out: Optional[str] = None, **options) -> List[Dict[str, Any]]:
     """Every problem of a Moving AI scenario file with each planner, ``qrrt scen`` with the
-    keywords as its options (``algos=["rrt-connect", "qrrt-connect"]``, ``runs=3``). It writes
+    keywords as its options (``algo=["rrt-connect", "qrrt-connect"]``, ``runs=3``). It writes
     ``out`` (a temporary folder when ``None``) and returns ``results.json``'s rows."""
     out = out or tempfile.mkdtemp(prefix="qrrt-scen-")
     _run_cli(["scen", os.fspath(scen_file), f"--out={out}", *_options_words(options)])

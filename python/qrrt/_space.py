@@ -100,6 +100,8 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     if d == 0 or d > _qrrt.MAX_DIM:
         raise InputError(f"a space of {d} dimensions: qrrt plans in 1 to {_qrrt.MAX_DIM}")
     hi = _vector("upper", upper, d)
+    if so2 is not None and (isinstance(so2, (str, bytes, dict)) or not hasattr(so2, "__iter__")):
+        raise QrrtTypeError(f"so2 must be {d} bools, one per coordinate, not {type(so2).__name__}")
     flags = [False] * d if so2 is None else list(so2)
     if len(flags) != d or not all(isinstance(f, (bool, np.bool_)) for f in flags):
         raise QrrtTypeError(f"so2 must be {d} bools, one per coordinate")
@@ -115,11 +117,19 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
         raise InputError(f"algo {algo!r}: plan_space runs {', '.join(SPACE_ALGOS)}")
     if not isinstance(rule, str) or rule not in ("adaptive", "exact"):
         raise InputError(f"rule {rule!r}: plan_space takes 'adaptive' or 'exact'")
+    if seed is None:
+        raise QrrtTypeError("seed must be an int, not None")
     seed_v = _number("seed", seed, integer=True)
     if not 0 <= seed_v < 2**64:
         raise InputError(f"seed {seed} must be in [0, 2^64)")
     nodes_v = _number("nodes", nodes, integer=True, positive=True)
+    if nodes_v is not None and nodes_v > 65535:
+        raise InputError(f"nodes {nodes} must be at most 65535 (a tree's nodes are u16)")
+    if qubits is None or max_oracle_calls is None:
+        raise QrrtTypeError("qubits and max_oracle_calls must be ints, not None")
     qubits_v = _number("qubits", qubits, integer=True, positive=True)
+    if qubits_v > 16:
+        raise InputError(f"qubits {qubits} must be at most 16")
     calls_v = _number("max_oracle_calls", max_oracle_calls, integer=True, positive=True)
     if calls_v >= 2**64:
         raise InputError("max_oracle_calls must be below 2^64")

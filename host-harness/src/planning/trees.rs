@@ -62,7 +62,8 @@ pub(super) fn grow_tree(
                     parallel_into(report, &out);
                     out.plan
                 }
-                None => kq::plan(oracle, &cfg, ws, &mut tree, rng)?,
+                // `kq::plan` with the request's stop flag (and time limit) between rounds.
+                None => qrrt_kernel::planner::drive(kq::Qrrt::new(oracle, &cfg, ws, &mut tree)?, rng, keep_going)?,
             }
         }
         _ => {

@@ -1,0 +1,76 @@
+"""qrrt.ompl inside ompl.tools.Benchmark, its log through ompl_benchmark_statistics into one
+database with OMPL's RRTConnect. Skips when OMPL's wheel is not installed."""
+
+import json
+import os
+import pathlib
+import shutil
+import sqlite3
+import subprocess
+import sys
+
+import pytest
+
+ob = pytest.importorskip("ompl.base", reason="OMPL's wheel (ompl==2.0.1) is not installed in this environment")
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+DRIVER = REPO / "bench" / "python" / "ompl_problems.py"
+
+
+def run_benchmark(tmp_path, problem, runs, limit, planners):
+    log = tmp_path / f"{problem}.log"
+    p = subprocess.run([sys.executable, str(DRIVER), problem, str(runs), str(limit), str(log), planners],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    return log, json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def statistics(log, db):
+    tool = pathlib.Path(sys.executable).with_name("ompl_benchmark_statistics")
+    cmd = [str(tool)] if tool.exists() else [shutil.which("ompl_benchmark_statistics") or "ompl_benchmark_statistics"]
+    p = subprocess.run([*cmd, str(log), "-d", str(db)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+
+
+def test_adapter_in_a_benchmark_beside_ompl(tmp_path):
+    log, added = run_benchmark(tmp_path, "disc", 4, 10, "RRTConnect,QRRTConnect")
+    assert set(added) == {"RRTConnect", "QRRTConnect"}
+    db = tmp_path / "disc.db"
+    statistics(log, db)
+    con = sqlite3.connect(db)
+    rows = con.execute(
+        "select plannerConfigs.name, runs.solved, runs.oracle_calls, runs.checker_calls, runs.correct_solution "
+        "from runs join plannerConfigs on runs.plannerid = plannerConfigs.id").fetchall()
+    names = {r[0] for r in rows}
+    assert names == {"geometric_RRTConnect", "geometric_QRRTConnect"}, names
+    assert len(rows) == 8
+    for name, solved, calls, checker, correct in rows:
+        assert solved == 1, (name, solved)
+        # OMPL checks the path it was given, edge by edge at its own resolution.
+        assert correct == 1, name
+        assert calls > 0 and checker >= calls
+    by = {n: sorted(c for m, _, c, _, _ in rows if m == n) for n in names}
+    assert by == {("geometric_" + k): sorted(r["oracle calls"] for r in v) for k, v in added.items()}
+
+
+def test_adapter_plans_a_second_solve_after_clear(tmp_path):
+    code = f"""
+import os, sys
+sys.path.insert(0, {str(DRIVER.parent)!r})
+from ompl import base as ob, util as ou
+import ompl_problems as op
+import qrrt.ompl as qo
+ou.setLogLevel(ou.LogLevel.LOG_WARN)
+ss, space = op.disc_problem()
+planner = qo.QRRTConnect(ss.getSpaceInformation(), seed=5)
+ss.setPlanner(planner)
+ok = []
+for _ in range(3):
+    ss.clear()
+    ok.append(bool(ss.solve(5.0)) and ss.haveExactSolutionPath())
+print(ok, planner.last.oracle_calls, flush=True)
+os._exit(0)
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.startswith("[True, True, True]"), p.stdout
