@@ -113,21 +113,8 @@ class PlanResult:
         return f"PlanResult({self.summary})"
 
 
-def plan(map, start=None, goal=None, *, algo: str = "qrrt-connect", seed: int = 1, **options) -> PlanResult:
-    """Plan on ``map`` from ``start`` to ``goal`` with ``algo``, as ``qrrt plan --json`` does.
-
-    ``map`` is a :class:`Map`, a path or a numpy array. ``start`` and ``goal`` are ``(x, y)``
-    (``(x, y, z)`` on a 3-D map) in cells; ``start=None`` takes the CLI's default (the centre
-    of a random cell of the largest component). Every other ``qrrt plan`` option is a keyword,
-    its dashes as underscores: ``nodes=200``, ``rule="adaptive"``, ``max_oracle_calls=10**6``,
-    ``simplify=True``, ``svg="plan.svg"``. A flag takes ``True`` or ``False``.
-
-    The GIL is released while the plan runs; Ctrl-C stops it within about 20 ms plus one
-    planner round and raises ``KeyboardInterrupt``. The CLI's warnings become Python
-    warnings. A budget that runs out is a result (``status == "budget_exhausted"``), not an
-    exception.
-    """
-    m = as_map(map)
+def _words(m: Map, start, goal, algo, seed, options: Dict[str, Any]) -> List[str]:
+    """The ``qrrt plan`` words of a :func:`plan` call (type errors raised here)."""
     if not isinstance(algo, str):
         raise QrrtTypeError(f"algo must be a str, not {type(algo).__name__}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
@@ -144,6 +131,25 @@ def plan(map, start=None, goal=None, *, algo: str = "qrrt-connect", seed: int = 
         if name in _RESERVED or name not in known:
             raise QrrtTypeError(f"plan() got an unexpected keyword argument {name!r}")
         words += _word(name, value, known[name])
+    return words
+
+
+def plan(map, start=None, goal=None, *, algo: str = "qrrt-connect", seed: int = 1, **options) -> PlanResult:
+    """Plan on ``map`` from ``start`` to ``goal`` with ``algo``, as ``qrrt plan --json`` does.
+
+    ``map`` is a :class:`Map`, a path or a numpy array. ``start`` and ``goal`` are ``(x, y)``
+    (``(x, y, z)`` on a 3-D map) in cells; ``start=None`` takes the CLI's default (the centre
+    of a random cell of the largest component). Every other ``qrrt plan`` option is a keyword,
+    its dashes as underscores: ``nodes=200``, ``rule="adaptive"``, ``max_oracle_calls=10**6``,
+    ``simplify=True``, ``svg="plan.svg"``. A flag takes ``True`` or ``False``.
+
+    The GIL is released while the plan runs; Ctrl-C stops it within about 20 ms plus one
+    planner round and raises ``KeyboardInterrupt``. The CLI's warnings become Python
+    warnings. A budget that runs out is a result (``status == "budget_exhausted"``), not an
+    exception.
+    """
+    m = as_map(map)
+    words = _words(m, start, goal, algo, seed, options)
     text, summary, complete, warns = _qrrt.plan_words(m._native, words)
     for w in warns:
         warnings.warn(w, stacklevel=2)

@@ -5,6 +5,7 @@
 //!   `qrrt plan --json`'s), `qrrt.reach`, `qrrt.theory` and the command line itself;
 //! * [`space`]: `qrrt.plan_space`, the kernel's space planners on a box of R^d whose motion
 //!   checks are a Python callable (the OMPL adapter, `qrrt.ompl`, runs on it);
+//! * [`workers`]: the pooled threads plans run on (the GIL free, Ctrl-C polled);
 //! * [`errors`]: the exception hierarchy and the guard that turns a panic into
 //!   `qrrt.InternalError`.
 //!
@@ -16,6 +17,7 @@ pub mod errors;
 pub mod map;
 pub mod plan;
 pub mod space;
+pub mod workers;
 
 /// Panic on purpose inside the guard, so that the tests can see a panic become
 /// `qrrt.InternalError` rather than a crash.
@@ -39,6 +41,7 @@ fn _qrrt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::plan_words, m)?)?;
     m.add_function(wrap_pyfunction!(plan::reach_many, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_options, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::bench_library_plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::theory_database, m)?)?;
     m.add_function(wrap_pyfunction!(plan::theory_lattice, m)?)?;
     m.add_function(wrap_pyfunction!(plan::cli_main, m)?)?;

@@ -4,6 +4,7 @@
 
 use crate::errors::{catching, clap_line, guarded, raise, Kind};
 use crate::map::{Lattice, NativeMap};
+use crate::workers;
 use pyo3::prelude::*;
 use qrrt_harness::cli::plan::{self, GivenMap, Outcome};
 use qrrt_harness::planning::StopFlag;
@@ -20,7 +21,7 @@ type PlanResult = Result<Outcome, (Kind, String)>;
 
 /// Run `qrrt plan` with `words` (its options, without `qrrt plan`) on `map` (or on the
 /// `--map`/`--random` the words name when `map` is `None`). The GIL is released while the
-/// plan runs in a thread of its own; Ctrl-C raises the plan's stop flag and re-raises
+/// plan runs on a pooled thread ([`workers`]); Ctrl-C raises the plan's stop flag and re-raises
 /// `KeyboardInterrupt` once the plan has ended. Returns `(json, summary, complete,
 /// warnings)`.
 #[pyfunction]
@@ -32,46 +33,49 @@ pub fn plan_words(
 ) -> PyResult<(String, String, bool, Vec<String>)> {
     guarded(py, || {
         let args = plan::parse(&words).map_err(|e| raise(py, Kind::Input, clap_line(&e)))?;
-        let native = map.as_ref().map(Bound::get);
-        let given = native.map(|m| match &m.lattice {
-            Lattice::Plane(l) => GivenMap::Plane(l),
-            Lattice::Voxel(g) => GivenMap::Voxel(g),
-        });
+        let map: Option<Py<NativeMap>> = map.map(Bound::unbind);
         let stop = StopFlag::new();
-        let (tx, rx) = mpsc::channel::<PlanResult>();
-        let mut interrupted: Option<PyErr> = None;
-        let outcome = std::thread::scope(|scope| {
-            let worker_stop = stop.clone();
-            let args = &args;
-            scope.spawn(move || {
-                let result = catching(|| plan::outcome(args, given, Some(worker_stop)));
-                let sent = match result {
-                    Ok(Ok(out)) => Ok(out),
-                    Ok(Err(e)) => Err((Kind::Input, e.to_string())),
-                    Err(message) => Err((Kind::Internal, message)),
-                };
-                let _ = tx.send(sent);
+        let worker_stop = stop.clone();
+        let job = move || {
+            let result = catching(|| {
+                let given = map.as_ref().map(|m| match &m.get().lattice {
+                    Lattice::Plane(l) => GivenMap::Plane(l),
+                    Lattice::Voxel(g) => GivenMap::Voxel(g),
+                });
+                plan::outcome(&args, given, Some(worker_stop))
             });
-            let mut rx = rx;
-            loop {
-                // The receiver goes into the GIL-free wait and comes back (it is `Send`, not
-                // `Sync`).
-                let (got, back) = py.detach(move || (rx.recv_timeout(SIGNAL_POLL), rx));
-                rx = back;
-                match got {
-                    Ok(result) => break Some(result),
-                    Err(mpsc::RecvTimeoutError::Disconnected) => break None,
-                    Err(mpsc::RecvTimeoutError::Timeout) => {
-                        if interrupted.is_none() {
-                            if let Err(e) = py.check_signals() {
-                                stop.raise();
-                                interrupted = Some(e);
-                            }
+            let sent: PlanResult = match result {
+                Ok(Ok(out)) => Ok(out),
+                Ok(Err(e)) => Err((Kind::Input, e.to_string())),
+                Err(message) => Err((Kind::Internal, message)),
+            };
+            // The map goes back to be released where the interpreter is attached.
+            (sent, map)
+        };
+        let mut rx = workers::run(job)
+            .ok_or_else(|| raise(py, Kind::Internal, "no thread could be started for the plan"))?;
+        let mut interrupted: Option<PyErr> = None;
+        let outcome = loop {
+            // The receiver goes into the GIL-free wait and comes back (it is `Send`, not
+            // `Sync`).
+            let (got, back) = py.detach(move || (rx.recv_timeout(SIGNAL_POLL), rx));
+            rx = back;
+            match got {
+                Ok((result, map)) => {
+                    drop(map);
+                    break Some(result);
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => break None,
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if interrupted.is_none() {
+                        if let Err(e) = py.check_signals() {
+                            stop.raise();
+                            interrupted = Some(e);
                         }
                     }
                 }
             }
-        });
+        };
         let warnings = qrrt_harness::cli::take_warnings();
         if let Some(e) = interrupted {
             return Err(e);
@@ -196,4 +200,33 @@ pub fn cli_main(py: Python<'_>, words: Vec<String>) -> PyResult<u8> {
 #[pyfunction]
 pub fn plan_options() -> Vec<(String, bool)> {
     plan::option_names()
+}
+
+/// The baseline of `bench/python`: `qrrt plan`'s library path (`cli::plan::outcome` on the
+/// given map, in Rust, no Python layer, no thread, no stop flag) timed `reps` times; seconds
+/// per run.
+#[pyfunction]
+pub fn bench_library_plan(
+    py: Python<'_>,
+    map: Bound<'_, NativeMap>,
+    words: Vec<String>,
+    reps: u32,
+) -> PyResult<Vec<f64>> {
+    guarded(py, || {
+        let args = plan::parse(&words).map_err(|e| raise(py, Kind::Input, clap_line(&e)))?;
+        let m = map.get();
+        let given = match &m.lattice {
+            Lattice::Plane(l) => GivenMap::Plane(l),
+            Lattice::Voxel(g) => GivenMap::Voxel(g),
+        };
+        let mut times = Vec::new();
+        for _ in 0..reps {
+            let t = std::time::Instant::now();
+            let out = py.detach(|| plan::outcome(&args, Some(given), None));
+            times.push(t.elapsed().as_secs_f64());
+            out.map_err(|e| raise(py, Kind::Input, e.to_string()))?;
+        }
+        let _ = qrrt_harness::cli::take_warnings();
+        Ok(times)
+    })
 }
