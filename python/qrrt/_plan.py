@@ -266,3 +266,11 @@ def scen(scen_file, out: Optional[str] = None, **options) -> List[Dict[str, Any]
     _run_cli(["scen", os.fspath(scen_file), f"--out={out}", *_options_words(options)])
     with open(os.path.join(out, "results.json")) as f:
         return json.load(f)
+
+
+def curve(p, t) -> np.ndarray:
+    """The closed-loop curve from ``p`` to ``t`` on a plane map (SPEC 2, the paper's system):
+    the points ``qrrt plan --svg`` draws a tree edge through, as a ``(K, 2)`` array. Tree edges
+    are these curves, not straight lines."""
+    a, b = _point(p, 2, "p"), _point(t, 2, "t")
+    return np.asarray(_qrrt.lti_curve(a, b), dtype=np.float64).reshape(-1, 2)

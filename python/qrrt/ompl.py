@@ -22,6 +22,8 @@ Limits of OMPL 2.0.1's Python bindings that this module works around (each was s
 * The post-run event receives a copy of the run's properties, so a property it sets never
   reaches the log; :func:`benchmark` adds its ``oracle calls`` and ``checker calls`` columns
   to the log the ``Benchmark`` wrote, run by run.
+* An exception raised in a post-run event is swallowed by the ``Benchmark``; :func:`benchmark`
+  keeps it and raises it when the ``Benchmark`` returns.
 """
 
 from __future__ import annotations
@@ -230,6 +232,11 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
       qrrt's quantum planners this includes the simulator's evaluation of every database
       entry, so it is the simulation's cost, not a quantum computer's).
 
+    The Benchmark's path simplification is off (its checks are not planning). The checks the
+    Benchmark itself makes after a solve (the solution path, checked twice) are subtracted;
+    on qrrt's planners, whose own counts are known, every run checks that the subtraction
+    gives exactly their count.
+
     ``setup`` is an ``ompl.geometric.SimpleSetup`` whose state validity checker is a Python
     callable (it is wrapped to count). Returns the properties added, by planner name."""
     from ompl import tools as ot
@@ -242,6 +249,7 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
     si.setMotionValidator(counting)
     setup._qrrt_keep = counting
     added: Dict[str, List[Dict[str, int]]] = {}
+    errors: List[Exception] = []
     bench = ot.Benchmark(setup, experiment)
     for p in planners:
         bench.addPlanner(p)
@@ -252,10 +260,28 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
         checker.calls = 0
 
     def post(planner, run):
+        try:
+            record(planner, run)
+        except Exception as e:  # the Benchmark would swallow it
+            errors.append(e)
+
+    def record(planner, run):
         name = planner.getName()
+        props = run.to_dict()
+        # What the Benchmark itself checks after the solve (OMPL 2.0.1's Benchmark.cpp, with
+        # simplification off): the solution path twice (plain and strict), each time its
+        # first state and each of its segments.
+        has_path = "solution segments INTEGER" in props
+        after = 2 * int(props["solution segments INTEGER"]) + 2 if has_path else 0
         standalone = checker.calls - counting.inner_state_checks
-        calls = counting.calls + standalone
+        calls = counting.calls + standalone - after
         own = next((p for p in planners if p.getName() == name and isinstance(p, _QrrtPlanner)), None)
+        if own is not None and own.last is not None:
+            made = own.last.motion_checks + own.last.state_checks
+            if made != calls:
+                raise QrrtError(
+                    f"{name}: the planner made {made} checks, the counters less the Benchmark's "
+                    f"{after} after the solve say {calls}: the subtraction does not hold")
         oracle = calls if own is None else (own.last.oracle_calls if own.last is not None else calls)
         added.setdefault(name, []).append({"oracle calls": int(oracle), "checker calls": int(calls)})
 
@@ -263,7 +289,12 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
     bench.setPostRunEvent(post)
     req = ot.Request(float(time_limit), float(max_mem_mb), int(runs))
     req.displayProgress = False
+    # The simplifier's checks are not planning; with it off, what the Benchmark checks after
+    # a solve is known exactly and is subtracted (post() checks that on qrrt's planners).
+    req.simplify = False
     bench.benchmark(req)
+    if errors:
+        raise errors[0]
     bench.saveResultsToFile(log)
     add_run_properties(log, added)
     return added

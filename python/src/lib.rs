@@ -42,6 +42,7 @@ fn _qrrt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::reach_many, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_options, m)?)?;
     m.add_function(wrap_pyfunction!(plan::bench_library_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::lti_curve, m)?)?;
     m.add_function(wrap_pyfunction!(plan::theory_database, m)?)?;
     m.add_function(wrap_pyfunction!(plan::theory_lattice, m)?)?;
     m.add_function(wrap_pyfunction!(plan::cli_main, m)?)?;

@@ -230,3 +230,11 @@ pub fn bench_library_plan(
         Ok(times)
     })
 }
+
+/// The closed-loop curve from `p` to `t` on a plane map with the paper's system (SPEC 2), as
+/// `qrrt plan --svg` draws a tree edge: points of `x(s) = t + exp((A - BK) s)(p - t)`.
+#[pyfunction]
+pub fn lti_curve(p: (f32, f32), t: (f32, f32)) -> Vec<(f64, f64)> {
+    let m = qrrt_harness::agreement::closed_loop_f64(&qrrt_kernel::oracle::LtiSystem::PAPER);
+    qrrt_harness::io::svg::curve([p.0, p.1], [t.0, t.1], qrrt_harness::io::svg::Edges::Lti(m))
+}

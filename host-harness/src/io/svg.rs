@@ -15,7 +15,9 @@ pub enum Edges {
     Straight,
 }
 
-fn curve(from: [f32; 2], to: [f32; 2], edges: Edges) -> Vec<(f64, f64)> {
+/// The points an edge is drawn through: its LTI curve `x(s) = t + exp(M s)(p - t)` (steps of
+/// 0.02 in `s`, until within 0.01 cells of `t`), or the straight leg.
+pub fn curve(from: [f32; 2], to: [f32; 2], edges: Edges) -> Vec<(f64, f64)> {
     let (p, t) = ((from[0] as f64, from[1] as f64), (to[0] as f64, to[1] as f64));
     let Edges::Lti(m) = edges else {
         return vec![p, t];
