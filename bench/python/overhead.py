@@ -2,7 +2,7 @@
 
 1. A plan on den520d through `qrrt.plan` against the same plan through `qrrt plan`'s library
    path in Rust (`_qrrt.bench_library_plan`: `cli::plan::outcome` on the same loaded map),
-   interleaved, medians of REPS runs each.
+   interleaved (the order alternating), medians of REPS runs each.
 2. `qrrt.plan_space` with a Python `check_motion` that answers True against the same plan
    with the checker answered in Rust (`free=True`; the two build the same tree): the extra
    time per call, less the callable's own cost (the same callable called from a Python loop
@@ -36,11 +36,15 @@ def plan_overhead(path, reps):
         opts = {"nodes": 16384}
         words = _plan._words(m, s, g, algo, 1, opts)
         py, lib = [], []
-        for _ in range(reps):
+        for i in range(reps):
+            # The order alternates, so that neither side always runs on a warmer cache.
+            if i % 2:
+                lib += qrrt._qrrt.bench_library_plan(m._native, words, 1)
             t = time.perf_counter()
             r = qrrt.plan(m, s, g, algo=algo, seed=1, **opts)
             py.append(time.perf_counter() - t)
-            lib += qrrt._qrrt.bench_library_plan(m._native, words, 1)
+            if not i % 2:
+                lib += qrrt._qrrt.bench_library_plan(m._native, words, 1)
         out[algo] = {"python_s": statistics.median(py), "library_s": statistics.median(lib),
                      "ratio": statistics.median(py) / statistics.median(lib), "status": r.status,
                      "oracle_calls": r.oracle_calls, "nodes": r.node_count, "reps": reps,
@@ -63,7 +67,6 @@ def callback_overhead(reps):
         r = qrrt.plan_space([0, 0], [1, 1], yes, [0.5, 0.5], None, **kw)
         python.append(time.perf_counter() - t)
         calls = r.motion_checks + r.state_checks
-        assert r.nodes.tolist() == [list(map(float, x)) for x in f["nodes"]] or True
     assert f["nodes"] == r.record["nodes"], "the native and the Python checker must build one tree"
     a, b = (0.25, 0.75), (0.5, 0.125)
     n = 1_000_000
