@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import Sequence, Union
+from typing import Optional, Sequence, Union
 
 import numpy as np
 
@@ -133,23 +133,29 @@ class Map:
         return f"Map({sides}, blocked share {self.blocked_share:.3f}, {self.name})"
 
 
+def _reals(name: str, v, n: Optional[int] = None) -> list:
+    """A one-dimensional sequence of finite real numbers (``n`` of them when given) as a list
+    of floats, or a qrrt exception that says what is wrong."""
+    if isinstance(v, (str, bytes)) or v is None:
+        raise QrrtTypeError(f"{name} must be a sequence of numbers, not {type(v).__name__}")
+    try:
+        a = np.asarray(v)
+    except Exception:
+        raise QrrtTypeError(f"{name} must be a sequence of numbers") from None
+    if a.dtype == object or a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
+        raise QrrtTypeError(f"{name} must hold real numbers, not {a.dtype}")
+    if a.ndim != 1:
+        raise InputError(f"{name} must be one-dimensional, got shape {a.shape}")
+    if n is not None and a.shape[0] != n:
+        raise InputError(f"{name} has {a.shape[0]} coordinates, {n} are needed")
+    if not np.all(np.isfinite(a)):
+        raise InputError(f"{name} {a.tolist()} has a value that is not finite")
+    return [float(x) for x in a]
+
+
 def _point(p, dim: int, what: str) -> tuple:
     """A point of ``dim`` finite coordinates, or a clear exception."""
-    if isinstance(p, (str, bytes)) or p is None:
-        raise QrrtTypeError(f"{what} must be a sequence of {dim} numbers, not {type(p).__name__}")
-    try:
-        arr = np.asarray(p)
-    except Exception:
-        raise QrrtTypeError(f"{what} must be a sequence of {dim} numbers") from None
-    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.number)) or arr.dtype == np.bool_:
-        raise QrrtTypeError(f"{what} must be a sequence of {dim} numbers, not {arr.dtype} values")
-    if np.iscomplexobj(arr):
-        raise QrrtTypeError(f"{what} must hold real numbers")
-    if arr.shape != (dim,):
-        raise InputError(f"{what} must have {dim} coordinates on a {dim}-D map, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InputError(f"{what} {arr.tolist()} has a coordinate that is not finite")
-    return tuple(float(v) for v in arr)
+    return tuple(_reals(what, p, dim))
 
 
 def as_map(m) -> Map:

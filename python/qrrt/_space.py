@@ -9,6 +9,7 @@ import numpy as np
 
 from . import _qrrt
 from ._errors import InputError, QrrtTypeError
+from ._map import _reals
 
 SPACE_ALGOS = ("rrt", "rrt-connect", "qrrt", "qrrt-goal", "qrrt-connect")
 
@@ -34,24 +35,6 @@ class SpaceResult:
         r = self.record
         return (f"SpaceResult({r['algorithm']}: {r['status']}, {r['oracle_calls']} oracle calls, "
                 f"{r['motion_checks']} motion checks)")
-
-
-def _vector(name: str, v, n: Optional[int] = None) -> list:
-    if isinstance(v, (str, bytes)) or v is None:
-        raise QrrtTypeError(f"{name} must be a sequence of numbers, not {type(v).__name__}")
-    try:
-        a = np.asarray(v)
-    except Exception:
-        raise QrrtTypeError(f"{name} must be a sequence of numbers") from None
-    if a.dtype == object or a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or np.iscomplexobj(a):
-        raise QrrtTypeError(f"{name} must hold real numbers, not {a.dtype}")
-    if a.ndim != 1:
-        raise InputError(f"{name} must be one-dimensional, got shape {a.shape}")
-    if n is not None and a.shape[0] != n:
-        raise InputError(f"{name} has {a.shape[0]} coordinates, the space {n}")
-    if not np.all(np.isfinite(a)):
-        raise InputError(f"{name} {a.tolist()} has a value that is not finite")
-    return [float(x) for x in a]
 
 
 def _number(name: str, v, *, integer: bool = False, positive: bool = False, allow_inf: bool = False):
@@ -95,11 +78,11 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     An exception raised by a callable ends the plan and propagates; one that returns a
     non-bool raises :class:`qrrt.CallbackError`. Ctrl-C ends the plan at once.
     """
-    lo = _vector("lower", lower)
+    lo = _reals("lower", lower)
     d = len(lo)
     if d == 0 or d > _qrrt.MAX_DIM:
         raise InputError(f"a space of {d} dimensions: qrrt plans in 1 to {_qrrt.MAX_DIM}")
-    hi = _vector("upper", upper, d)
+    hi = _reals("upper", upper, d)
     if so2 is not None and (isinstance(so2, (str, bytes, dict)) or not hasattr(so2, "__iter__")):
         raise QrrtTypeError(f"so2 must be {d} bools, one per coordinate, not {type(so2).__name__}")
     flags = [False] * d if so2 is None else list(so2)
@@ -109,8 +92,8 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
         raise QrrtTypeError("check_motion must be callable: check_motion(a, b) -> bool")
     if check_state is not None and not callable(check_state):
         raise QrrtTypeError("check_state must be callable: check_state(s) -> bool")
-    s = _vector("start", start, d)
-    g = None if goal is None else _vector("goal", goal, d)
+    s = _reals("start", start, d)
+    g = None if goal is None else _reals("goal", goal, d)
     if not isinstance(algo, str):
         raise QrrtTypeError(f"algo must be a str, not {type(algo).__name__}")
     if algo not in SPACE_ALGOS:

@@ -92,16 +92,3 @@ pub fn guarded<T>(py: Python<'_>, f: impl FnOnce() -> PyResult<T>) -> PyResult<T
         Err(message) => Err(raise(py, Kind::Internal, message)),
     }
 }
-
-/// One line from a clap error (its message without the usage block), as the CLI prints it.
-pub fn clap_line(e: &clap::Error) -> String {
-    let text = e.to_string();
-    let kept: Vec<&str> = text
-        .lines()
-        .map(str::trim)
-        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
-        .filter(|l| !l.is_empty())
-        .collect();
-    let line = kept.join(" ");
-    line.strip_prefix("error: ").unwrap_or(&line).to_string()
-}

@@ -2,10 +2,11 @@
 //! option parser and code paths, so that a result equals `qrrt plan --json`'s for the same
 //! inputs and seed.
 
-use crate::errors::{catching, clap_line, guarded, raise, Kind};
+use crate::errors::{catching, guarded, raise, Kind};
 use crate::map::{Lattice, NativeMap};
 use crate::workers;
 use pyo3::prelude::*;
+use qrrt_harness::cli::clap_line;
 use qrrt_harness::cli::plan::{self, GivenMap, Outcome};
 use qrrt_harness::planning::StopFlag;
 use qrrt_kernel::oracle::LtiOracle;

@@ -154,21 +154,24 @@ fn clap_error(e: clap::Error) -> ExitCode {
             ExitCode::SUCCESS
         }
         _ => {
-            // Clap's message spans lines (the error, the arguments it names, a usage block):
-            // keep the message and the names, on one line.
-            let text = e.to_string();
-            let message: Vec<&str> = text
-                .lines()
-                .map(str::trim)
-                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
-                .filter(|l| !l.is_empty())
-                .collect();
-            let message = message.join(" ");
-            let message = message.strip_prefix("error: ").unwrap_or(&message);
-            let _ = writeln!(std::io::stderr(), "qrrt: error: {message} (see `qrrt --help`)");
+            let _ = writeln!(std::io::stderr(), "qrrt: error: {} (see `qrrt --help`)", clap_line(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// A clap error as one line: clap's message spans lines (the error, the arguments it names, a
+/// usage block); this keeps the message and the names.
+pub fn clap_line(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let message: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let message = message.join(" ");
+    message.strip_prefix("error: ").unwrap_or(&message).to_string()
 }
 
 /// A failure at the CLI edge: a library error or a refusal of the CLI's own, printed as its

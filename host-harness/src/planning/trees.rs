@@ -63,7 +63,9 @@ pub(super) fn grow_tree(
                     out.plan
                 }
                 // `kq::plan` with the request's stop flag (and time limit) between rounds.
-                None => qrrt_kernel::planner::drive(kq::Qrrt::new(oracle, &cfg, ws, &mut tree)?, rng, keep_going)?,
+                None => {
+                    qrrt_kernel::planner::drive(kq::Qrrt::new(oracle, &cfg, ws, &mut tree)?, rng, keep_going)?
+                }
             }
         }
         _ => {
