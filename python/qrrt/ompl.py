@@ -222,12 +222,14 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
               experiment: str = "qrrt", max_mem_mb: float = 4096.0) -> Dict[str, List[Dict[str, int]]]:
     """Run ``planners`` (OMPL's and qrrt's, all on ``setup``'s ``SpaceInformation``) in
     ``ompl.tools.Benchmark`` for ``runs`` runs of at most ``time_limit`` seconds each, and
-    write its log to ``log`` with two more run properties:
+    write its log to ``log`` with three more run properties:
 
     * ``oracle calls``: SPEC 8's count, what the comparison reads. For OMPL's planners, their
       motion checks plus their standalone state checks (the states a motion check looks at
       inside are its resolution, not calls); for qrrt's, the planner's own count (a Grover
       iterate is one call, its simulated mask evaluations none).
+    * ``state checks``: the standalone state checks among the checker calls (OMPL's
+      RRTConnect checks each new goal-tree state before its motion).
     * ``checker calls``: the same two counts as the planner really made them in this run (for
       qrrt's quantum planners this includes the simulator's evaluation of every database
       entry, so it is the simulation's cost, not a quantum computer's).
@@ -283,12 +285,18 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
                     f"{name}: the planner made {made} checks, the counters less the Benchmark's "
                     f"{after} after the solve say {calls}: the subtraction does not hold")
         oracle = calls if own is None else (own.last.oracle_calls if own.last is not None else calls)
-        added.setdefault(name, []).append({"oracle calls": int(oracle), "checker calls": int(calls)})
+        states = standalone - (2 if has_path else 0)
+        if own is not None and own.last is not None:
+            states = own.last.state_checks
+        added.setdefault(name, []).append(
+            {"oracle calls": int(oracle), "checker calls": int(calls), "state checks": int(states)})
 
     bench.setPreRunEvent(pre)
     bench.setPostRunEvent(post)
     req = ot.Request(float(time_limit), float(max_mem_mb), int(runs))
     req.displayProgress = False
+    # Otherwise OMPL writes a .console file into the working directory for every run.
+    req.saveConsoleOutput = False
     # The simplifier's checks are not planning; with it off, what the Benchmark checks after
     # a solve is known exactly and is subtracted (post() checks that on qrrt's planners).
     req.simplify = False

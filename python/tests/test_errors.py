@@ -2,6 +2,8 @@
 never a crash or a foreign exception."""
 
 import math
+import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -107,11 +109,20 @@ OPTIONS = sorted(n.replace("-", "_") for n, _ in qrrt._qrrt.plan_options()
                  if n not in ("map", "random", "dim", "json", "start", "goal", "algo", "seed"))
 
 
+SCRATCH = tempfile.mkdtemp(prefix="qrrt-junk-")
+
+
 @SETTINGS
 @given(st.sampled_from(OPTIONS), junk)
 def test_every_option_with_junk(name, value):
-    expect_qrrt_error(qrrt.plan, MAP, (1.5, 1.5), (12.5, 12.5), algo="qrrt-connect",
-                      **{name: value, "max_oracle_calls": 2000} if name != "max_oracle_calls" else {name: value})
+    # An output option (--svg) given a junk name writes that file: in a scratch folder.
+    here = os.getcwd()
+    os.chdir(SCRATCH)
+    try:
+        expect_qrrt_error(qrrt.plan, MAP, (1.5, 1.5), (12.5, 12.5), algo="qrrt-connect",
+                          **{name: value, "max_oracle_calls": 2000} if name != "max_oracle_calls" else {name: value})
+    finally:
+        os.chdir(here)
 
 
 @SETTINGS
