@@ -74,3 +74,44 @@ os._exit(0)
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-2000:]
     assert p.stdout.startswith("[True, True, True]"), p.stdout
+
+
+def test_adapter_on_se2_and_so2_spaces(tmp_path):
+    code = """
+import math, os
+from ompl import base as ob, geometric as og, util as ou
+import qrrt.ompl as qo
+ou.setLogLevel(ou.LogLevel.LOG_WARN)
+out = []
+se2 = ob.SE2StateSpace()
+b = ob.RealVectorBounds(2); b.setLow(0.0); b.setHigh(1.0); se2.setBounds(b)
+# A wall at x in [0.45, 0.55] except a gap at y > 0.8, and a heading that must stay within
+# 2.5 rad of 0 (so the planner must not wrap the long way).
+def valid(s):
+    in_wall = 0.45 < s.getX() < 0.55 and s.getY() < 0.8
+    return not in_wall and abs(s.getYaw()) < 2.5
+ss = qo.simple_setup(se2, valid, [0.1, 0.1, 0.0], [0.9, 0.1, 1.0])
+p = qo.QRRTConnect(ss.getSpaceInformation(), seed=3)
+ss.setPlanner(p)
+solved = bool(ss.solve(20.0)) and ss.haveExactSolutionPath()
+path = ss.getSolutionPath()
+out.append(solved and path.check())
+so2 = ob.SO2StateSpace()
+ss2 = qo.simple_setup(so2, lambda s: abs(s.value) > 0.5, [2.0], [-2.0])
+p2 = qo.QRRTGoal(ss2.getSpaceInformation(), seed=1)
+ss2.setPlanner(p2)
+out.append(bool(ss2.solve(20.0)) and ss2.haveExactSolutionPath() and ss2.getSolutionPath().check())
+try:
+    c = ob.CompoundStateSpace()
+    r = ob.RealVectorStateSpace(1); rb = ob.RealVectorBounds(1); rb.setLow(0.0); rb.setHigh(1.0); r.setBounds(rb)
+    c.addSubspace(r, 1.0); c.addSubspace(ob.SO2StateSpace(), 1.0)
+    qo._Layout(c)
+    out.append("accepted")
+except Exception as e:
+    out.append(type(e).__name__)
+print(out, flush=True)
+os._exit(0)
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.strip().splitlines()[-1] == "[True, True, 'InputError']", p.stdout
