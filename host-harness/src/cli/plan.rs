@@ -149,8 +149,9 @@ pub struct PlanArgs {
     /// Random-lattice generator.
     #[arg(long, value_enum, requires = "random")]
     generator: Option<GeneratorArg>,
-    /// Dimension of the --random lattice (SPEC 7): 2, or 3 for an L x L x L voxel lattice.
-    #[arg(long, requires = "random", value_parser = clap::value_parser!(u32).range(2..=3))]
+    /// Dimension of the --random lattice (SPEC 7): 2, 3 for an L x L x L voxel lattice, or 4
+    /// for an L^4 one (start and goal then take 4 numbers).
+    #[arg(long, requires = "random", value_parser = clap::value_parser!(u32).range(2..=4))]
     dim: Option<u32>,
     /// Planner.
     #[arg(long, value_enum, default_value_t = Algo::Qrrt)]
@@ -474,7 +475,7 @@ pub fn outcome(
     stop: Option<planning::StopFlag>,
 ) -> Result<Outcome, Failure> {
     args.refuse_foreign_options()?;
-    let three_d = args.map.as_deref().is_some_and(super::map::is_3dmap) || args.dim == Some(3);
+    let three_d = args.map.as_deref().is_some_and(super::map::is_3dmap) || matches!(args.dim, Some(3 | 4));
     match given {
         Some(GivenMap::Voxel(grid)) => return voxel::outcome(args, Some(grid), stop),
         None if three_d => return voxel::outcome(args, None, stop),

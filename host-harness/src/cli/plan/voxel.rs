@@ -6,7 +6,7 @@ use super::{Algo, Outcome, PlanArgs, RuleArg};
 use crate::cli::{write_file, Failure};
 use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
-use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VOXEL_ALGOS};
+use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VoxelRun, VOXEL_ALGOS};
 use qrrt_harness::jobs::voxel_experiment::start_in_largest;
 use qrrt_kernel::planner::quantum::qround::Search;
 use qrrt_kernel::planner::{Budget, FILL_TREE};
@@ -48,49 +48,87 @@ fn plane_only(a: &PlanArgs) -> Option<&'static str> {
     given.iter().find(|(on, _)| *on).map(|(_, name)| *name)
 }
 
-/// Where a 3-D point fails: outside the box or in a blocked voxel.
-fn check_point(grid: &HostVoxels<3>, flag: &str, p: &[f32; 3]) -> Result<(), Failure> {
-    let [x, y, z] = grid.dims();
+/// Where a `D`-dimensional point fails: outside the box or in a blocked voxel.
+fn check_point<const D: usize>(grid: &HostVoxels<D>, flag: &str, p: &[f32; D]) -> Result<(), Failure> {
     let inside = p.iter().zip(grid.dims()).all(|(&c, l)| c >= 0.0 && c < l as f32);
+    let coords = p.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(",");
     if !inside {
-        return Err(format!("{flag} {},{},{} lies outside the {x} x {y} x {z} map", p[0], p[1], p[2]).into());
+        return Err(format!("{flag} {coords} lies outside the {} map", sides(&grid.dims(), " x ")).into());
     }
     if !grid.point_is_free(p) {
-        return Err(format!("{flag} {},{},{} lies in a blocked voxel", p[0], p[1], p[2]).into());
+        return Err(format!("{flag} {coords} lies in a blocked voxel").into());
     }
     Ok(())
 }
 
-/// The JSON of a 3-D plan.
+/// A box's sides joined by `sep`.
+fn sides(dims: &[u32], sep: &str) -> String {
+    dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(sep)
+}
+
+/// The JSON of a 3-D (or 4-D) plan.
 #[derive(Serialize)]
 struct VoxelPlanReport<'a> {
-    map: [u32; 3],
-    start: [f32; 3],
-    goal: Option<[f32; 3]>,
+    map: Vec<u32>,
+    start: Vec<f32>,
+    goal: Option<Vec<f32>>,
     #[serde(flatten)]
     run: &'a qrrt_harness::jobs::voxel::VoxelRun,
 }
 
-/// Run one 3-D plan on `given` (else on `--map` or `--random L --dim 3`).
+/// The largest side of a `--random L --dim D` lattice: at most the plane's 256^3 cells.
+fn max_random_side(dim: usize) -> u32 {
+    if dim == 3 {
+        voxels::MAX_RANDOM_SIDE_3D
+    } else {
+        64
+    }
+}
+
+/// `--random L --dim D`'s lattice, drawn with the run's generator.
+fn random_grid<const D: usize>(a: &PlanArgs, l: u32, rng: &mut Rng) -> Result<HostVoxels<D>, Failure> {
+    let r = a.concentration.ok_or("--random needs --concentration r")?;
+    let max = max_random_side(D);
+    if l == 0 || l > max {
+        return Err(format!("--random {l} --dim {D}: the side must be in [1, {max}]").into());
+    }
+    let mut g = voxels::voxels([l; D]).map_err(|e| format!("--random {l} --dim {D}: {e}"))?;
+    let generator = a.generator.unwrap_or(crate::cli::args::GeneratorArg::Exact).into();
+    random_voxels(&mut g, [l; D], r, generator, rng).map_err(|e| format!("--random {l}: {e}"))?;
+    Ok(g)
+}
+
+/// Run one 3-D plan on `given` (else on `--map` or `--random L --dim 3`), or one 4-D plan on
+/// `--random L --dim 4`.
 pub fn outcome(
     a: &PlanArgs,
     given: Option<&HostVoxels<3>>,
     stop: Option<qrrt_harness::planning::StopFlag>,
 ) -> Result<Outcome, Failure> {
+    let dim = if given.is_none() && a.dim == Some(4) { 4 } else { 3 };
     if let Some(name) = plane_only(a) {
-        return Err(format!("{name}: not on a 3-D map").into());
+        return Err(format!("{name}: not on a {dim}-D map").into());
     }
     if !VOXEL_ALGOS.contains(&a.algo) {
         return Err(format!(
-            "--algo {}: 3-D maps run rrt, qrrt, rrt-connect, qrrt-goal and qrrt-connect",
+            "--algo {}: {dim}-D maps run rrt, qrrt, rrt-connect, qrrt-goal and qrrt-connect",
             a.algo.name()
         )
         .into());
     }
+    let mut rng = Rng::seed_from_u64(a.seed);
+    if dim == 4 {
+        if a.svg.is_some() {
+            return Err("--svg draws 2-D and 3-D runs (three projections); a 4-D run has no picture".into());
+        }
+        let l = a.random.ok_or("--dim 4 needs --random L")?;
+        let grid = random_grid::<4>(a, l, &mut rng)?;
+        let (run, start, goal) = plan_on(a, &grid, &mut rng, stop)?;
+        return finish(&grid.dims(), &run, &start, goal.as_ref().map(|g| g.as_slice()));
+    }
     if let Some(path) = &a.svg {
         crate::cli::out_file(path)?;
     }
-    let mut rng = Rng::seed_from_u64(a.seed);
     let loaded;
     let grid = match (given, &a.map, a.random) {
         (Some(g), _, _) => g,
@@ -99,35 +137,39 @@ pub fn outcome(
             &loaded
         }
         (None, None, Some(l)) => {
-            let r = a.concentration.ok_or("--random needs --concentration r")?;
-            if l == 0 || l > voxels::MAX_RANDOM_SIDE_3D {
-                return Err(format!(
-                    "--random {l} --dim 3: the side must be in [1, {}]",
-                    voxels::MAX_RANDOM_SIDE_3D
-                )
-                .into());
-            }
-            let mut g = voxels::voxels([l; 3]).map_err(|e| format!("--random {l} --dim 3: {e}"))?;
-            let generator = a.generator.unwrap_or(crate::cli::args::GeneratorArg::Exact).into();
-            random_voxels(&mut g, [l; 3], r, generator, &mut rng)
-                .map_err(|e| format!("--random {l}: {e}"))?;
-            loaded = g;
+            loaded = random_grid::<3>(a, l, &mut rng)?;
             &loaded
         }
         (None, None, None) => return Err("give --map FILE or --random L".into()),
     };
+    let (run, start, goal) = plan_on(a, grid, &mut rng, stop)?;
+    if let Some(path) = &a.svg {
+        draw(path, grid, &run, start, goal)?;
+    }
+    finish(&grid.dims(), &run, &start, goal.as_ref().map(|g| g.as_slice()))
+}
+
+/// The plan itself on a `D`-dimensional lattice: its start (given, or a random voxel of the
+/// largest component) and goal, checked, and the run.
+fn plan_on<const D: usize>(
+    a: &PlanArgs,
+    grid: &HostVoxels<D>,
+    rng: &mut Rng,
+    stop: Option<qrrt_harness::planning::StopFlag>,
+) -> Result<(VoxelRun, [f32; D], Option<[f32; D]>), Failure> {
     let start = match &a.start {
-        Some(c) => c.voxel::<3>("--start")?,
-        None => start_in_largest(grid, &mut rng).map_err(|e| e.to_string())?.0,
+        Some(c) => c.voxel::<D>("--start")?,
+        None => start_in_largest(grid, rng).map_err(|e| e.to_string())?.0,
     };
     check_point(grid, "--start", &start)?;
-    let goal = a.goal.as_ref().map(|c| c.voxel::<3>("--goal")).transpose()?;
+    let goal = a.goal.as_ref().map(|c| c.voxel::<D>("--goal")).transpose()?;
     if let Some(g) = &goal {
         check_point(grid, "--goal", g)?;
     }
     let goal_directed = matches!(a.algo, Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect);
     if goal_directed && goal.is_none() {
-        return Err(format!("--algo {} needs --goal x,y,z", a.algo.name()).into());
+        let names = ["x", "y", "z", "w"];
+        return Err(format!("--algo {} needs --goal {}", a.algo.name(), names[..D.min(4)].join(",")).into());
     }
     let qubits = a.qubits.unwrap_or(9);
     if qubits > qrrt_harness::planning::MAX_PLAN_QUBITS {
@@ -153,36 +195,50 @@ pub fn outcome(
     };
     let t = table(grid)?;
     let run = plan_once(grid, &t, &reference_of(grid), start, goal, a.algo, &cfg, a.seed)?;
-    if let Some(path) = &a.svg {
-        let point = |v: &Vec<f32>| [v.first(), v.get(1), v.get(2)].map(|c| c.copied().unwrap_or(0.0));
-        let nodes: Vec<[f32; 3]> = run.path.iter().map(point).collect();
-        let overlay = if run.parents.is_empty() {
-            Overlay { path: nodes, start: Some(start), goal, ..Overlay::default() }
-        } else {
-            let edges = run
-                .parents
-                .iter()
-                .zip(&nodes)
-                .skip(1)
-                .filter_map(|(&p, &c)| nodes.get(usize::from(p)).map(|&q| (q, c)))
-                .collect();
-            Overlay { edges, start: Some(start), goal, ..Overlay::default() }
-        };
-        let [x, y, z] = grid.dims();
-        let title = format!(
-            "{} on {x} x {y} x {z}: {} oracle calls, status {}",
-            run.planner,
-            run.oracle_calls,
-            run.status.as_str()
-        );
-        write_file(path, voxel_svg::render(grid, &overlay, &title).as_bytes())?;
-    }
-    let report = VoxelPlanReport { map: grid.dims(), start, goal, run: &run };
-    let json = serde_json::to_string(&report)?;
-    let [x, y, z] = grid.dims();
-    let summary = format!(
-        "{} on {x}x{y}x{z}: {} nodes, {} oracle calls ({} mask evaluations), status {}{}{}",
+    Ok((run, start, goal))
+}
+
+/// `--svg` of a 3-D run: three projections.
+fn draw(
+    path: &std::path::Path,
+    grid: &HostVoxels<3>,
+    run: &VoxelRun,
+    start: [f32; 3],
+    goal: Option<[f32; 3]>,
+) -> Result<(), Failure> {
+    let point = |v: &Vec<f32>| [v.first(), v.get(1), v.get(2)].map(|c| c.copied().unwrap_or(0.0));
+    let nodes: Vec<[f32; 3]> = run.path.iter().map(point).collect();
+    let overlay = if run.parents.is_empty() {
+        Overlay { path: nodes, start: Some(start), goal, ..Overlay::default() }
+    } else {
+        let edges = run
+            .parents
+            .iter()
+            .zip(&nodes)
+            .skip(1)
+            .filter_map(|(&p, &c)| nodes.get(usize::from(p)).map(|&q| (q, c)))
+            .collect();
+        Overlay { edges, start: Some(start), goal, ..Overlay::default() }
+    };
+    let title = format!(
+        "{} on {}: {} oracle calls, status {}",
         run.planner,
+        sides(&grid.dims(), " x "),
+        run.oracle_calls,
+        run.status.as_str()
+    );
+    write_file(path, voxel_svg::render(grid, &overlay, &title).as_bytes())
+}
+
+/// The JSON, the summary line and the verdict of a run.
+fn finish(dims: &[u32], run: &VoxelRun, start: &[f32], goal: Option<&[f32]>) -> Result<Outcome, Failure> {
+    let report =
+        VoxelPlanReport { map: dims.to_vec(), start: start.to_vec(), goal: goal.map(<[f32]>::to_vec), run };
+    let json = serde_json::to_string(&report)?;
+    let summary = format!(
+        "{} on {}: {} nodes, {} oracle calls ({} mask evaluations), status {}{}{}",
+        run.planner,
+        sides(dims, "x"),
         run.nodes,
         run.oracle_calls,
         run.oracle_evaluations,
