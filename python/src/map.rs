@@ -27,6 +27,15 @@ pub struct NativeMap {
     pub lattice: Lattice,
     /// The file it came from, or what made it (`<array>`, `<random ...>`).
     pub name: String,
+    /// A voxel map's summed-volume table, built at the first reachability query and kept:
+    /// building it reads every voxel, a query reads a few.
+    pub sums: std::sync::OnceLock<Vec<u32>>,
+}
+
+impl NativeMap {
+    fn new(lattice: Lattice, name: String) -> Self {
+        NativeMap { lattice, name, sums: std::sync::OnceLock::new() }
+    }
 }
 
 fn generator(py: Python<'_>, name: &str) -> PyResult<Generator> {
@@ -54,7 +63,7 @@ impl NativeMap {
             } else {
                 Lattice::Plane(maps::load(&path).map_err(|e| raise(py, Kind::Map, e.to_string()))?)
             };
-            Ok(NativeMap { lattice, name })
+            Ok(NativeMap::new(lattice, name))
         })
     }
 
@@ -105,7 +114,7 @@ impl NativeMap {
                     )))
                 }
             };
-            Ok(NativeMap { lattice, name: "<array>".to_string() })
+            Ok(NativeMap::new(lattice, "<array>".to_string()))
         })
     }
 
@@ -140,7 +149,7 @@ impl NativeMap {
             qrrt_kernel::grid::generate::random_lattice(&mut l, width, height, r, g, &mut rng)
                 .map_err(|e| raise(py, Kind::Input, e.to_string()))?;
             let name = format!("<random {width} x {height}, r = {r}, seed {seed}>");
-            Ok(NativeMap { lattice: Lattice::Plane(l), name })
+            Ok(NativeMap::new(Lattice::Plane(l), name))
         })
     }
 

@@ -131,8 +131,16 @@ pub fn reach_many(py: Python<'_>, map: Bound<'_, NativeMap>, coords: Vec<f32>) -
                 if coords.len() % 6 != 0 {
                     return Err(raise(py, Kind::Input, "a 3-D map's queries are px, py, pz, tx, ty, tz"));
                 }
-                let mut table = vec![0u32; VolumeSums::len_for(&g.dims())];
-                let mut oracle = VoxelOracle::with_sums(g, Rates::spec(), &mut table)
+                let table = match m.sums.get() {
+                    Some(t) => t,
+                    None => {
+                        let mut t = vec![0u32; VolumeSums::len_for(&g.dims())];
+                        VolumeSums::build(g, &mut t).map_err(|e| raise(py, Kind::Input, e.to_string()))?;
+                        m.sums.get_or_init(|| t)
+                    }
+                };
+                let sums = VolumeSums::from_table(&g.dims(), table).map_err(|e| raise(py, Kind::Input, e.to_string()))?;
+                let mut oracle = VoxelOracle::with_table(g, Rates::spec(), sums)
                     .map_err(|e| raise(py, Kind::Input, e.to_string()))?;
                 coords
                     .chunks_exact(6)

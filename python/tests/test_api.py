@@ -162,3 +162,18 @@ def test_experiment_and_scen(tmp_path, fixtures_dir):
     scen = REPO / "fixtures" / "voxels" / "building-16.3dscen"
     rows = qrrt.scen(scen, out=str(tmp_path / "s"), algo=["rrt-connect"], runs=1)
     assert rows and all(r["planner"] == "rrt-connect" for r in rows)
+
+
+def test_reach_on_a_3d_map_matches_qrrt_reach(cli, tmp_path):
+    from conftest import REPO
+    path = REPO / "fixtures" / "voxels" / "gen-12-r30-s2.3dmap"
+    m = qrrt.Map.load(path)
+    rng = np.random.default_rng(2)
+    p = rng.uniform(0, 12, size=(200, 3)).astype(np.float32)
+    t = rng.uniform(0, 12, size=(200, 3)).astype(np.float32)
+    pairs = tmp_path / "pairs.csv"
+    pairs.write_text("\n".join(",".join(repr(v) for v in a + b) for a, b in zip(p.tolist(), t.tolist())) + "\n")
+    expected = [line == "1" for line in cli("reach", "--map", path, "--pairs", pairs).stdout.split()]
+    # Twice: the second call reuses the map's summed-volume table.
+    assert qrrt.reach(m, p, t).tolist() == expected
+    assert qrrt.reach(m, p, t).tolist() == expected
