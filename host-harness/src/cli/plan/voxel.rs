@@ -149,6 +149,9 @@ pub fn outcome(
     finish(&grid.dims(), &run, &start, goal.as_ref().map(|g| g.as_slice()))
 }
 
+/// A run with its start and goal.
+type Planned<const D: usize> = (VoxelRun, [f32; D], Option<[f32; D]>);
+
 /// The plan itself on a `D`-dimensional lattice: its start (given, or a random voxel of the
 /// largest component) and goal, checked, and the run.
 fn plan_on<const D: usize>(
@@ -156,7 +159,7 @@ fn plan_on<const D: usize>(
     grid: &HostVoxels<D>,
     rng: &mut Rng,
     stop: Option<qrrt_harness::planning::StopFlag>,
-) -> Result<(VoxelRun, [f32; D], Option<[f32; D]>), Failure> {
+) -> Result<Planned<D>, Failure> {
     let start = match &a.start {
         Some(c) => c.voxel::<D>("--start")?,
         None => start_in_largest(grid, rng).map_err(|e| e.to_string())?.0,
