@@ -1,0 +1,85 @@
+"""OMPL as the judge in 3-D (issue 35): OMPL's RRTConnect on every problem of a Moving AI
+.3dscen file, with qrrt's own SPEC 7 oracle as OMPL's motion validator, in
+ompl.tools.Benchmark, one log per problem named as `qrrt scen X.3dscen --ompl-log` names
+its logs' experiments (`<stem>-<index>`), so that ompl_benchmark_statistics puts OMPL's runs
+and qrrt's into one database.
+
+    python ompl_voxel.py SCEN RUNS TIME_LIMIT OUT_DIR
+
+The space is RealVectorStateSpace over the map's box; a state is valid when its voxel is
+free (Map.is_free) and a motion from a to b is valid when qrrt.reach answers that the LTI
+curve from a reaches b (one oracle call, as in qrrt's planners; the goal tree of
+RRTConnect asks it from the new state toward its parent, as qrrt's does). OMPL's default
+range (0.2 x the box's diagonal) is qrrt's. OMPL runs until the time limit; qrrt's runs also
+stop at their oracle-call budget, so compare solved shares with that in mind.
+
+Leaves with os._exit(0) after its logs are written (OMPL 2.0.1's bindings crash at the
+interpreter's teardown after a Benchmark).
+"""
+import json
+import os
+import pathlib
+import sys
+
+from ompl import base as ob, geometric as og, util as ou
+
+import qrrt
+import qrrt.ompl as qo
+from qrrt import _qrrt
+
+
+class ReachValidator(ob.MotionValidator):
+    """A motion is valid when SPEC 7's LTI curve from a reaches b (qrrt's oracle)."""
+
+    def __init__(self, si, native):
+        super().__init__(si)
+        self.native = native
+
+    def checkMotion(self, a, b, *rest):
+        return _qrrt.reach_many(self.native, [a[0], a[1], a[2], b[0], b[1], b[2]])[0]
+
+
+def problems(scen):
+    lines = pathlib.Path(scen).read_text().split("\n")
+    mapname = lines[1].strip()
+    out = []
+    for line in lines[2:]:
+        f = line.split()
+        if len(f) >= 6:
+            out.append(([int(v) + 0.5 for v in f[0:3]], [int(v) + 0.5 for v in f[3:6]]))
+    return mapname, out
+
+
+def main():
+    scen, runs, limit, out_dir = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), pathlib.Path(sys.argv[4])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ou.setLogLevel(ou.LogLevel.LOG_WARN)
+    ou.RNG.setSeed(1)
+    mapname, probs = problems(scen)
+    m = qrrt.Map.load(pathlib.Path(scen).parent / mapname)
+    native = m._native
+    stem = pathlib.Path(scen).stem
+    summary = {}
+    for index, (start, goal) in enumerate(probs):
+        space = ob.RealVectorStateSpace(3)
+        b = ob.RealVectorBounds(3)
+        for i, side in enumerate(m.dims):
+            b.setLow(i, 0.0)
+            b.setHigh(i, float(side))
+        space.setBounds(b)
+        ss = qo.simple_setup(space, lambda s: native.point_is_free([s[0], s[1], s[2]]), start, goal)
+        si = ss.getSpaceInformation()
+        validator = ReachValidator(si, native)
+        si.setMotionValidator(validator)
+        ss._keep_validator = validator
+        log = out_dir / f"{stem}-{index}.log"
+        added = qo.benchmark(ss, [og.RRTConnect(si)], runs=runs, time_limit=limit, log=str(log),
+                             experiment=f"{stem}-{index}")
+        summary[index] = added["RRTConnect"]
+        print(json.dumps({"problem": index, "runs": added["RRTConnect"]}), flush=True)
+    sys.stderr.flush()
+    os._exit(0)
+
+
+if __name__ == "__main__":
+    main()
