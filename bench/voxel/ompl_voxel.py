@@ -21,6 +21,7 @@ import os
 import pathlib
 import sys
 
+import numpy as np
 from ompl import base as ob, geometric as og, util as ou
 
 import qrrt
@@ -31,12 +32,19 @@ from qrrt import _qrrt
 class ReachValidator(ob.MotionValidator):
     """A motion is valid when SPEC 7's LTI curve from a reaches b (qrrt's oracle)."""
 
-    def __init__(self, si, native):
+    def __init__(self, si, native, dims):
         super().__init__(si)
         self.native = native
+        self.dims = dims
 
     def checkMotion(self, a, b, *rest):
-        return _qrrt.reach_many(self.native, [a[0], a[1], a[2], b[0], b[1], b[2]])[0]
+        # The oracle reads f32 (as qrrt's planners hold states): OMPL's box is closed and the
+        # map's voxels half-open, so a state on the far face, or one that rounds onto it (an
+        # interpolated step can), lies outside the map, and no motion reaches it.
+        q = np.asarray([a[0], a[1], a[2], b[0], b[1], b[2]], dtype=np.float32)
+        if not all(0.0 <= v < side for v, side in zip(q.tolist(), self.dims * 2)):
+            return False
+        return _qrrt.reach_many(self.native, q.tolist())[0]
 
 
 def problems(scen):
@@ -69,7 +77,7 @@ def main():
         space.setBounds(b)
         ss = qo.simple_setup(space, lambda s: native.point_is_free([s[0], s[1], s[2]]), start, goal)
         si = ss.getSpaceInformation()
-        validator = ReachValidator(si, native)
+        validator = ReachValidator(si, native, tuple(float(d) for d in m.dims))
         si.setMotionValidator(validator)
         ss._keep_validator = validator
         log = out_dir / f"{stem}-{index}.log"
