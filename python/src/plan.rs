@@ -139,7 +139,8 @@ pub fn reach_many(py: Python<'_>, map: Bound<'_, NativeMap>, coords: Vec<f32>) -
                         m.sums.get_or_init(|| t)
                     }
                 };
-                let sums = VolumeSums::from_table(&g.dims(), table).map_err(|e| raise(py, Kind::Input, e.to_string()))?;
+                let sums = VolumeSums::from_table(&g.dims(), table)
+                    .map_err(|e| raise(py, Kind::Input, e.to_string()))?;
                 let mut oracle = VoxelOracle::with_table(g, Rates::spec(), sums)
                     .map_err(|e| raise(py, Kind::Input, e.to_string()))?;
                 coords
