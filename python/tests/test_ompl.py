@@ -115,3 +115,28 @@ os._exit(0)
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-2000:]
     assert p.stdout.strip().splitlines()[-1] == "[True, True, 'InputError']", p.stdout
+
+
+def test_adapter_honours_the_termination_condition():
+    code = """
+import os, time
+from ompl import base as ob, geometric as og, util as ou
+import qrrt.ompl as qo
+ou.setLogLevel(ou.LogLevel.LOG_NONE)
+space = ob.RealVectorStateSpace(2)
+b = ob.RealVectorBounds(2); b.setLow(0.0); b.setHigh(1.0); space.setBounds(b)
+# A wall across the whole square: no path exists, so only the termination condition ends it.
+ss = qo.simple_setup(space, lambda s: not (0.45 < s[0] < 0.55), [0.1, 0.5], [0.9, 0.5])
+p = qo.QRRTConnect(ss.getSpaceInformation(), seed=2)
+ss.setPlanner(p)
+t0 = time.perf_counter()
+status = ss.solve(1.0)
+took = time.perf_counter() - t0
+print(str(status), ss.haveExactSolutionPath(), round(took, 2), flush=True)
+os._exit(0)
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    status, exact, took = p.stdout.split()
+    assert status.lower().startswith("timeout") and exact == "False", p.stdout
+    assert float(took) < 1.5, f"solve(1.0) took {took} s"
