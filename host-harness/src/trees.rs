@@ -1,8 +1,28 @@
 //! Host storage for planner trees of up to 65,536 nodes: the kernel's [`LentTree`] over
-//! `Vec`s, with a [`BucketIndex`] sized to the map and the capacity.
+//! `Vec`s, with a [`BucketIndex`] sized to the map and the capacity; and the paths of the
+//! space planners' trees ([`root_path`], [`joined_path`]).
 
+use qrrt_kernel::planner::connect::Connection;
 use qrrt_kernel::planner::{BucketIndex, LentTree, TreeError};
+use qrrt_kernel::space::SpaceTree;
 use qrrt_kernel::Point;
+
+/// The states from the root of `tree` to its node `i` (empty when `i` is not a node).
+pub fn root_path<S: Copy>(tree: &SpaceTree<'_, S>, i: u16) -> Vec<S> {
+    let mut out = vec![0u16; tree.len()];
+    let n = tree.path_to_root(i, &mut out).unwrap_or(0);
+    out.iter().take(n).rev().map(|&j| tree.node(j)).collect()
+}
+
+/// The path a connection of two trees gives: the start tree's root to `start_node`, then the
+/// goal tree from `goal_node` to its root, the state the two share once.
+pub fn joined_path<S: Copy>(start: &SpaceTree<'_, S>, goal: &SpaceTree<'_, S>, c: Connection) -> Vec<S> {
+    let mut p = root_path(start, c.start_node);
+    let mut back = root_path(goal, c.goal_node);
+    back.reverse();
+    p.extend(back.into_iter().skip(1));
+    p
+}
 
 /// Most nodes a host tree holds (parent indices are `u16`).
 pub const MAX_NODES: usize = 1 << 16;

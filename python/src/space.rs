@@ -10,8 +10,8 @@
 use crate::errors::{guarded, raise, Kind};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use qrrt_harness::trees::{joined_path, root_path};
 use qrrt_kernel::oracle::OracleError;
-use qrrt_kernel::planner::connect::Connection;
 use qrrt_kernel::planner::qround::{Posteriors, Search};
 use qrrt_kernel::planner::{Budget, ConfigError, PlanError, PlanStats};
 use qrrt_kernel::quantum::{words_for, Amp};
@@ -214,12 +214,6 @@ impl<'py> Space for BoxSpace<'py> {
     fn motion_checks_start(&self) -> bool {
         !matches!(self.checker, Checker::Python { state: Some(_), .. })
     }
-}
-
-fn to_root(tree: &SpaceTree<'_, State>, i: u16) -> Vec<State> {
-    let mut out = vec![0u16; tree.len()];
-    let n = tree.path_to_root(i, &mut out).unwrap_or(0);
-    out.iter().take(n).map(|&j| tree.node(j)).collect()
 }
 
 fn state_of(py: Python<'_>, name: &str, v: &[f64], dim: usize) -> PyResult<State> {
@@ -428,9 +422,7 @@ fn run<'py>(
                     .map_err(PlanError::Workspace)?;
                 sp::qrrt::plan(space, &c, &mut a, ws, &mut rng, keep_going)?.0
             };
-            let mut path = stats.goal_node.map(|g| to_root(&a, g)).unwrap_or_default();
-            path.reverse();
-            Ok((stats, path))
+            Ok((stats, stats.goal_node.map(|g| root_path(&a, g)).unwrap_or_default()))
         }
         _ => {
             let (stats, joint) = if algo == "rrt-connect" {
@@ -441,13 +433,7 @@ fn run<'py>(
                 let (s, j, _) = sp::qconnect::plan(space, &c, &mut a, &mut b, ws, &mut rng, keep_going)?;
                 (s, j)
             };
-            let path = joint.map(|Connection { start_node, goal_node }| {
-                let mut p = to_root(&a, start_node);
-                p.reverse();
-                p.extend(to_root(&b, goal_node).into_iter().skip(1));
-                p
-            });
-            Ok((stats, path.unwrap_or_default()))
+            Ok((stats, joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default()))
         }
     })();
     if let Some(e) = space.error.take() {

@@ -7,7 +7,7 @@ use crate::jobs::experiment::case_seed;
 use crate::jobs::run_table::{self, Columns, RunRow, RunSample};
 use crate::planning::Algo;
 use crate::reference::chain as reference;
-use qrrt_kernel::planner::connect::Connection;
+use crate::trees::{joined_path, root_path};
 use qrrt_kernel::planner::qround::{Posteriors, Search};
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status};
 use qrrt_kernel::quantum::{words_for, Amp};
@@ -136,11 +136,9 @@ fn seed_of(cfg: &ChainConfig, algo: Algo, run: usize) -> u64 {
     case_seed(cfg.seed ^ name, cfg.links, run)
 }
 
-/// A tree's path from node `i` back to its root.
-fn to_root(tree: &SpaceTree<'_, ChainPose>, i: u16) -> Vec<ChainState> {
-    let mut out = vec![0u16; tree.len()];
-    let n = tree.path_to_root(i, &mut out).unwrap_or(0);
-    out.iter().take(n).map(|&j| tree.node(j).angles).collect()
+/// The joint angles of a path of poses.
+fn angles(path: Vec<ChainPose>) -> Vec<ChainState> {
+    path.into_iter().map(|p| p.angles).collect()
 }
 
 /// Run `algo` once.
@@ -177,9 +175,8 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
                     .map_err(|e| fail(PlanError::Workspace(e)))?;
                 sp::qrrt::plan(&mut space, &c, &mut a, ws, &mut rng, keep_going).map_err(fail)?.0
             };
-            let mut path = stats.goal_node.map(|g| to_root(&a, g)).unwrap_or_default();
-            path.reverse();
-            (stats, path, a.len())
+            let path = stats.goal_node.map(|g| root_path(&a, g)).unwrap_or_default();
+            (stats, angles(path), a.len())
         }
         Algo::RrtConnect | Algo::QrrtConnect => {
             let mut b = SpaceTree::new(&mut s2, &mut p2, goal).map_err(|e| fail(PlanError::Run(e.into())))?;
@@ -192,13 +189,8 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
                     .map_err(fail)?;
                 (s, j)
             };
-            let path = joint.map(|Connection { start_node, goal_node }| {
-                let mut p = to_root(&a, start_node);
-                p.reverse();
-                p.extend(to_root(&b, goal_node).into_iter().skip(1));
-                p
-            });
-            (stats, path.unwrap_or_default(), a.len() + b.len())
+            let path = joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default();
+            (stats, angles(path), a.len() + b.len())
         }
         other => return Err(ChainRunError::Algo(other.name())),
     };

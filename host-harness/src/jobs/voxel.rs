@@ -5,7 +5,7 @@
 
 use crate::planning::Algo;
 use crate::reference::voxel::RefVoxels;
-use qrrt_kernel::planner::connect::Connection;
+use crate::trees::{joined_path, root_path};
 use qrrt_kernel::planner::qround::{Posteriors, Search};
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status, FILL_TREE};
 use qrrt_kernel::quantum::{words_for, Amp};
@@ -112,12 +112,6 @@ pub struct VoxelRun {
     pub time_s: f64,
 }
 
-fn to_root<const D: usize>(tree: &SpaceTree<'_, VoxelPoint<D>>, i: u16) -> Vec<VoxelPoint<D>> {
-    let mut out = vec![0u16; tree.len()];
-    let n = tree.path_to_root(i, &mut out).unwrap_or(0);
-    out.iter().take(n).map(|&j| tree.node(j)).collect()
-}
-
 fn f64s<const D: usize>(p: &VoxelPoint<D>) -> Vec<f64> {
     p.iter().map(|&x| f64::from(x)).collect()
 }
@@ -196,8 +190,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
                 sp::qrrt::plan(&mut space, &c, &mut a, ws, &mut rng, keep_going).map_err(fail)?.0
             };
             if goal.is_some() {
-                let mut path = stats.goal_node.map(|g| to_root(&a, g)).unwrap_or_default();
-                path.reverse();
+                let path = stats.goal_node.map(|g| root_path(&a, g)).unwrap_or_default();
                 let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
                 (stats, path, a.len(), bad)
             } else {
@@ -225,14 +218,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
                 connect_calls = Some(q.connect_calls);
                 (s, j)
             };
-            let path = joint
-                .map(|Connection { start_node, goal_node }| {
-                    let mut p = to_root(&a, start_node);
-                    p.reverse();
-                    p.extend(to_root(&b, goal_node).into_iter().skip(1));
-                    p
-                })
-                .unwrap_or_default();
+            let path = joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default();
             let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
             (stats, path, a.len() + b.len(), bad)
         }
