@@ -36,6 +36,15 @@ impl NativeMap {
     fn new(lattice: Lattice, name: String) -> Self {
         NativeMap { lattice, name, sums: std::sync::OnceLock::new() }
     }
+
+    /// The lattice as the CLI's plan takes a map given in memory.
+    pub fn given(&self) -> qrrt_harness::cli::plan::GivenMap<'_> {
+        use qrrt_harness::cli::plan::GivenMap;
+        match &self.lattice {
+            Lattice::Plane(l) => GivenMap::Plane(l),
+            Lattice::Voxel(g) => GivenMap::Voxel(g),
+        }
+    }
 }
 
 fn generator(py: Python<'_>, name: &str) -> PyResult<Generator> {

@@ -7,7 +7,7 @@ use crate::map::{Lattice, NativeMap};
 use crate::workers;
 use pyo3::prelude::*;
 use qrrt_harness::cli::clap_line;
-use qrrt_harness::cli::plan::{self, GivenMap, Outcome};
+use qrrt_harness::cli::plan::{self, Outcome};
 use qrrt_harness::planning::StopFlag;
 use qrrt_kernel::oracle::LtiOracle;
 use std::sync::mpsc;
@@ -39,10 +39,7 @@ pub fn plan_words(
         let worker_stop = stop.clone();
         let job = move || {
             let result = catching(|| {
-                let given = map.as_ref().map(|m| match &m.get().lattice {
-                    Lattice::Plane(l) => GivenMap::Plane(l),
-                    Lattice::Voxel(g) => GivenMap::Voxel(g),
-                });
+                let given = map.as_ref().map(|m| m.get().given());
                 plan::outcome(&args, given, Some(worker_stop))
             });
             let sent: PlanResult = match result {
@@ -224,11 +221,7 @@ pub fn bench_library_plan(
 ) -> PyResult<Vec<f64>> {
     guarded(py, || {
         let args = plan::parse(&words).map_err(|e| raise(py, Kind::Input, clap_line(&e)))?;
-        let m = map.get();
-        let given = match &m.lattice {
-            Lattice::Plane(l) => GivenMap::Plane(l),
-            Lattice::Voxel(g) => GivenMap::Voxel(g),
-        };
+        let given = map.get().given();
         let mut times = Vec::new();
         for _ in 0..reps {
             let t = std::time::Instant::now();
