@@ -7,6 +7,7 @@ mod quantum_goal;
 mod report;
 mod request;
 mod stars;
+mod stop;
 mod trees;
 
 use check::infeasible_edges;
@@ -16,6 +17,7 @@ use quantum_goal::{quantum_connect_trees, quantum_goal_tree, GoalBuffers};
 pub use report::*;
 pub use request::*;
 use stars::grow_star;
+pub use stop::StopFlag;
 pub use trees::steering_for;
 use trees::{plan_tree, tree_into, trees_into, TreeSetup};
 
