@@ -29,6 +29,10 @@ pub const HOST_MAX_VOXELS: usize = 1 << 28;
 /// voxels, the cell count of the plane's largest random lattice (`4096^2`).
 pub const MAX_RANDOM_SIDE_3D: u32 = 256;
 
+/// Largest side of a random 4-D lattice (`plan --random L --dim 4`): `64^4` cells, the same
+/// count.
+pub const MAX_RANDOM_SIDE_4D: u32 = 64;
+
 /// Why a voxel file could not be read; each message is one line.
 #[derive(Debug, thiserror::Error)]
 pub enum VoxelFileError {

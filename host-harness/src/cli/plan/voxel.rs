@@ -76,12 +76,12 @@ struct VoxelPlanReport<'a> {
     run: &'a qrrt_harness::jobs::voxel::VoxelRun,
 }
 
-/// The largest side of a `--random L --dim D` lattice: at most the plane's 256^3 cells.
+/// The largest side of a `--random L --dim D` lattice: at most the plane's 4096^2 cells.
 fn max_random_side(dim: usize) -> u32 {
     if dim == 3 {
         voxels::MAX_RANDOM_SIDE_3D
     } else {
-        64
+        voxels::MAX_RANDOM_SIDE_4D
     }
 }
 
