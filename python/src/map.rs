@@ -164,7 +164,7 @@ impl NativeMap {
 
     /// The sides: `[width, height]` or `[x, y, z]`.
     #[getter]
-    fn dims(&self) -> Vec<u32> {
+    pub fn dims(&self) -> Vec<u32> {
         match &self.lattice {
             Lattice::Plane(l) => vec![l.width(), l.height()],
             Lattice::Voxel(g) => g.dims().to_vec(),

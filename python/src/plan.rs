@@ -101,7 +101,7 @@ pub fn reach_many(py: Python<'_>, map: Bound<'_, NativeMap>, coords: Vec<f32>) -
             raise(
                 py,
                 Kind::Input,
-                format!("query {i}: a point lies outside the map {:?} (or is not finite): {q:?}", m_dims(m)),
+                format!("query {i}: a point lies outside the map {:?} (or is not finite): {q:?}", m.dims()),
             )
         };
         match &m.lattice {
@@ -131,8 +131,8 @@ pub fn reach_many(py: Python<'_>, map: Bound<'_, NativeMap>, coords: Vec<f32>) -
                 let table = match m.sums.get() {
                     Some(t) => t,
                     None => {
-                        let mut t = vec![0u32; VolumeSums::len_for(&g.dims())];
-                        VolumeSums::build(g, &mut t).map_err(|e| raise(py, Kind::Input, e.to_string()))?;
+                        let t = qrrt_harness::jobs::voxel::table(g)
+                            .map_err(|e| raise(py, Kind::Input, e.to_string()))?;
                         m.sums.get_or_init(|| t)
                     }
                 };
@@ -153,13 +153,6 @@ pub fn reach_many(py: Python<'_>, map: Bound<'_, NativeMap>, coords: Vec<f32>) -
             }
         }
     })
-}
-
-fn m_dims(m: &NativeMap) -> Vec<u32> {
-    match &m.lattice {
-        Lattice::Plane(l) => vec![l.width(), l.height()],
-        Lattice::Voxel(g) => g.dims().to_vec(),
-    }
 }
 
 /// `qrrt theory --qubits N --marked M` as JSON text.
