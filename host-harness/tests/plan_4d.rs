@@ -2,17 +2,14 @@
 //! 3-D maps, every edge checked by the f64 reference inside the run; the same seed gives the
 //! same JSON.
 
-use std::process::Command;
+#[allow(dead_code)] // fresh_dir: the other suites use it
+mod common;
 
 fn plan(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_qrrt"))
-        .arg("plan")
-        .args(args)
-        .arg("--json")
-        .output()
-        .expect("run qrrt");
-    assert!(out.status.code().is_some_and(|c| c == 0 || c == 3), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
+    let words: Vec<&str> = ["plan"].iter().chain(args).chain(&["--json"]).copied().collect();
+    let (code, out, err) = common::qrrt(&words);
+    assert!(code == 0 || code == 3, "{err}");
+    serde_json::from_str(&out).expect("one JSON object")
 }
 
 #[test]
