@@ -129,6 +129,26 @@ where
                 k_max
             }
         }
+        // One count serves every worker: they share the database and its k.
+        Search::Counting { bits } => {
+            match crate::planner::qround::count_then_choose(
+                n,
+                m,
+                bits,
+                per_iterate,
+                p * queries,
+                budget,
+                stats,
+                kind,
+                rng,
+            )? {
+                Some(k) => k,
+                None => return Ok(None),
+            }
+        }
+        // `Qconnect::with_workers` refuses BBHT (its `k` grows per attempt, it cannot be
+        // shared); were it asked, the workers would measure the uniform state, BBHT's first try.
+        Search::Bbht => 0,
     };
     let iterates = per_iterate.saturating_mul(u64::from(k));
     if stats.oracle_calls.saturating_add(p.saturating_mul(iterates + queries)) > budget {

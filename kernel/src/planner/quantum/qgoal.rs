@@ -90,6 +90,7 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qgoal<'a, O, T> {
         let cfg = &QgoalConfig { nodes: resolve_nodes(cfg.nodes, tree.capacity()), ..*cfg };
         check_tree_plan(oracle.grid(), cfg.nodes, Some(&cfg.goal), Sampling::Uniform, &*tree)?;
         cfg.steering.check()?;
+        cfg.search.check()?;
         let Opened { amp, entries, posteriors } = ws.open()?;
         let posterior = &mut posteriors.grow_start;
         posterior.init(amp.len());

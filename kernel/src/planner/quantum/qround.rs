@@ -11,9 +11,9 @@ use crate::planner::adaptive::{AdaptiveConfig, Posterior};
 use crate::planner::round::{lent_database, Amplifier, Database};
 use crate::planner::steer::Steering;
 use crate::planner::PlanStats;
-use crate::planner::{RunError, WorkspaceError};
+use crate::planner::{ConfigError, RunError, WorkspaceError};
 use crate::point::Point;
-use crate::quantum::{Amp, QaaError, MAX_QUBITS};
+use crate::quantum::{bbht, counting, Amp, QaaError, MAX_QUBITS};
 use crate::rng::Rng;
 use crate::theory;
 
@@ -27,6 +27,44 @@ pub enum Search {
     /// A bound, not a planner: `k = i_max(N, m)` from the true marked count `m` (which only a
     /// simulator knows), and a database with `m = 0` skipped at no cost.
     Exact,
+    /// SPEC 3's `counting` rule: `k = i_max(N, m~)` from a quantum-counting estimate `m~` with
+    /// `bits` precision bits (`k = 0` when `m~ < 1/2`), then the measurement and final check.
+    /// Counting applies the controlled iterate `2^bits - 1` times, so it costs
+    /// `(2^bits - 1)(2j - 1)` calls for a `j`-query oracle (SPEC 6).
+    Counting {
+        /// Precision bits `t`, 1 to [`counting::MAX_PRECISION`].
+        bits: u32,
+    },
+    /// SPEC 3's `bbht` rule: Boyer-Brassard-Hoyer-Tapp search within the database
+    /// ([`crate::quantum::bbht`], `lambda = 6/5`): `j` iterates drawn below a growing bound,
+    /// a measurement and its check, until a check passes or the database has spent
+    /// `9 sqrt(N)` iterates' calls. Each check is a final check (the queries it asked).
+    Bbht,
+}
+
+impl Search {
+    /// A counting precision outside `1..=MAX_PRECISION` is [`ConfigError::Counting`].
+    pub fn check(&self) -> Result<(), ConfigError> {
+        match *self {
+            Search::Counting { bits } if bits == 0 || bits > counting::MAX_PRECISION => {
+                Err(ConfigError::Counting(QaaError::PrecisionOutOfRange {
+                    bits,
+                    max: counting::MAX_PRECISION,
+                }))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The rule's name in reports (`adaptive`, `exact`, `counting`, `bbht`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Search::Adaptive(_) => "adaptive",
+            Search::Exact => "exact",
+            Search::Counting { .. } => "counting",
+            Search::Bbht => "bbht",
+        }
+    }
 }
 
 impl Default for Search {
@@ -242,7 +280,9 @@ pub(crate) enum Outcome {
 /// reachability queries (`j`, at least 1): `k` from `search`, `Q^k` at `2j - 1` calls per
 /// iterate (SPEC 6), one measurement, and the final check `check`, which answers whether the
 /// entry passed and how many queries it asked (1 to `j`; each is a call). Nothing starts
-/// whose iterates and a check asking all `j` queries would cross `budget`.
+/// whose iterates and a check asking all `j` queries would cross `budget` (with
+/// [`Search::Counting`], nor a count whose calls and a check would). [`Search::Bbht`] runs
+/// [`bbht_round`] instead.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn round<C>(
     amp: &mut Amplifier<'_>,
@@ -255,10 +295,10 @@ pub(crate) fn round<C>(
     stats: &mut PlanStats,
     kind: &mut KindStats,
     rng: &mut Rng,
-    check: C,
+    mut check: C,
 ) -> Result<Outcome, RunError>
 where
-    C: FnOnce(usize, &mut Rng) -> Result<(bool, u64), RunError>,
+    C: FnMut(usize, &mut Rng) -> Result<(bool, u64), RunError>,
 {
     let queries = queries.max(1);
     let per_iterate = 2 * queries - 1;
@@ -270,6 +310,14 @@ where
         Search::Adaptive(a) => posterior.choose_priced(a.optimism, per_iterate as f32, queries as f32),
         Search::Exact if m == 0 => return Ok(Outcome::Missed),
         Search::Exact => theory::i_max(n as f32, m as f32)?,
+        Search::Counting { bits } => {
+            let Some(k) = count_then_choose(n, m, bits, per_iterate, queries, budget, stats, kind, rng)?
+            else {
+                return Ok(Outcome::OverBudget);
+            };
+            k
+        }
+        Search::Bbht => return bbht_round(amp, n, (per_iterate, queries), budget, stats, kind, rng, check),
     };
     let iterates = per_iterate.saturating_mul(u64::from(k));
     if stats.oracle_calls.saturating_add(iterates).saturating_add(queries) > budget {
@@ -294,6 +342,88 @@ where
         stats.failed_final_checks += 1;
         Ok(Outcome::Missed)
     }
+}
+
+/// [`Search::Counting`]'s count: a quantum-counting estimate `m~` of the `m` marked entries
+/// (its `(2^bits - 1)` controlled iterates at `per_iterate` calls each) and
+/// `k = i_max(N, m~)`, 0 when `m~ < 1/2`. `None`, with nothing spent and nothing drawn, when
+/// the count and a check of `queries` would cross `budget`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn count_then_choose(
+    n: usize,
+    m: usize,
+    bits: u32,
+    per_iterate: u64,
+    queries: u64,
+    budget: u64,
+    stats: &mut PlanStats,
+    kind: &mut KindStats,
+    rng: &mut Rng,
+) -> Result<Option<u32>, RunError> {
+    let applications = 1u64.checked_shl(bits).map_or(u64::MAX, |t| t - 1);
+    let calls = applications.saturating_mul(per_iterate);
+    if stats.oracle_calls.saturating_add(calls).saturating_add(queries) > budget {
+        return Ok(None);
+    }
+    let est = counting::count(n as u64, m as u64, bits, rng)?;
+    stats.oracle_calls += calls;
+    kind.calls += calls;
+    Ok(Some(if est.estimate < 0.5 { 0 } else { theory::i_max(n as f32, est.estimate as f32)? }))
+}
+
+/// [`Search::Bbht`] on one database of `n` entries (Boyer, Brassard, Hoyer, Tapp, section 4,
+/// as [`crate::quantum::bbht::search`] runs it, priced for a `j`-query oracle): from
+/// `m = 1`, draw `j` below `ceil(m)`, apply `Q^j` (`per_iterate` calls each), measure, and
+/// check (the queries asked); on a failed check `m = min(6/5 m, sqrt(N))`. The database gets
+/// at most `9 sqrt(N)` iterates' calls and a check; nothing starts that would cross it or
+/// `budget`. `OverBudget` only when not even the first attempt fits `budget`.
+#[allow(clippy::too_many_arguments)]
+fn bbht_round<C>(
+    amp: &mut Amplifier<'_>,
+    n: usize,
+    (per_iterate, queries): (u64, u64),
+    budget: u64,
+    stats: &mut PlanStats,
+    kind: &mut KindStats,
+    rng: &mut Rng,
+    mut check: C,
+) -> Result<Outcome, RunError>
+where
+    C: FnMut(usize, &mut Rng) -> Result<(bool, u64), RunError>,
+{
+    use crate::math::f64m;
+    let sqrt_n = f64m::sqrt(n as f64);
+    let cap = ((9.0 * sqrt_n) as u64 + 1).saturating_mul(per_iterate).saturating_add(queries);
+    let limit = stats.oracle_calls.saturating_add(cap).min(budget);
+    let mut bound = 1.0f64;
+    // Every attempt costs at least one call, so `cap` attempts bound the loop.
+    for attempt in 0..cap {
+        let whole = f64m::floor(bound) as u64;
+        let j = rng.below((whole + u64::from((whole as f64) < bound)).max(1))?;
+        let cost = per_iterate.saturating_mul(j).saturating_add(queries);
+        if stats.oracle_calls.saturating_add(cost) > limit {
+            return Ok(if attempt == 0 && stats.oracle_calls.saturating_add(cost) > budget {
+                Outcome::OverBudget
+            } else {
+                Outcome::Missed
+            });
+        }
+        let k = u32::try_from(j).unwrap_or(u32::MAX);
+        let i = amp.amplify_and_measure(k, stats, rng)?;
+        stats.oracle_calls += (per_iterate - 1) * j;
+        let (ok, asked) = check(i, rng)?;
+        let asked = asked.clamp(1, queries);
+        stats.oracle_calls += asked;
+        kind.calls += per_iterate * j + asked;
+        kind.iterates += j;
+        kind.check_queries += asked;
+        if ok {
+            kind.found += 1;
+            return Ok(Outcome::Found(i));
+        }
+        bound = (bbht::LAMBDA * bound).min(sqrt_n);
+    }
+    Ok(Outcome::Missed)
 }
 
 #[cfg(test)]
@@ -375,5 +505,71 @@ mod tests {
             assert_eq!(s.oracle_calls, 3 * k.iterates + asked);
             assert_eq!((k.calls, k.check_queries), (s.oracle_calls, asked));
         }
+    }
+
+    /// Counting pays `(2^t - 1)(2j - 1)` calls before its iterates and check (SPEC 3, 6), and
+    /// with 2 of 32 marked its estimate leads to an amplified round.
+    #[test]
+    fn counting_pays_its_count_at_the_iterate_price() {
+        for queries in [1u64, 2] {
+            let per = 2 * queries - 1;
+            let (found, s, k) = one_round(Search::Counting { bits: 5 }, queries, 2);
+            let asked = if found.is_some() { queries } else { 1 };
+            assert_eq!(s.oracle_calls, 31 * per + per * k.iterates + asked);
+            assert_eq!((k.calls, k.check_queries), (s.oracle_calls, asked));
+        }
+        // Told of no marked entry, the estimate is 0: no iterates, a uniform draw checked.
+        let (_, s, k) = one_round(Search::Counting { bits: 4 }, 1, 0);
+        assert_eq!((k.iterates, s.oracle_calls), (0, 15 + 1));
+        for bits in [0u32, counting::MAX_PRECISION + 1] {
+            assert!(matches!(Search::Counting { bits }.check(), Err(ConfigError::Counting(_))));
+        }
+        assert_eq!(Search::Counting { bits: 7 }.check(), Ok(()));
+    }
+
+    /// BBHT checks every measurement (the queries each asked) and stops at the first pass; a
+    /// database without a marked entry spends at most its cap (9 sqrt(N) iterates' calls and
+    /// a check) and is missed, never over budget.
+    #[test]
+    fn bbht_checks_each_measurement_and_caps_a_database() {
+        for queries in [1u64, 2] {
+            let per = 2 * queries - 1;
+            let (found, s, k) = one_round(Search::Bbht, queries, 2);
+            assert!(matches!(found, Some(3) | Some(17)), "BBHT finds a marked entry of 2 in 32");
+            assert_eq!(k.found, 1);
+            assert_eq!(s.oracle_calls, per * k.iterates + k.check_queries);
+            assert_eq!(k.calls, s.oracle_calls);
+        }
+        let (mut amps, mut mask) = ([Amp::new(0.0, 0.0); 32], [0u32; 1]);
+        let mut amp = Amplifier::new(&mut amps, &mut mask, 5).unwrap();
+        let (mut stats, mut kind, mut post) = (PlanStats::new(), KindStats::default(), Posterior::new(32));
+        amp.mark(&mut stats, |_| Ok(false)).unwrap();
+        let mut rng = Rng::seed_from_u64(4);
+        let out = round(
+            &mut amp,
+            32,
+            0,
+            Search::Bbht,
+            &mut post,
+            2,
+            10_000,
+            &mut stats,
+            &mut kind,
+            &mut rng,
+            |_, _| Ok((false, 1)),
+        )
+        .unwrap();
+        assert!(matches!(out, Outcome::Missed));
+        let cap = (9.0 * 32f64.sqrt()) as u64 + 1;
+        assert!(stats.oracle_calls > 0 && stats.oracle_calls <= 3 * cap + 2, "{}", stats.oracle_calls);
+        // With no room for even a check, nothing starts.
+        let mut s2 = PlanStats::new();
+        let out =
+            round(&mut amp, 32, 0, Search::Bbht, &mut post, 1, 0, &mut s2, &mut kind, &mut rng, |_, _| {
+                Ok((false, 1))
+            })
+            .unwrap();
+        assert!(matches!(out, Outcome::OverBudget));
+        assert_eq!(s2.oracle_calls, 0);
     }
 }

@@ -78,6 +78,7 @@ impl<'a, 'b, 'c, O: Reachability + ?Sized> Qstar<'a, 'b, 'c, O> {
         let cfg = &QstarConfig { star, ..*cfg };
         let sc = &cfg.star;
         star::check_plan(oracle, sc, tree)?;
+        cfg.search.check()?;
         let (w, h) = (oracle.grid().width(), oracle.grid().height());
         if let Some(ix) = index.as_deref_mut() {
             if ix.capacity() < sc.nodes || ix.size() != (w, h) {

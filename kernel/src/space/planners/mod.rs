@@ -61,8 +61,10 @@ impl<S> SpaceConfig<S> {
         }
     }
 
-    /// A goal bias outside `[0, 1]` or a range that is not positive is refused.
+    /// A goal bias outside `[0, 1]`, a range that is not positive or a counting precision
+    /// out of range ([`Search::check`]) is refused.
     pub(crate) fn check(&self) -> Result<(), ConfigError> {
+        self.search.check()?;
         if !(0.0..=1.0).contains(&self.goal_bias) {
             return Err(ConfigError::GoalBiasInvalid);
         }

@@ -168,6 +168,7 @@ where
         let capacity = start_tree.capacity().min(goal_tree.capacity());
         let cfg = &QconnectConfig { nodes: resolve_nodes(cfg.nodes, capacity), ..*cfg };
         check_trees(oracle.grid(), cfg.nodes, cfg.range, &*start_tree, &*goal_tree)?;
+        cfg.search.check()?;
         let Opened { amp, entries, posteriors } = ws.open()?;
         let n = amp.len();
         posteriors.grow_start.init(n);
@@ -205,6 +206,9 @@ where
     /// plan. With one worker it is q-RRT-Connect, bit for bit.
     pub fn with_workers(self, workers: usize) -> Result<Qconnect<'a, O, A, B, true>, BuildError> {
         crate::planner::pqrrt::check_workers(workers)?;
+        if workers > 1 && self.cfg.search == Search::Bbht {
+            return Err(crate::planner::ConfigError::StrategyNotParallel.into());
+        }
         let Qconnect {
             oracle,
             start_tree,
