@@ -34,7 +34,7 @@ impl Kind {
 
 /// The `qrrt` exception of `kind` with `message`.
 pub fn raise(py: Python<'_>, kind: Kind, message: impl Into<String>) -> PyErr {
-    let message = message.into();
+    let message = qrrt_harness::io::text::one_line(&message.into());
     let made = py
         .import("qrrt._errors")
         .and_then(|m| m.getattr(kind.class()))

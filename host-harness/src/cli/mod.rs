@@ -116,12 +116,17 @@ where
         Ok(code) => {
             // A run that went through prints its warnings last; a failed one only its error.
             for w in take_warnings() {
-                let _ = writeln!(std::io::stderr(), "qrrt: warning: {w}");
+                let _ =
+                    writeln!(std::io::stderr(), "qrrt: warning: {}", qrrt_harness::io::text::one_line(&w));
             }
             code
         }
         Err(msg) => {
-            let _ = writeln!(std::io::stderr(), "qrrt: error: {msg}");
+            let _ = writeln!(
+                std::io::stderr(),
+                "qrrt: error: {}",
+                qrrt_harness::io::text::one_line(&msg.to_string())
+            );
             ExitCode::from(2)
         }
     }

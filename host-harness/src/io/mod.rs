@@ -9,7 +9,8 @@
 //! * [`names`]: how settings are spelled in the manifests;
 //! * [`ompl`]: OMPL's benchmark logs, one experiment per problem;
 //! * [`voxels`]: Moving AI 3-D voxel maps and scenarios; [`voxel_svg`]: 3-D runs as projections;
-//! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests.
+//! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests;
+//! * [`text`]: messages kept to one line.
 
 pub mod chain_svg;
 pub mod fixtures;
@@ -23,5 +24,6 @@ pub mod pairs;
 pub mod plot;
 pub mod shard;
 pub mod svg;
+pub mod text;
 pub mod voxel_svg;
 pub mod voxels;
