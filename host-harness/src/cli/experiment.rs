@@ -33,7 +33,7 @@ fn dimension(s: &str) -> Result<usize, String> {
 #[derive(Args)]
 pub struct ExperimentArgs {
     /// Lattice dimension D (SPEC 7): 2, the paper's plane, or 3 and 4 (q-RRT against RRT on
-    /// D-dimensional random lattices; rules adaptive and exact).
+    /// D-dimensional random lattices; rules adaptive, exact, counting and bbht).
     #[arg(long, default_value_t = 2, value_parser = dimension)]
     dim: usize,
     /// Lattice side L (1 to 4096) [default: 72; 24 at D = 3, 12 at D = 4].

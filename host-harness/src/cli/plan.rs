@@ -11,9 +11,11 @@ use qrrt_harness::planning::{
     self, Algo, L1Request, L1Shape, PlanRequest, Planner, QfpsRequest, QrrtRequest, QrrtRule,
     QuantumGoalRequest, TreeRequest,
 };
+use qrrt_kernel::planner::adaptive::AdaptiveConfig;
 use qrrt_kernel::planner::qconnect::Interleave;
 use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::qgoal::GoalBiasDesign;
+use qrrt_kernel::planner::quantum::qround::Search;
 use qrrt_kernel::planner::{Budget, Metric};
 use qrrt_kernel::Rng;
 use std::path::PathBuf;
@@ -123,14 +125,17 @@ pub fn interleave(percent: Option<u16>, every: Option<u32>) -> Interleave {
     }
 }
 
-/// The goal-directed quantum planners take `--rule adaptive` (their default) or `exact`.
-pub fn quantum_goal_exact(rule: Option<RuleArg>) -> Result<bool, Failure> {
-    match rule {
-        None | Some(RuleArg::Adaptive) => Ok(false),
-        Some(RuleArg::Exact) => Ok(true),
-        Some(_) => Err("qrrt-goal, qrrt-connect and qrrt-star take --rule adaptive (the prior-free posterior) or exact (the true m, a bound)".into()),
-    }
+/// The goal-directed quantum planners' `--rule`: adaptive (their default), exact, counting
+/// (with `counting_bits`) or bbht; the rules that model the map are refused.
+pub fn quantum_goal_search(rule: Option<RuleArg>, counting_bits: u32) -> Result<Search, Failure> {
+    rule.unwrap_or(RuleArg::Adaptive)
+        .rule(counting_bits)
+        .search(AdaptiveConfig::default())
+        .ok_or_else(|| GOAL_RULES.into())
 }
+
+/// What [`quantum_goal_search`] refuses with.
+pub const GOAL_RULES: &str = "qrrt-goal, qrrt-connect and qrrt-star take --rule adaptive (the prior-free posterior), exact (the true m, a bound), counting or bbht";
 
 #[derive(Args)]
 #[command(group(ArgGroup::new("lattice").required(true).args(["map", "random"])))]
@@ -366,7 +371,7 @@ impl PlanArgs {
                 self.goal_directed_inputs()?;
                 let q = QuantumGoalRequest {
                     qubits: self.qubits.unwrap_or(9),
-                    exact: quantum_goal_exact(self.rule)?,
+                    search: quantum_goal_search(self.rule, bits)?,
                     design: self.bias_design.map(GoalBiasDesign::from).unwrap_or_default(),
                     interleave: interleave(self.bridge_percent, self.bridge_every),
                     direct: !self.no_direct,

@@ -138,7 +138,7 @@ pub fn run(mut a: ScenArgs) -> Result<ExitCode, Failure> {
         }
     }
     if algos_given.iter().any(|x| x.is_quantum_goal()) {
-        super::plan::quantum_goal_exact(Some(a.rule))?;
+        super::plan::quantum_goal_search(Some(a.rule), a.counting_bits)?;
     }
     let (problems, lattices) = scen::load(&a.file, &map_dir)?;
     let mut algos = Vec::new();

@@ -21,11 +21,7 @@ fn common(cfg: &VoxelScenConfig, algo: Algo, first: Option<&VoxelScenResult>) ->
     }
     if matches!(algo, Algo::QrrtGoal | Algo::QrrtConnect) {
         v.push(format!("qubits = {}", cfg.plan.qubits));
-        let rule = match cfg.plan.search {
-            qrrt_kernel::planner::quantum::qround::Search::Exact => "exact",
-            _ => "adaptive",
-        };
-        v.push(format!("rule = {rule}"));
+        v.push(format!("rule = {}", cfg.plan.search.name()));
     }
     v.push("simplify = 0".to_string());
     v.sort();

@@ -16,6 +16,7 @@ use crate::planning::{
 use crate::reference::curve_length;
 use qrrt_kernel::grid::scen::{scenarios, Scenario};
 use qrrt_kernel::grid::Grid;
+use qrrt_kernel::planner::adaptive::AdaptiveConfig;
 use qrrt_kernel::planner::qconnect::Interleave;
 use qrrt_kernel::planner::qgoal::GoalBiasDesign;
 use qrrt_kernel::planner::{Budget, Status};
@@ -246,7 +247,7 @@ impl ScenConfig {
                 let t = TreeRequest { nodes: self.max_nodes, goal, ..TreeRequest::default() };
                 let q = QuantumGoalRequest {
                     qubits: self.qubits,
-                    exact: self.rule == QrrtRule::Exact,
+                    search: self.rule.search(AdaptiveConfig::default()).unwrap_or_default(),
                     design: self.design,
                     interleave: self.interleave,
                     direct: self.direct,

@@ -7,6 +7,9 @@
 //! of RRT's calls over q-RRT's stands the ratio that the measured reachable share `p`
 //! predicts: RRT spends `1/p` calls per node, q-RRT `(pi/4) sqrt(1/p) + 1` (the iterates of
 //! an optimal Grover search and its final check).
+//!
+//! Several q-RRT rules (the ones that need no model of the map: adaptive, exact, counting,
+//! bbht) run on the same lattices, starts and seeds, as the plane's experiment runs its rules.
 
 use super::voxel::{plan_once, reference_of, VoxelPlanConfig, VoxelRunError};
 use crate::io::voxels::{voxels, HostVoxels};
@@ -37,9 +40,10 @@ pub struct VoxelExperimentConfig {
     pub cases: usize,
     /// Master seed.
     pub seed: u64,
-    /// How q-RRT chooses `k`: `adaptive` or `exact`.
-    #[serde(skip)]
-    pub search: Search,
+    /// How q-RRT chooses `k`, one run per rule on every case (`adaptive`, `exact`,
+    /// `counting:BITS`, `bbht`).
+    #[serde(serialize_with = "search_names")]
+    pub searches: Vec<Search>,
     /// Whether to run classical RRT too.
     pub rrt: bool,
     /// Random-lattice model (SPEC 1's, by row-major voxel index).
@@ -58,6 +62,8 @@ pub struct VoxelCaseResult {
     pub case: usize,
     /// `qrrt` or `rrt`.
     pub algorithm: String,
+    /// q-RRT's rule ([`search_label`]); empty for RRT.
+    pub rule: String,
     /// Oracle calls to the full tree.
     pub oracle_calls: u64,
     /// Databases built (q-RRT) or samples drawn (RRT).
@@ -70,6 +76,18 @@ pub struct VoxelCaseResult {
     pub complete: bool,
     /// Tree edges the `f64` reference rejects (0 for a correct planner).
     pub infeasible_edges: u64,
+}
+
+/// A search's name in the outputs: `adaptive`, `exact`, `counting:BITS` or `bbht`.
+pub fn search_label(s: &Search) -> String {
+    match s {
+        Search::Counting { bits } => format!("counting:{bits}"),
+        s => s.name().to_string(),
+    }
+}
+
+fn search_names<S: serde::Serializer>(searches: &[Search], ser: S) -> Result<S::Ok, S::Error> {
+    ser.collect_seq(searches.iter().map(search_label))
 }
 
 fn sweep_seed(master: u64, dim: usize, ri: usize, case: usize) -> u64 {
@@ -115,7 +133,7 @@ pub fn run<const D: usize>(
         time_limit: None,
         goal_bias: None,
         range: Some(diagonal),
-        search: cfg.search,
+        search: Search::default(),
         stop: None,
     };
     let per_case: Result<Vec<Vec<VoxelCaseResult>>, VoxelRunError> = jobs
@@ -130,18 +148,22 @@ pub fn run<const D: usize>(
             let (start, spans) = start_in_largest(&grid, &mut rng)?;
             let table = super::voxel::table(&grid)?;
             let refv = reference_of(&grid);
-            let mut algos = vec![(Algo::Qrrt, seed.wrapping_add(1))];
+            // Every rule's q-RRT draws from the same seed, as the plane's rules do.
+            let mut algos: Vec<_> =
+                cfg.searches.iter().map(|&s| (Algo::Qrrt, Some(s), seed.wrapping_add(1))).collect();
             if cfg.rrt {
-                algos.push((Algo::Rrt, seed.wrapping_add(100)));
+                algos.push((Algo::Rrt, None, seed.wrapping_add(100)));
             }
             let mut out = Vec::new();
-            for (algo, s) in algos {
+            for (algo, search, s) in algos {
+                let plan = VoxelPlanConfig { search: search.unwrap_or_default(), ..plan.clone() };
                 let run = plan_once(&grid, &table, &refv, start, None, algo, &plan, s)?;
                 out.push(VoxelCaseResult {
                     dim: D,
                     r,
                     case,
                     algorithm: algo.name().to_string(),
+                    rule: search.as_ref().map(search_label).unwrap_or_default(),
                     oracle_calls: run.oracle_calls,
                     rounds: run.rounds,
                     reachable_share: run.reachable_share.unwrap_or(f64::NAN),
@@ -157,13 +179,15 @@ pub fn run<const D: usize>(
     Ok(per_case?.into_iter().flatten().collect())
 }
 
-/// One row of the summary: a concentration's means.
+/// One row of the summary: a concentration's and a q-RRT rule's means.
 #[derive(Debug, Clone, Serialize)]
 pub struct VoxelExperimentRow {
     /// Dimension.
     pub dim: usize,
     /// Concentration.
     pub r: f32,
+    /// q-RRT's rule.
+    pub rule: String,
     /// Cases.
     pub cases: usize,
     /// Share of cases whose largest component spans the first axis.
@@ -178,7 +202,7 @@ pub struct VoxelExperimentRow {
     pub ratio: f64,
     /// The ratio `p` predicts: `(1/p) / ((pi/4) sqrt(1/p) + 1)`.
     pub predicted_ratio: f64,
-    /// Tree edges the reference rejected, over both planners.
+    /// Tree edges the reference rejected, over this rule's q-RRT and RRT.
     pub infeasible_edges: u64,
 }
 
@@ -191,22 +215,30 @@ pub fn predicted_ratio(p: f64) -> f64 {
     inv / (std::f64::consts::FRAC_PI_4 * inv.sqrt() + 1.0)
 }
 
-/// Means by concentration.
-pub fn summarize(results: &[VoxelCaseResult], concentrations: &[f32]) -> Vec<VoxelExperimentRow> {
-    concentrations
-        .iter()
-        .map(|&r| {
+/// Means by concentration and rule (in the order of `concentrations` and `rules`), each
+/// against RRT's mean at that concentration.
+pub fn summarize(
+    results: &[VoxelCaseResult],
+    concentrations: &[f32],
+    rules: &[Search],
+) -> Vec<VoxelExperimentRow> {
+    let pairs = concentrations.iter().flat_map(|&r| rules.iter().map(move |s| (r, search_label(s))));
+    pairs
+        .map(|(r, rule)| {
             let at: Vec<_> = results.iter().filter(|c| c.r == r).collect();
-            let calls = |name: &str| -> Vec<f64> {
-                at.iter().filter(|c| c.algorithm == name).map(|c| c.oracle_calls as f64).collect()
-            };
-            let q: Vec<_> = at.iter().filter(|c| c.algorithm == "qrrt").collect();
+            let rrt: Vec<f64> =
+                at.iter().filter(|c| c.algorithm == "rrt").map(|c| c.oracle_calls as f64).collect();
+            let q: Vec<_> = at.iter().filter(|c| c.algorithm == "qrrt" && c.rule == rule).collect();
+            let qcalls: Vec<f64> = q.iter().map(|c| c.oracle_calls as f64).collect();
             let shares: Vec<f64> = q.iter().map(|c| c.reachable_share).filter(|p| p.is_finite()).collect();
-            let (qc, rc) = (mean_se(&calls("qrrt")), mean_se(&calls("rrt")));
+            let (qc, rc) = (mean_se(&qcalls), mean_se(&rrt));
             let p = mean_se(&shares).0;
+            let bad = q.iter().map(|c| c.infeasible_edges).sum::<u64>()
+                + at.iter().filter(|c| c.algorithm == "rrt").map(|c| c.infeasible_edges).sum::<u64>();
             VoxelExperimentRow {
                 dim: at.first().map_or(0, |c| c.dim),
                 r,
+                rule,
                 cases: q.len(),
                 spanning_share: q.iter().filter(|c| c.spans).count() as f64 / q.len().max(1) as f64,
                 qrrt_calls: qc,
@@ -214,7 +246,7 @@ pub fn summarize(results: &[VoxelCaseResult], concentrations: &[f32]) -> Vec<Vox
                 reachable_share: p,
                 ratio: rc.0 / qc.0,
                 predicted_ratio: predicted_ratio(p),
-                infeasible_edges: at.iter().map(|c| c.infeasible_edges).sum(),
+                infeasible_edges: bad,
             }
         })
         .collect()
@@ -223,14 +255,15 @@ pub fn summarize(results: &[VoxelCaseResult], concentrations: &[f32]) -> Vec<Vox
 /// The summary as a text table.
 pub fn table(rows: &[VoxelExperimentRow]) -> String {
     let mut s = String::from(
-        "  D      r  cases  spans   q-RRT calls (SE)     RRT calls (SE)       p   RRT/q-RRT  predicted  bad edges\n",
+        "  D      r  rule         cases  spans   q-RRT calls (SE)     RRT calls (SE)       p   RRT/q-RRT  predicted  bad edges\n",
     );
     for x in rows {
         let _ = writeln!(
             s,
-            "{:>3} {:>6.3} {:>6} {:>5.0}% {:>10} ({:>6}) {:>10} ({:>7}) {:>7} {:>9} {:>10} {:>10}",
+            "{:>3} {:>6.3}  {:<11} {:>6} {:>5.0}% {:>10} ({:>6}) {:>10} ({:>7}) {:>7} {:>9} {:>10} {:>10}",
             x.dim,
             x.r,
+            x.rule,
             x.cases,
             100.0 * x.spanning_share,
             fixed(x.qrrt_calls.0, 1),
@@ -249,18 +282,19 @@ pub fn table(rows: &[VoxelExperimentRow]) -> String {
 /// One line per run, with a header.
 pub fn csv(results: &[VoxelCaseResult]) -> String {
     let mut s = String::from(
-        "dim,r,case,algorithm,oracle_calls,rounds,reachable_share,spans,complete,infeasible_edges\n",
+        "dim,r,case,algorithm,rule,oracle_calls,rounds,reachable_share,spans,complete,infeasible_edges\n",
     );
     for c in results {
         let p =
             if c.reachable_share.is_finite() { format!("{:.6}", c.reachable_share) } else { String::new() };
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             c.dim,
             c.r,
             c.case,
             c.algorithm,
+            c.rule,
             c.oracle_calls,
             c.rounds,
             p,
@@ -291,21 +325,27 @@ pub fn plot(rows: &[VoxelExperimentRow], path: &std::path::Path) -> Result<(), c
             .y_label_area_size(50)
             .build_cartesian_2d(lo..hi, 0.0..top * 1.1)?;
         chart.configure_mesh().x_desc("concentration r").y_desc("RRT calls / q-RRT calls").draw()?;
-        let mut dims: Vec<usize> = rows.iter().map(|r| r.dim).collect();
-        dims.dedup();
-        for (i, d) in dims.iter().enumerate() {
+        let mut lines: Vec<(usize, String)> = Vec::new();
+        for r in rows {
+            if !lines.iter().any(|(d, rule)| *d == r.dim && *rule == r.rule) {
+                lines.push((r.dim, r.rule.clone()));
+            }
+        }
+        let rules = rows.iter().map(|r| r.rule.as_str()).collect::<std::collections::BTreeSet<_>>().len();
+        for (i, (d, rule)) in lines.iter().enumerate() {
             let color = PALETTE.get(i % PALETTE.len()).copied().unwrap_or(BLACK);
             let at = |f: fn(&VoxelExperimentRow) -> f64| -> Vec<(f64, f64)> {
                 rows.iter()
-                    .filter(|r| r.dim == *d && f(r).is_finite())
+                    .filter(|r| r.dim == *d && r.rule == *rule && f(r).is_finite())
                     .map(|r| (f64::from(r.r), f(r)))
                     .collect()
             };
-            draw_series(&mut chart, &at(|r| r.ratio), &format!("D = {d} measured"), color, 4)?;
+            let name = if rules > 1 { format!("D = {d}, {rule}") } else { format!("D = {d}") };
+            draw_series(&mut chart, &at(|r| r.ratio), &format!("{name} measured"), color, 4)?;
             let predicted = at(|r| r.predicted_ratio);
             chart
                 .draw_series(DashedLineSeries::new(predicted, 6, 4, color.stroke_width(2)))?
-                .label(format!("D = {d} predicted"))
+                .label(format!("{name} predicted"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(1)));
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
@@ -325,16 +365,21 @@ mod tests {
             concentrations: vec![0.3, 0.5],
             cases: 3,
             seed: 7,
-            search: Search::default(),
+            searches: vec![Search::default(), Search::Bbht],
             rrt: true,
             generator: Generator::Exact,
         };
         let res = run::<3>(&cfg, &|| {}).unwrap();
-        assert_eq!(res.len(), 12);
+        assert_eq!(res.len(), 18);
         assert!(res.iter().all(|c| c.infeasible_edges == 0 && c.complete));
         assert!(res.iter().filter(|c| c.algorithm == "qrrt").all(|c| c.reachable_share > 0.0));
-        let rows = summarize(&res, &cfg.concentrations);
-        assert_eq!(rows.len(), 2);
+        let rows = summarize(&res, &cfg.concentrations, &cfg.searches);
+        assert_eq!(rows.len(), 4);
+        assert_eq!(
+            rows.iter().map(|r| r.rule.as_str()).collect::<Vec<_>>(),
+            ["adaptive", "bbht", "adaptive", "bbht"]
+        );
+        assert!(rows.iter().all(|r| r.cases == 3));
         assert!(rows.iter().all(|r| r.ratio.is_finite() && r.predicted_ratio > 0.0));
         assert!((predicted_ratio(1.0) - 1.0 / (std::f64::consts::FRAC_PI_4 + 1.0)).abs() < 1e-12);
         let again = run::<3>(&cfg, &|| {}).unwrap();

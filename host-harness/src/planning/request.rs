@@ -166,6 +166,18 @@ impl QrrtRule {
             QrrtRule::Adaptive => Strategy::Adaptive(adaptive),
         }
     }
+
+    /// The goal-directed and space planners' search for the rules that need no model of the
+    /// map (adaptive, exact, counting, bbht); `None` for the `p*` and L1 rules.
+    pub fn search(self, adaptive: AdaptiveConfig) -> Option<Search> {
+        Some(match self {
+            QrrtRule::Adaptive => Search::Adaptive(adaptive),
+            QrrtRule::Exact => Search::Exact,
+            QrrtRule::Counting { bits } => Search::Counting { bits },
+            QrrtRule::Bbht => Search::Bbht,
+            _ => return None,
+        })
+    }
 }
 
 /// Where candidates come from, as the user gave it.
@@ -295,8 +307,9 @@ pub struct QuantumGoalRequest {
     pub tree: TreeRequest,
     /// Database qubits `n`.
     pub qubits: u32,
-    /// `k` from the true `m` (a bound) instead of the prior-free posterior.
-    pub exact: bool,
+    /// How each round picks `k`: the prior-free posterior (the default), the true `m` (a
+    /// bound), quantum counting or BBHT (SPEC 3's rules that need no model of the map).
+    pub search: Search,
     /// Where goal-biased q-RRT's bias acts.
     pub design: GoalBiasDesign,
     /// When q-RRT-Connect's bridge rounds run.
@@ -314,7 +327,7 @@ impl QuantumGoalRequest {
         QuantumGoalRequest {
             tree,
             qubits: 9,
-            exact: false,
+            search: Search::default(),
             design: GoalBiasDesign::default(),
             interleave: Interleave::default(),
             direct: true,
@@ -322,13 +335,9 @@ impl QuantumGoalRequest {
         }
     }
 
-    /// The rule's name in reports: `exact` or `adaptive`.
+    /// The rule's name in reports: `adaptive`, `exact`, `counting` or `bbht`.
     pub fn rule_name(&self) -> &'static str {
-        if self.exact {
-            "exact"
-        } else {
-            "adaptive"
-        }
+        self.search.name()
     }
 
     /// The planner `algo` (qrrt-goal, qrrt-connect or qrrt-star) with these settings; `None`
@@ -344,11 +353,7 @@ impl QuantumGoalRequest {
 
     /// The kernel's search.
     pub fn search(&self) -> Search {
-        if self.exact {
-            Search::Exact
-        } else {
-            Search::default()
-        }
+        self.search
     }
 }
 

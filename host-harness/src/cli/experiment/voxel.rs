@@ -25,14 +25,13 @@ fn refusal(a: &ExperimentArgs) -> Option<String> {
     if let Some((_, what)) = plane_only.iter().find(|(on, _)| *on) {
         return Some(format!("--dim {d}: {what}"));
     }
-    if let Some(r) = a.rule.iter().flatten().find(|r| !matches!(r, RuleArg::Adaptive | RuleArg::Exact)) {
+    let model_free =
+        |r: &&RuleArg| matches!(r, RuleArg::Adaptive | RuleArg::Exact | RuleArg::Counting | RuleArg::Bbht);
+    if let Some(r) = a.rule.iter().flatten().find(|r| !model_free(r)) {
         let name = r.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
         return Some(format!(
-            "--dim {d} --rule {name}: D-dimensional lattices take adaptive or exact (paper, reference, line10, p2 and fitted are 2-D fits; counting and bbht are not written for the space planners yet)"
+            "--dim {d} --rule {name}: D-dimensional lattices take adaptive, exact, counting or bbht (paper, reference, line10, p2, fitted and l1 are 2-D fits)"
         ));
-    }
-    if a.rule.as_ref().is_some_and(|r| r.len() > 1) {
-        return Some(format!("--dim {d}: one --rule at a time"));
     }
     if a.qubits.len() != 1 {
         return Some(format!("--dim {d}: one --qubits at a time"));
@@ -50,13 +49,21 @@ pub fn run(a: &ExperimentArgs) -> Result<ExitCode, Failure> {
     if qubits > MAX_PLAN_QUBITS {
         return Err(format!("--qubits {qubits} is over {MAX_PLAN_QUBITS}").into());
     }
-    let exact = a.rule.iter().flatten().any(|r| matches!(r, RuleArg::Exact));
-    if exact && (a.drift.is_some() || a.optimism.is_some()) {
+    let rules = a.rule.clone().unwrap_or_else(|| vec![RuleArg::Adaptive]);
+    if !rules.contains(&RuleArg::Adaptive) && (a.drift.is_some() || a.optimism.is_some()) {
         return Err("--drift and --optimism apply to --rule adaptive only".into());
     }
     let d = AdaptiveConfig::default();
     let adaptive =
         AdaptiveConfig { drift: a.drift.unwrap_or(d.drift), optimism: a.optimism.unwrap_or(d.optimism) };
+    let mut searches: Vec<Search> = Vec::new();
+    for r in rules {
+        // `refusal` let only the rules that need no model of the map through.
+        let s = r.rule(7).search(adaptive).ok_or("--dim: a rule that models the plane")?;
+        if !searches.contains(&s) {
+            searches.push(s);
+        }
+    }
     let (size, concentrations) = match a.dim {
         3 => (24, vec![0.3, 0.4, 0.5, 0.6, 0.65]),
         _ => (12, vec![0.4, 0.5, 0.6, 0.7, 0.75]),
@@ -68,7 +75,7 @@ pub fn run(a: &ExperimentArgs) -> Result<ExitCode, Failure> {
         concentrations: a.concentrations.clone().unwrap_or(concentrations),
         cases: a.cases.unwrap_or(2000) as usize,
         seed: a.seed,
-        search: if exact { Search::Exact } else { Search::Adaptive(adaptive) },
+        searches,
         rrt: !a.no_rrt,
         generator: a.generator.into(),
     };
@@ -96,13 +103,13 @@ pub fn run(a: &ExperimentArgs) -> Result<ExitCode, Failure> {
         cfg.size,
         cfg.nodes,
         cfg.qubits,
-        if exact { "exact" } else { "adaptive" },
+        cfg.searches.iter().map(vx::search_label).collect::<Vec<_>>().join(", "),
         cfg.cases,
         cfg.seed,
         t.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     ))?;
-    let rows = vx::summarize(&results, &cfg.concentrations);
+    let rows = vx::summarize(&results, &cfg.concentrations, &cfg.searches);
     emit(&vx::table(&rows))?;
     let out = &a.out;
     write_file(&out.join("run.json"), to_json(&cfg)?.as_bytes())?;

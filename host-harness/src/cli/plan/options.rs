@@ -110,7 +110,7 @@ impl PlanArgs {
             ("--waypoints", self.waypoints.is_some(), &[Algo::Qfps]),
             ("--deviation", self.deviation.is_some(), &[Algo::Qfps]),
             ("--exact-count", self.exact_count, &[Algo::Qfps]),
-            ("--counting-bits", self.counting_bits.is_some(), &[Algo::Qrrt, Algo::Pqrrt, Algo::Qfps]),
+            ("--counting-bits", self.counting_bits.is_some(), QUANTUM),
             ("--a/--b/--k", self.system.given(), TREES),
         ];
         for (flag, is_given, applies) in given {
@@ -135,7 +135,7 @@ impl PlanArgs {
         let counting =
             matches!(self.rule, Some(RuleArg::Counting)) || (algo == Algo::Qfps && !self.exact_count);
         if self.counting_bits.is_some() && !counting {
-            return Err("--counting-bits applies to quantum counting only: qrrt with --rule counting, or qfps without --exact-count".into());
+            return Err("--counting-bits applies to quantum counting only: a quantum planner with --rule counting, or qfps without --exact-count".into());
         }
         Ok(())
     }

@@ -8,7 +8,6 @@ use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
 use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VoxelRun, VOXEL_ALGOS};
 use qrrt_harness::jobs::voxel_experiment::start_in_largest;
-use qrrt_kernel::planner::quantum::qround::Search;
 use qrrt_kernel::planner::{Budget, FILL_TREE};
 use qrrt_kernel::voxel::generate::random_voxels;
 use qrrt_kernel::Rng;
@@ -21,8 +20,10 @@ const GOAL_TREE_CAP: usize = 16_384;
 fn plane_only(a: &PlanArgs) -> Option<&'static str> {
     let given = [
         (
-            a.rule.is_some_and(|r| !matches!(r, RuleArg::Adaptive | RuleArg::Exact)),
-            "--rule (3-D maps take adaptive or exact)",
+            a.rule.is_some_and(|r| {
+                !matches!(r, RuleArg::Adaptive | RuleArg::Exact | RuleArg::Counting | RuleArg::Bbht)
+            }),
+            "--rule (D-dimensional maps take adaptive, exact, counting or bbht: the others are 2-D fits)",
         ),
         (a.metric.is_some(), "--metric"),
         (a.goal_radius.is_some(), "--goal-radius (a 3-D goal is reached exactly)"),
@@ -193,7 +194,7 @@ fn plan_on<const D: usize>(
         time_limit: a.time_limit.map(f64::from),
         goal_bias: a.goal_bias,
         range: if a.no_range { Some(f32::INFINITY) } else { a.range },
-        search: if a.rule == Some(RuleArg::Exact) { Search::Exact } else { Search::default() },
+        search: super::quantum_goal_search(a.rule, a.counting_bits.unwrap_or(7))?,
         stop,
     };
     let t = table(grid)?;

@@ -11,7 +11,6 @@ use qrrt_harness::io::voxels;
 use qrrt_harness::jobs::voxel::goal_config;
 use qrrt_harness::jobs::voxel_scen::{self, VoxelScenConfig};
 use qrrt_harness::planning::Algo;
-use qrrt_kernel::planner::qround::Search;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
@@ -24,8 +23,10 @@ pub(super) fn is_3dscen(path: &Path) -> bool {
 /// The first plane-only option given, as the refusal's words.
 fn plane_only(a: &ScenArgs) -> Option<&'static str> {
     let checks = [
-        (!matches!(a.rule, RuleArg::Adaptive | RuleArg::Exact), "--rule (3-D maps take adaptive or exact)"),
-        (a.counting_bits != 7, "--counting-bits"),
+        (
+            !matches!(a.rule, RuleArg::Adaptive | RuleArg::Exact | RuleArg::Counting | RuleArg::Bbht),
+            "--rule (3-D maps take adaptive, exact, counting or bbht: the others are 2-D fits)",
+        ),
         (a.goal_radius != super::super::args::DEFAULT_GOAL_RADIUS, "--goal-radius"),
         (a.simplify, "--simplify"),
         (a.max_simplify_calls != 10_000, "--max-simplify-calls"),
@@ -88,7 +89,7 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
             }
         }
     }
-    let search = if a.rule == RuleArg::Exact { Search::Exact } else { Search::default() };
+    let search = crate::cli::plan::quantum_goal_search(Some(a.rule), a.counting_bits)?;
     let mut plan =
         goal_config(a.max_oracle_calls, a.max_nodes as usize, a.qubits, a.time_limit.map(f64::from), search);
     plan.goal_bias = a.goal_bias;
