@@ -71,6 +71,8 @@ pub enum ConfigError {
     /// Pq-RRT's workers share one `k` per database: a fixed rule or the adaptive posterior,
     /// not BBHT (whose `k` grows per attempt within one search).
     StrategyNotParallel,
+    /// q-FPS over a space that cannot perturb a waypoint ([`crate::space::Space::sample_near`]).
+    NearSamplingMissing,
 }
 
 impl fmt::Display for ConfigError {
@@ -111,6 +113,9 @@ impl fmt::Display for ConfigError {
             ConfigError::StrategyNotParallel => f.write_str(
                 "parallel workers share one k per database: use a fixed rule or adaptive, not bbht",
             ),
+            ConfigError::NearSamplingMissing => {
+                f.write_str("q-FPS needs a space that samples near a state (its waypoints' perturbation)")
+            }
         }
     }
 }

@@ -71,6 +71,13 @@ pub trait Space {
             *to
         }
     }
+    /// A state near `near`: each coordinate moved uniformly by up to `deviation` and kept
+    /// within the bounds (OMPL's `sampleUniformNear`), for q-FPS's perturbed waypoints. The
+    /// default, `None`, is a space without it (q-FPS refuses it).
+    #[inline]
+    fn sample_near(&self, _near: &Self::State, _deviation: f32, _rng: &mut Rng) -> Option<Self::State> {
+        None
+    }
     /// One standalone state check (one oracle call): whether `s` is valid.
     fn check_state(&mut self, s: &Self::State, rng: &mut Rng) -> Result<bool, OracleError>;
     /// One motion check (one oracle call): whether the motion from `a` (known valid) to `b` is

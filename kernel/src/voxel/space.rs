@@ -73,6 +73,16 @@ impl<S: AsRef<[u32]>, const D: usize> Space for VoxelSpace<'_, '_, S, D> {
         p
     }
 
+    /// Each axis in order moved by `(2 u - 1) deviation`, `u` one [`Rng::unit_f32`], and
+    /// clamped into the lattice (for `D = 2` the plane q-FPS's waypoint draws).
+    fn sample_near(&self, near: &VoxelPoint<D>, deviation: f32, rng: &mut Rng) -> Option<VoxelPoint<D>> {
+        let mut p = [0.0f32; D];
+        for ((x, &c), &l) in p.iter_mut().zip(near.iter()).zip(self.dims.iter()) {
+            *x = clamp_half_open(c + (rng.unit_f32() * 2.0 - 1.0) * deviation, 0.0, l);
+        }
+        Some(p)
+    }
+
     /// The lattice's main diagonal.
     fn max_extent(&self) -> f32 {
         math::exact::sqrt(self.dims.iter().fold(0.0, |s, l| s + l * l))

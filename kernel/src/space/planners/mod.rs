@@ -8,6 +8,8 @@
 //!   the goal bias (an entry is the goal with probability `goal_bias`).
 //! * [`qconnect`]: q-RRT-Connect over a space: amplified grow rounds that alternate between the
 //!   trees, and after each new node RRT-Connect's classical connection of the other tree.
+//! * [`qfps`]: q-FPS (Algorithm 1) over a space: databases of perturbed paths from start to
+//!   goal, a path's oracle priced as its `K + 1` motion checks (SPEC 6).
 //!
 //! Every planner counts one oracle call per motion check and per standalone state check it
 //! asks (SPEC 8), and one per Grover iterate of an amplified round (`2j - 1` for a `j`-query
@@ -16,6 +18,7 @@
 
 pub mod connect;
 pub mod qconnect;
+pub mod qfps;
 pub mod qrrt;
 pub mod rrt;
 
