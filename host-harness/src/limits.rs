@@ -125,14 +125,19 @@ pub fn buffer(
     Ok(())
 }
 
-/// Refuse q-FPS waypoint storage over the limit: `2^qubits * waypoints` points.
+/// Refuse q-FPS waypoint storage over the limit: `2^qubits * waypoints` plane points.
 pub fn waypoints(waypoints: usize, qubits: u32) -> Result<(), LimitError> {
+    waypoints_of(waypoints, qubits, std::mem::size_of::<Point>())
+}
+
+/// [`waypoints`] for states of `size` bytes (a `D`-dimensional point: `4 D`).
+pub fn waypoints_of(waypoints: usize, qubits: u32, size: usize) -> Result<(), LimitError> {
     let count = (1u64 << qubits.min(63)) as f64 * waypoints as f64;
     buffer(
         "--waypoints",
         waypoints,
         count,
-        std::mem::size_of::<Point>(),
+        size,
         &format!("waypoints at --qubits {qubits} (2^{qubits} paths x {waypoints})"),
     )
 }

@@ -1,6 +1,6 @@
 //! Planning on `D`-dimensional lattices (SPEC 7, issue 35): the space planners (RRT,
-//! RRT-Connect, goal-biased q-RRT and q-RRT-Connect, [`qrrt_kernel::space::planners`]) over the
-//! kernel's [`VoxelSpace`], one oracle call per motion check. Every path is checked leg by leg
+//! RRT-Connect, goal-biased q-RRT, q-RRT-Connect and q-FPS, [`qrrt_kernel::space::planners`])
+//! over the kernel's [`VoxelSpace`], one oracle call per motion check. Every path is checked leg by leg
 //! with the plain `f64` reference ([`crate::reference::voxel`]).
 
 use crate::planning::Algo;
@@ -9,6 +9,7 @@ use crate::trees::{joined_path, root_path};
 use qrrt_kernel::planner::qround::{Posteriors, Search};
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status, FILL_TREE};
 use qrrt_kernel::quantum::{words_for, Amp};
+use qrrt_kernel::space::planners::qfps::{SpaceQfpsConfig, SpaceQfpsWorkspace};
 use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
 use qrrt_kernel::space::SpaceTree;
@@ -19,20 +20,23 @@ use serde::Serialize;
 use std::time::Instant;
 
 /// The planners that run on voxel lattices.
-pub const VOXEL_ALGOS: [Algo; 5] =
-    [Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect];
+pub const VOXEL_ALGOS: [Algo; 6] =
+    [Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect, Algo::Qfps];
 
 /// Why a voxel plan cannot run.
 #[derive(Debug, thiserror::Error)]
 pub enum VoxelRunError {
     /// A planner voxel lattices do not run.
     #[error(
-        "--algo {0}: voxel maps run rrt, rrt-connect, qrrt-goal and qrrt-connect (and qrrt to grow a tree)"
+        "--algo {0}: voxel maps run rrt, rrt-connect, qrrt-goal, qrrt-connect and qfps (and qrrt to grow a tree)"
     )]
     Algo(&'static str),
     /// The table or the tree could not be set up.
     #[error("{0}")]
     Setup(String),
+    /// A buffer would be over the host's limit.
+    #[error(transparent)]
+    Limit(#[from] crate::limits::LimitError),
     /// A planner refused its inputs or failed.
     #[error("{planner}: {error}")]
     Plan {
@@ -63,6 +67,8 @@ pub struct VoxelPlanConfig {
     pub range: Option<f32>,
     /// How the quantum planners choose `k`.
     pub search: Search,
+    /// q-FPS's paths and count (its budget is `max_oracle_calls`).
+    pub qfps: SpaceQfpsConfig,
     /// Raised by another thread to end the plan early, as the time limit ends it.
     pub stop: Option<crate::planning::StopFlag>,
 }
@@ -222,10 +228,25 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
             let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
             (stats, path, a.len() + b.len(), bad)
         }
+        (Algo::Qfps, Some(g)) => {
+            let k = cfg.qfps.waypoints;
+            crate::limits::waypoints_of(k, cfg.qubits, std::mem::size_of::<VoxelPoint<D>>())?;
+            let mut wps = vec![start; n.saturating_mul(k)];
+            let mut out = vec![start; k + 2];
+            let ws = SpaceQfpsWorkspace::new(&mut amps, &mut mask, &mut wps)
+                .map_err(|e| fail(PlanError::Workspace(e)))?;
+            let q = SpaceQfpsConfig { budget: Budget { databases: u64::MAX, ..budget }, ..cfg.qfps };
+            let (stats, _, len) =
+                sp::qfps::plan(&mut space, &start, &g, &q, ws, &mut out, &mut rng, keep_going)
+                    .map_err(fail)?;
+            out.truncate(len);
+            let bad = out.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
+            (stats, out, len, bad)
+        }
         (other, _) => return Err(VoxelRunError::Algo(other.name())),
     };
     let time_s = t.elapsed().as_secs_f64();
-    let quantum = matches!(algo, Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect);
+    let quantum = matches!(algo, Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect | Algo::Qfps);
     let solved = stats.status == Status::Complete && (goal.is_none() || !path.is_empty());
     let length = goal.is_some().then(|| {
         path.windows(2)
@@ -272,5 +293,6 @@ pub fn goal_config(
         range: None,
         stop: None,
         search,
+        qfps: SpaceQfpsConfig::default(),
     }
 }

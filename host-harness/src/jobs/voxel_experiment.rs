@@ -134,6 +134,7 @@ pub fn run<const D: usize>(
         goal_bias: None,
         range: Some(diagonal),
         search: Search::default(),
+        qfps: Default::default(),
         stop: None,
     };
     let per_case: Result<Vec<Vec<VoxelCaseResult>>, VoxelRunError> = jobs

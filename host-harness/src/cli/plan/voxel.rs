@@ -8,7 +8,9 @@ use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
 use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VoxelRun, VOXEL_ALGOS};
 use qrrt_harness::jobs::voxel_experiment::start_in_largest;
+use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::{Budget, FILL_TREE};
+use qrrt_kernel::space::planners::qfps::SpaceQfpsConfig;
 use qrrt_kernel::voxel::generate::random_voxels;
 use qrrt_kernel::Rng;
 use serde::Serialize;
@@ -112,7 +114,7 @@ pub fn outcome(
     }
     if !VOXEL_ALGOS.contains(&a.algo) {
         return Err(format!(
-            "--algo {}: {dim}-D maps run rrt, qrrt, rrt-connect, qrrt-goal and qrrt-connect",
+            "--algo {}: {dim}-D maps run rrt, qrrt, rrt-connect, qrrt-goal, qrrt-connect and qfps",
             a.algo.name()
         )
         .into());
@@ -170,7 +172,7 @@ fn plan_on<const D: usize>(
     if let Some(g) = &goal {
         check_point(grid, "--goal", g)?;
     }
-    let goal_directed = matches!(a.algo, Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect);
+    let goal_directed = matches!(a.algo, Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect | Algo::Qfps);
     if goal_directed && goal.is_none() {
         let names = ["x", "y", "z", "w"];
         return Err(format!("--algo {} needs --goal {}", a.algo.name(), names[..D.min(4)].join(",")).into());
@@ -195,6 +197,19 @@ fn plan_on<const D: usize>(
         goal_bias: a.goal_bias,
         range: if a.no_range { Some(f32::INFINITY) } else { a.range },
         search: super::quantum_goal_search(a.rule, a.counting_bits.unwrap_or(7))?,
+        qfps: {
+            let d = SpaceQfpsConfig::default();
+            SpaceQfpsConfig {
+                waypoints: a.waypoints.unwrap_or(d.waypoints),
+                deviation: a.deviation.unwrap_or(d.deviation),
+                count: if a.exact_count {
+                    PathCount::Exact
+                } else {
+                    PathCount::Counting { bits: a.counting_bits.unwrap_or(7) }
+                },
+                ..d
+            }
+        },
         stop,
     };
     let t = table(grid)?;
