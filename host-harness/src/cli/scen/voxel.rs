@@ -50,9 +50,9 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
     let started = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let mut algos = Vec::new();
     for algo in a.algo.clone().unwrap_or_else(|| vec![Algo::RrtConnect, Algo::QrrtConnect]) {
-        if !matches!(algo, Algo::Rrt | Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect) {
+        if !matches!(algo, Algo::Rrt | Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect | Algo::Qfps) {
             return Err(format!(
-                "--algo {}: 3-D scenarios run rrt, rrt-connect, qrrt-goal and qrrt-connect",
+                "--algo {}: 3-D scenarios run rrt, rrt-connect, qrrt-goal, qrrt-connect and qfps",
                 algo.name()
             )
             .into());
