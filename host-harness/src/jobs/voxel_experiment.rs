@@ -343,10 +343,14 @@ pub fn plot(rows: &[VoxelExperimentRow], path: &std::path::Path) -> Result<(), c
             };
             let name = if rules > 1 { format!("D = {d}, {rule}") } else { format!("D = {d}") };
             draw_series(&mut chart, &at(|r| r.ratio), &format!("{name} measured"), color, 4)?;
+            // One prediction per dimension, from its first rule's p (the rules' p lie close).
+            if lines.iter().position(|(e, _)| e == d) != Some(i) {
+                continue;
+            }
             let predicted = at(|r| r.predicted_ratio);
             chart
                 .draw_series(DashedLineSeries::new(predicted, 6, 4, color.stroke_width(2)))?
-                .label(format!("{name} predicted"))
+                .label(format!("D = {d} predicted from {rule}'s p"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(1)));
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
