@@ -72,8 +72,10 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     * ``range`` (default 0.2 x the box's diagonal, OMPL's), ``goal_bias`` (default 0.05),
       ``nodes`` (each tree's cap, default 16,384; the tree size for ``rrt``/``qrrt`` without a
       goal, default 11), ``qubits`` (databases of 2^qubits entries), ``max_oracle_calls``,
-      ``time_limit`` (seconds), ``rule`` (``"adaptive"``, or ``"exact"``: the true marked
-      count, a bound that asks the checker of every entry without counting those calls).
+      ``time_limit`` (seconds), ``rule`` (``"adaptive"``; ``"exact"``: the true marked
+      count, a bound that asks the checker of every entry without counting those calls;
+      ``"counting"`` or ``"counting:BITS"``: quantum counting, 7 bits by default, its
+      ``2^BITS - 1`` controlled iterates counted; ``"bbht"``: Boyer-Brassard-Hoyer-Tapp).
 
     An exception raised by a callable ends the plan and propagates; one that returns a
     non-bool raises :class:`qrrt.CallbackError`. Ctrl-C ends the plan at once.
@@ -98,8 +100,8 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
         raise QrrtTypeError(f"algo must be a str, not {type(algo).__name__}")
     if algo not in SPACE_ALGOS:
         raise InputError(f"algo {algo!r}: plan_space runs {', '.join(SPACE_ALGOS)}")
-    if not isinstance(rule, str) or rule not in ("adaptive", "exact"):
-        raise InputError(f"rule {rule!r}: plan_space takes 'adaptive' or 'exact'")
+    if not isinstance(rule, str):
+        raise QrrtTypeError(f"rule must be a str, not {type(rule).__name__}")
     if seed is None:
         raise QrrtTypeError("seed must be an int, not None")
     seed_v = _number("seed", seed, integer=True)
@@ -123,5 +125,5 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     limit_v = _number("time_limit", time_limit, positive=True)
     record = _qrrt.plan_space(lo, hi, [bool(f) for f in flags], check_motion, check_state, s, g,
                               algo, seed_v, nodes_v, qubits_v, range_v, bias_v, calls_v, limit_v,
-                              rule == "exact")
+                              rule)
     return SpaceResult(record, d)

@@ -248,15 +248,34 @@ pub struct SpaceRequest {
     pub max_oracle_calls: u64,
     /// Wall-clock limit in seconds.
     pub time_limit: Option<f64>,
-    /// The quantum planners' `k`: the adaptive rule, or the true `m` (`exact`, a bound that
-    /// evaluates every entry without counting it).
-    pub exact: bool,
+    /// The quantum planners' `k`: the adaptive rule, the true `m` (`exact`, a bound that
+    /// evaluates every entry without counting it), quantum counting or BBHT.
+    pub search: Search,
+}
+
+/// The search of `rule`: `adaptive`, `exact`, `counting` (7 bits), `counting:BITS` or
+/// `bbht`; anything else (the plane's fitted rules among them) is refused in one line.
+fn search_of(rule: &str) -> Result<Search, String> {
+    let refused = || {
+        format!(
+            "rule {rule:?}: plan_space takes 'adaptive', 'exact', 'counting' (or 'counting:BITS') or 'bbht'"
+        )
+    };
+    let parsed = if rule == "counting" {
+        qrrt_harness::planning::QrrtRule::Counting { bits: 7 }
+    } else {
+        qrrt_harness::planning::QrrtRule::from_spelling(rule).map_err(|_| refused())?
+    };
+    let search =
+        parsed.search(qrrt_kernel::planner::adaptive::AdaptiveConfig::default()).ok_or_else(refused)?;
+    search.check().map_err(|e| format!("rule {rule:?}: {e}"))?;
+    Ok(search)
 }
 
 /// Plan on the box `[lower, upper]` (SO(2) where `so2` is true) from `start` to `goal`, each
 /// motion checked by `check_motion`. Returns the result as a dict.
 #[pyfunction]
-#[pyo3(signature = (lower, upper, so2, check_motion, check_state, start, goal, algo, seed, nodes, qubits, range, goal_bias, max_oracle_calls, time_limit, exact, free=false))]
+#[pyo3(signature = (lower, upper, so2, check_motion, check_state, start, goal, algo, seed, nodes, qubits, range, goal_bias, max_oracle_calls, time_limit, rule, free=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_space<'py>(
     py: Python<'py>,
@@ -275,13 +294,23 @@ pub fn plan_space<'py>(
     goal_bias: Option<f64>,
     max_oracle_calls: u64,
     time_limit: Option<f64>,
-    exact: bool,
+    rule: String,
     free: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
-        let req =
-            SpaceRequest { algo, seed, nodes, qubits, range, goal_bias, max_oracle_calls, time_limit, exact };
         let input = |m: String| raise(py, Kind::Input, m);
+        let search = search_of(&rule).map_err(input)?;
+        let req = SpaceRequest {
+            algo,
+            seed,
+            nodes,
+            qubits,
+            range,
+            goal_bias,
+            max_oracle_calls,
+            time_limit,
+            search,
+        };
         let dim = lower.len();
         if dim == 0 || dim > MAX_DIM {
             return Err(input(format!("a space of {dim} dimensions: qrrt plans in 1 to {MAX_DIM}")));
@@ -387,7 +416,7 @@ fn run<'py>(
         return Err(input(format!("time_limit {t}: it must be a positive number of seconds")));
     }
     let budget = Budget { oracle_calls: req.max_oracle_calls, samples: u64::MAX, databases: u64::MAX };
-    let search = if req.exact { Search::Exact } else { Search::default() };
+    let search = req.search;
     let c = SpaceConfig { goal_bias, range, search, budget, nodes, ..defaults };
     let mut rng = Rng::seed_from_u64(req.seed);
     let t0 = Instant::now();

@@ -43,6 +43,26 @@ def test_paths_are_valid_edge_by_edge(algo):
     assert r.path_length >= math.dist((0.05, 0.05), (0.95, 0.95)) - 1e-6
 
 
+@pytest.mark.parametrize("rule", ["exact", "counting", "counting:5", "bbht"])
+def test_model_free_rules_plan_valid_paths(rule):
+    r = qrrt.plan_space([0, 0], [1, 1], motion_free, [0.05, 0.05], [0.95, 0.95], algo="qrrt-connect",
+                        seed=5, qubits=6, rule=rule, max_oracle_calls=500_000)
+    assert r.solved, r
+    for a, b in zip(r.path[:-1], r.path[1:]):
+        assert motion_free(tuple(a), tuple(b))
+    if rule.startswith("counting"):
+        # Every grow database pays its count first: 2^t - 1 calls at one query an iterate.
+        bits = int(rule.split(":")[1]) if ":" in rule else 7
+        assert r.oracle_calls >= (2 ** bits - 1)
+
+
+@pytest.mark.parametrize("rule", ["paper", "reference", "counting:0", "counting:x", "adaptive:1", ""])
+def test_rules_that_model_the_plane_are_refused(rule):
+    with pytest.raises(qrrt.InputError, match="rule"):
+        qrrt.plan_space([0, 0], [1, 1], motion_free, [0.05, 0.05], [0.95, 0.95], algo="qrrt-connect",
+                        rule=rule)
+
+
 def test_same_seed_same_result():
     a = qrrt.plan_space([0, 0], [1, 1], motion_free, [0.05, 0.05], [0.95, 0.95], seed=11, qubits=6)
     b = qrrt.plan_space([0, 0], [1, 1], motion_free, [0.05, 0.05], [0.95, 0.95], seed=11, qubits=6)
