@@ -70,7 +70,7 @@ fn quick_report_parses_and_meets_the_papers_numbers_and_shards_merge() {
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(whole.join("report.json")).unwrap()).unwrap();
     let entries = manifest["entries"].as_array().unwrap();
-    assert_eq!(entries.len(), 9, "one entry per figure group");
+    assert_eq!(entries.len(), 10, "one entry per figure group");
     let readme = std::fs::read_to_string(whole.join("README.md")).unwrap();
     let (mut checks, mut recomputed_checks, mut refutations) = (0, 0, 0);
     for e in entries {

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 #[derive(Args)]
 pub struct ReportArgs {
-    /// Small samples (2.4 s on 2 cores against 53 s; the tests run it); the tolerances of the
+    /// Small samples (3.3 s on 2 cores against 105 s; the tests run it); the tolerances of the
     /// checks widen with the standard errors.
     #[arg(long)]
     quick: bool,
@@ -26,7 +26,7 @@ pub struct ReportArgs {
     #[arg(long, value_parser = super::args::shard, default_value = "1/1")]
     shard: (usize, usize),
     /// Only these figure groups, comma-separated: amplitudes, falseposfalseneg, environment,
-    /// infillsigmoid, pstarest, results, l1connectivity, l1proof, workers.
+    /// infillsigmoid, pstarest, results, l1connectivity, l1proof, workers, dimensions.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Master seed.

@@ -6,6 +6,7 @@
 //! the report's text is the same on every run with the same settings, sharded or not.
 
 pub mod amplitudes;
+pub mod dimensions;
 pub mod environment;
 pub mod fit;
 pub mod fpfn;
@@ -100,6 +101,9 @@ pub enum ReportError {
     /// A data file next to the figures.
     #[error(transparent)]
     Write(#[from] crate::io::output::WriteError),
+    /// A plan on a voxel lattice.
+    #[error(transparent)]
+    Voxel(#[from] crate::jobs::voxel::VoxelRunError),
     /// A kernel error, with its own message.
     #[error(transparent)]
     Kernel(#[from] qrrt_kernel::Error),
@@ -222,7 +226,7 @@ pub struct Group {
 }
 
 /// The figure groups, in report order.
-pub const GROUPS: [Group; 9] = [
+pub const GROUPS: [Group; 10] = [
     Group { id: "amplitudes", run: |c, o, _| amplitudes::run(c, o), units: |_| 1 },
     Group { id: "falseposfalseneg", run: fpfn::run, units: fpfn::units },
     Group { id: "environment", run: |c, o, _| environment::run(c, o), units: |_| 1 },
@@ -236,6 +240,7 @@ pub const GROUPS: [Group; 9] = [
     Group { id: "l1connectivity", run: l1::connectivity, units: |_| l1::connectivity_units() },
     Group { id: "l1proof", run: l1::proof, units: l1::proof_units },
     Group { id: "workers", run: workers::run, units: workers::units },
+    Group { id: "dimensions", run: dimensions::run, units: dimensions::units },
 ];
 
 /// The group named `id`, or an error that lists the names.
