@@ -5,7 +5,9 @@ its solved runs, and that median over OMPL RRTConnect's with a 95 % bootstrap in
 (problems resampled, 2,000 times, seeded). A second table keeps only the problems that every
 planner solved in every run (no budget or tree cap then cuts a side short) and gives OMPL's
 count also without its standalone state checks (RRTConnect checks each new goal-tree state
-before its motion; qrrt's voxel planners' motion check decides that state itself).
+before its motion; qrrt's voxel planners' motion check decides that state itself). A third
+table, when the database holds OMPL's other planners (`ompl_run --others`), gives each one's
+solved share and median calls over its solved runs against OMPL RRTConnect's.
 
     python ompl_table.py DB
 """
@@ -76,6 +78,27 @@ def main():
             continue
         print(f"| {mp} | {len(done)} of {len(problems)} | {o:g} | {om:g} | {q:g} | {qq:g} | "
               f"{q / o:.3f} ({q / om:.3f}) | {qq / o:.3f} ({qq / om:.3f}) |")
+
+    others = sorted({r[1] for r in rows if r[1].startswith("geometric_") and r[1] != "geometric_RRTConnect"})
+    if not others:
+        return
+    print()
+    print("| map | OMPL planner | runs | solved | median oracle calls (solved) | / OMPL RRTConnect's | its median calls (solved) on the same problems |")
+    print("|---|---|---|---|---|---|---|")
+    for mp in maps:
+        mine = [r for r in rows if r[0].rsplit("-", 1)[0] == mp]
+        for planner in others:
+            runs = [r for r in mine if r[1] == planner]
+            if not runs:
+                continue
+            solved = [r for r in runs if r[2] == 1]
+            med = statistics.median([r[3] for r in solved]) if solved else None
+            probs = {r[0] for r in solved}
+            base = [r[3] for r in mine if r[1] == "geometric_RRTConnect" and r[2] == 1 and r[0] in probs]
+            bmed = statistics.median(base) if base else None
+            ratio = f"{med / bmed:.3f}" if med is not None and bmed else "-"
+            print(f"| {mp} | {planner.split('_', 1)[1]} | {len(runs)} | {len(solved)}/{len(runs)} | "
+                  f"{'-' if med is None else f'{med:g}'} | {ratio} | {'-' if bmed is None else f'{bmed:g}'} |")
 
 
 if __name__ == "__main__":

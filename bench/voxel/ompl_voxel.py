@@ -4,7 +4,10 @@ ompl.tools.Benchmark, one log per problem named as `qrrt scen X.3dscen --ompl-lo
 its logs' experiments (`<stem>-<index>`), so that ompl_benchmark_statistics puts OMPL's runs
 and qrrt's into one database.
 
-    python ompl_voxel.py SCEN RUNS TIME_LIMIT OUT_DIR
+    python ompl_voxel.py SCEN RUNS TIME_LIMIT OUT_DIR [PLANNERS [PROBLEMS]]
+
+PLANNERS: OMPL geometric planners by class name, comma-separated (default RRTConnect);
+PROBLEMS: the scenario's problem indices to run, comma-separated (default all).
 
 The space is RealVectorStateSpace over the map's box; a state is valid when its voxel is
 free (Map.is_free) and a motion from a to b is valid when qrrt.reach answers that the LTI
@@ -60,6 +63,9 @@ def problems(scen):
 
 def main():
     scen, runs, limit, out_dir = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), pathlib.Path(sys.argv[4])
+    # OMPL planners to run (its geometric planners by class name), RRTConnect by default.
+    planners = sys.argv[5].split(",") if len(sys.argv) > 5 else ["RRTConnect"]
+    only = [int(i) for i in sys.argv[6].split(",")] if len(sys.argv) > 6 else None
     out_dir.mkdir(parents=True, exist_ok=True)
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     ou.RNG.setSeed(1)
@@ -69,6 +75,8 @@ def main():
     stem = pathlib.Path(scen).stem
     summary = {}
     for index, (start, goal) in enumerate(probs):
+        if only is not None and index not in only:
+            continue
         space = ob.RealVectorStateSpace(3)
         b = ob.RealVectorBounds(3)
         for i, side in enumerate(m.dims):
@@ -81,10 +89,10 @@ def main():
         si.setMotionValidator(validator)
         ss._keep_validator = validator
         log = out_dir / f"{stem}-{index}.log"
-        added = qo.benchmark(ss, [og.RRTConnect(si)], runs=runs, time_limit=limit, log=str(log),
-                             experiment=f"{stem}-{index}")
-        summary[index] = added["RRTConnect"]
-        print(json.dumps({"problem": index, "runs": added["RRTConnect"]}), flush=True)
+        added = qo.benchmark(ss, [getattr(og, name)(si) for name in planners], runs=runs, time_limit=limit,
+                             log=str(log), experiment=f"{stem}-{index}")
+        summary[index] = added
+        print(json.dumps({"problem": index, "runs": added}), flush=True)
     sys.stderr.flush()
     os._exit(0)
 

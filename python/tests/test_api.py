@@ -117,10 +117,13 @@ def test_3d_plan_equals_the_cli(cli, tmp_path):
     free = np.argwhere(~m.to_array())  # z, y, x
     s = tuple(float(c) + 0.5 for c in free[0][::-1])
     g = tuple(float(c) + 0.5 for c in free[-1][::-1])
-    r = qrrt.plan(m, s, g, algo="rrt-connect", seed=4)
-    expected = json.loads(cli("plan", "--map", path, "--algo", "rrt-connect", "--seed", 4, "--json",
-                              "--start", ",".join(map(repr, s)), "--goal", ",".join(map(repr, g))).stdout)
-    assert r.json == expected
+    for algo, extra in [("rrt-connect", {}), ("qfps", {"deviation": 3.0, "qubits": 7}),
+                        ("qrrt-connect", {"rule": "bbht", "qubits": 6})]:
+        r = qrrt.plan(m, s, g, algo=algo, seed=4, **extra)
+        words = [w for k, v in extra.items() for w in (f"--{k}", v)]
+        expected = json.loads(cli("plan", "--map", path, "--algo", algo, "--seed", 4, "--json", *words,
+                                  "--start", ",".join(map(repr, s)), "--goal", ",".join(map(repr, g))).stdout)
+        assert r.json == expected, algo
 
 
 def test_warnings_become_python_warnings(fixtures_dir):

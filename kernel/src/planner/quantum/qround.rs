@@ -38,7 +38,7 @@ pub enum Search {
     /// SPEC 3's `bbht` rule: Boyer-Brassard-Hoyer-Tapp search within the database
     /// ([`crate::quantum::bbht`], `lambda = 6/5`): `j` iterates drawn below a growing bound,
     /// a measurement and its check, until a check passes or the database has spent
-    /// `9 sqrt(N)` iterates' calls. Each check is a final check (the queries it asked).
+    /// `9 sqrt(N)` iterates' calls. Each check costs the queries it asked.
     Bbht,
 }
 
