@@ -65,6 +65,41 @@ impl Default for QfpsConfig {
     }
 }
 
+/// q-FPS's inputs: a deviation that is negative or not finite is
+/// [`ConfigError::DeviationInvalid`], a counting precision outside `1..=MAX_PRECISION`
+/// [`ConfigError::Counting`] (shared with [`crate::space::planners::qfps`]).
+pub(crate) fn check_paths(deviation: f32, count: PathCount) -> Result<(), ConfigError> {
+    if deviation.is_nan() || deviation < 0.0 || deviation.is_infinite() {
+        return Err(ConfigError::DeviationInvalid);
+    }
+    if let PathCount::Counting { bits } = count {
+        if bits == 0 || bits > counting::MAX_PRECISION {
+            return Err(ConfigError::Counting(QaaError::PrecisionOutOfRange {
+                bits,
+                max: counting::MAX_PRECISION,
+            }));
+        }
+    }
+    Ok(())
+}
+
+/// The first `n K` waypoints of `waypoints` (`n` paths of `K = k_pts`) and the first `K + 2`
+/// states of `out` (start, waypoints, goal), or the buffer that is too short.
+pub(crate) fn lend_paths<'w, 'o, T>(
+    waypoints: &'w mut [T],
+    out: &'o mut [T],
+    n: usize,
+    k_pts: usize,
+) -> Result<(&'w mut [T], &'o mut [T]), WorkspaceError> {
+    let have = waypoints.len();
+    let need = n.checked_mul(k_pts).ok_or(WorkspaceError::TooSmall { need: usize::MAX, have })?;
+    let waypoints = waypoints.get_mut(..need).ok_or(WorkspaceError::TooSmall { need, have })?;
+    let len = k_pts.saturating_add(2);
+    let have = out.len();
+    let out = out.get_mut(..len).ok_or(WorkspaceError::TooSmall { need: len, have })?;
+    Ok((waypoints, out))
+}
+
 /// Caller-lent buffers: `N = 2^n` amplitudes, `N * K` waypoints, `ceil(N / 32)` mask words.
 /// The database size `N` is the amplitude buffer's length.
 #[derive(Debug)]
@@ -122,27 +157,9 @@ impl<'a, P: PathOracle + ?Sized> Qfps<'a, P> {
     ) -> Result<Self, BuildError> {
         check_start(paths.grid(), start)?;
         check_goal(paths.grid(), goal)?;
-        if cfg.deviation.is_nan() || cfg.deviation < 0.0 || cfg.deviation.is_infinite() {
-            return Err(ConfigError::DeviationInvalid.into());
-        }
-        if let PathCount::Counting { bits } = cfg.count {
-            if bits == 0 || bits > counting::MAX_PRECISION {
-                return Err(ConfigError::Counting(QaaError::PrecisionOutOfRange {
-                    bits,
-                    max: counting::MAX_PRECISION,
-                })
-                .into());
-            }
-        }
-        let k_pts = cfg.waypoints;
+        check_paths(cfg.deviation, cfg.count)?;
         let QfpsWorkspace { amps, waypoints, mask, qubits } = ws;
-        let n = 1usize << qubits;
-        let have = waypoints.len();
-        let need = n.checked_mul(k_pts).ok_or(WorkspaceError::TooSmall { need: usize::MAX, have })?;
-        let waypoints = waypoints.get_mut(..need).ok_or(WorkspaceError::TooSmall { need, have })?;
-        let len = k_pts.saturating_add(2);
-        let have = out.len();
-        let out = out.get_mut(..len).ok_or(WorkspaceError::TooSmall { need: len, have })?;
+        let (waypoints, out) = lend_paths(waypoints, out, 1usize << qubits, cfg.waypoints)?;
         let amp = Amplifier::new(amps, mask, qubits)?;
         Ok(Qfps {
             paths,

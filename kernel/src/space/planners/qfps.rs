@@ -17,11 +17,11 @@
 //! application at one call, as SPEC 3 prices the paper's path oracle; at `K = 3` this planner
 //! pays 7 calls where that one pays 1.
 
-use crate::planner::qfps::PathCount;
+use crate::planner::qfps::{check_paths, lend_paths, PathCount};
 use crate::planner::qround::KindStats;
 use crate::planner::quantum::round::{lent_database, Amplifier};
 use crate::planner::{Budget, ConfigError, PlanError, PlanStats, Run, RunError, Status, WorkspaceError};
-use crate::quantum::{counting, Amp, QaaError};
+use crate::quantum::{counting, Amp};
 use crate::rng::Rng;
 use crate::space::planners::check_ends;
 use crate::space::Space;
@@ -117,15 +117,7 @@ where
     Sp: Space + ?Sized,
     F: FnMut(&PlanStats) -> bool,
 {
-    if cfg.deviation.is_nan() || cfg.deviation < 0.0 || cfg.deviation.is_infinite() {
-        return Err(ConfigError::DeviationInvalid.into());
-    }
-    if let PathCount::Counting { bits } = cfg.count {
-        if bits == 0 || bits > counting::MAX_PRECISION {
-            let max = counting::MAX_PRECISION;
-            return Err(ConfigError::Counting(QaaError::PrecisionOutOfRange { bits, max }).into());
-        }
-    }
+    check_paths(cfg.deviation, cfg.count)?;
     // Asked with a generator of its own: the run's draws stay the plane q-FPS's.
     if space.sample_near(start, 0.0, &mut Rng::seed_from_u64(0)).is_none() {
         return Err(ConfigError::NearSamplingMissing.into());
@@ -133,12 +125,7 @@ where
     let k_pts = cfg.waypoints;
     let SpaceQfpsWorkspace { amps, mask, waypoints } = ws;
     let n = amps.len();
-    let have = waypoints.len();
-    let need = n.checked_mul(k_pts).ok_or(WorkspaceError::TooSmall { need: usize::MAX, have })?;
-    let waypoints = waypoints.get_mut(..need).ok_or(WorkspaceError::TooSmall { need, have })?;
-    let len = k_pts.saturating_add(2);
-    let have = out.len();
-    let out = out.get_mut(..len).ok_or(WorkspaceError::TooSmall { need: len, have })?;
+    let (waypoints, out) = lend_paths(waypoints, out, n, k_pts)?;
     let qubits = n.trailing_zeros();
     let mut amp = Amplifier::new(amps, mask, qubits)?;
     let mut run = Run::new(cfg.budget.databases, cfg.budget.oracle_calls);
