@@ -64,7 +64,7 @@ def main():
     for mp in maps:
         mine = [r for r in rows if r[0].rsplit("-", 1)[0] == mp]
         problems = sorted({r[0] for r in mine})
-        done = [p for p in problems if all(r[2] == 1 for r in mine if r[0] == p)]
+        done = [p for p in problems if all(r[2] == 1 for r in mine if r[0] == p and r[1] in names)]
         if not done:
             continue
 
@@ -83,8 +83,8 @@ def main():
     if not others:
         return
     print()
-    print("| map | OMPL planner | runs | solved | median oracle calls (solved) | / OMPL RRTConnect's | its median calls (solved) on the same problems |")
-    print("|---|---|---|---|---|---|---|")
+    print("| map | OMPL planner | runs | solved | median oracle calls (solved) | OMPL RRTConnect on its solved problems | qrrt q-RRT-Connect on them | its calls / RRTConnect's | / q-RRT-Connect's |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for mp in maps:
         mine = [r for r in rows if r[0].rsplit("-", 1)[0] == mp]
         for planner in others:
@@ -94,11 +94,16 @@ def main():
             solved = [r for r in runs if r[2] == 1]
             med = statistics.median([r[3] for r in solved]) if solved else None
             probs = {r[0] for r in solved}
-            base = [r[3] for r in mine if r[1] == "geometric_RRTConnect" and r[2] == 1 and r[0] in probs]
-            bmed = statistics.median(base) if base else None
-            ratio = f"{med / bmed:.3f}" if med is not None and bmed else "-"
-            print(f"| {mp} | {planner.split('_', 1)[1]} | {len(runs)} | {len(solved)}/{len(runs)} | "
-                  f"{'-' if med is None else f'{med:g}'} | {ratio} | {'-' if bmed is None else f'{bmed:g}'} |")
+
+            def on_them(who):
+                v = [r[3] for r in mine if r[1] == who and r[2] == 1 and r[0] in probs]
+                return statistics.median(v) if v else None
+
+            bmed, qmed = on_them("geometric_RRTConnect"), on_them("qrrt-connect")
+            fmt = lambda v: "-" if v is None else f"{v:g}"
+            ratio = lambda b: f"{med / b:.3f}" if med is not None and b else "-"
+            print(f"| {mp} | {planner.split('_', 1)[1]} | {len(runs)} | {len(solved)}/{len(runs)} | {fmt(med)} | "
+                  f"{fmt(bmed)} | {fmt(qmed)} | {ratio(bmed)} | {ratio(qmed)} |")
 
 
 if __name__ == "__main__":
