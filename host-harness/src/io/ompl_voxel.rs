@@ -15,8 +15,8 @@ fn common(cfg: &VoxelScenConfig, algo: Algo, first: Option<&VoxelScenResult>) ->
         if let Some(b) = r.plan.goal_bias {
             v.push(format!("goal_bias = {b}"));
         }
-        if r.plan.range.is_finite() {
-            v.push(format!("range = {}", r.plan.range));
+        if let Some(range) = r.plan.range.filter(|x| x.is_finite()) {
+            v.push(format!("range = {range}"));
         }
     }
     if matches!(algo, Algo::QrrtGoal | Algo::QrrtConnect) {

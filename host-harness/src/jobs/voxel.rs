@@ -106,8 +106,9 @@ pub struct VoxelRun {
     pub infeasible_edges: u64,
     /// Goal bias in use.
     pub goal_bias: Option<f32>,
-    /// Range in use.
-    pub range: f32,
+    /// Range in use (the tree planners; q-FPS has none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub range: Option<f32>,
     /// The path, start to goal (goal runs), or the tree's nodes (tree runs).
     pub path: Vec<Vec<f32>>,
     /// Tree runs: each node's parent (the root its own); empty for goal runs.
@@ -268,7 +269,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         path_length: if solved { length } else { None },
         infeasible_edges: infeasible as u64,
         goal_bias: (goal.is_some() && matches!(algo, Algo::Rrt | Algo::QrrtGoal)).then_some(goal_bias),
-        range,
+        range: (algo != Algo::Qfps).then_some(range),
         path: path.iter().map(|p| p.to_vec()).collect(),
         parents,
         time_s,
