@@ -92,7 +92,8 @@ impl Bufs {
 /// and goal attempts). SPEC 6 against an oracle that counts for itself: q-RRT-Connect's
 /// calls are 3 per bridge iterate, 1 per grow iterate, one per query its final checks asked
 /// (the oracle's own count of `check`) and one per direct attempt (the oracle's `reachable`
-/// answers beyond the mask evaluations); shares lie in [0, 1].
+/// answers beyond the mask evaluations), and, under the `counting` rule, `2^7 - 1` controlled
+/// iterates a database at the same prices; shares lie in [0, 1]. All four model-free rules.
 #[test]
 fn calls_add_up_by_kind_and_bridges_cost_three_per_iterate() {
     let lattice = fixture("gen-72-r55-s7");
@@ -104,7 +105,7 @@ fn calls_add_up_by_kind_and_bridges_cost_three_per_iterate() {
     let (start, goal) = (at(cells[0]), at(*cells.last().unwrap()));
     let (mut solved, mut bridged_iterates) = (0, 0);
     for seed in 1..=6u64 {
-        for search in [Search::default(), Search::Exact] {
+        for search in [Search::default(), Search::Exact, Search::Counting { bits: 7 }, Search::Bbht] {
             let interleave =
                 if seed % 2 == 0 { Interleave::Every { grows: 2 } } else { Interleave::default() };
             let cfg = QconnectConfig {
@@ -130,15 +131,26 @@ fn calls_add_up_by_kind_and_bridges_cost_three_per_iterate() {
             }
             let grow_iterates = kinds.grow_start.iterates + kinds.grow_goal.iterates;
             assert_eq!(stats.grover_iterations, grow_iterates + kinds.bridge.iterates);
+            // Counting pays 2^7 - 1 controlled iterates a database first: 1 call each in a grow
+            // round, 3 in a bridge round (SPEC 6).
+            let counts = match search {
+                Search::Counting { .. } => {
+                    127 * (kinds.grow_start.rounds + kinds.grow_goal.rounds) + 3 * 127 * kinds.bridge.rounds
+                }
+                _ => 0,
+            };
             assert_eq!(
                 stats.oracle_calls,
-                3 * kinds.bridge.iterates + grow_iterates + oracle.checks + direct,
+                3 * kinds.bridge.iterates + grow_iterates + oracle.checks + direct + counts,
                 "seed {seed}, {search:?}"
             );
             // Each final check asked 1 or 2 queries: a bridge check stops at its first "no".
+            // (BBHT checks every try, several a round.)
             let bridge_checks = kinds.bridge.check_queries;
             assert!(bridge_checks >= 2 * kinds.bridge.found);
-            assert!(bridge_checks <= 2 * kinds.bridge.rounds);
+            if search != Search::Bbht {
+                assert!(bridge_checks <= 2 * kinds.bridge.rounds);
+            }
             let by_kind = kinds.grow_start.calls + kinds.grow_goal.calls + kinds.bridge.calls;
             assert_eq!(stats.oracle_calls, by_kind + kinds.direct.attempts, "seed {seed}");
             assert_eq!(
