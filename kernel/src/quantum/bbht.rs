@@ -10,7 +10,7 @@
 
 use super::{MarkedSet, QaaError, StateVector};
 use crate::math::f64m;
-use crate::rng::Rng;
+use crate::rng::{Rng, RngError};
 
 /// BBHT's growth factor `lambda` (any value in `(1, 4/3)` works; the paper and SPEC use 6/5).
 pub const LAMBDA: f64 = 6.0 / 5.0;
@@ -23,6 +23,39 @@ pub enum SearchStatus {
     Found(usize),
     /// The oracle-call budget ran out first.
     BudgetExhausted,
+}
+
+/// BBHT's iterate counts (section 4): from `m = 1`, each try draws `j` uniformly among the
+/// integers `0 <= j < ceil(m)`; after a failed try `m = min(lambda m, sqrt(N))`. [`search`]
+/// and the goal planners' BBHT rounds (`planner::qround`, priced for `j`-query oracles)
+/// draw from it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Schedule {
+    m: f64,
+    sqrt_n: f64,
+}
+
+impl Schedule {
+    /// The schedule of a database of `entries` entries, at `m = 1`.
+    pub fn new(entries: usize) -> Self {
+        Schedule { m: 1.0, sqrt_n: f64m::sqrt(entries as f64) }
+    }
+
+    /// This try's iterate count `j`, one draw from `rng`.
+    pub fn draw(&self, rng: &mut Rng) -> Result<u64, RngError> {
+        let whole = f64m::floor(self.m) as u64;
+        rng.below((whole + u64::from((whole as f64) < self.m)).max(1))
+    }
+
+    /// The try failed: grow `m`, at most to `sqrt(N)`.
+    pub fn failed(&mut self) {
+        self.m = (LAMBDA * self.m).min(self.sqrt_n);
+    }
+
+    /// `sqrt(N)`.
+    pub fn sqrt_n(&self) -> f64 {
+        self.sqrt_n
+    }
 }
 
 /// Result and cost of one BBHT search.
@@ -50,8 +83,7 @@ pub fn search(
     if marked.len() != state.len() {
         return Err(QaaError::SizeMismatch { state: state.len(), marked: marked.len() });
     }
-    let sqrt_n = f64m::sqrt(state.len() as f64);
-    let mut m = 1.0f64;
+    let mut schedule = Schedule::new(state.len());
     let mut out = SearchOutcome {
         status: SearchStatus::BudgetExhausted,
         oracle_calls: 0,
@@ -60,8 +92,7 @@ pub fn search(
     };
     // Each round costs at least one call, so `budget` rounds bound the loop.
     for _ in 0..budget {
-        let range = f64m::floor(m) as u64 + u64::from(f64m::floor(m) < m);
-        let j = rng.below(range.max(1))?;
+        let j = schedule.draw(rng)?;
         if out.oracle_calls + j + 1 > budget {
             break;
         }
@@ -75,7 +106,7 @@ pub fn search(
             out.status = SearchStatus::Found(i);
             return Ok(out);
         }
-        m = (LAMBDA * m).min(sqrt_n);
+        schedule.failed();
     }
     Ok(out)
 }

@@ -43,10 +43,23 @@ fn fejer(d: f64, t_outcomes: f64) -> f64 {
     (num * num) / (t_outcomes * t_outcomes * den * den)
 }
 
-fn check(n: u64, m: u64, t: u32) -> Result<(), QaaError> {
+/// A precision of `t` bits outside `1..=MAX_PRECISION` is
+/// [`QaaError::PrecisionOutOfRange`] (every planner that counts refuses it this way).
+pub fn check_precision(t: u32) -> Result<(), QaaError> {
     if t == 0 || t > MAX_PRECISION {
         return Err(QaaError::PrecisionOutOfRange { bits: t, max: MAX_PRECISION });
     }
+    Ok(())
+}
+
+/// Controlled iterates one count with `t` bits applies, `2^t - 1` (SPEC 3: its oracle calls
+/// at one call an iterate), saturating for a `t` past 63.
+pub fn applications(t: u32) -> u64 {
+    1u64.checked_shl(t).map_or(u64::MAX, |c| c - 1)
+}
+
+fn check(n: u64, m: u64, t: u32) -> Result<(), QaaError> {
+    check_precision(t)?;
     if n == 0 || m > n {
         return Err(QaaError::BadCount);
     }

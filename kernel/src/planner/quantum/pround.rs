@@ -131,18 +131,9 @@ where
         }
         // One count serves every worker: they share the database and its k.
         Search::Counting { bits } => {
-            match crate::planner::qround::count_then_choose(
-                n,
-                m,
-                bits,
-                per_iterate,
-                p * queries,
-                budget,
-                stats,
-                kind,
-                rng,
-            )? {
-                Some(k) => k,
+            use crate::planner::qround::{k_for_estimate, pay_count};
+            match pay_count(n, m, bits, per_iterate, p * queries, budget, stats, kind, rng)? {
+                Some(estimate) => k_for_estimate(n, estimate)?,
                 None => return Ok(None),
             }
         }

@@ -19,7 +19,7 @@ use crate::planner::{
     Progress, Run, RunError, Status, WorkspaceError,
 };
 use crate::point::Point;
-use crate::quantum::{counting, Amp, QaaError};
+use crate::quantum::{counting, Amp};
 use crate::rng::Rng;
 use crate::theory;
 
@@ -73,12 +73,7 @@ pub(crate) fn check_paths(deviation: f32, count: PathCount) -> Result<(), Config
         return Err(ConfigError::DeviationInvalid);
     }
     if let PathCount::Counting { bits } = count {
-        if bits == 0 || bits > counting::MAX_PRECISION {
-            return Err(ConfigError::Counting(QaaError::PrecisionOutOfRange {
-                bits,
-                max: counting::MAX_PRECISION,
-            }));
-        }
+        counting::check_precision(bits).map_err(ConfigError::Counting)?;
     }
     Ok(())
 }
@@ -226,7 +221,7 @@ impl<P: PathOracle + ?Sized> Incremental for Qfps<'_, P> {
             PathCount::Exact => m as f64,
             PathCount::Counting { bits } => {
                 // Never start a count whose 2^t - 1 calls would cross the budget.
-                let cost = 1u64.checked_shl(bits).map_or(u64::MAX, |c| c - 1);
+                let cost = counting::applications(bits);
                 if stats.oracle_calls.saturating_add(cost) > cfg.budget.oracle_calls {
                     return Ok(self.end(Status::BudgetExhausted));
                 }

@@ -46,12 +46,7 @@ impl Search {
     /// A counting precision outside `1..=MAX_PRECISION` is [`ConfigError::Counting`].
     pub fn check(&self) -> Result<(), ConfigError> {
         match *self {
-            Search::Counting { bits } if bits == 0 || bits > counting::MAX_PRECISION => {
-                Err(ConfigError::Counting(QaaError::PrecisionOutOfRange {
-                    bits,
-                    max: counting::MAX_PRECISION,
-                }))
-            }
+            Search::Counting { bits } => counting::check_precision(bits).map_err(ConfigError::Counting),
             _ => Ok(()),
         }
     }
@@ -311,11 +306,11 @@ where
         Search::Exact if m == 0 => return Ok(Outcome::Missed),
         Search::Exact => theory::i_max(n as f32, m as f32)?,
         Search::Counting { bits } => {
-            let Some(k) = count_then_choose(n, m, bits, per_iterate, queries, budget, stats, kind, rng)?
+            let Some(estimate) = pay_count(n, m, bits, per_iterate, queries, budget, stats, kind, rng)?
             else {
                 return Ok(Outcome::OverBudget);
             };
-            k
+            k_for_estimate(n, estimate)?
         }
         Search::Bbht => return bbht_round(amp, n, (per_iterate, queries), budget, stats, kind, rng, check),
     };
@@ -344,31 +339,36 @@ where
     }
 }
 
-/// [`Search::Counting`]'s count: a quantum-counting estimate `m~` of the `m` marked entries
-/// (its `(2^bits - 1)` controlled iterates at `per_iterate` calls each) and
-/// `k = i_max(N, m~)`, 0 when `m~ < 1/2`. `None`, with nothing spent and nothing drawn, when
-/// the count and a check of `queries` would cross `budget`.
+/// One quantum count of the `m` marked entries of `n` with `bits` bits, paid: its
+/// `2^bits - 1` controlled iterates at `per_iterate` calls each go to `stats` and `kind`.
+/// Returns the estimate `m~`; `None`, with nothing spent and nothing drawn, when the count
+/// and `reserve` more calls (the check that must follow it) would cross `budget`. The goal
+/// rounds, Pq-RRT-Connect's shared rounds and the space q-FPS count through it.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn count_then_choose(
+pub(crate) fn pay_count(
     n: usize,
     m: usize,
     bits: u32,
     per_iterate: u64,
-    queries: u64,
+    reserve: u64,
     budget: u64,
     stats: &mut PlanStats,
     kind: &mut KindStats,
     rng: &mut Rng,
-) -> Result<Option<u32>, RunError> {
-    let applications = 1u64.checked_shl(bits).map_or(u64::MAX, |t| t - 1);
-    let calls = applications.saturating_mul(per_iterate);
-    if stats.oracle_calls.saturating_add(calls).saturating_add(queries) > budget {
+) -> Result<Option<f64>, RunError> {
+    let calls = counting::applications(bits).saturating_mul(per_iterate);
+    if stats.oracle_calls.saturating_add(calls).saturating_add(reserve) > budget {
         return Ok(None);
     }
     let est = counting::count(n as u64, m as u64, bits, rng)?;
     stats.oracle_calls += calls;
     kind.calls += calls;
-    Ok(Some(if est.estimate < 0.5 { 0 } else { theory::i_max(n as f32, est.estimate as f32)? }))
+    Ok(Some(est.estimate))
+}
+
+/// [`Search::Counting`]'s `k` for an estimate `m~`: `i_max(N, m~)`, 0 when `m~ < 1/2`.
+pub(crate) fn k_for_estimate(n: usize, estimate: f64) -> Result<u32, RunError> {
+    Ok(if estimate < 0.5 { 0 } else { theory::i_max(n as f32, estimate as f32)? })
 }
 
 /// [`Search::Bbht`] on one database of `n` entries (Boyer, Brassard, Hoyer, Tapp, section 4,
@@ -391,15 +391,12 @@ fn bbht_round<C>(
 where
     C: FnMut(usize, &mut Rng) -> Result<(bool, u64), RunError>,
 {
-    use crate::math::f64m;
-    let sqrt_n = f64m::sqrt(n as f64);
-    let cap = ((9.0 * sqrt_n) as u64 + 1).saturating_mul(per_iterate).saturating_add(queries);
+    let mut schedule = bbht::Schedule::new(n);
+    let cap = ((9.0 * schedule.sqrt_n()) as u64 + 1).saturating_mul(per_iterate).saturating_add(queries);
     let limit = stats.oracle_calls.saturating_add(cap).min(budget);
-    let mut bound = 1.0f64;
     // Every attempt costs at least one call, so `cap` attempts bound the loop.
     for attempt in 0..cap {
-        let whole = f64m::floor(bound) as u64;
-        let j = rng.below((whole + u64::from((whole as f64) < bound)).max(1))?;
+        let j = schedule.draw(rng)?;
         let cost = per_iterate.saturating_mul(j).saturating_add(queries);
         if stats.oracle_calls.saturating_add(cost) > limit {
             return Ok(if attempt == 0 && stats.oracle_calls.saturating_add(cost) > budget {
@@ -421,7 +418,7 @@ where
             kind.found += 1;
             return Ok(Outcome::Found(i));
         }
-        bound = (bbht::LAMBDA * bound).min(sqrt_n);
+        schedule.failed();
     }
     Ok(Outcome::Missed)
 }

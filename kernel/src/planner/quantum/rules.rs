@@ -140,13 +140,7 @@ impl IterationRule {
                 theory::l1_connectivity(concentration, d)?;
             }
             IterationRule::Counting { bits } => {
-                if bits == 0 || bits > counting::MAX_PRECISION {
-                    let max = counting::MAX_PRECISION;
-                    return Err(ConfigError::Counting(crate::quantum::QaaError::PrecisionOutOfRange {
-                        bits,
-                        max,
-                    }));
-                }
+                counting::check_precision(bits).map_err(ConfigError::Counting)?
             }
             IterationRule::Exact => {}
         }

@@ -18,10 +18,10 @@
 //! pays 7 calls where that one pays 1.
 
 use crate::planner::qfps::{check_paths, lend_paths, PathCount};
-use crate::planner::qround::KindStats;
+use crate::planner::qround::{pay_count, KindStats};
 use crate::planner::quantum::round::{lent_database, Amplifier};
 use crate::planner::{Budget, ConfigError, PlanError, PlanStats, Run, RunError, Status, WorkspaceError};
-use crate::quantum::{counting, Amp};
+use crate::quantum::Amp;
 use crate::rng::Rng;
 use crate::space::planners::check_ends;
 use crate::space::Space;
@@ -167,15 +167,13 @@ where
         let m_est = match cfg.count {
             PathCount::Exact => m as f64,
             PathCount::Counting { bits } => {
-                let calls = 1u64.checked_shl(bits).map_or(u64::MAX, |c| c - 1).saturating_mul(per_iterate);
-                if stats.oracle_calls.saturating_add(calls) > budget {
-                    run.end(Status::BudgetExhausted);
-                    return Ok((run.stats, kind, 0));
+                match pay_count(n, m, bits, per_iterate, 0, budget, stats, &mut kind, rng)? {
+                    Some(estimate) => estimate,
+                    None => {
+                        run.end(Status::BudgetExhausted);
+                        return Ok((run.stats, kind, 0));
+                    }
                 }
-                let est = counting::count(n as u64, m as u64, bits, rng).map_err(RunError::from)?;
-                stats.oracle_calls += calls;
-                kind.calls += calls;
-                est.estimate
             }
         };
         if m_est < 0.5 {
