@@ -68,6 +68,12 @@ impl RuleArg {
             RuleArg::Adaptive => QrrtRule::Adaptive,
         }
     }
+
+    /// Whether the rule needs no model of the map (adaptive, exact, counting, bbht): what
+    /// the goal-directed planners and the D-dimensional ones take ([`QrrtRule::search`]).
+    pub fn is_model_free(self) -> bool {
+        self.rule(1).search(AdaptiveConfig::default()).is_some()
+    }
 }
 
 /// The nearest-parent metric.

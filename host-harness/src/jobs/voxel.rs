@@ -236,7 +236,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
             let mut out = vec![start; k + 2];
             let ws = SpaceQfpsWorkspace::new(&mut amps, &mut mask, &mut wps)
                 .map_err(|e| fail(PlanError::Workspace(e)))?;
-            let q = SpaceQfpsConfig { budget: Budget { databases: u64::MAX, ..budget }, ..cfg.qfps };
+            let q = SpaceQfpsConfig { budget, ..cfg.qfps };
             let (stats, _, len) =
                 sp::qfps::plan(&mut space, &start, &g, &q, ws, &mut out, &mut rng, keep_going)
                     .map_err(fail)?;

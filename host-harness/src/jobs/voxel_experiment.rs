@@ -227,15 +227,14 @@ pub fn summarize(
     pairs
         .map(|(r, rule)| {
             let at: Vec<_> = results.iter().filter(|c| c.r == r).collect();
-            let rrt: Vec<f64> =
-                at.iter().filter(|c| c.algorithm == "rrt").map(|c| c.oracle_calls as f64).collect();
+            let rrt: Vec<_> = at.iter().filter(|c| c.algorithm == "rrt").collect();
             let q: Vec<_> = at.iter().filter(|c| c.algorithm == "qrrt" && c.rule == rule).collect();
-            let qcalls: Vec<f64> = q.iter().map(|c| c.oracle_calls as f64).collect();
+            let calls =
+                |runs: &[&&VoxelCaseResult]| runs.iter().map(|c| c.oracle_calls as f64).collect::<Vec<_>>();
             let shares: Vec<f64> = q.iter().map(|c| c.reachable_share).filter(|p| p.is_finite()).collect();
-            let (qc, rc) = (mean_se(&qcalls), mean_se(&rrt));
+            let (qc, rc) = (mean_se(&calls(&q)), mean_se(&calls(&rrt)));
             let p = mean_se(&shares).0;
-            let bad = q.iter().map(|c| c.infeasible_edges).sum::<u64>()
-                + at.iter().filter(|c| c.algorithm == "rrt").map(|c| c.infeasible_edges).sum::<u64>();
+            let bad = q.iter().chain(&rrt).map(|c| c.infeasible_edges).sum::<u64>();
             VoxelExperimentRow {
                 dim: at.first().map_or(0, |c| c.dim),
                 r,

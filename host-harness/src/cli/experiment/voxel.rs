@@ -25,9 +25,7 @@ fn refusal(a: &ExperimentArgs) -> Option<String> {
     if let Some((_, what)) = plane_only.iter().find(|(on, _)| *on) {
         return Some(format!("--dim {d}: {what}"));
     }
-    let model_free =
-        |r: &&RuleArg| matches!(r, RuleArg::Adaptive | RuleArg::Exact | RuleArg::Counting | RuleArg::Bbht);
-    if let Some(r) = a.rule.iter().flatten().find(|r| !model_free(r)) {
+    if let Some(r) = a.rule.iter().flatten().find(|r| !r.is_model_free()) {
         let name = r.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
         return Some(format!(
             "--dim {d} --rule {name}: D-dimensional lattices take adaptive, exact, counting or bbht (paper, reference, line10, p2, fitted and l1 are 2-D fits)"

@@ -2,7 +2,7 @@
 //! planners over the kernel's voxel lattice (SPEC 7, issue 35). Options that only the plane
 //! has are refused in one line.
 
-use super::{Algo, Outcome, PlanArgs, RuleArg};
+use super::{Algo, Outcome, PlanArgs};
 use crate::cli::{write_file, Failure};
 use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
@@ -22,9 +22,7 @@ const GOAL_TREE_CAP: usize = 16_384;
 fn plane_only(a: &PlanArgs) -> Option<&'static str> {
     let given = [
         (
-            a.rule.is_some_and(|r| {
-                !matches!(r, RuleArg::Adaptive | RuleArg::Exact | RuleArg::Counting | RuleArg::Bbht)
-            }),
+            a.rule.is_some_and(|r| !r.is_model_free()),
             "--rule (D-dimensional maps take adaptive, exact, counting or bbht: the others are 2-D fits)",
         ),
         (a.metric.is_some(), "--metric"),
@@ -188,6 +186,7 @@ fn plan_on<const D: usize>(
     if max_nodes == 0 || max_nodes > usize::from(u16::MAX) {
         return Err(format!("--nodes {max_nodes}: must be in [1, {}]", u16::MAX).into());
     }
+    let bits = a.counting_bits.unwrap_or(7);
     let cfg = VoxelPlanConfig {
         max_oracle_calls: a.max_oracle_calls.unwrap_or(Budget::default().oracle_calls),
         nodes,
@@ -196,17 +195,13 @@ fn plan_on<const D: usize>(
         time_limit: a.time_limit.map(f64::from),
         goal_bias: a.goal_bias,
         range: if a.no_range { Some(f32::INFINITY) } else { a.range },
-        search: super::quantum_goal_search(a.rule, a.counting_bits.unwrap_or(7))?,
+        search: super::quantum_goal_search(a.rule, bits)?,
         qfps: {
             let d = SpaceQfpsConfig::default();
             SpaceQfpsConfig {
                 waypoints: a.waypoints.unwrap_or(d.waypoints),
                 deviation: a.deviation.unwrap_or(d.deviation),
-                count: if a.exact_count {
-                    PathCount::Exact
-                } else {
-                    PathCount::Counting { bits: a.counting_bits.unwrap_or(7) }
-                },
+                count: if a.exact_count { PathCount::Exact } else { PathCount::Counting { bits } },
                 ..d
             }
         },

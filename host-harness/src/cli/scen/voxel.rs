@@ -5,10 +5,9 @@
 
 use super::super::{emit, emitln, to_json, write_file, Failure};
 use super::ScenArgs;
-use crate::cli::plan::RuleArg;
 use qrrt_harness::io::ompl_voxel::voxel_problem_logs;
 use qrrt_harness::io::voxels;
-use qrrt_harness::jobs::voxel::goal_config;
+use qrrt_harness::jobs::voxel::{goal_config, VOXEL_ALGOS};
 use qrrt_harness::jobs::voxel_scen::{self, VoxelScenConfig};
 use qrrt_harness::planning::Algo;
 use std::path::Path;
@@ -24,7 +23,7 @@ pub(super) fn is_3dscen(path: &Path) -> bool {
 fn plane_only(a: &ScenArgs) -> Option<&'static str> {
     let checks = [
         (
-            !matches!(a.rule, RuleArg::Adaptive | RuleArg::Exact | RuleArg::Counting | RuleArg::Bbht),
+            !a.rule.is_model_free(),
             "--rule (3-D maps take adaptive, exact, counting or bbht: the others are 2-D fits)",
         ),
         (a.goal_radius != super::super::args::DEFAULT_GOAL_RADIUS, "--goal-radius"),
@@ -50,7 +49,8 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
     let started = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let mut algos = Vec::new();
     for algo in a.algo.clone().unwrap_or_else(|| vec![Algo::RrtConnect, Algo::QrrtConnect]) {
-        if !matches!(algo, Algo::Rrt | Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect | Algo::Qfps) {
+        // The voxel planners with a goal: all but q-RRT, which grows a tree.
+        if !VOXEL_ALGOS.contains(&algo) || algo == Algo::Qrrt {
             return Err(format!(
                 "--algo {}: 3-D scenarios run rrt, rrt-connect, qrrt-goal, qrrt-connect and qfps",
                 algo.name()
