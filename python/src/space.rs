@@ -161,6 +161,10 @@ impl<'py> Space for BoxSpace<'py> {
     }
 
     /// The box's diagonal, an SO(2) coordinate counting pi (its largest distance).
+    fn dimension(&self) -> usize {
+        self.dim
+    }
+
     fn max_extent(&self) -> f32 {
         (0..self.dim)
             .map(|i| {

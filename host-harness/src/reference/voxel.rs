@@ -218,6 +218,30 @@ impl RefVoxels {
     }
 }
 
+/// Arc length of the closed-loop curve `x_k(s) = t_k + e^{rates_k s} (p_k - t_k)` from `p`
+/// (`s = 0`) to `t` (`s -> inf`): the sum of chords between samples about [`SAMPLE_STEP`]
+/// apart along the curve (as [`RefVoxels::reach`] samples it), closed with the chord to `t`.
+pub fn curve_length(rates: &[f64], p: &[f64], t: &[f64]) -> f64 {
+    let d = rates.len();
+    assert!(p.len() == d && t.len() == d);
+    let at = |s: f64| -> Vec<f64> { (0..d).map(|k| t[k] + (rates[k] * s).exp() * (p[k] - t[k])).collect() };
+    let chord = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
+    let (mut prev, mut s, mut length) = (p.to_vec(), 0.0f64, 0.0f64);
+    // About length / SAMPLE_STEP steps (a stable curve is finite); the cap guards bad rates.
+    for _ in 0..100_000_000u64 {
+        let e: Vec<f64> = (0..d).map(|k| (rates[k] * s).exp() * (p[k] - t[k])).collect();
+        if e.iter().map(|x| x * x).sum::<f64>().sqrt() < 1e-9 {
+            break;
+        }
+        let speed = (0..d).map(|k| (rates[k] * e[k]).powi(2)).sum::<f64>().sqrt().max(1e-12);
+        s += SAMPLE_STEP / speed;
+        let next = at(s);
+        length += chord(&prev, &next);
+        prev = next;
+    }
+    length + chord(&prev, t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,5 +263,16 @@ mod tests {
         assert!(!v.reach(&rates, &[1.5, 1.5, 0.5], &[2.5, 1.5, 3.5]).reachable);
         assert_eq!(v.components().1, vec![49]);
         assert!(v.segment_free(&[1.5, 1.5, 0.5], &[1.5, 1.5, 3.5]));
+    }
+
+    #[test]
+    fn curve_lengths_of_straight_and_bent_curves() {
+        // One rate on every moving axis: the chord.
+        let l = curve_length(&[-2.0, -2.0, -2.0], &[0.0, 0.0, 0.0], &[2.0, 3.0, 6.0]);
+        assert!((l - 7.0).abs() < 1e-6, "{l}");
+        // Different rates: longer than the chord, shorter than the L1 length.
+        let l = curve_length(&[-2.7, -4.0, -2.7], &[0.5, 0.5, 0.5], &[3.5, 5.5, 1.5]);
+        let chord = (9.0f64 + 25.0 + 1.0).sqrt();
+        assert!(l > chord + 1e-3 && l < 9.0, "{l}");
     }
 }

@@ -63,18 +63,29 @@ pub fn curve_length(closed: &ClosedLoop, p: Point, t: Point) -> Result<f32, Orac
         let vp = exact::exp(power * exact::ln(v));
         2.0 * v * exact::sqrt(cs2 + k * vp)
     };
+    let upper = crate::math::abs(dx) + crate::math::abs(dy);
+    Ok(between(quadrature(integrand), chord, upper))
+}
+
+/// `∫_0^1 f`: [`NODES`]-point Gauss-Legendre on each of [`PANELS`] equal panels.
+#[inline(always)]
+pub(crate) fn quadrature(f: impl Fn(f32) -> f32) -> f32 {
     let h = 1.0 / PANELS as f32;
     let mut sum = 0.0f32;
     for panel in 0..PANELS {
         let mid = (panel as f32 + 0.5) * h;
         for &(x, w) in GL8.iter() {
-            sum += w * (integrand(mid - 0.5 * h * x) + integrand(mid + 0.5 * h * x));
+            sum += w * (f(mid - 0.5 * h * x) + f(mid + 0.5 * h * x));
         }
     }
-    let length = 0.5 * h * sum;
-    let upper = crate::math::abs(dx) + crate::math::abs(dy);
-    // max then min, not clamp: clamp asserts its bounds' order, a panic branch.
-    Ok(length.max(chord).min(upper))
+    0.5 * h * sum
+}
+
+/// `length` kept between the chord and the L1 length (a monotone curve's bounds): max then
+/// min, not clamp, which asserts its bounds' order (a panic branch).
+#[inline(always)]
+pub(crate) fn between(length: f32, chord: f32, upper: f32) -> f32 {
+    length.max(chord).min(upper)
 }
 
 #[cfg(test)]

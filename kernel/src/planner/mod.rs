@@ -35,7 +35,7 @@ pub mod trees;
 pub use classical::{connect, parallel, rrt, star};
 pub use quantum::{adaptive, pqrrt, qconnect, qfps, qgoal, qround, qrrt, qstar, rules};
 use quantum::{pround, round};
-pub use trees::{candidate, simplify, spatial, star_tree, steer, tree};
+pub use trees::{candidate, rewire, simplify, spatial, star_tree, steer, tree};
 
 pub use candidate::{candidate, Sampling};
 pub use error::{BuildError, ConfigError, PlanError, RunError, WorkspaceError};

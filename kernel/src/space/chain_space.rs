@@ -134,6 +134,11 @@ impl Space for ChainSpace {
         2.0 * PI * crate::math::sqrt(self.chain.links() as f32)
     }
 
+    /// One angle per link.
+    fn dimension(&self) -> usize {
+        self.chain.links()
+    }
+
     /// OMPL's `equalStates`: every angle within twice the machine epsilon.
     fn same(&self, a: &ChainPose, b: &ChainPose) -> bool {
         a.angles

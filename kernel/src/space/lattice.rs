@@ -64,6 +64,15 @@ impl<O: Reachability + ?Sized> Space for LatticeSpace<'_, O> {
         math::exact::sqrt(w * w + h * h)
     }
 
+    fn dimension(&self) -> usize {
+        2
+    }
+
+    /// The closed-loop curve's length ([`Reachability::curve_length`]), RRT*'s edge cost.
+    fn motion_cost(&self, a: &Point, b: &Point) -> Result<f32, OracleError> {
+        self.oracle.curve_length(*a, *b)
+    }
+
     fn same(&self, a: &Point, b: &Point) -> bool {
         a == b
     }

@@ -12,6 +12,7 @@
 //! * [`lattice`]: a lattice with its LTI oracle ([`LatticeSpace`]), so that the generic
 //!   planners run on the paper's maps too;
 //! * [`tree`]: a tree of any space's states in lent slices;
+//! * [`order`]: nodes sorted by a key, for exact pruned nearest-node searches;
 //! * [`planners`]: RRT, RRT-Connect, q-RRT (with or without goal bias) and q-RRT-Connect
 //!   over any [`Space`].
 //!
@@ -22,6 +23,7 @@
 pub mod chain;
 mod chain_space;
 pub mod lattice;
+pub mod order;
 pub mod planners;
 pub mod tree;
 
@@ -59,6 +61,16 @@ pub trait Space {
     fn interpolate(&self, a: &Self::State, b: &Self::State, t: f32) -> Self::State;
     /// The space's maximum extent (OMPL's `getMaximumExtent`; the default range is 0.2 x it).
     fn max_extent(&self) -> f32;
+    /// The space's dimension (OMPL's `getDimension`): RRT*'s `d` in
+    /// `k_rrt = rewire_factor (e + e / d)`.
+    fn dimension(&self) -> usize;
+    /// The cost of the motion from `a` to `b` (RRT*'s edge cost; OMPL's path-length
+    /// objective's `motionCost`). The default is [`Space::distance`]; a lattice's is its
+    /// closed-loop curve's length.
+    #[inline]
+    fn motion_cost(&self, a: &Self::State, b: &Self::State) -> Result<f32, OracleError> {
+        Ok(self.distance(a, b))
+    }
     /// Whether two states are one (OMPL's `equalStates`).
     fn same(&self, a: &Self::State, b: &Self::State) -> bool;
     /// OMPL's steering: `to` when it lies within `range` of `from`, else the state at

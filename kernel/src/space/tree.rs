@@ -2,6 +2,7 @@
 //! node 0 is the root and its own parent, every other node's parent has a smaller index.
 
 use crate::planner::TreeError;
+use crate::space::order::KeyOrder;
 use crate::space::Space;
 
 /// A tree of states in two lent slices (states and parent indices); its capacity is the
@@ -13,10 +14,8 @@ pub struct SpaceTree<'a, S> {
     states: &'a mut [S],
     parents: &'a mut [u16],
     len: usize,
-    /// Node indices sorted by sort key (the first `sorted` of them).
-    order: &'a mut [u16],
-    /// How many nodes `order` holds; the index is used only while it equals `len`.
-    sorted: usize,
+    /// The nodes sorted by sort key (used only while it holds all of them).
+    order: KeyOrder<'a>,
 }
 
 impl<'a, S: Copy> SpaceTree<'a, S> {
@@ -31,7 +30,7 @@ impl<'a, S: Copy> SpaceTree<'a, S> {
             return Err(TreeError::BadCapacity);
         };
         (*s, *p) = (root, 0);
-        Ok(SpaceTree { root, states, parents, len: 1, order: &mut [], sorted: 0 })
+        Ok(SpaceTree { root, states, parents, len: 1, order: KeyOrder::none() })
     }
 
     /// A tree holding only `root` whose nodes are also kept sorted by `space`'s
@@ -50,13 +49,7 @@ impl<'a, S: Copy> SpaceTree<'a, S> {
         if order.len() < t.capacity() {
             return Err(TreeError::BadCapacity);
         }
-        t.order = order;
-        if space.sort_key(&root).is_some() {
-            if let Some(first) = t.order.first_mut() {
-                *first = 0;
-                t.sorted = 1;
-            }
-        }
+        t.order = KeyOrder::new(space, order, &root);
         Ok(t)
     }
 
@@ -129,79 +122,23 @@ impl<'a, S: Copy> SpaceTree<'a, S> {
         parent: u16,
     ) -> Result<u16, TreeError> {
         let i = self.push(state, parent)?;
-        if self.sorted + 1 != self.len {
-            return Ok(i);
-        }
-        let Some(k) = space.sort_key(&state) else { return Ok(i) };
-        let n = self.sorted;
-        let states = &*self.states;
-        let key = |j: u16| states.get(usize::from(j)).and_then(|s| space.sort_key(s));
-        let Some(pos) = self.order.get(..n).map(|o| o.partition_point(|&j| key(j).is_some_and(|kj| kj <= k)))
-        else {
-            return Ok(i);
-        };
-        if let Some(tail) = self.order.get_mut(pos..=n) {
-            if let Some(last) = tail.last_mut() {
-                *last = i;
-            }
-            tail.rotate_right(1);
-            self.sorted = n + 1;
-        }
+        let states = self.states.get(..self.len).unwrap_or(&[]);
+        self.order.insert(space, states, i);
         Ok(i)
     }
 
     /// The node nearest to `q` by [`Space::nearness`], the smallest index among the nearest:
-    /// a search outward from `q`'s sort key while the key alone cannot rule a node out (when
-    /// the tree keeps an order), else a linear scan. Both give the same node.
+    /// the order's pruned search when the tree keeps one ([`KeyOrder::nearest`]), else a
+    /// linear scan. Both give the same node.
     pub fn nearest<Sp: Space<State = S> + ?Sized>(&self, space: &Sp, q: &S) -> u16 {
-        if self.sorted == self.len {
-            if let (Some(kq), Some(order)) = (space.sort_key(q), self.order.get(..self.sorted)) {
-                return self.nearest_sorted(space, q, kq, order);
-            }
+        if let Some(i) = self.order.nearest(space, self.states(), q) {
+            return i;
         }
         let mut best = (0u16, f32::INFINITY);
         for (i, s) in self.states().iter().enumerate() {
             let key = space.nearness(s, q);
             if key < best.1 {
                 best = (i as u16, key);
-            }
-        }
-        best.0
-    }
-
-    /// The pruned search over `order` (sorted by key): up from `q`'s place, then down, each
-    /// stopping at the first node whose key difference squared exceeds the best nearness.
-    fn nearest_sorted<Sp: Space<State = S> + ?Sized>(
-        &self,
-        space: &Sp,
-        q: &S,
-        kq: f32,
-        order: &[u16],
-    ) -> u16 {
-        let states = self.states();
-        let key = |j: u16| states.get(usize::from(j)).and_then(|s| space.sort_key(s)).unwrap_or(f32::NAN);
-        let pos = order.partition_point(|&j| key(j) < kq);
-        let mut best = (0u16, f32::INFINITY);
-        let consider = |j: u16, best: &mut (u16, f32)| -> bool {
-            let d = key(j) - kq;
-            if d * d > best.1 {
-                return false;
-            }
-            let s = states.get(usize::from(j)).copied().unwrap_or(self.root);
-            let n = space.nearness(&s, q);
-            if n < best.1 || (n == best.1 && j < best.0) {
-                *best = (j, n);
-            }
-            true
-        };
-        for &j in order.get(pos..).unwrap_or(&[]) {
-            if !consider(j, &mut best) {
-                break;
-            }
-        }
-        for &j in order.get(..pos).unwrap_or(&[]).iter().rev() {
-            if !consider(j, &mut best) {
-                break;
             }
         }
         best.0

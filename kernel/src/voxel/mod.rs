@@ -11,8 +11,10 @@
 //! * [`sums`]: the summed-volume table (a box's blocked count in `2^D` reads);
 //! * [`walk`]: the exact, edge- and corner-conservative walk of the diagonal closed loop;
 //! * [`oracle`]: the counted LTI oracle with the box fast path (SPEC 7's eigenvalues);
+//! * [`length`]: the closed-loop curve's length (RRT*'s edge cost);
 //! * [`space`]: the lattice as a [`crate::space::Space`], so that the space planners (RRT,
-//!   RRT-Connect, q-RRT with or without goal bias, q-RRT-Connect) plan on it.
+//!   RRT-Connect, q-RRT with or without goal bias, q-RRT-Connect, q-FPS, RRT* and q-RRT*)
+//!   plan on it.
 //!
 //! The plane's own modules ([`crate::grid`], [`crate::oracle`], [`crate::planner`]) are not
 //! rewritten over this one: their outputs, goldens and firmware footprint stay as they were.
@@ -20,6 +22,7 @@
 
 pub mod components;
 pub mod generate;
+pub mod length;
 pub mod oracle;
 pub mod space;
 pub mod sums;

@@ -88,6 +88,15 @@ impl<S: AsRef<[u32]>, const D: usize> Space for VoxelSpace<'_, '_, S, D> {
         math::exact::sqrt(self.dims.iter().fold(0.0, |s, l| s + l * l))
     }
 
+    fn dimension(&self) -> usize {
+        D
+    }
+
+    /// The closed-loop curve's length ([`super::length::curve_length`]).
+    fn motion_cost(&self, a: &VoxelPoint<D>, b: &VoxelPoint<D>) -> Result<f32, OracleError> {
+        super::length::curve_length(&self.oracle.rates(), a, b)
+    }
+
     fn same(&self, a: &VoxelPoint<D>, b: &VoxelPoint<D>) -> bool {
         a == b
     }

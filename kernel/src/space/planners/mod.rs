@@ -1,6 +1,6 @@
-//! Planners over any [`Space`] (issue 36, SPEC 8): classical RRT and RRT-Connect as OMPL runs
-//! them, and q-RRT (optionally goal-biased) and q-RRT-Connect with the amplified rounds of
-//! [`crate::planner::qround`].
+//! Planners over any [`Space`] (issue 36, SPEC 8): classical RRT, RRT-Connect and RRT* as OMPL
+//! runs them, and q-RRT (optionally goal-biased), q-RRT-Connect and q-RRT* with the amplified
+//! rounds of [`crate::planner::qround`].
 //!
 //! * [`rrt`]: RRT with OMPL's goal bias and range; solved when the exact goal joins the tree.
 //! * [`connect`]: OMPL's `RRTConnect`, growTree for growTree.
@@ -10,6 +10,8 @@
 //!   trees, and after each new node RRT-Connect's classical connection of the other tree.
 //! * [`qfps`]: q-FPS (Algorithm 1) over a space: databases of perturbed paths from start to
 //!   goal, a path's oracle priced as its `K + 1` motion checks (SPEC 6).
+//! * [`star`]: RRT* (OMPL's `RRTstar`) and q-RRT* (q-RRT's amplified rounds, then RRT*'s
+//!   insertion) over a space, edge costs from [`Space::motion_cost`].
 //!
 //! Every planner counts one oracle call per motion check and per standalone state check it
 //! asks (SPEC 8), and one per Grover iterate of an amplified round (`2j - 1` for a `j`-query
@@ -21,6 +23,7 @@ pub mod qconnect;
 pub mod qfps;
 pub mod qrrt;
 pub mod rrt;
+pub mod star;
 
 use crate::planner::qround::Search;
 use crate::planner::{Budget, ConfigError, PlanStats, RunError, FILL_TREE};

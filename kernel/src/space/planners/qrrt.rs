@@ -86,6 +86,70 @@ pub(crate) enum RoundEnd {
     Full,
 }
 
+/// Where a round draws its entries: the tree's nodes (`node(i)`), the nearest of them to a
+/// state (`nearest`), whether its edges are checked in the start tree's direction, and the
+/// goal with its bias (entries that are the goal).
+pub(crate) struct Draws<'s, Sp: Space + ?Sized, N, G> {
+    /// The nearest node to a state.
+    pub(crate) nearest: N,
+    /// Node `i`'s state.
+    pub(crate) node: G,
+    /// A start tree (edges `node -> entry`).
+    pub(crate) forward: bool,
+    /// The goal and its bias.
+    pub(crate) goal: Option<(&'s Sp::State, f32)>,
+    /// Longest step.
+    pub(crate) range: f32,
+}
+
+/// How a round searches and what it may spend.
+pub(crate) struct Searching<'p> {
+    /// How `k` is chosen.
+    pub(crate) search: Search,
+    /// The adaptive rule's posterior.
+    pub(crate) posterior: &'p mut Posterior,
+    /// No round starts whose iterates and check would cross this many calls.
+    pub(crate) max_calls: u64,
+}
+
+/// One amplified round: `2^n` entries drawn and steered from their nearest nodes, marked
+/// when their edge is valid, searched, measured and checked ([`round`]).
+pub(crate) fn amplified_round<Sp, N, G>(
+    space: &mut Sp,
+    draws: &Draws<'_, Sp, N, G>,
+    ws: &mut Opened<'_, Sp::State>,
+    how: Searching<'_>,
+    stats: &mut PlanStats,
+    kind: &mut KindStats,
+    rng: &mut Rng,
+) -> Result<Outcome, RunError>
+where
+    Sp: Space + ?Sized,
+    N: Fn(&Sp, &Sp::State) -> u16,
+    G: Fn(u16) -> Sp::State,
+{
+    let (node, forward) = (&draws.node, draws.forward);
+    for e in ws.db.iter_mut() {
+        let r = match draws.goal {
+            Some((g, bias)) if bias > 0.0 && rng.chance(bias) => *g,
+            _ => space.sample(rng),
+        };
+        let near = (draws.nearest)(&*space, &r);
+        *e = SpaceEntry { state: space.steer(&node(near), &r, draws.range), parent: near };
+    }
+    stats.samples += ws.n as u64;
+    let m = ws.amp.mark_each(stats, ws.db.iter(), |e| {
+        Ok(edge_valid(space, &node(e.parent), &e.state, forward, rng)?.0)
+    })?;
+    let j = queries(&*space, forward);
+    let db = &ws.db;
+    let Searching { search, posterior, max_calls } = how;
+    round(&mut ws.amp, ws.n, m, search, posterior, j, max_calls, stats, kind, rng, |i, rng| {
+        let e = db.get(i);
+        Ok(edge_valid(space, &node(e.parent), &e.state, forward, rng)?)
+    })
+}
+
 /// One amplified grow round of `tree` (`forward`: a start tree). `goal` is the goal state and
 /// its bias, for entries that are the goal.
 #[allow(clippy::too_many_arguments)]
@@ -103,29 +167,18 @@ pub(crate) fn grow_round<Sp: Space + ?Sized>(
     kind: &mut KindStats,
     rng: &mut Rng,
 ) -> Result<RoundEnd, RunError> {
-    for e in ws.db.iter_mut() {
-        let r = match goal {
-            Some((g, bias)) if bias > 0.0 && rng.chance(bias) => *g,
-            _ => space.sample(rng),
-        };
-        let near = tree.nearest(&*space, &r);
-        *e = SpaceEntry { state: space.steer(&tree.node(near), &r, range), parent: near };
-    }
-    stats.samples += ws.n as u64;
-    let m = ws.amp.mark_each(stats, ws.db.iter(), |e| {
-        Ok(edge_valid(space, &tree.node(e.parent), &e.state, forward, rng)?.0)
-    })?;
-    let j = queries(&*space, forward);
-    let db = &ws.db;
-    let out = round(&mut ws.amp, ws.n, m, search, posterior, j, max_calls, stats, kind, rng, |i, rng| {
-        let e = db.get(i);
-        Ok(edge_valid(space, &tree.node(e.parent), &e.state, forward, rng)?)
-    })?;
+    let t = &*tree;
+    let draws = Draws {
+        nearest: |sp: &Sp, q: &Sp::State| t.nearest(sp, q),
+        node: |i| t.node(i),
+        forward,
+        goal,
+        range,
+    };
+    let how = Searching { search, posterior, max_calls };
+    let out = amplified_round(space, &draws, ws, how, stats, kind, rng)?;
     Ok(match out {
-        Outcome::Found(i) if tree.is_full() => {
-            let _ = i;
-            RoundEnd::Full
-        }
+        Outcome::Found(_) if tree.is_full() => RoundEnd::Full,
         Outcome::Found(i) => {
             let e = *ws.db.get(i);
             RoundEnd::Added(tree.push_keyed(&*space, e.state, e.parent)?)
