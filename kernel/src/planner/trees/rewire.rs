@@ -30,6 +30,17 @@ pub(crate) trait Rewiring {
     /// A monotone stand-in for the distance from tree node `node` to `q`, for the `k`
     /// nearest.
     fn nearness(&self, node: &Self::State, q: &Self::State) -> f32;
+    /// The `k` nodes nearest to `x`, nearest first, ties to the smaller index (the default:
+    /// a linear scan by [`Rewiring::nearness`]).
+    #[inline]
+    fn neighbours(
+        &self,
+        nodes: &[Self::State],
+        x: &Self::State,
+        k: usize,
+    ) -> Vec<(f32, u16), MAX_NEIGHBOURS> {
+        k_nearest_by(nodes, k, |n| self.nearness(n, x))
+    }
     /// Whether `a` and `b` lie closer than `range`.
     fn within(&self, a: &Self::State, b: &Self::State, range: f32) -> bool;
     /// The cost of the edge `a -> b`.
@@ -122,7 +133,7 @@ pub(crate) fn insert<W: Rewiring + ?Sized>(
     let range = cfg.range;
     let from = tree.node(near);
     let k = neighbours_in(tree.len(), cfg.rewire_factor, w.dimension());
-    let nbh = k_nearest_by(tree.nodes(), k, |n| w.nearness(n, &x));
+    let nbh = w.neighbours(tree.nodes(), &x, k);
     // Choose-parent with the delayed check: neighbours by cost through them, ties to the
     // smaller index.
     let mut through: Vec<(f32, f32, u16), MAX_NEIGHBOURS> = Vec::new();

@@ -51,11 +51,25 @@ impl<S> SpaceStarConfig<S> {
     }
 }
 
-/// A space as RRT*'s insertion sees it.
-struct InSpace<'a, Sp: ?Sized>(&'a mut Sp);
+/// A space as RRT*'s insertion sees it, with the tree's key order for its neighbours.
+struct InSpace<'a, 'o, Sp: ?Sized>(&'a mut Sp, &'a KeyOrder<'o>);
 
-impl<Sp: Space + ?Sized> Rewiring for InSpace<'_, Sp> {
+impl<Sp: Space + ?Sized> Rewiring for InSpace<'_, '_, Sp> {
     type State = Sp::State;
+
+    /// The order's pruned search ([`KeyOrder::k_nearest`]), else the linear scan: the same
+    /// neighbours.
+    #[inline]
+    fn neighbours(
+        &self,
+        nodes: &[Sp::State],
+        x: &Sp::State,
+        k: usize,
+    ) -> heapless::Vec<(f32, u16), { rewire::MAX_NEIGHBOURS }> {
+        self.1
+            .k_nearest(&*self.0, nodes, x, k)
+            .unwrap_or_else(|| rewire::k_nearest_by(nodes, k, |n| self.0.nearness(n, x)))
+    }
 
     #[inline]
     fn dimension(&self) -> usize {
@@ -161,7 +175,7 @@ fn insert<Sp: Space + ?Sized>(
         rewire_factor: cfg.rewire_factor,
         max_calls: cfg.base.budget.oracle_calls,
     };
-    let xi = rewire::insert(&mut InSpace(&mut *space), how, tree, near, x, stats, rng)?;
+    let xi = rewire::insert(&mut InSpace(&mut *space, order), how, tree, near, x, stats, rng)?;
     order.insert(&*space, tree.nodes(), xi);
     Ok(xi)
 }
