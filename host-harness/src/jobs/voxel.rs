@@ -1,5 +1,6 @@
 //! Planning on `D`-dimensional lattices (SPEC 7, issue 35): the space planners (RRT,
-//! RRT-Connect, goal-biased q-RRT, q-RRT-Connect and q-FPS, [`qrrt_kernel::space::planners`])
+//! RRT-Connect, RRT*, goal-biased q-RRT, q-RRT-Connect, q-RRT* and q-FPS,
+//! [`qrrt_kernel::space::planners`])
 //! over the kernel's [`VoxelSpace`], one oracle call per motion check. Every path is checked leg by leg
 //! with the plain `f64` reference ([`crate::reference::voxel`]).
 
@@ -7,12 +8,17 @@ use crate::planning::Algo;
 use crate::reference::voxel::RefVoxels;
 use crate::trees::{joined_path, root_path};
 use qrrt_kernel::planner::qround::{Posteriors, Search};
+use qrrt_kernel::planner::rewire::REWIRE_FACTOR;
+use qrrt_kernel::planner::star_tree::{StarBuffers, StarTree};
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status, FILL_TREE};
 use qrrt_kernel::quantum::{words_for, Amp};
+use qrrt_kernel::space::order::KeyOrder;
 use qrrt_kernel::space::planners::qfps::{SpaceQfpsConfig, SpaceQfpsWorkspace};
 use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
+use qrrt_kernel::space::planners::star::SpaceStarConfig;
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
 use qrrt_kernel::space::SpaceTree;
+use qrrt_kernel::voxel::length::curve_length;
 use qrrt_kernel::voxel::sums::VolumeSums;
 use qrrt_kernel::voxel::{Rates, VoxelGrid, VoxelOracle, VoxelPoint, VoxelSpace};
 use qrrt_kernel::Rng;
@@ -20,16 +26,33 @@ use serde::Serialize;
 use std::time::Instant;
 
 /// The planners that run on voxel lattices.
-pub const VOXEL_ALGOS: [Algo; 6] =
-    [Algo::Rrt, Algo::Qrrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect, Algo::Qfps];
+pub const VOXEL_ALGOS: [Algo; 8] = [
+    Algo::Rrt,
+    Algo::Qrrt,
+    Algo::RrtConnect,
+    Algo::RrtStar,
+    Algo::QrrtGoal,
+    Algo::QrrtConnect,
+    Algo::QrrtStar,
+    Algo::Qfps,
+];
+
+/// The voxel planners' names for a refusal: "rrt, ... and qfps" (`with_tree`: q-RRT too, which
+/// grows a tree without a goal).
+pub fn voxel_algo_names(with_tree: bool) -> String {
+    let names: Vec<&str> =
+        VOXEL_ALGOS.iter().filter(|&&a| with_tree || a != Algo::Qrrt).map(|a| a.name()).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => names.join(""),
+    }
+}
 
 /// Why a voxel plan cannot run.
 #[derive(Debug, thiserror::Error)]
 pub enum VoxelRunError {
-    /// A planner voxel lattices do not run.
-    #[error(
-        "--algo {0}: voxel maps run rrt, rrt-connect, qrrt-goal, qrrt-connect and qfps (and qrrt to grow a tree)"
-    )]
+    /// A planner voxel lattices do not run, or a goal planner without a goal.
+    #[error("--algo {0}: voxel maps run {names} with a goal, and rrt and qrrt to grow a tree", names = voxel_algo_names(false))]
     Algo(&'static str),
     /// The table or the tree could not be set up.
     #[error("{0}")]
@@ -99,8 +122,10 @@ pub struct VoxelRun {
     /// amplified grow rounds).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub connect_calls: Option<u64>,
-    /// Euclidean length of the path (solved goal runs).
+    /// The sum of the path's curve lengths (SPEC 6; solved goal runs).
     pub path_length: Option<f64>,
+    /// The path's Euclidean (polyline) length (solved goal runs).
+    pub euclidean_length: Option<f64>,
     /// Legs of the path, or edges of the tree, that the `f64` reference rejects (0 for a
     /// correct planner).
     pub infeasible_edges: u64,
@@ -229,6 +254,38 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
             let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
             (stats, path, a.len() + b.len(), bad)
         }
+        (Algo::RrtStar | Algo::QrrtStar, Some(_)) => {
+            let sc = SpaceStarConfig { base: c, rewire_factor: REWIRE_FACTOR };
+            let (mut cost, mut inc, mut fc, mut ns) =
+                (vec![0f32; cap], vec![0f32; cap], vec![0u16; cap], vec![0u16; cap]);
+            let bufs = StarBuffers {
+                nodes: &mut s2,
+                parents: &mut p2,
+                cost: &mut cost,
+                inc: &mut inc,
+                first_child: &mut fc,
+                next_sibling: &mut ns,
+            };
+            let mut t = StarTree::new(start, bufs).map_err(|e| fail(PlanError::Run(e.into())))?;
+            let order = KeyOrder::new(&space, &mut o2, &start);
+            let stats = if algo == Algo::RrtStar {
+                sp::star::plan(&mut space, &sc, &mut t, order, &mut rng, keep_going).map_err(fail)?
+            } else {
+                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
+                    .map_err(|e| fail(PlanError::Workspace(e)))?;
+                sp::star::plan_quantum(&mut space, &sc, &mut t, order, ws, &mut rng, keep_going)
+                    .map_err(fail)?
+                    .0
+            };
+            let mut path = vec![start; t.len()];
+            let len = match stats.goal_node {
+                Some(gi) => t.path(gi, &mut path).map_err(|e| fail(PlanError::Run(e.into())))?,
+                None => 0,
+            };
+            path.truncate(len);
+            let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
+            (stats, path, t.len(), bad)
+        }
         (Algo::Qfps, Some(g)) => {
             let k = cfg.qfps.waypoints;
             crate::limits::waypoints_of(k, cfg.qubits, std::mem::size_of::<VoxelPoint<D>>())?;
@@ -247,12 +304,18 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         (other, _) => return Err(VoxelRunError::Algo(other.name())),
     };
     let time_s = t.elapsed().as_secs_f64();
-    let quantum = matches!(algo, Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect | Algo::Qfps);
+    let quantum =
+        matches!(algo, Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar | Algo::Qfps);
     let solved = stats.status == Status::Complete && (goal.is_none() || !path.is_empty());
-    let length = goal.is_some().then(|| {
+    let euclidean = goal.is_some().then(|| {
         path.windows(2)
             .map(|w| f64s(&w[0]).iter().zip(f64s(&w[1])).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt())
             .sum::<f64>()
+    });
+    // SPEC 6's path length: the sum of the legs' closed-loop curve lengths.
+    let rates = Rates::<D>::spec();
+    let curves = goal.is_some().then(|| {
+        path.windows(2).map(|w| curve_length(&rates, &w[0], &w[1]).map_or(f64::NAN, f64::from)).sum::<f64>()
     });
     Ok(VoxelRun {
         planner: algo.name().to_string(),
@@ -266,9 +329,12 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         reachable_share: (quantum && stats.databases > 0)
             .then(|| stats.marked_total as f64 / (stats.databases as f64 * n as f64)),
         connect_calls,
-        path_length: if solved { length } else { None },
+        path_length: if solved { curves } else { None },
+        euclidean_length: if solved { euclidean } else { None },
         infeasible_edges: infeasible as u64,
-        goal_bias: (goal.is_some() && matches!(algo, Algo::Rrt | Algo::QrrtGoal)).then_some(goal_bias),
+        goal_bias: (goal.is_some()
+            && matches!(algo, Algo::Rrt | Algo::QrrtGoal | Algo::RrtStar | Algo::QrrtStar))
+        .then_some(goal_bias),
         range: (algo != Algo::Qfps).then_some(range),
         path: path.iter().map(|p| p.to_vec()).collect(),
         parents,

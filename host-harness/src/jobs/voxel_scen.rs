@@ -119,20 +119,21 @@ pub fn table(title: &str, rows: &[RunRow]) -> String {
     run_table::table(title, Columns { time_digits: 4, length_header: "length/opt", length_width: 13 }, rows)
 }
 
-/// `qrrt scen`'s CSV columns, then `start_z`, `goal_z` and `connect_calls` (q-RRT-Connect's
-/// classical connection steps).
+/// `qrrt scen`'s CSV columns (`path_length` the sum of the legs' curve lengths, SPEC 6), then
+/// `start_z`, `goal_z`, `connect_calls` (q-RRT-Connect's classical connection steps) and
+/// `euclidean_length` (the path's polyline length).
 pub fn csv(results: &[VoxelScenResult]) -> String {
     let mut out = String::from(
         "index,line,bucket,map,start_x,start_y,goal_x,goal_y,optimal,planner,seed,solved,status,oracle_calls,\
          oracle_evaluations,nodes,goal_attempts,path_length,length_ratio,infeasible_edges,simplified_length,\
-         simplified_ratio,simplify_oracle_calls,run,start_z,goal_z,connect_calls\n",
+         simplified_ratio,simplify_oracle_calls,run,start_z,goal_z,connect_calls,euclidean_length\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for r in results {
         let p = &r.plan;
         let ratio = p.path_length.filter(|_| r.optimal > 0.0).map(|l| l / r.optimal);
         out += &format!(
-            "{},{},0,{},{},{},{},{},{:.6},{},{},{},{},{},{},{},0,{},{},{},,,0,{},{},{},{}\n",
+            "{},{},0,{},{},{},{},{},{:.6},{},{},{},{},{},{},{},0,{},{},{},,,0,{},{},{},{},{}\n",
             r.index,
             r.line,
             r.map,
@@ -154,7 +155,8 @@ pub fn csv(results: &[VoxelScenResult]) -> String {
             r.run,
             r.start[2],
             r.goal[2],
-            p.connect_calls.map_or(String::new(), |c| c.to_string())
+            p.connect_calls.map_or(String::new(), |c| c.to_string()),
+            opt(p.euclidean_length)
         );
     }
     out

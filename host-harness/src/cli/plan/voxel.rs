@@ -6,7 +6,9 @@ use super::{Algo, Outcome, PlanArgs};
 use crate::cli::{write_file, Failure};
 use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
-use qrrt_harness::jobs::voxel::{plan_once, reference_of, table, VoxelPlanConfig, VoxelRun, VOXEL_ALGOS};
+use qrrt_harness::jobs::voxel::{
+    plan_once, reference_of, table, voxel_algo_names, VoxelPlanConfig, VoxelRun, VOXEL_ALGOS,
+};
 use qrrt_harness::jobs::voxel_experiment::start_in_largest;
 use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::{Budget, FILL_TREE};
@@ -111,11 +113,7 @@ pub fn outcome(
         return Err(format!("{name}: not on a {dim}-D map").into());
     }
     if !VOXEL_ALGOS.contains(&a.algo) {
-        return Err(format!(
-            "--algo {}: {dim}-D maps run rrt, qrrt, rrt-connect, qrrt-goal, qrrt-connect and qfps",
-            a.algo.name()
-        )
-        .into());
+        return Err(format!("--algo {}: {dim}-D maps run {}", a.algo.name(), voxel_algo_names(true)).into());
     }
     let mut rng = Rng::seed_from_u64(a.seed);
     if dim == 4 {
@@ -170,7 +168,10 @@ fn plan_on<const D: usize>(
     if let Some(g) = &goal {
         check_point(grid, "--goal", g)?;
     }
-    let goal_directed = matches!(a.algo, Algo::RrtConnect | Algo::QrrtGoal | Algo::QrrtConnect | Algo::Qfps);
+    let goal_directed = matches!(
+        a.algo,
+        Algo::RrtConnect | Algo::RrtStar | Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar | Algo::Qfps
+    );
     if goal_directed && goal.is_none() {
         let names = ["x", "y", "z", "w"];
         return Err(format!("--algo {} needs --goal {}", a.algo.name(), names[..D.min(4)].join(",")).into());
