@@ -114,6 +114,10 @@ pub struct VoxelRun {
     pub oracle_evaluations: u64,
     /// Nodes over both trees.
     pub nodes: usize,
+    /// Oracle calls when the goal first joined (solved goal runs; the anytime RRT* and q-RRT*
+    /// go on improving the path after it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_solution_calls: Option<u64>,
     /// Databases built (quantum planners) or samples drawn (classical ones).
     pub rounds: u64,
     /// Mean share of marked entries over the databases (quantum planners).
@@ -190,7 +194,14 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let t = Instant::now();
     let limit = cfg.time_limit;
     let stopped = || cfg.stop.as_ref().is_some_and(crate::planning::StopFlag::is_raised);
-    let keep_going = |_: &PlanStats| limit.is_none_or(|l| t.elapsed().as_secs_f64() < l) && !stopped();
+    // The calls when the goal first joined (asked before each step, so read at the step after).
+    let first = std::cell::Cell::new(None::<u64>);
+    let keep_going = |s: &PlanStats| {
+        if s.goal_node.is_some() && first.get().is_none() {
+            first.set(Some(s.oracle_calls));
+        }
+        limit.is_none_or(|l| t.elapsed().as_secs_f64() < l) && !stopped()
+    };
     let cap = cfg.max_nodes;
     let target = goal.unwrap_or(start);
     let (mut s1, mut p1, mut s2, mut p2) =
@@ -324,6 +335,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         status: stats.status,
         oracle_calls: stats.oracle_calls,
         oracle_evaluations: stats.oracle_evaluations,
+        first_solution_calls: (solved && goal.is_some()).then(|| first.get().unwrap_or(stats.oracle_calls)),
         nodes,
         rounds: if quantum { stats.databases } else { stats.samples },
         reachable_share: (quantum && stats.databases > 0)

@@ -94,7 +94,8 @@ pub fn run_all(
         .collect()
 }
 
-/// The summary rows, in planner order (the path measure: length over the optimal cost).
+/// The summary rows, in planner order: calls to the first solution (all calls when unsolved)
+/// and the path measure, the final path's length over the optimal cost.
 pub fn summarize(algos: &[Algo], results: &[VoxelScenResult]) -> Vec<RunRow> {
     algos
         .iter()
@@ -103,7 +104,9 @@ pub fn summarize(algos: &[Algo], results: &[VoxelScenResult]) -> Vec<RunRow> {
                 .iter()
                 .filter(|r| r.plan.planner == a.name())
                 .map(|r| RunSample {
-                    calls: r.plan.oracle_calls,
+                    // An anytime planner's calls to its first solution, comparable with the
+                    // others'; its run goes on to the budget to shorten the path.
+                    calls: r.plan.first_solution_calls.unwrap_or(r.plan.oracle_calls),
                     solved: r.plan.solved,
                     time_s: r.plan.time_s,
                     length: r.plan.path_length.filter(|_| r.optimal > 0.0).map(|l| l / r.optimal),
