@@ -118,9 +118,11 @@ def test_3d_plan_equals_the_cli(cli, tmp_path):
     s = tuple(float(c) + 0.5 for c in free[0][::-1])
     g = tuple(float(c) + 0.5 for c in free[-1][::-1])
     for algo, extra in [("rrt-connect", {}), ("qfps", {"deviation": 3.0, "qubits": 7}),
-                        ("qrrt-connect", {"rule": "bbht", "qubits": 6})]:
+                        ("qrrt-connect", {"rule": "bbht", "qubits": 6}),
+                        ("rrt-star", {"max_oracle_calls": 1500}),
+                        ("qrrt-star", {"qubits": 5, "max_oracle_calls": 1500})]:
         r = qrrt.plan(m, s, g, algo=algo, seed=4, **extra)
-        words = [w for k, v in extra.items() for w in (f"--{k}", v)]
+        words = [w for k, v in extra.items() for w in (f"--{k.replace('_', '-')}", v)]
         expected = json.loads(cli("plan", "--map", path, "--algo", algo, "--seed", 4, "--json", *words,
                                   "--start", ",".join(map(repr, s)), "--goal", ",".join(map(repr, g))).stdout)
         assert r.json == expected, algo

@@ -1,5 +1,5 @@
 //! Shared helpers for qrrt's regression tests: where the fixtures are, what the manifest
-//! says, and the `BLESS=1` golden-file comparison.
+//! says, the `BLESS=1` golden-file comparison, and host voxel lattices with free points.
 
 use std::path::{Path, PathBuf};
 
@@ -95,4 +95,24 @@ pub fn endpoints(
     let cells: Vec<usize> = (0..labels.len()).filter(|&i| labels.get(i) == Some(&Some(big))).collect();
     let at = |i: usize| qrrt_kernel::Point::new((i % grid.width) as f32 + 0.5, (i / grid.width) as f32 + 0.5);
     Some((at(*cells.first()?), at(*cells.last()?)))
+}
+
+/// An empty `D`-dimensional lattice in host storage.
+pub fn voxel_host<const D: usize>(dims: [u32; D]) -> qrrt_kernel::voxel::VoxelGrid<Vec<u32>, D> {
+    let words = qrrt_kernel::voxel::words_for_dims(&dims).expect("a lattice size the build has");
+    qrrt_kernel::voxel::VoxelGrid::blank(vec![0u32; words], dims).expect("a lattice size the build has")
+}
+
+/// A free voxel's centre, drawn uniformly (panics on a lattice with hardly a free voxel).
+pub fn free_voxel<const D: usize>(
+    g: &qrrt_kernel::voxel::VoxelGrid<Vec<u32>, D>,
+    rng: &mut qrrt_kernel::Rng,
+) -> [f32; D] {
+    for _ in 0..10_000 {
+        let i = rng.below(g.cells() as u64).expect("a non-empty lattice") as usize;
+        if !g.is_blocked_index(i) {
+            return g.cell_at(i).expect("an index below the cells").map(|c| c as f32 + 0.5);
+        }
+    }
+    panic!("no free voxel found in 10,000 draws");
 }

@@ -15,10 +15,7 @@ use qrrt_kernel::voxel::{Rates, VoxelGrid, VoxelOracle};
 use qrrt_kernel::{Point, Rng};
 use rayon::prelude::*;
 
-fn host<const D: usize>(dims: [u32; D]) -> VoxelGrid<Vec<u32>, D> {
-    let words = qrrt_kernel::voxel::words_for_dims(&dims).unwrap();
-    VoxelGrid::blank(vec![0u32; words], dims).unwrap()
-}
+use qrrt_tests::voxel_host as host;
 
 fn reference<const D: usize>(g: &VoxelGrid<Vec<u32>, D>) -> RefVoxels {
     RefVoxels {

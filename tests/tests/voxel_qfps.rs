@@ -12,24 +12,10 @@ use qrrt_kernel::planner::{Budget, Goal, Status};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::space::planners::qfps::{plan, SpaceQfpsConfig, SpaceQfpsWorkspace};
 use qrrt_kernel::voxel::generate::random_voxels;
-use qrrt_kernel::voxel::{Rates, VoxelGrid, VoxelOracle, VoxelSpace};
+use qrrt_kernel::voxel::{Rates, VoxelOracle, VoxelSpace};
 use qrrt_kernel::{Point, Rng};
 
-fn host<const D: usize>(dims: [u32; D]) -> VoxelGrid<Vec<u32>, D> {
-    let words = qrrt_kernel::voxel::words_for_dims(&dims).unwrap();
-    VoxelGrid::blank(vec![0u32; words], dims).unwrap()
-}
-
-/// A free cell's centre, drawn uniformly.
-fn free_point<const D: usize>(g: &VoxelGrid<Vec<u32>, D>, rng: &mut Rng) -> [f32; D] {
-    for _ in 0..10_000 {
-        let i = rng.below(g.cells() as u64).unwrap() as usize;
-        if !g.is_blocked_index(i) {
-            return g.cell_at(i).unwrap().map(|c| c as f32 + 0.5);
-        }
-    }
-    panic!("no free cell");
-}
+use qrrt_tests::{free_voxel as free_point, voxel_host as host};
 
 /// At `D = 2` the voxel space's q-FPS builds the plane q-FPS's database of paths, draw for
 /// draw (its legs are then checked as LTI motions, SPEC 7, where the plane's

@@ -133,25 +133,7 @@ impl RefVoxels {
             .all(|(&x, &l)| x >= 0.0 && x < l as f64));
         let mut margin = f64::INFINITY;
         let cell = |q: &[f64]| q.iter().map(|x| x.floor() as i64).collect::<Vec<i64>>();
-        let mut ok = self.free(&cell(p));
-        let at =
-            |s: f64| -> Vec<f64> { (0..d).map(|k| t[k] + (rates[k] * s).exp() * (p[k] - t[k])).collect() };
-        let mut prev = p.to_vec();
-        let mut s = 0.0;
-        while ok {
-            let e: Vec<f64> = (0..d).map(|k| (rates[k] * s).exp() * (p[k] - t[k])).collect();
-            if e.iter().map(|x| x * x).sum::<f64>().sqrt() < 1e-9 {
-                break;
-            }
-            let speed = (0..d).map(|k| (rates[k] * e[k]).powi(2)).sum::<f64>().sqrt().max(1e-12);
-            s += SAMPLE_STEP / speed;
-            let next = at(s);
-            ok = self.walk_chord(&prev, &next, &mut margin);
-            prev = next;
-        }
-        if ok {
-            ok = self.walk_chord(&prev, t, &mut margin);
-        }
+        let ok = self.free(&cell(p)) && chords(rates, p, t, |a, b| self.walk_chord(a, b, &mut margin));
         RefVoxelReach { reachable: ok, tie_margin: margin }
     }
 
@@ -218,15 +200,14 @@ impl RefVoxels {
     }
 }
 
-/// Arc length of the closed-loop curve `x_k(s) = t_k + e^{rates_k s} (p_k - t_k)` from `p`
-/// (`s = 0`) to `t` (`s -> inf`): the sum of chords between samples about [`SAMPLE_STEP`]
-/// apart along the curve (as [`RefVoxels::reach`] samples it), closed with the chord to `t`.
-pub fn curve_length(rates: &[f64], p: &[f64], t: &[f64]) -> f64 {
+/// Walk the closed-loop curve `x_k(s) = t_k + e^{rates_k s} (p_k - t_k)` from `p` (`s = 0`)
+/// toward `t` (`s -> inf`) in chords between samples about [`SAMPLE_STEP`] apart along it,
+/// then the chord to `t`, handing each chord to `visit`; stops at the first `false`. Returns
+/// whether every chord was visited and accepted.
+fn chords(rates: &[f64], p: &[f64], t: &[f64], mut visit: impl FnMut(&[f64], &[f64]) -> bool) -> bool {
     let d = rates.len();
-    assert!(p.len() == d && t.len() == d);
     let at = |s: f64| -> Vec<f64> { (0..d).map(|k| t[k] + (rates[k] * s).exp() * (p[k] - t[k])).collect() };
-    let chord = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
-    let (mut prev, mut s, mut length) = (p.to_vec(), 0.0f64, 0.0f64);
+    let (mut prev, mut s) = (p.to_vec(), 0.0f64);
     // About length / SAMPLE_STEP steps (a stable curve is finite); the cap guards bad rates.
     for _ in 0..100_000_000u64 {
         let e: Vec<f64> = (0..d).map(|k| (rates[k] * s).exp() * (p[k] - t[k])).collect();
@@ -236,10 +217,23 @@ pub fn curve_length(rates: &[f64], p: &[f64], t: &[f64]) -> f64 {
         let speed = (0..d).map(|k| (rates[k] * e[k]).powi(2)).sum::<f64>().sqrt().max(1e-12);
         s += SAMPLE_STEP / speed;
         let next = at(s);
-        length += chord(&prev, &next);
+        if !visit(&prev, &next) {
+            return false;
+        }
         prev = next;
     }
-    length + chord(&prev, t)
+    visit(&prev, t)
+}
+
+/// Arc length of the closed-loop curve from `p` to `t`: the sum of [`chords`]' lengths.
+pub fn curve_length(rates: &[f64], p: &[f64], t: &[f64]) -> f64 {
+    assert!(p.len() == rates.len() && t.len() == rates.len());
+    let mut length = 0.0f64;
+    chords(rates, p, t, |a, b| {
+        length += a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
+        true
+    });
+    length
 }
 
 #[cfg(test)]

@@ -115,7 +115,8 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
     let rows = voxel_scen::summarize(&cfg.algos, &results);
     let mut table = voxel_scen::table(&title, &rows);
     if cfg.algos.iter().any(|a| matches!(a, Algo::RrtStar | Algo::QrrtStar)) {
-        table += "rrt-star, qrrt-star: calls to the first solution; length/opt of the final path at the budget\n";
+        table +=
+            "rrt-star, qrrt-star: calls to the first solution; length/opt of the final path at the budget\n";
     }
     emit(&table)?;
     write_file(&out.join("summary.txt"), table.as_bytes())?;
