@@ -225,7 +225,7 @@ fn chords(rates: &[f64], p: &[f64], t: &[f64], mut visit: impl FnMut(&[f64], &[f
     visit(&prev, t)
 }
 
-/// Arc length of the closed-loop curve from `p` to `t`: the sum of [`chords`]' lengths.
+/// Arc length of the closed-loop curve from `p` to `t`: the sum of `chords`' lengths.
 pub fn curve_length(rates: &[f64], p: &[f64], t: &[f64]) -> f64 {
     assert!(p.len() == rates.len() && t.len() == rates.len());
     let mut length = 0.0f64;

@@ -8,7 +8,7 @@
 //! of `neighbour -> new` is not reused for `new -> neighbour`). Checks skip neighbours at or
 //! beyond `range`, as OMPL's do with `k`-nearest.
 //!
-//! The world is seen through [`Rewiring`]: distances, edge costs and motion checks.
+//! The world is seen through `Rewiring`: distances, edge costs and motion checks.
 
 use crate::math;
 use crate::planner::star_tree::StarTree;

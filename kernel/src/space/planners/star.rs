@@ -239,7 +239,7 @@ where
 }
 
 /// Grow `tree` (holding only the start) with q-RRT*: each round is goal-biased q-RRT's
-/// amplified round over the tree's nodes ([`amplified_round`]), and the measured entry, once
+/// amplified round over the tree's nodes (`amplified_round`), and the measured entry, once
 /// its final check passed, is inserted as RRT* inserts a node. `order` as in [`plan`]. At
 /// most `budget.databases` rounds; no round starts whose iterates and check would cross
 /// `budget.oracle_calls`. Returns the counters and those of the rounds.
