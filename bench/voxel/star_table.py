@@ -8,10 +8,11 @@ bootstrap 95 % interval that resamples the problems (2,000 draws, seed 1).
     python3 bench/voxel/star_table.py DIR
 """
 import json
-import random
 import statistics
 import sys
 from pathlib import Path
+
+from table import ratio_ci
 
 PLANNERS = ("rrt-star", "qrrt-star")
 NAMES = {"rrt-star": "RRT*", "qrrt-star": "q-RRT*"}
@@ -19,22 +20,6 @@ NAMES = {"rrt-star": "RRT*", "qrrt-star": "q-RRT*"}
 
 def first_calls(r):
     return r["first_solution_calls"] if r["solved"] else r["oracle_calls"]
-
-
-def ratio_ci(rows, draws=2000):
-    by = {}
-    for r in rows:
-        by.setdefault(r["index"], {}).setdefault(r["planner"], []).append(first_calls(r))
-    probs = [p for p in by.values() if all(a in p for a in PLANNERS)]
-
-    def ratio(sample):
-        q = [c for p in sample for c in p["qrrt-star"]]
-        c = [c for p in sample for c in p["rrt-star"]]
-        return statistics.median(q) / statistics.median(c)
-
-    rng = random.Random(1)
-    boots = sorted(ratio([rng.choice(probs) for _ in probs]) for _ in range(draws))
-    return ratio(probs), boots[int(0.025 * draws)], boots[int(0.975 * draws) - 1]
 
 
 def main(root):
@@ -48,10 +33,7 @@ def main(root):
         times = json.loads((folder / "timings.json").read_text())
         for r, t in zip(rows, times):
             r["time_s"] = t
-        solved_by = {}
-        for r in rows:
-            solved_by.setdefault(r["index"], set())
-        both = {i for i in solved_by
+        both = {i for i in {r["index"] for r in rows}
                 if all(r["solved"] for r in rows if r["index"] == i)}
         for a in PLANNERS:
             mine = [r for r in rows if r["planner"] == a]
@@ -64,7 +46,8 @@ def main(root):
             print(f"| {folder.name} | {NAMES[a]} | {len(mine)} | {100 * solved / len(mine):.0f} % | "
                   f"{statistics.median(first_calls(r) for r in mine):,.0f} | {length} | "
                   f"{statistics.median(r['time_s'] for r in mine):.2f} |")
-        ratios.append((folder.name, *ratio_ci(rows), len(both)))
+        ratio, lo, hi, _ = ratio_ci(rows, "qrrt-star", "rrt-star", calls=first_calls)
+        ratios.append((folder.name, ratio, lo, hi, len(both)))
     print()
     print("| map | q-RRT* / RRT*, calls to the first solution | 95 % interval | problems both solved |")
     print("|---|---|---|---|")

@@ -20,10 +20,12 @@ def load(folder):
     return rows
 
 
-def ratio_ci(rows, num, den, draws=2000):
+def ratio_ci(rows, num, den, draws=2000, calls=lambda r: int(r["oracle_calls"])):
+    """Planner `num`'s median `calls` over planner `den`'s on the problems both ran, with a
+    bootstrap 95 % interval that resamples the problems; and how many problems."""
     by = {}
     for r in rows:
-        by.setdefault(r["index"], {}).setdefault(r["planner"], []).append(int(r["oracle_calls"]))
+        by.setdefault(r["index"], {}).setdefault(r["planner"], []).append(calls(r))
     probs = [p for p in by.values() if num in p and den in p]
 
     def ratio(sample):
