@@ -4,7 +4,7 @@
 //! ties to the smaller index. [`crate::space::SpaceTree`] keeps one, and so does the RRT* over
 //! a space beside its [`crate::planner::star_tree::StarTree`] (rewiring moves no node).
 
-use crate::planner::rewire::{insert_sorted, MAX_NEIGHBOURS};
+use crate::planner::rewire::{insert_sorted, k_nearest_by, MAX_NEIGHBOURS};
 use crate::space::Space;
 use heapless::Vec;
 
@@ -78,6 +78,41 @@ impl<'a> KeyOrder<'a> {
         self.k_nearest(space, states, q, 1).and_then(|v| v.first().map(|&(_, i)| i))
     }
 
+    /// The node of `states` nearest to `q` by [`Space::nearness`], the smallest index among
+    /// the nearest: [`KeyOrder::nearest`] when the order answers, else a linear scan (node 0
+    /// when none is nearer than infinity). Both give the same node.
+    pub fn nearest_or_scan<Sp: Space + ?Sized>(
+        &self,
+        space: &Sp,
+        states: &[Sp::State],
+        q: &Sp::State,
+    ) -> u16 {
+        if let Some(i) = self.nearest(space, states, q) {
+            return i;
+        }
+        let mut best = (0u16, f32::INFINITY);
+        for (i, s) in states.iter().enumerate() {
+            let key = space.nearness(s, q);
+            if key < best.1 {
+                best = (i as u16, key);
+            }
+        }
+        best.0
+    }
+
+    /// The `k` nodes nearest to `q`: [`KeyOrder::k_nearest`] when the order answers, else
+    /// the linear scan ([`k_nearest_by`]). Both give the same nodes.
+    pub(crate) fn k_nearest_or_scan<Sp: Space + ?Sized>(
+        &self,
+        space: &Sp,
+        states: &[Sp::State],
+        q: &Sp::State,
+        k: usize,
+    ) -> Vec<(f32, u16), MAX_NEIGHBOURS> {
+        self.k_nearest(space, states, q, k)
+            .unwrap_or_else(|| k_nearest_by(states, k, |n| space.nearness(n, q)))
+    }
+
     /// The `k` nodes nearest to `q` (at most [`MAX_NEIGHBOURS`]), nearest first, ties to the
     /// smaller index: the linear scan's answer, found outward from `q`'s key, each direction
     /// stopping at the first node whose key difference squared exceeds the `k`-th best.
@@ -126,7 +161,6 @@ impl<'a> KeyOrder<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::rewire::k_nearest_by;
     use crate::rng::Rng;
     use crate::voxel::oracle::Rates;
     use crate::voxel::{VoxelGrid, VoxelOracle, VoxelSpace};

@@ -128,20 +128,10 @@ impl<'a, S: Copy> SpaceTree<'a, S> {
     }
 
     /// The node nearest to `q` by [`Space::nearness`], the smallest index among the nearest:
-    /// the order's pruned search when the tree keeps one ([`KeyOrder::nearest`]), else a
-    /// linear scan. Both give the same node.
+    /// the order's pruned search when the tree keeps one, else a linear scan
+    /// ([`KeyOrder::nearest_or_scan`]). Both give the same node.
     pub fn nearest<Sp: Space<State = S> + ?Sized>(&self, space: &Sp, q: &S) -> u16 {
-        if let Some(i) = self.order.nearest(space, self.states(), q) {
-            return i;
-        }
-        let mut best = (0u16, f32::INFINITY);
-        for (i, s) in self.states().iter().enumerate() {
-            let key = space.nearness(s, q);
-            if key < best.1 {
-                best = (i as u16, key);
-            }
-        }
-        best.0
+        self.order.nearest_or_scan(space, self.states(), q)
     }
 
     /// Node `i`'s ancestors from `i` back to the root, written into `out`; how many.

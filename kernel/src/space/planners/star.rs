@@ -57,8 +57,8 @@ struct InSpace<'a, 'o, Sp: ?Sized>(&'a mut Sp, &'a KeyOrder<'o>);
 impl<Sp: Space + ?Sized> Rewiring for InSpace<'_, '_, Sp> {
     type State = Sp::State;
 
-    /// The order's pruned search ([`KeyOrder::k_nearest`]), else the linear scan: the same
-    /// neighbours.
+    /// The order's pruned search, else the linear scan ([`KeyOrder::k_nearest_or_scan`]): the
+    /// same neighbours.
     #[inline]
     fn neighbours(
         &self,
@@ -66,9 +66,7 @@ impl<Sp: Space + ?Sized> Rewiring for InSpace<'_, '_, Sp> {
         x: &Sp::State,
         k: usize,
     ) -> heapless::Vec<(f32, u16), { rewire::MAX_NEIGHBOURS }> {
-        self.1
-            .k_nearest(&*self.0, nodes, x, k)
-            .unwrap_or_else(|| rewire::k_nearest_by(nodes, k, |n| self.0.nearness(n, x)))
+        self.1.k_nearest_or_scan(&*self.0, nodes, x, k)
     }
 
     #[inline]
@@ -95,19 +93,6 @@ impl<Sp: Space + ?Sized> Rewiring for InSpace<'_, '_, Sp> {
     fn valid(&mut self, a: &Sp::State, b: &Sp::State, rng: &mut Rng) -> Result<bool, RunError> {
         Ok(self.0.check_motion(a, b, rng)?)
     }
-}
-
-/// The node of `tree` nearest to `q`: `order`'s pruned search, else the linear scan (the same
-/// node, the smallest index among the nearest).
-fn nearest<Sp: Space + ?Sized>(
-    space: &Sp,
-    tree: &StarTree<'_, Sp::State>,
-    order: &KeyOrder<'_>,
-    q: &Sp::State,
-) -> u16 {
-    order.nearest(space, tree.nodes(), q).unwrap_or_else(|| {
-        rewire::k_nearest_by(tree.nodes(), 1, |n| space.nearness(n, q)).first().map_or(0, |&(_, i)| i)
-    })
 }
 
 /// What both planners set up: the checked settings, the tree's size, the run and the ends.
@@ -218,7 +203,7 @@ where
             _ => space.sample(rng),
         };
         s.run.stats.samples += 1;
-        let near = nearest(&*space, tree, &order, &target);
+        let near = order.nearest_or_scan(&*space, tree.nodes(), &target);
         let from = tree.node(near);
         let x = space.steer(&from, &target, c.range);
         if space.same(&x, &from) {
@@ -273,7 +258,7 @@ where
         }
         let (t, o) = (&*tree, &order);
         let draws = Draws {
-            nearest: |sp: &Sp, q: &Sp::State| nearest(sp, t, o, q),
+            nearest: |sp: &Sp, q: &Sp::State| o.nearest_or_scan(sp, t.nodes(), q),
             node: |i| t.node(i),
             forward: true,
             goal: c.goal.as_ref().map(|g| (g, c.goal_bias)),
