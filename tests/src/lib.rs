@@ -116,3 +116,27 @@ pub fn free_voxel<const D: usize>(
     }
     panic!("no free voxel found in 10,000 draws");
 }
+
+/// The same `l x l` random lattice twice (SPEC 1's `exact` generator, blocked share `r`, one
+/// seed): as the plane's lattice and as a `D = 2` voxel lattice, for the tests that hold the
+/// voxel layer to the plane.
+pub fn plane_and_voxels(
+    l: u32,
+    r: f32,
+    seed: u64,
+) -> (qrrt_kernel::grid::Lattice256, qrrt_kernel::voxel::VoxelGrid<Vec<u32>, 2>) {
+    use qrrt_kernel::grid::generate::{random_lattice, Generator};
+    let mut plane = qrrt_kernel::grid::Lattice256::new(1, 1).expect("a 1 x 1 lattice");
+    random_lattice(&mut plane, l, l, r, Generator::Exact, &mut qrrt_kernel::Rng::seed_from_u64(seed))
+        .expect("a plane lattice of side l");
+    let mut vox = voxel_host([l, l]);
+    qrrt_kernel::voxel::generate::random_voxels(
+        &mut vox,
+        [l, l],
+        r,
+        Generator::Exact,
+        &mut qrrt_kernel::Rng::seed_from_u64(seed),
+    )
+    .expect("a voxel lattice of side l");
+    (plane, vox)
+}

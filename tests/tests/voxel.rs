@@ -5,8 +5,7 @@
 //! generators against the plane's.
 
 use qrrt_harness::reference::voxel::RefVoxels;
-use qrrt_kernel::grid::generate::{random_lattice, Generator};
-use qrrt_kernel::grid::Lattice256;
+use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::oracle::{ClosedLoop, FastLtiOracle, LtiSystem};
 use qrrt_kernel::voxel::components::Components;
 use qrrt_kernel::voxel::generate::random_voxels;
@@ -15,7 +14,7 @@ use qrrt_kernel::voxel::{Rates, VoxelGrid, VoxelOracle};
 use qrrt_kernel::{Point, Rng};
 use rayon::prelude::*;
 
-use qrrt_tests::voxel_host as host;
+use qrrt_tests::{plane_and_voxels, voxel_host as host};
 
 fn reference<const D: usize>(g: &VoxelGrid<Vec<u32>, D>) -> RefVoxels {
     RefVoxels {
@@ -46,10 +45,7 @@ fn plane_voxel_oracle_answers_as_the_plane() {
     let mut rng = Rng::seed_from_u64(35);
     let (mut pairs, mut near_ties) = (0, 0);
     for (l, r) in [(16u32, 0.2f32), (32, 0.35), (64, 0.45), (48, 0.6)] {
-        let mut plane = Lattice256::new(1, 1).unwrap();
-        random_lattice(&mut plane, l, l, r, Generator::Exact, &mut Rng::seed_from_u64(u64::from(l))).unwrap();
-        let mut vox = host([l, l]);
-        random_voxels(&mut vox, [l, l], r, Generator::Exact, &mut Rng::seed_from_u64(u64::from(l))).unwrap();
+        let (plane, vox) = plane_and_voxels(l, r, u64::from(l));
         let mut table = vec![0u32; qrrt_kernel::grid::sums::BlockedSums::len_for(l, l)];
         let mut fast = FastLtiOracle::new(&plane, closed, &mut table).unwrap();
         let mut vtable = vec![0u32; VolumeSums::len_for(&[l, l])];

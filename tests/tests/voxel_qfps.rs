@@ -4,8 +4,7 @@
 //! reference leg by leg, and its calls add up.
 
 use qrrt_harness::reference::voxel::RefVoxels;
-use qrrt_kernel::grid::generate::{random_lattice, Generator};
-use qrrt_kernel::grid::Lattice256;
+use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::oracle::SegmentPaths;
 use qrrt_kernel::planner::qfps::{self, PathCount, QfpsConfig, QfpsWorkspace};
 use qrrt_kernel::planner::{Budget, Goal, Status};
@@ -15,7 +14,7 @@ use qrrt_kernel::voxel::generate::random_voxels;
 use qrrt_kernel::voxel::{Rates, VoxelOracle, VoxelSpace};
 use qrrt_kernel::{Point, Rng};
 
-use qrrt_tests::{free_voxel as free_point, voxel_host as host};
+use qrrt_tests::{free_voxel as free_point, plane_and_voxels, voxel_host as host};
 
 /// At `D = 2` the voxel space's q-FPS builds the plane q-FPS's database of paths, draw for
 /// draw (its legs are then checked as LTI motions, SPEC 7, where the plane's
@@ -24,10 +23,7 @@ use qrrt_tests::{free_voxel as free_point, voxel_host as host};
 fn on_the_plane_it_draws_the_plane_qfps_paths() {
     for (seed, r) in [(1u64, 0.1f32), (2, 0.2), (3, 0.25), (4, 0.15)] {
         let l = 32u32;
-        let mut plane = Lattice256::new(1, 1).unwrap();
-        random_lattice(&mut plane, l, l, r, Generator::Exact, &mut Rng::seed_from_u64(seed)).unwrap();
-        let mut vox = host([l, l]);
-        random_voxels(&mut vox, [l, l], r, Generator::Exact, &mut Rng::seed_from_u64(seed)).unwrap();
+        let (plane, vox) = plane_and_voxels(l, r, seed);
         let mut pick = Rng::seed_from_u64(seed + 100);
         let (s, g) = (free_point(&vox, &mut pick), free_point(&vox, &mut pick));
         let one = Budget { databases: 1, ..Budget::default() };

@@ -5,7 +5,7 @@
 //! parent's plus its edge's, and rewiring shortens the path.
 
 use qrrt_harness::reference::voxel::{curve_length as ref_length, RefVoxels};
-use qrrt_kernel::grid::generate::{random_lattice, Generator};
+use qrrt_kernel::grid::generate::Generator;
 use qrrt_kernel::grid::Lattice256;
 use qrrt_kernel::oracle::{LtiOracle, LtiSystem, Reachability};
 use qrrt_kernel::planner::qround::{Posteriors, Search};
@@ -22,7 +22,7 @@ use qrrt_kernel::voxel::length::curve_length;
 use qrrt_kernel::voxel::{Rates, VoxelOracle, VoxelSpace};
 use qrrt_kernel::{Point, Rng};
 
-use qrrt_tests::{free_voxel as free_point, voxel_host as host};
+use qrrt_tests::{free_voxel as free_point, plane_and_voxels, voxel_host as host};
 
 /// A star tree's host buffers.
 struct Bufs<S> {
@@ -104,10 +104,7 @@ fn curve_lengths_are_the_planes_at_d2_and_the_references_in_3d() {
 fn space_rrt_star_on_the_plane_is_the_planes_rrt_star_bit_for_bit() {
     for (seed, r) in [(1u64, 0.1f32), (2, 0.2), (3, 0.25)] {
         let l = 48u32;
-        let mut plane = Lattice256::new(1, 1).unwrap();
-        random_lattice(&mut plane, l, l, r, Generator::Exact, &mut Rng::seed_from_u64(seed)).unwrap();
-        let mut vox = host([l, l]);
-        random_voxels(&mut vox, [l, l], r, Generator::Exact, &mut Rng::seed_from_u64(seed)).unwrap();
+        let (plane, vox) = plane_and_voxels(l, r, seed);
         let mut pick = Rng::seed_from_u64(seed + 50);
         let (s, g) = (free_point(&vox, &mut pick), free_point(&vox, &mut pick));
         let (sp, gp) = (Point::new(s[0], s[1]), Point::new(g[0], g[1]));
