@@ -168,10 +168,8 @@ fn plan_on<const D: usize>(
     if let Some(g) = &goal {
         check_point(grid, "--goal", g)?;
     }
-    let goal_directed = matches!(
-        a.algo,
-        Algo::RrtConnect | Algo::RrtStar | Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar | Algo::Qfps
-    );
+    // Of the voxel planners (checked by the caller), only rrt and qrrt grow a tree without a goal.
+    let goal_directed = !matches!(a.algo, Algo::Rrt | Algo::Qrrt);
     if goal_directed && goal.is_none() {
         let names = ["x", "y", "z", "w"];
         return Err(format!("--algo {} needs --goal {}", a.algo.name(), names[..D.min(4)].join(",")).into());
