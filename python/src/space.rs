@@ -463,7 +463,16 @@ fn run<'py>(
             } else {
                 let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
                     .map_err(PlanError::Workspace)?;
-                let (s, j, _) = sp::qconnect::plan(space, &c, &mut a, &mut b, ws, &mut rng, keep_going)?;
+                let (s, j, _) = sp::qconnect::plan(
+                    space,
+                    &c,
+                    Default::default(),
+                    &mut a,
+                    &mut b,
+                    ws,
+                    &mut rng,
+                    keep_going,
+                )?;
                 (s, j)
             };
             Ok((stats, joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default()))

@@ -12,6 +12,7 @@ use qrrt_kernel::planner::rrt::{self, RrtConfig};
 use qrrt_kernel::planner::{Budget, ConfigError, Metric, PlanError, Status, Tree, TreeStore, FILL_TREE};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::space::chain::{ChainState, KinematicChain, MAX_LINKS};
+use qrrt_kernel::space::planners::qconnect::QconnectRounds;
 use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
 use qrrt_kernel::space::{ChainPose, ChainSpace, LatticeSpace, Space, SpaceTree};
@@ -102,6 +103,95 @@ fn generic_connect_on_a_lattice_is_the_lattice_connect_bit_for_bit() {
     }
 }
 
+/// The generic q-RRT-Connect on a lattice space is the lattice q-RRT-Connect: grow rounds,
+/// bridge rounds and direct connections, both trees bit for bit and the same connection, under
+/// both interleaving rules, with and without direct connections; it pays two calls more (the
+/// start's and the goal's checks at setup), and its rounds by kind are the lattice's.
+#[test]
+fn generic_qconnect_on_a_lattice_is_the_lattice_qconnect_bit_for_bit() {
+    use qrrt_kernel::planner::qconnect::{self as lq, Interleave, QconnectConfig};
+    use qrrt_kernel::planner::qround::{BridgeEntry, GoalWorkspace};
+    let cases = [
+        ("gen-72-r55-s7", 5u64, Interleave::default(), true),
+        ("gen-72-r55-s7", 9, Interleave::Every { grows: 2 }, true),
+        ("gen-48-r45-s3", 3, Interleave::default(), false),
+        ("maze", 2, Interleave::Balanced { percent: 50 }, true),
+    ];
+    let mut bridged = 0;
+    for (name, seed, interleave, direct) in cases {
+        let lattice = fixture(name);
+        let (start, goal) = qrrt_tests::endpoints(&ref_grid(&lattice)).unwrap();
+        let n = 1usize << 7;
+        let range = 6.0f32;
+        let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+        let lat = QconnectConfig {
+            nodes: 2000,
+            metric: Metric::L2,
+            range,
+            search: Search::default(),
+            interleave,
+            direct,
+            budget: Budget::default(),
+        };
+        let (mut amps, mut bentries, mut mask, mut post) = (
+            vec![Amp::new(0.0, 0.0); n],
+            vec![BridgeEntry::default(); n],
+            vec![0u32; words_for(n)],
+            Box::new(Posteriors::EMPTY),
+        );
+        let ws = GoalWorkspace::new(&mut amps, &mut bentries, &mut mask, &mut post).unwrap();
+        let (mut a, mut b): (Tree<2000>, Tree<2000>) = (Tree::new(start), Tree::new(goal));
+        let (want, wk, wj) =
+            lq::plan(&mut oracle, &lat, ws, &mut a, &mut b, &mut Rng::seed_from_u64(seed), |_| true).unwrap();
+        assert!(wj.is_some(), "{name}: the lattice q-RRT-Connect solves");
+
+        let mut oracle = LtiOracle::new(&lattice, &LtiSystem::PAPER).unwrap();
+        let mut space = LatticeSpace::new(&mut oracle);
+        let (mut amps, mut mask, mut entries, mut post) = (
+            vec![Amp::new(0.0, 0.0); n],
+            vec![0u32; words_for(n)],
+            vec![SpaceEntry::default(); n],
+            Box::new(Posteriors::EMPTY),
+        );
+        let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post).unwrap();
+        let (mut s1, mut p1, mut s2, mut p2) =
+            (vec![start; 2000], vec![0u16; 2000], vec![goal; 2000], vec![0u16; 2000]);
+        let mut ga = SpaceTree::new(&mut s1, &mut p1, start).unwrap();
+        let mut gb = SpaceTree::new(&mut s2, &mut p2, goal).unwrap();
+        let c = SpaceConfig { nodes: 2000, ..cfg(Some(goal), range, u64::MAX) };
+        let rounds = QconnectRounds { interleave, direct };
+        let (got, gj, gk) = sp::qconnect::plan(
+            &mut space,
+            &c,
+            rounds,
+            &mut ga,
+            &mut gb,
+            ws,
+            &mut Rng::seed_from_u64(seed),
+            |_| true,
+        )
+        .unwrap();
+        assert_eq!(gj, wj, "{name} seed {seed}");
+        assert_eq!(got.status, want.status);
+        assert_eq!((got.samples, got.databases), (want.samples, want.databases));
+        assert_eq!(got.oracle_calls, want.oracle_calls + 2, "{name} seed {seed}");
+        assert_eq!(got.oracle_evaluations, want.oracle_evaluations);
+        assert_eq!((gk.grow_start, gk.grow_goal, gk.bridge), (wk.grow_start, wk.grow_goal, wk.bridge));
+        assert_eq!(gk.direct, wk.direct);
+        bridged += wk.bridge.found;
+        for (g, t) in [(&ga, &a), (&gb, &b)] {
+            let bits = |p: &Point| (p.x.to_bits(), p.y.to_bits());
+            assert_eq!(
+                g.states().iter().map(bits).collect::<Vec<_>>(),
+                t.nodes().iter().map(bits).collect::<Vec<_>>(),
+                "{name} seed {seed}"
+            );
+            assert_eq!(g.parents(), t.parents());
+        }
+    }
+    assert!(bridged > 0, "a bridge round joined the trees in at least one case");
+}
+
 fn f64s(s: &ChainState, d: usize) -> Vec<f64> {
     s.iter().take(d).map(|&v| f64::from(v)).collect()
 }
@@ -133,13 +223,14 @@ fn chain_trees(space: &ChainSpace, cap: usize) -> (Vec<ChainPose>, Vec<u16>, Vec
 }
 
 /// RRT-Connect and q-RRT-Connect over the chain solve `d = 5` with OMPL's range, and every
-/// edge passes the reference; q-RRT-Connect's calls are its rounds', its connections' and
-/// the two setup checks, exactly.
+/// edge passes the reference; q-RRT-Connect's calls are its rounds', its direct connections'
+/// and the two setup checks, exactly.
 #[test]
 fn chain_plans_are_valid_edge_by_edge() {
     let d = 5;
     let chain = KinematicChain::horn(d).unwrap();
-    for seed in [1u64, 2] {
+    let mut goal_rounds = 0;
+    for seed in [1u64, 2, 3, 4] {
         let mut space = ChainSpace::new(chain.clone());
         let c = SpaceConfig::ompl(&space, Some(space.goal()));
         let c = SpaceConfig { budget: Budget { oracle_calls: 200_000, ..Budget::default() }, ..c };
@@ -161,19 +252,33 @@ fn chain_plans_are_valid_edge_by_edge() {
         let (mut s1, mut p1, mut s2, mut p2) = chain_trees(&space, 20_000);
         let mut a = SpaceTree::new(&mut s1, &mut p1, space.start()).unwrap();
         let mut b = SpaceTree::new(&mut s2, &mut p2, space.goal()).unwrap();
-        let (stats, joint, q) =
-            sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut Rng::seed_from_u64(seed), |_| true)
-                .unwrap();
+        // Seeds 3 and 4 without direct connections: at d = 5 the start sees the goal, and
+        // the first direct attempt ends the plan.
+        let rounds = QconnectRounds { direct: seed < 3, ..QconnectRounds::default() };
+        let (stats, joint, q) = sp::qconnect::plan(
+            &mut space,
+            &c,
+            rounds,
+            &mut a,
+            &mut b,
+            ws,
+            &mut Rng::seed_from_u64(seed),
+            |_| true,
+        )
+        .unwrap();
         assert_eq!(stats.status, Status::Complete, "qrrt-connect seed {seed}");
         check_chain(d, &a, &b, joint.unwrap());
-        assert_eq!(stats.oracle_calls, 2 + q.grow_start.calls + q.grow_goal.calls + q.connect_calls);
+        let kinds = q.grow_start.calls + q.grow_goal.calls + q.bridge.calls;
+        assert_eq!(stats.oracle_calls, 2 + kinds + q.direct.attempts);
+        assert_eq!(q.bridge.calls, 3 * q.bridge.iterates + q.bridge.check_queries);
         // A goal-tree entry asks two queries (the child's state, then the motion): 3 calls
         // an iterate, and the queries its check asked (SPEC 6).
-        assert!(q.grow_goal.rounds > 0);
+        goal_rounds += q.grow_goal.rounds;
         assert_eq!(q.grow_goal.calls, 3 * q.grow_goal.iterates + q.grow_goal.check_queries);
         assert_eq!(q.grow_start.calls, q.grow_start.iterates + q.grow_start.check_queries);
         assert!(stats.oracle_calls <= c.budget.oracle_calls);
     }
+    assert!(goal_rounds > 0, "some goal-tree rounds ran");
 }
 
 /// q-RRT over the chain with a goal: every edge passes the reference, and a small budget is

@@ -185,8 +185,17 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
             } else {
                 let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
                     .map_err(|e| fail(PlanError::Workspace(e)))?;
-                let (s, j, _) = sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut rng, keep_going)
-                    .map_err(fail)?;
+                let (s, j, _) = sp::qconnect::plan(
+                    &mut space,
+                    &c,
+                    Default::default(),
+                    &mut a,
+                    &mut b,
+                    ws,
+                    &mut rng,
+                    keep_going,
+                )
+                .map_err(fail)?;
                 (s, j)
             };
             let path = joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default();

@@ -94,6 +94,8 @@ pub struct VoxelPlanConfig {
     pub qfps: SpaceQfpsConfig,
     /// Raised by another thread to end the plan early, as the time limit ends it.
     pub stop: Option<crate::planning::StopFlag>,
+    /// q-RRT-Connect's bridge interleaving and direct connections.
+    pub rounds: sp::qconnect::QconnectRounds,
 }
 
 /// One plan's outcome.
@@ -118,12 +120,25 @@ pub struct VoxelRun {
     /// go on improving the path after it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_solution_calls: Option<u64>,
-    /// Databases built (quantum planners) or samples drawn (classical ones).
+    /// Databases built (quantum planners) or samples drawn (classical ones): the CSV's
+    /// `rounds` column (the JSON has `databases` and `samples`).
+    #[serde(skip)]
     pub rounds: u64,
+    /// Databases built (quantum planners).
+    pub databases: u64,
+    /// States drawn.
+    pub samples: u64,
+    /// q-RRT-Connect's rounds by kind (`grow_start`, `grow_goal`, `bridge`), as a lattice
+    /// plan reports them.
+    #[serde(skip_serializing_if = "Option::is_none", rename = "rounds")]
+    pub kinds: Option<std::collections::BTreeMap<&'static str, crate::planning::RoundKind>>,
+    /// q-RRT-Connect: its direct classical connection attempts (one call each).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direct_attempts: Option<u64>,
     /// Mean share of marked entries over the databases (quantum planners).
     pub reachable_share: Option<f64>,
-    /// q-RRT-Connect: the calls of its classical connection steps (the rest are its
-    /// amplified grow rounds).
+    /// q-RRT-Connect: the calls of its direct classical connection attempts (the rest are its
+    /// amplified grow and bridge rounds).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub connect_calls: Option<u64>,
     /// The sum of the path's curve lengths (SPEC 6; solved goal runs).
@@ -223,6 +238,7 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
     let leg_bad = |x: &VoxelPoint<D>, y: &VoxelPoint<D>| !refv.reach(&rates, &f64s(x), &f64s(y)).reachable;
     let mut parents = Vec::new();
     let mut connect_calls = None;
+    let mut kinds = None;
     let (stats, path, nodes, infeasible) = match (algo, goal) {
         (Algo::Rrt | Algo::Qrrt | Algo::QrrtGoal, _) => {
             let stats = if algo == Algo::Rrt {
@@ -256,9 +272,11 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
             } else {
                 let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
                     .map_err(|e| fail(PlanError::Workspace(e)))?;
-                let (s, j, q) = sp::qconnect::plan(&mut space, &c, &mut a, &mut b, ws, &mut rng, keep_going)
-                    .map_err(fail)?;
-                connect_calls = Some(q.connect_calls);
+                let (s, j, q) =
+                    sp::qconnect::plan(&mut space, &c, cfg.rounds, &mut a, &mut b, ws, &mut rng, keep_going)
+                        .map_err(fail)?;
+                connect_calls = Some(q.direct.attempts);
+                kinds = Some(crate::planning::kinds_of(&q));
                 (s, j)
             };
             let path = joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default();
@@ -338,6 +356,10 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         first_solution_calls: (solved && goal.is_some()).then(|| first.get().unwrap_or(stats.oracle_calls)),
         nodes,
         rounds: if quantum { stats.databases } else { stats.samples },
+        databases: stats.databases,
+        samples: stats.samples,
+        direct_attempts: connect_calls.filter(|_| cfg.rounds.direct),
+        kinds,
         reachable_share: (quantum && stats.databases > 0)
             .then(|| stats.marked_total as f64 / (stats.databases as f64 * n as f64)),
         connect_calls,
@@ -373,5 +395,6 @@ pub fn goal_config(
         stop: None,
         search,
         qfps: SpaceQfpsConfig::default(),
+        rounds: sp::qconnect::QconnectRounds::default(),
     }
 }

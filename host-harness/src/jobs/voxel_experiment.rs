@@ -136,6 +136,7 @@ pub fn run<const D: usize>(
         search: Search::default(),
         qfps: Default::default(),
         stop: None,
+        rounds: Default::default(),
     };
     let per_case: Result<Vec<Vec<VoxelCaseResult>>, VoxelRunError> = jobs
         .par_iter()

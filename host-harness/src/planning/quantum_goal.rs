@@ -106,11 +106,7 @@ pub(super) fn quantum_connect_trees(
         report.parallel_depth = Some(kinds.parallel_depth);
     }
     report.rule = Some(q.rule_name());
-    report.rounds = Some(BTreeMap::from([
-        ("grow_start", RoundKind::from(kinds.grow_start)),
-        ("grow_goal", RoundKind::from(kinds.grow_goal)),
-        ("bridge", RoundKind::from(kinds.bridge)),
-    ]));
+    report.rounds = Some(connect_kinds(kinds.grow_start, kinds.grow_goal, kinds.bridge));
     report.direct_attempts = q.direct.then_some(kinds.direct.attempts);
     trees_into(report, &ts, &tg, joint)?;
     Ok(stats)

@@ -4,6 +4,7 @@ use super::*;
 
 use qrrt_kernel::planner::qround::KindStats;
 use qrrt_kernel::planner::Status;
+use qrrt_kernel::space::planners::qconnect::SpaceQconnectStats;
 use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
 
@@ -193,6 +194,26 @@ impl From<KindStats> for RoundKind {
             found: k.found,
         }
     }
+}
+
+/// q-RRT-Connect's rounds by kind, as every report spells them: `grow_start`, `grow_goal`
+/// and `bridge`, on the lattice ([`QconnectStats`]) and over any space
+/// ([`SpaceQconnectStats`]).
+pub fn connect_kinds(
+    grow_start: KindStats,
+    grow_goal: KindStats,
+    bridge: KindStats,
+) -> BTreeMap<&'static str, RoundKind> {
+    BTreeMap::from([
+        ("grow_start", RoundKind::from(grow_start)),
+        ("grow_goal", RoundKind::from(grow_goal)),
+        ("bridge", RoundKind::from(bridge)),
+    ])
+}
+
+/// [`connect_kinds`] of a space q-RRT-Connect's counters.
+pub fn kinds_of(q: &SpaceQconnectStats) -> BTreeMap<&'static str, RoundKind> {
+    connect_kinds(q.grow_start, q.grow_goal, q.bridge)
 }
 
 impl PlanReport {

@@ -12,6 +12,7 @@ use qrrt_harness::jobs::voxel::{
 use qrrt_harness::jobs::voxel_experiment::start_in_largest;
 use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::{Budget, FILL_TREE};
+use qrrt_kernel::space::planners::qconnect::QconnectRounds;
 use qrrt_kernel::space::planners::qfps::SpaceQfpsConfig;
 use qrrt_kernel::voxel::generate::random_voxels;
 use qrrt_kernel::Rng;
@@ -40,8 +41,6 @@ fn plane_only(a: &PlanArgs) -> Option<&'static str> {
             "--max-databases and --max-samples (use --max-oracle-calls)",
         ),
         (a.bias_design.is_some(), "--bias-design"),
-        (a.bridge_percent.is_some() || a.bridge_every.is_some(), "--bridge-percent and --bridge-every"),
-        (a.no_direct, "--no-direct"),
         (a.amplified_insert, "--amplified-insert"),
         (a.simplify || a.no_simplify || a.max_simplify_calls.is_some(), "--simplify"),
         (a.workers.is_some(), "--workers"),
@@ -205,6 +204,10 @@ fn plan_on<const D: usize>(
             }
         },
         stop,
+        rounds: QconnectRounds {
+            interleave: super::interleave(a.bridge_percent, a.bridge_every),
+            direct: !a.no_direct,
+        },
     };
     let t = table(grid)?;
     let run = plan_once(grid, &t, &reference_of(grid), start, goal, a.algo, &cfg, a.seed)?;

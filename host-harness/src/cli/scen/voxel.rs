@@ -1,6 +1,6 @@
 //! `qrrt scen FILE.3dscen`: Moving AI 3-D scenarios (SPEC 7) with the voxel planners
 //! (`rrt`, `rrt-connect`, `qrrt-goal`, `qrrt-connect`), `qrrt scen`'s outputs. The plane's own
-//! options (rules that need a 2-D fit, the goal radius, simplification, bridge rounds, RRT*'s
+//! options (rules that need a 2-D fit, the goal radius, simplification, RRT*'s
 //! insert, parallel workers) are refused on a 3-D scenario with one line each.
 
 use super::super::{emit, emitln, to_json, write_file, Failure};
@@ -10,6 +10,7 @@ use qrrt_harness::io::voxels;
 use qrrt_harness::jobs::voxel::{goal_config, voxel_algo_names, VOXEL_ALGOS};
 use qrrt_harness::jobs::voxel_scen::{self, VoxelScenConfig};
 use qrrt_harness::planning::Algo;
+use qrrt_kernel::space::planners::qconnect::QconnectRounds;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
@@ -30,9 +31,6 @@ fn plane_only(a: &ScenArgs) -> Option<&'static str> {
         (a.simplify, "--simplify"),
         (a.max_simplify_calls != 10_000, "--max-simplify-calls"),
         (a.bias_design.is_some(), "--bias-design"),
-        (a.bridge_percent.is_some(), "--bridge-percent"),
-        (a.bridge_every.is_some(), "--bridge-every"),
-        (a.no_direct, "--no-direct"),
         (a.amplified_insert, "--amplified-insert"),
         (a.workers.is_some(), "--workers"),
     ];
@@ -92,6 +90,10 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
         goal_config(a.max_oracle_calls, a.max_nodes as usize, a.qubits, a.time_limit.map(f64::from), search);
     plan.goal_bias = a.goal_bias;
     plan.range = a.range;
+    plan.rounds = QconnectRounds {
+        interleave: crate::cli::plan::interleave(a.bridge_percent, a.bridge_every),
+        direct: !a.no_direct,
+    };
     let cfg = VoxelScenConfig { algos, runs: a.runs as usize, seed: a.seed, plan };
     let pool = super::super::args::pool(a.jobs)?;
     let bar =

@@ -63,6 +63,7 @@ impl<'a, S> SpaceWorkspace<'a, S> {
         let db = Database::new(entries).ok_or(WorkspaceError::TooSmall { need: n, have: 0 })?;
         self.posteriors.grow_start.init(n);
         self.posteriors.grow_goal.init(n);
+        self.posteriors.bridge.init(n);
         Ok((Opened { amp, db, n }, self.posteriors))
     }
 }
