@@ -355,7 +355,7 @@ fn options_that_do_not_apply_are_refused_not_ignored() {
     let bad: &[(&[&str], &str)] = &[
         (
             &["plan", "--map", &map, "--algo", "rrt", "--rule", "exact"],
-            "--rule applies to --algo qrrt or pqrrt or qrrt-goal or qrrt-connect or pqrrt-connect or qrrt-star only, not rrt",
+            "--rule applies to --algo qrrt or qrrt-goal or qrrt-connect or qrrt-star or pqrrt or pqrrt-connect only, not rrt",
         ),
         (&["plan", "--map", &map, "--algo", "rrt", "--qubits", "7"], "--qubits applies to"),
         (

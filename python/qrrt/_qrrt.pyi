@@ -3,6 +3,9 @@
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 MAX_DIM: int
+PLANE_ALGOS: Tuple[str, ...]
+SPACE_ALGOS: Tuple[str, ...]
+SPACE_QUANTUM_ALGOS: Tuple[str, ...]
 VERSION: str
 
 class NativeMap:

@@ -11,14 +11,16 @@ from . import _qrrt
 from ._errors import InputError, QrrtTypeError
 from ._map import _reals
 
-SPACE_ALGOS = ("rrt", "rrt-connect", "qrrt", "qrrt-goal", "qrrt-connect")
+#: The planners ``plan_space`` runs: the registry's planners over any space.
+SPACE_ALGOS = tuple(_qrrt.SPACE_ALGOS)
 
 
 class SpaceResult:
     """One :func:`plan_space` run: ``status``, ``solved``, ``path`` (``(K, d)`` float64, empty
     when unsolved; ``None`` without a goal), ``nodes`` and ``parents`` (the start tree),
     ``goal_nodes`` and ``goal_parents`` (the goal tree of ``rrt-connect`` and
-    ``qrrt-connect``), ``oracle_calls`` (motion checks + state checks + Grover iterates,
+    ``qrrt-connect``), ``rounds`` (``qrrt-connect``'s rounds by kind, as ``qrrt.plan``
+    reports them) and ``direct_attempts``, ``oracle_calls`` (motion checks + state checks + Grover iterates,
     SPEC 8), ``motion_checks`` and ``state_checks`` (the callables' calls), ``path_length``,
     ``seconds``, and the whole record as :attr:`record`."""
 
@@ -67,8 +69,10 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     * ``check_state(s) -> bool``: a standalone state check. Without it, ``check_motion(a, b)``
       must decide both ``a`` and ``b``, and a state check is ``check_motion(s, s)``. With it
       (OMPL's motion validators), ``check_motion`` may assume ``a`` valid.
-    * ``algo``: ``"rrt"``, ``"rrt-connect"``, ``"qrrt"`` (a tree of ``nodes`` nodes, no goal
-      needed), ``"qrrt-goal"`` or ``"qrrt-connect"``.
+    * ``algo``: one of :data:`SPACE_ALGOS`: ``"rrt"``, ``"qrrt"`` (a tree of ``nodes`` nodes
+      without a goal), ``"qfps"``, ``"rrt-connect"``, ``"rrt-star"``, ``"qrrt-goal"``,
+      ``"qrrt-connect"`` or ``"qrrt-star"`` (the others need a goal). ``"qfps"`` perturbs its
+      waypoints by up to 0.2 x the box's diagonal over ``sqrt(d)`` per coordinate.
     * ``range`` (default 0.2 x the box's diagonal, OMPL's), ``goal_bias`` (default 0.05),
       ``nodes`` (each tree's cap, default 16,384; the tree size for ``rrt``/``qrrt`` without a
       goal, default 11), ``qubits`` (databases of 2^qubits entries), ``max_oracle_calls``,
@@ -99,7 +103,7 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     if not isinstance(algo, str):
         raise QrrtTypeError(f"algo must be a str, not {type(algo).__name__}")
     if algo not in SPACE_ALGOS:
-        raise InputError(f"algo {algo!r}: plan_space runs {', '.join(SPACE_ALGOS)}")
+        raise InputError(f"algo {algo!r}: plan_space runs {', '.join(SPACE_ALGOS)} (the others run on lattices only)")
     if not isinstance(rule, str):
         raise QrrtTypeError(f"rule must be a str, not {type(rule).__name__}")
     if seed is None:

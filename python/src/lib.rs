@@ -49,6 +49,13 @@ fn _qrrt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(space::plan_space, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add("MAX_DIM", space::MAX_DIM)?;
+    // The registry's planners: the names `qrrt.plan` takes, and those `qrrt.plan_space` runs.
+    use qrrt_harness::planning::registry::{self, Surface};
+    let names = |s: Surface| registry::on(s).map(|p| p.name).collect::<Vec<_>>();
+    m.add("PLANE_ALGOS", pyo3::types::PyTuple::new(m.py(), names(Surface::Plane))?)?;
+    m.add("SPACE_ALGOS", pyo3::types::PyTuple::new(m.py(), names(Surface::Space))?)?;
+    let quantum: Vec<&str> = registry::on(Surface::Space).filter(|p| p.quantum).map(|p| p.name).collect();
+    m.add("SPACE_QUANTUM_ALGOS", pyo3::types::PyTuple::new(m.py(), quantum)?)?;
     m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -10,14 +10,16 @@
 use crate::errors::{guarded, raise, Kind};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use qrrt_harness::trees::{joined_path, root_path};
+use qrrt_harness::planning::registry::{self, Surface};
+use qrrt_harness::planning::spaces::{plan_on, SpacePlan, SpacePlanError};
+use qrrt_harness::planning::Algo;
 use qrrt_kernel::oracle::OracleError;
-use qrrt_kernel::planner::qround::{Posteriors, Search};
+use qrrt_kernel::planner::qround::Search;
 use qrrt_kernel::planner::{Budget, ConfigError, PlanError, PlanStats};
-use qrrt_kernel::quantum::{words_for, Amp};
-use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
+use qrrt_kernel::space::planners::qconnect::QconnectRounds;
+use qrrt_kernel::space::planners::qfps::SpaceQfpsConfig;
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
-use qrrt_kernel::space::{Space, SpaceTree};
+use qrrt_kernel::space::Space;
 use qrrt_kernel::Rng;
 use std::f32::consts::PI;
 use std::time::Instant;
@@ -160,11 +162,28 @@ impl<'py> Space for BoxSpace<'py> {
         s
     }
 
-    /// The box's diagonal, an SO(2) coordinate counting pi (its largest distance).
+    /// OMPL's `sampleUniformNear`: each coordinate moved by `(2 u - 1) deviation` and clamped
+    /// into the box, an SO(2) coordinate wrapped (q-FPS's waypoints).
+    fn sample_near(&self, near: &State, deviation: f32, rng: &mut Rng) -> Option<State> {
+        let mut s = *near;
+        for (i, v) in s.iter_mut().enumerate().take(self.dim) {
+            let x = *v + (rng.unit_f32() * 2.0 - 1.0) * deviation;
+            *v = if self.so2.get(i).copied().unwrap_or(false) {
+                (x + PI).rem_euclid(2.0 * PI) - PI
+            } else {
+                let (lo, hi) =
+                    (self.lower.get(i).copied().unwrap_or(0.0), self.upper.get(i).copied().unwrap_or(0.0));
+                x.clamp(lo, hi)
+            };
+        }
+        Some(s)
+    }
+
     fn dimension(&self) -> usize {
         self.dim
     }
 
+    /// The box's diagonal, an SO(2) coordinate counting pi (its largest distance).
     fn max_extent(&self) -> f32 {
         (0..self.dim)
             .map(|i| {
@@ -236,7 +255,7 @@ fn state_of(py: Python<'_>, name: &str, v: &[f64], dim: usize) -> PyResult<State
 
 /// What a plan asked of the space planners.
 pub struct SpaceRequest {
-    /// `rrt`, `rrt-connect`, `qrrt`, `qrrt-goal` or `qrrt-connect`.
+    /// A planner the registry runs over a space.
     pub algo: String,
     /// The run's seed.
     pub seed: u64,
@@ -393,15 +412,17 @@ fn run<'py>(
     req: &SpaceRequest,
 ) -> PyResult<Bound<'py, PyDict>> {
     let input = |m: String| raise(py, Kind::Input, m);
-    let algo = req.algo.as_str();
-    let needs_goal = matches!(algo, "rrt-connect" | "qrrt-goal" | "qrrt-connect");
-    if !matches!(algo, "rrt" | "rrt-connect" | "qrrt" | "qrrt-goal" | "qrrt-connect") {
+    let algo_name = req.algo.as_str();
+    let Some(entry) = registry::by_name(algo_name).filter(|p| p.surfaces.contains(&Surface::Space)) else {
+        let names = registry::on(Surface::Space).map(|p| format!("{:?}", p.name));
         return Err(input(format!(
-            "algo {algo:?}: plan_space runs \"rrt\", \"rrt-connect\", \"qrrt\", \"qrrt-goal\" and \"qrrt-connect\""
+            "algo {algo_name:?}: plan_space runs {}",
+            registry::sentence_owned(names)
         )));
-    }
-    if needs_goal && goal.is_none() {
-        return Err(input(format!("algo {algo:?} needs a goal")));
+    };
+    let algo = entry.algo;
+    if goal.is_none() && !matches!(algo, Algo::Rrt | Algo::Qrrt) {
+        return Err(input(format!("algo {algo_name:?} needs a goal")));
     }
     if req.qubits == 0 || req.qubits > MAX_QUBITS {
         return Err(input(format!("qubits {}: it must be in [1, {MAX_QUBITS}]", req.qubits)));
@@ -436,70 +457,42 @@ fn run<'py>(
         }
         limit.is_none_or(|l| t0.elapsed().as_secs_f64() < l)
     };
-    let target = goal.unwrap_or(start);
-    let (mut s1, mut p1, mut s2, mut p2) =
-        (vec![start; cap], vec![0u16; cap], vec![target; cap], vec![0u16; cap]);
-    let n = 1usize << req.qubits;
-    let (mut amps, mut mask, mut entries) =
-        (vec![Amp::new(0.0, 0.0); n], vec![0u32; words_for(n)], vec![SpaceEntry::<State>::default(); n]);
-    let mut post = Box::new(Posteriors::EMPTY);
-    let internal = |e: String| raise(py, Kind::Internal, e);
-    let mut a = SpaceTree::new(&mut s1, &mut p1, start).map_err(|e| internal(e.to_string()))?;
-    let mut b = SpaceTree::new(&mut s2, &mut p2, target).map_err(|e| internal(e.to_string()))?;
-    let result: Result<(PlanStats, Vec<State>), PlanError> = (|| match algo {
-        "rrt" | "qrrt" | "qrrt-goal" => {
-            let stats = if algo == "rrt" {
-                sp::rrt::plan(space, &c, &mut a, &mut rng, keep_going)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(PlanError::Workspace)?;
-                sp::qrrt::plan(space, &c, &mut a, ws, &mut rng, keep_going)?.0
-            };
-            Ok((stats, stats.goal_node.map(|g| root_path(&a, g)).unwrap_or_default()))
-        }
-        _ => {
-            let (stats, joint) = if algo == "rrt-connect" {
-                sp::connect::plan(space, &c, &mut a, &mut b, &mut rng, keep_going)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(PlanError::Workspace)?;
-                let (s, j, _) = sp::qconnect::plan(
-                    space,
-                    &c,
-                    Default::default(),
-                    &mut a,
-                    &mut b,
-                    ws,
-                    &mut rng,
-                    keep_going,
-                )?;
-                (s, j)
-            };
-            Ok((stats, joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default()))
-        }
-    })();
+    // q-FPS's waypoints move by up to OMPL's range share of a typical side.
+    let deviation = sp::OMPL_RANGE_SHARE * space.max_extent() / (space.dim as f32).sqrt();
+    let plan = SpacePlan {
+        algo,
+        config: c,
+        rounds: QconnectRounds::default(),
+        qfps: SpaceQfpsConfig { deviation, ..SpaceQfpsConfig::default() },
+        qubits: req.qubits,
+        max_nodes: cap,
+    };
+    let result = plan_on(&mut *space, &plan, start, &mut rng, keep_going);
     if let Some(e) = space.error.take() {
         return Err(e);
     }
     if let Some(e) = interrupted {
         return Err(e);
     }
-    let (stats, path) = result.map_err(|e| match e {
-        PlanError::Config(ConfigError::StartBlocked) => {
+    let out = result.map_err(|e| match e {
+        SpacePlanError::Plan(PlanError::Config(ConfigError::StartBlocked)) => {
             input("the start state is invalid (check_state or check_motion said so)".into())
         }
-        PlanError::Config(ConfigError::GoalBlocked) => {
+        SpacePlanError::Plan(PlanError::Config(ConfigError::GoalBlocked)) => {
             input("the goal state is invalid (check_state or check_motion said so)".into())
         }
-        PlanError::Config(other) => input(other.to_string()),
-        other => raise(py, Kind::Plan, other.to_string()),
+        SpacePlanError::Plan(PlanError::Config(other)) => input(other.to_string()),
+        SpacePlanError::Plan(other) => raise(py, Kind::Plan, other.to_string()),
+        other => input(other.to_string()),
     })?;
+    let (stats, path, kinds) = (out.stats, out.path, out.kinds);
+    let (out_tree, out_parents, goal_tree) = (out.tree, out.parents, out.goal_tree);
     let dim = space.dim;
     let coords = |s: &State| s.iter().take(dim).map(|&v| f64::from(v)).collect::<Vec<f64>>();
     let solved = goal.is_some() && !path.is_empty() && stats.status == qrrt_kernel::planner::Status::Complete;
     let length: f64 = path.windows(2).map(|w| f64::from(space.distance(&w[0], &w[1]))).sum();
     let out = PyDict::new(py);
-    out.set_item("algorithm", algo)?;
+    out.set_item("algorithm", algo_name)?;
     out.set_item("seed", req.seed)?;
     out.set_item("status", stats.status.as_str())?;
     out.set_item("solved", solved)?;
@@ -512,12 +505,29 @@ fn run<'py>(
     out.set_item("grover_iterations", stats.grover_iterations)?;
     out.set_item("failed_final_checks", stats.failed_final_checks)?;
     out.set_item("range", range)?;
-    out.set_item("goal_bias", matches!(algo, "rrt" | "qrrt-goal").then_some(goal_bias))?;
-    out.set_item("nodes", a.states().iter().map(coords).collect::<Vec<_>>())?;
-    out.set_item("parents", a.parents().to_vec())?;
-    if matches!(algo, "rrt-connect" | "qrrt-connect") {
-        out.set_item("goal_nodes", b.states().iter().map(coords).collect::<Vec<_>>())?;
-        out.set_item("goal_parents", b.parents().to_vec())?;
+    let biased = matches!(algo, Algo::Rrt | Algo::QrrtGoal | Algo::RrtStar | Algo::QrrtStar);
+    out.set_item("goal_bias", biased.then_some(goal_bias))?;
+    out.set_item("nodes", out_tree.iter().map(coords).collect::<Vec<_>>())?;
+    out.set_item("parents", out_parents)?;
+    if let Some((states, parents)) = goal_tree {
+        out.set_item("goal_nodes", states.iter().map(coords).collect::<Vec<_>>())?;
+        out.set_item("goal_parents", parents)?;
+    }
+    if let Some(q) = kinds {
+        let rounds = PyDict::new(py);
+        for (name, k) in [("grow_start", q.grow_start), ("grow_goal", q.grow_goal), ("bridge", q.bridge)] {
+            let d = PyDict::new(py);
+            d.set_item("rounds", k.rounds)?;
+            d.set_item("marked", k.marked)?;
+            d.set_item("entries", k.entries)?;
+            d.set_item("oracle_calls", k.calls)?;
+            d.set_item("iterates", k.iterates)?;
+            d.set_item("check_queries", k.check_queries)?;
+            d.set_item("found", k.found)?;
+            rounds.set_item(name, d)?;
+        }
+        out.set_item("rounds", rounds)?;
+        out.set_item("direct_attempts", q.direct.attempts)?;
     }
     out.set_item("path", goal.map(|_| path.iter().map(coords).collect::<Vec<_>>()))?;
     out.set_item("path_length", solved.then_some(length))?;

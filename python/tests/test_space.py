@@ -24,7 +24,7 @@ def motion_free(a, b, step=0.002):
     return all(free((a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n)) for i in range(n + 1))
 
 
-@pytest.mark.parametrize("algo", ["rrt", "rrt-connect", "qrrt-goal", "qrrt-connect"])
+@pytest.mark.parametrize("algo", [a for a in qrrt.SPACE_ALGOS if a != "qrrt"])
 def test_paths_are_valid_edge_by_edge(algo):
     calls = {"n": 0}
 
@@ -33,14 +33,35 @@ def test_paths_are_valid_edge_by_edge(algo):
         assert isinstance(a, tuple) and len(a) == 2 and all(isinstance(v, float) for v in a)
         return motion_free(a, b)
 
+    # The anytime planners spend their whole budget improving the path: a small one.
+    budget = 3000 if algo.endswith("star") else 200_000
     r = qrrt.plan_space([0, 0], [1, 1], check, [0.05, 0.05], [0.95, 0.95], algo=algo, seed=3,
-                        qubits=6, max_oracle_calls=200_000)
+                        qubits=6, max_oracle_calls=budget)
     assert r.solved, r
+    assert r.oracle_calls <= budget
     assert r.motion_checks + r.state_checks == calls["n"]
     assert np.allclose(r.path[0], [0.05, 0.05]) and np.allclose(r.path[-1], [0.95, 0.95])
     for a, b in zip(r.path, r.path[1:]):
         assert motion_free(tuple(a), tuple(b)), (a, b)
     assert r.path_length >= math.dist((0.05, 0.05), (0.95, 0.95)) - 1e-6
+
+
+def test_space_planners_are_the_registrys():
+    assert set(qrrt.SPACE_ALGOS) == {"rrt", "qrrt", "qfps", "rrt-connect", "rrt-star", "qrrt-goal",
+                                     "qrrt-connect", "qrrt-star"}
+    with pytest.raises(qrrt.InputError, match="lattices only"):
+        qrrt.plan_space([0, 0], [1, 1], motion_free, [0.05, 0.05], [0.95, 0.95], algo="pqrrt")
+
+
+def test_qrrt_connect_reports_its_rounds_by_kind():
+    r = qrrt.plan_space([0, 0], [1, 1], motion_free, [0.05, 0.05], [0.95, 0.95], algo="qrrt-connect",
+                        seed=7, qubits=6, max_oracle_calls=200_000)
+    assert r.solved, r
+    assert set(r.rounds) == {"grow_start", "grow_goal", "bridge"}
+    # SPEC 6: the two setup checks, every round's calls and one call per direct attempt.
+    assert r.oracle_calls == 2 + sum(k["oracle_calls"] for k in r.rounds.values()) + r.direct_attempts
+    b = r.rounds["bridge"]
+    assert b["oracle_calls"] == 3 * b["iterates"] + b["check_queries"]
 
 
 @pytest.mark.parametrize("rule", ["exact", "counting", "counting:5", "bbht"])

@@ -7,6 +7,7 @@ use qrrt_harness::io::chain_svg::chain_svg;
 use qrrt_harness::io::ompl::LogHeader;
 use qrrt_harness::io::ompl_chain::chain_log;
 use qrrt_harness::jobs::chain::{self, ChainConfig};
+use qrrt_harness::planning::registry::{self, Surface};
 use qrrt_harness::planning::Algo;
 use qrrt_kernel::space::chain::{ChainState, KinematicChain, MAX_LINKS};
 use std::path::PathBuf;
@@ -19,8 +20,8 @@ pub struct ChainArgs {
     /// Links d (2 to the build's 32).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(2..=MAX_LINKS as u64))]
     links: u64,
-    /// Planners, comma-separated: rrt, rrt-connect, qrrt-goal, qrrt-connect.
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "rrt-connect,qrrt-connect")]
+    /// Planners, comma-separated.
+    #[arg(long, value_parser = registry::goal_parser(Surface::Space), value_delimiter = ',', default_value = "rrt-connect,qrrt-connect")]
     algo: Vec<Algo>,
     /// Runs per planner.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=10_000))]
@@ -107,7 +108,7 @@ pub fn run(a: ChainArgs) -> Result<ExitCode, Failure> {
     }
     let mut algos = Vec::new();
     for &algo in &a.algo {
-        if !chain::CHAIN_ALGOS.contains(&algo) {
+        if !chain::runs(algo) {
             return Err(chain::ChainRunError::Algo(algo.name()).into());
         }
         if !algos.contains(&algo) {

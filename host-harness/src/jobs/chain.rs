@@ -5,23 +5,30 @@
 
 use crate::jobs::experiment::case_seed;
 use crate::jobs::run_table::{self, Columns, RunRow, RunSample};
+use crate::planning::registry::{self, Surface};
+use crate::planning::spaces::{plan_on, SpacePlan, SpacePlanError};
 use crate::planning::Algo;
 use crate::reference::chain as reference;
-use crate::trees::{joined_path, root_path};
-use qrrt_kernel::planner::qround::{Posteriors, Search};
+use qrrt_kernel::planner::qround::Search;
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status};
-use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::space::chain::{ChainError, ChainState, KinematicChain};
-use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
+use qrrt_kernel::space::planners::qconnect::QconnectRounds;
+use qrrt_kernel::space::planners::qfps::SpaceQfpsConfig;
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
-use qrrt_kernel::space::{ChainPose, ChainSpace, SpaceTree};
+use qrrt_kernel::space::{ChainPose, ChainSpace};
 use qrrt_kernel::Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 
-/// The planners `qrrt chain` runs.
-pub const CHAIN_ALGOS: [Algo; 4] = [Algo::Rrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect];
+/// Whether `qrrt chain` runs `algo`: the registry's goal planners over a space.
+pub fn runs(algo: Algo) -> bool {
+    registry::goal_planners(Surface::Space).any(|p| p.algo == algo)
+}
+
+/// q-FPS's waypoint deviation on the chain, radians per joint: OMPL's range share (0.2) of
+/// one joint's `2 pi`.
+pub const CHAIN_QFPS_DEVIATION: f32 = 0.2 * 2.0 * std::f32::consts::PI;
 
 /// Why a chain benchmark cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -30,7 +37,7 @@ pub enum ChainRunError {
     #[error("--links: {0}")]
     Chain(#[from] ChainError),
     /// A planner the chain does not run.
-    #[error("--algo {0}: the chain runs rrt, rrt-connect, qrrt-goal and qrrt-connect")]
+    #[error("--algo {0}: the chain runs {names}", names = registry::goal_names(Surface::Space))]
     Algo(&'static str),
     /// A planner refused its inputs or failed.
     #[error("{planner}: {error}")]
@@ -157,52 +164,19 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
     let t = Instant::now();
     let limit = cfg.time_limit;
     let keep_going = |_: &PlanStats| limit.is_none_or(|l| t.elapsed().as_secs_f64() < l);
-    let cap = cfg.max_nodes;
-    let (mut s1, mut p1, mut s2, mut p2) =
-        (vec![start; cap], vec![0u16; cap], vec![goal; cap], vec![0u16; cap]);
-    let n = 1usize << cfg.qubits;
-    let (mut amps, mut mask, mut entries) =
-        (vec![Amp::new(0.0, 0.0); n], vec![0u32; words_for(n)], vec![SpaceEntry::<ChainPose>::default(); n]);
-    let mut post = Box::new(Posteriors::EMPTY);
-    let fail = |error| ChainRunError::Plan { planner: algo.name(), error };
-    let mut a = SpaceTree::new(&mut s1, &mut p1, start).map_err(|e| fail(PlanError::Run(e.into())))?;
-    let (stats, path, nodes) = match algo {
-        Algo::Rrt | Algo::QrrtGoal => {
-            let stats = if algo == Algo::Rrt {
-                sp::rrt::plan(&mut space, &c, &mut a, &mut rng, keep_going).map_err(fail)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(|e| fail(PlanError::Workspace(e)))?;
-                sp::qrrt::plan(&mut space, &c, &mut a, ws, &mut rng, keep_going).map_err(fail)?.0
-            };
-            let path = stats.goal_node.map(|g| root_path(&a, g)).unwrap_or_default();
-            (stats, angles(path), a.len())
-        }
-        Algo::RrtConnect | Algo::QrrtConnect => {
-            let mut b = SpaceTree::new(&mut s2, &mut p2, goal).map_err(|e| fail(PlanError::Run(e.into())))?;
-            let (stats, joint) = if algo == Algo::RrtConnect {
-                sp::connect::plan(&mut space, &c, &mut a, &mut b, &mut rng, keep_going).map_err(fail)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(|e| fail(PlanError::Workspace(e)))?;
-                let (s, j, _) = sp::qconnect::plan(
-                    &mut space,
-                    &c,
-                    Default::default(),
-                    &mut a,
-                    &mut b,
-                    ws,
-                    &mut rng,
-                    keep_going,
-                )
-                .map_err(fail)?;
-                (s, j)
-            };
-            let path = joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default();
-            (stats, angles(path), a.len() + b.len())
-        }
-        other => return Err(ChainRunError::Algo(other.name())),
+    let plan = SpacePlan {
+        algo,
+        config: c,
+        rounds: QconnectRounds::default(),
+        qfps: SpaceQfpsConfig { deviation: CHAIN_QFPS_DEVIATION, ..SpaceQfpsConfig::default() },
+        qubits: cfg.qubits,
+        max_nodes: cfg.max_nodes,
     };
+    let out = plan_on(&mut space, &plan, start, &mut rng, keep_going).map_err(|e| match e {
+        SpacePlanError::Plan(error) => ChainRunError::Plan { planner: algo.name(), error },
+        _ => ChainRunError::Algo(algo.name()),
+    })?;
+    let (stats, path, nodes) = (out.stats, angles(out.path), out.nodes);
     let time_s = t.elapsed().as_secs_f64();
     let d = cfg.links;
     let env = reference::horn(d);
@@ -240,7 +214,8 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
         path_length: solved.then_some(length),
         path_segments: solved.then(|| path.len().saturating_sub(1)),
         infeasible_edges: infeasible as u64,
-        goal_bias: matches!(algo, Algo::Rrt | Algo::QrrtGoal).then_some(goal_bias),
+        goal_bias: matches!(algo, Algo::Rrt | Algo::QrrtGoal | Algo::RrtStar | Algo::QrrtStar)
+            .then_some(goal_bias),
         range,
         path: path.iter().map(|s| s.iter().take(d).copied().collect()).collect(),
         time_s,
@@ -250,7 +225,7 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
 /// Every planner's runs, in (planner, run) order whatever the thread count (rayon's current
 /// pool); `tick` is called once per finished run.
 pub fn run_all(cfg: &ChainConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<ChainResult>, ChainRunError> {
-    if let Some(bad) = cfg.algos.iter().find(|a| !CHAIN_ALGOS.contains(a)) {
+    if let Some(bad) = cfg.algos.iter().find(|a| !runs(**a)) {
         return Err(ChainRunError::Algo(bad.name()));
     }
     KinematicChain::horn(cfg.links)?;

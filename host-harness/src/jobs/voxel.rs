@@ -4,20 +4,14 @@
 //! over the kernel's [`VoxelSpace`], one oracle call per motion check. Every path is checked leg by leg
 //! with the plain `f64` reference ([`crate::reference::voxel`]).
 
+use crate::planning::registry::{self, Surface};
+use crate::planning::spaces::{plan_on, SpacePlan, SpacePlanError};
 use crate::planning::Algo;
 use crate::reference::voxel::RefVoxels;
-use crate::trees::{joined_path, root_path};
-use qrrt_kernel::planner::qround::{Posteriors, Search};
-use qrrt_kernel::planner::rewire::REWIRE_FACTOR;
-use qrrt_kernel::planner::star_tree::{StarBuffers, StarTree};
+use qrrt_kernel::planner::qround::Search;
 use qrrt_kernel::planner::{Budget, PlanError, PlanStats, Status, FILL_TREE};
-use qrrt_kernel::quantum::{words_for, Amp};
-use qrrt_kernel::space::order::KeyOrder;
-use qrrt_kernel::space::planners::qfps::{SpaceQfpsConfig, SpaceQfpsWorkspace};
-use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
-use qrrt_kernel::space::planners::star::SpaceStarConfig;
+use qrrt_kernel::space::planners::qfps::SpaceQfpsConfig;
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
-use qrrt_kernel::space::SpaceTree;
 use qrrt_kernel::voxel::length::curve_length;
 use qrrt_kernel::voxel::sums::VolumeSums;
 use qrrt_kernel::voxel::{Rates, VoxelGrid, VoxelOracle, VoxelPoint, VoxelSpace};
@@ -25,34 +19,18 @@ use qrrt_kernel::Rng;
 use serde::Serialize;
 use std::time::Instant;
 
-/// The planners that run on voxel lattices.
-pub const VOXEL_ALGOS: [Algo; 8] = [
-    Algo::Rrt,
-    Algo::Qrrt,
-    Algo::RrtConnect,
-    Algo::RrtStar,
-    Algo::QrrtGoal,
-    Algo::QrrtConnect,
-    Algo::QrrtStar,
-    Algo::Qfps,
-];
-
-/// The voxel planners' names for a refusal: "rrt, ... and qfps" (`with_tree`: q-RRT too, which
-/// grows a tree without a goal).
-pub fn voxel_algo_names(with_tree: bool) -> String {
-    let names: Vec<&str> =
-        VOXEL_ALGOS.iter().filter(|&&a| with_tree || a != Algo::Qrrt).map(|a| a.name()).collect();
-    match names.split_last() {
-        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
-        _ => names.join(""),
-    }
+/// Whether voxel lattices run `algo` (`with_tree`: also the planners that only grow a tree).
+pub fn runs(algo: Algo, with_tree: bool) -> bool {
+    let p = registry::entry(algo);
+    p.surfaces.contains(&Surface::Space)
+        && (with_tree || registry::goal_planners(Surface::Space).any(|q| q == p))
 }
 
 /// Why a voxel plan cannot run.
 #[derive(Debug, thiserror::Error)]
 pub enum VoxelRunError {
     /// A planner voxel lattices do not run, or a goal planner without a goal.
-    #[error("--algo {0}: voxel maps run {names} with a goal, and rrt and qrrt to grow a tree", names = voxel_algo_names(false))]
+    #[error("--algo {0}: voxel maps run {names} with a goal, and rrt and qrrt to grow a tree", names = registry::goal_names(Surface::Space))]
     Algo(&'static str),
     /// The table or the tree could not be set up.
     #[error("{0}")]
@@ -217,121 +195,39 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         }
         limit.is_none_or(|l| t.elapsed().as_secs_f64() < l) && !stopped()
     };
-    let cap = cfg.max_nodes;
-    let target = goal.unwrap_or(start);
-    let (mut s1, mut p1, mut s2, mut p2) =
-        (vec![start; cap], vec![0u16; cap], vec![target; cap], vec![0u16; cap]);
-    // Both trees kept sorted by their first coordinate: the same nearest nodes as a linear
-    // scan, found without visiting the whole tree.
-    let (mut o1, mut o2) = (vec![0u16; cap], vec![0u16; cap]);
     let n = 1usize << cfg.qubits;
-    let (mut amps, mut mask, mut entries) = (
-        vec![Amp::new(0.0, 0.0); n],
-        vec![0u32; words_for(n)],
-        vec![SpaceEntry { state: start, parent: 0 }; n],
-    );
-    let mut post = Box::new(Posteriors::EMPTY);
-    let fail = |error| VoxelRunError::Plan { planner: algo.name(), error };
-    let mut a = SpaceTree::with_order(&space, &mut s1, &mut p1, &mut o1, start)
-        .map_err(|e| fail(PlanError::Run(e.into())))?;
+    let plan = SpacePlan {
+        algo,
+        config: c,
+        rounds: cfg.rounds,
+        qfps: cfg.qfps,
+        qubits: cfg.qubits,
+        max_nodes: cfg.max_nodes,
+    };
+    let out = plan_on(&mut space, &plan, start, &mut rng, keep_going).map_err(|e| match e {
+        SpacePlanError::Limit(l) => VoxelRunError::Limit(l),
+        SpacePlanError::Algo(..) => VoxelRunError::Algo(algo.name()),
+        SpacePlanError::Plan(error) => VoxelRunError::Plan { planner: algo.name(), error },
+    })?;
     let rates: Vec<f64> = Rates::<D>::spec().get().iter().map(|&x| f64::from(x)).collect();
     let leg_bad = |x: &VoxelPoint<D>, y: &VoxelPoint<D>| !refv.reach(&rates, &f64s(x), &f64s(y)).reachable;
-    let mut parents = Vec::new();
-    let mut connect_calls = None;
-    let mut kinds = None;
-    let (stats, path, nodes, infeasible) = match (algo, goal) {
-        (Algo::Rrt | Algo::Qrrt | Algo::QrrtGoal, _) => {
-            let stats = if algo == Algo::Rrt {
-                sp::rrt::plan(&mut space, &c, &mut a, &mut rng, keep_going).map_err(fail)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(|e| fail(PlanError::Workspace(e)))?;
-                sp::qrrt::plan(&mut space, &c, &mut a, ws, &mut rng, keep_going).map_err(fail)?.0
-            };
-            if goal.is_some() {
-                let path = stats.goal_node.map(|g| root_path(&a, g)).unwrap_or_default();
-                let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
-                (stats, path, a.len(), bad)
-            } else {
-                let nodes: Vec<VoxelPoint<D>> = (0..a.len()).map(|i| a.node(i as u16)).collect();
-                parents = (0..a.len()).map(|i| a.parent(i as u16).unwrap_or(0)).collect();
-                let bad = (1..a.len())
-                    .filter(|&i| {
-                        let parent = a.parent(i as u16).unwrap_or(0);
-                        leg_bad(&a.node(parent), &a.node(i as u16))
-                    })
-                    .count();
-                (stats, nodes, a.len(), bad)
-            }
-        }
-        (Algo::RrtConnect | Algo::QrrtConnect, Some(g)) => {
-            let mut b = SpaceTree::with_order(&space, &mut s2, &mut p2, &mut o2, g)
-                .map_err(|e| fail(PlanError::Run(e.into())))?;
-            let (stats, joint) = if algo == Algo::RrtConnect {
-                sp::connect::plan(&mut space, &c, &mut a, &mut b, &mut rng, keep_going).map_err(fail)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(|e| fail(PlanError::Workspace(e)))?;
-                let (s, j, q) =
-                    sp::qconnect::plan(&mut space, &c, cfg.rounds, &mut a, &mut b, ws, &mut rng, keep_going)
-                        .map_err(fail)?;
-                connect_calls = Some(q.direct.attempts);
-                kinds = Some(crate::planning::kinds_of(&q));
-                (s, j)
-            };
-            let path = joint.map(|j| joined_path(&a, &b, j)).unwrap_or_default();
-            let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
-            (stats, path, a.len() + b.len(), bad)
-        }
-        (Algo::RrtStar | Algo::QrrtStar, Some(_)) => {
-            let sc = SpaceStarConfig { base: c, rewire_factor: REWIRE_FACTOR };
-            let (mut cost, mut inc, mut fc, mut ns) =
-                (vec![0f32; cap], vec![0f32; cap], vec![0u16; cap], vec![0u16; cap]);
-            let bufs = StarBuffers {
-                nodes: &mut s2,
-                parents: &mut p2,
-                cost: &mut cost,
-                inc: &mut inc,
-                first_child: &mut fc,
-                next_sibling: &mut ns,
-            };
-            let mut t = StarTree::new(start, bufs).map_err(|e| fail(PlanError::Run(e.into())))?;
-            let order = KeyOrder::new(&space, &mut o2, &start);
-            let stats = if algo == Algo::RrtStar {
-                sp::star::plan(&mut space, &sc, &mut t, order, &mut rng, keep_going).map_err(fail)?
-            } else {
-                let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post)
-                    .map_err(|e| fail(PlanError::Workspace(e)))?;
-                sp::star::plan_quantum(&mut space, &sc, &mut t, order, ws, &mut rng, keep_going)
-                    .map_err(fail)?
-                    .0
-            };
-            let mut path = vec![start; t.len()];
-            let len = match stats.goal_node {
-                Some(gi) => t.path(gi, &mut path).map_err(|e| fail(PlanError::Run(e.into())))?,
-                None => 0,
-            };
-            path.truncate(len);
-            let bad = path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
-            (stats, path, t.len(), bad)
-        }
-        (Algo::Qfps, Some(g)) => {
-            let k = cfg.qfps.waypoints;
-            crate::limits::waypoints_of(k, cfg.qubits, std::mem::size_of::<VoxelPoint<D>>())?;
-            let mut wps = vec![start; n.saturating_mul(k)];
-            let mut out = vec![start; k + 2];
-            let ws = SpaceQfpsWorkspace::new(&mut amps, &mut mask, &mut wps)
-                .map_err(|e| fail(PlanError::Workspace(e)))?;
-            let q = SpaceQfpsConfig { budget, ..cfg.qfps };
-            let (stats, _, len) =
-                sp::qfps::plan(&mut space, &start, &g, &q, ws, &mut out, &mut rng, keep_going)
-                    .map_err(fail)?;
-            out.truncate(len);
-            let bad = out.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
-            (stats, out, len, bad)
-        }
-        (other, _) => return Err(VoxelRunError::Algo(other.name())),
+    let stats = out.stats;
+    let (path, parents, infeasible) = if goal.is_some() {
+        let bad = out.path.windows(2).filter(|w| leg_bad(&w[0], &w[1])).count();
+        (out.path, Vec::new(), bad)
+    } else {
+        let bad = out
+            .parents
+            .iter()
+            .enumerate()
+            .skip(1)
+            .filter(|&(i, &p)| leg_bad(&out.tree[usize::from(p)], &out.tree[i]))
+            .count();
+        (out.tree, out.parents, bad)
     };
+    let nodes = out.nodes;
+    let connect_calls = out.kinds.map(|q| q.direct.attempts);
+    let kinds = out.kinds.as_ref().map(crate::planning::kinds_of);
     let time_s = t.elapsed().as_secs_f64();
     let quantum =
         matches!(algo, Algo::Qrrt | Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar | Algo::Qfps);

@@ -3,7 +3,7 @@
 //! and `goal_z`), and a summary by planner.
 
 use super::experiment::case_seed;
-use super::voxel::{plan_once, VoxelPlanConfig, VoxelRun, VoxelRunError, VOXEL_ALGOS};
+use super::voxel::{plan_once, runs, VoxelPlanConfig, VoxelRun, VoxelRunError};
 use crate::io::voxels::{HostVoxels, VoxelProblem};
 use crate::jobs::run_table::{self, Columns, RunRow, RunSample};
 use crate::planning::Algo;
@@ -63,7 +63,7 @@ pub fn run_all(
     cfg: &VoxelScenConfig,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<VoxelScenResult>, VoxelRunError> {
-    if let Some(bad) = cfg.algos.iter().find(|a| !VOXEL_ALGOS.contains(a) || **a == Algo::Qrrt) {
+    if let Some(bad) = cfg.algos.iter().find(|a| !runs(**a, false)) {
         return Err(VoxelRunError::Algo(bad.name()));
     }
     let table = super::voxel::table(grid)?;

@@ -15,66 +15,46 @@ use qrrt_kernel::theory::PStarCoefficients;
 use qrrt_kernel::Point;
 use serde::{Deserialize, Serialize};
 
-/// The planner to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
+/// The planner to run: one variant per entry of [`super::registry::PLANNERS`], which holds
+/// its name, its one line and what it takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Algo {
-    /// q-RRT (Algorithm 2).
+    /// `qrrt`.
     Qrrt,
-    /// Classical RRT (with a goal: OMPL's goal bias and range, SPEC 6).
+    /// `rrt`.
     Rrt,
-    /// q-FPS (Algorithm 1).
+    /// `qfps`.
     Qfps,
-    /// RRT-Connect as OMPL's RRTConnect runs it (SPEC 6).
-    #[serde(rename = "rrt-connect")]
+    /// `rrt-connect`.
     RrtConnect,
-    /// RRT* as OMPL's RRTstar runs it (SPEC 6).
-    #[serde(rename = "rrt-star")]
+    /// `rrt-star`.
     RrtStar,
-    /// Goal-biased q-RRT: q-RRT's rounds with OMPL's range and a goal bias.
-    #[serde(rename = "qrrt-goal")]
+    /// `qrrt-goal`.
     QrrtGoal,
-    /// q-RRT-Connect: two trees grown by q-RRT rounds, joined by amplified bridge rounds.
-    #[serde(rename = "qrrt-connect")]
+    /// `qrrt-connect`.
     QrrtConnect,
-    /// q-RRT*: goal-biased q-RRT's amplified extension, then RRT*'s choose-parent and rewiring.
-    #[serde(rename = "qrrt-star")]
+    /// `qrrt-star`.
     QrrtStar,
     /// Pq-RRT: `--workers` quantum workers measure each shared q-RRT database (issue 38).
     Pqrrt,
-    /// Parallel RRT: `--workers` samples per round against one snapshot of the tree.
-    #[serde(rename = "parallel-rrt")]
+    /// `parallel-rrt`.
     ParallelRrt,
-    /// Pq-RRT-Connect: q-RRT-Connect whose grow and bridge databases `--workers` workers share.
-    #[serde(rename = "pqrrt-connect")]
+    /// `pqrrt-connect`.
     PqrrtConnect,
-    /// Parallel RRT-Connect: `--workers` extensions per round, each new node connecting.
-    #[serde(rename = "parallel-rrt-connect")]
+    /// `parallel-rrt-connect`.
     ParallelRrtConnect,
 }
 
 impl Algo {
-    /// SPEC 5 name.
+    /// SPEC 5 name (the registry's).
     pub fn name(self) -> &'static str {
-        match self {
-            Algo::Qrrt => "qrrt",
-            Algo::Rrt => "rrt",
-            Algo::Qfps => "qfps",
-            Algo::RrtConnect => "rrt-connect",
-            Algo::RrtStar => "rrt-star",
-            Algo::QrrtGoal => "qrrt-goal",
-            Algo::QrrtConnect => "qrrt-connect",
-            Algo::QrrtStar => "qrrt-star",
-            Algo::Pqrrt => "pqrrt",
-            Algo::ParallelRrt => "parallel-rrt",
-            Algo::PqrrtConnect => "pqrrt-connect",
-            Algo::ParallelRrtConnect => "parallel-rrt-connect",
-        }
+        super::registry::entry(self).name
     }
 
     /// Whether it runs parallel workers (`--workers`; its report has `parallel_depth`).
     pub fn is_parallel(self) -> bool {
-        matches!(self, Algo::Pqrrt | Algo::ParallelRrt | Algo::PqrrtConnect | Algo::ParallelRrtConnect)
+        super::registry::entry(self).workers
     }
 
     /// Whether it is one of the goal-directed quantum planners (issue 21).

@@ -129,6 +129,28 @@ impl Space for ChainSpace {
         self.pose(&s)
     }
 
+    /// OMPL's `sampleUniformNear`: each of the `d` angles moved by `(2 u - 1) deviation`, `u`
+    /// one [`Rng::unit_f32`], then wrapped into `[-pi, pi)` (`SO2StateSpace::enforceBounds`),
+    /// or clamped into `[-pi, pi]` in the [`ChainSpace::linear`] space; for q-FPS's waypoints.
+    fn sample_near(&self, near: &ChainPose, deviation: f32, rng: &mut Rng) -> Option<ChainPose> {
+        let mut s = [0.0; MAX_LINKS];
+        for (a, &c) in s.iter_mut().zip(near.angles.iter()).take(self.chain.links()) {
+            let v = c + (rng.unit_f32() * 2.0 - 1.0) * deviation;
+            *a = if self.linear {
+                v.clamp(-PI, PI)
+            } else {
+                let w = v - 2.0 * PI * crate::math::floor((v + PI) / (2.0 * PI));
+                // Rounding can leave `pi` itself; it is `-pi` on the circle.
+                if w >= PI {
+                    w - 2.0 * PI
+                } else {
+                    w
+                }
+            };
+        }
+        Some(self.pose(&s))
+    }
+
     /// The bounds' diagonal, `2 pi sqrt(d)` (OMPL's `RealVectorStateSpace` extent).
     fn max_extent(&self) -> f32 {
         2.0 * PI * crate::math::sqrt(self.chain.links() as f32)

@@ -6,10 +6,9 @@ use super::{Algo, Outcome, PlanArgs};
 use crate::cli::{write_file, Failure};
 use qrrt_harness::io::voxel_svg::{self, Overlay};
 use qrrt_harness::io::voxels::{self, HostVoxels};
-use qrrt_harness::jobs::voxel::{
-    plan_once, reference_of, table, voxel_algo_names, VoxelPlanConfig, VoxelRun, VOXEL_ALGOS,
-};
+use qrrt_harness::jobs::voxel::{plan_once, reference_of, runs, table, VoxelPlanConfig, VoxelRun};
 use qrrt_harness::jobs::voxel_experiment::start_in_largest;
+use qrrt_harness::planning::registry::{self, Surface};
 use qrrt_kernel::planner::qfps::PathCount;
 use qrrt_kernel::planner::{Budget, FILL_TREE};
 use qrrt_kernel::space::planners::qconnect::QconnectRounds;
@@ -111,8 +110,9 @@ pub fn outcome(
     if let Some(name) = plane_only(a) {
         return Err(format!("{name}: not on a {dim}-D map").into());
     }
-    if !VOXEL_ALGOS.contains(&a.algo) {
-        return Err(format!("--algo {}: {dim}-D maps run {}", a.algo.name(), voxel_algo_names(true)).into());
+    if !runs(a.algo, true) {
+        let names = registry::names(Surface::Space);
+        return Err(format!("--algo {}: {dim}-D maps run {names}", a.algo.name()).into());
     }
     let mut rng = Rng::seed_from_u64(a.seed);
     if dim == 4 {

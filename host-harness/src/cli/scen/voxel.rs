@@ -7,8 +7,9 @@ use super::super::{emit, emitln, to_json, write_file, Failure};
 use super::ScenArgs;
 use qrrt_harness::io::ompl_voxel::voxel_problem_logs;
 use qrrt_harness::io::voxels;
-use qrrt_harness::jobs::voxel::{goal_config, voxel_algo_names, VOXEL_ALGOS};
+use qrrt_harness::jobs::voxel::{goal_config, runs};
 use qrrt_harness::jobs::voxel_scen::{self, VoxelScenConfig};
+use qrrt_harness::planning::registry::{self, Surface};
 use qrrt_harness::planning::Algo;
 use qrrt_kernel::space::planners::qconnect::QconnectRounds;
 use std::path::Path;
@@ -48,10 +49,9 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
     let mut algos = Vec::new();
     for algo in a.algo.clone().unwrap_or_else(|| vec![Algo::RrtConnect, Algo::QrrtConnect]) {
         // The voxel planners with a goal: all but q-RRT, which grows a tree.
-        if !VOXEL_ALGOS.contains(&algo) || algo == Algo::Qrrt {
-            return Err(
-                format!("--algo {}: 3-D scenarios run {}", algo.name(), voxel_algo_names(false)).into()
-            );
+        if !runs(algo, false) {
+            let names = registry::goal_names(Surface::Space);
+            return Err(format!("--algo {}: 3-D scenarios run {names}", algo.name()).into());
         }
         if !algos.contains(&algo) {
             algos.push(algo);
