@@ -82,7 +82,8 @@ pub struct Goal {
 pub struct Budget {
     /// Databases (q-RRT, q-FPS).
     pub databases: u64,
-    /// Samples (classical RRT).
+    /// Samples: classical RRT's, and the draws of a q-RRT or Pq-RRT run that redraws its L1
+    /// candidates (`Sampling::L1SphereRedraw`; no database starts once they reach it).
     pub samples: u64,
     /// Oracle calls (all planners; SPEC 3 accounting), a hard bound wherever a unit of work
     /// can be priced before it starts: q-RRT and q-FPS start no Grover iterates (and q-FPS no
@@ -148,7 +149,8 @@ pub struct PlanStats {
     pub oracle_evaluations: u64,
     /// Databases built.
     pub databases: u64,
-    /// Candidate points drawn (database entries or RRT samples).
+    /// Candidate points drawn (database entries or RRT samples; an L1 redraw's rejected draws
+    /// included in q-RRT's).
     pub samples: u64,
     /// Final checks that rejected the measured entry.
     pub failed_final_checks: u64,

@@ -22,7 +22,7 @@
 
 use crate::oracle::Reachability;
 use crate::planner::pround::Picks;
-use crate::planner::qrrt::{edge, fill_database, Qrrt, QrrtConfig, QrrtWorkspace};
+use crate::planner::qrrt::{edge, fill_database, redraws_spent, Qrrt, QrrtConfig, QrrtWorkspace};
 use crate::planner::rules::{IterationRule, RoundView, Strategy};
 use crate::planner::tree::TreeStore;
 use crate::planner::{
@@ -113,6 +113,9 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Pqrrt<'_, 
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<ParallelStats>, RunError> {
         if !self.inner.run.begin() {
             return Ok(Progress::Done(self.output()));
+        }
+        if redraws_spent(&self.inner.cfg, &self.inner.run.stats) {
+            return Ok(self.end(Status::BudgetExhausted));
         }
         let workers = self.workers;
         let Qrrt { oracle, tree, cfg, amp, entries, posterior, run, .. } = &mut self.inner;

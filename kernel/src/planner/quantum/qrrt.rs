@@ -8,7 +8,7 @@ use crate::grid::Grid;
 use crate::math;
 use crate::oracle::Reachability;
 use crate::planner::adaptive::Posterior;
-use crate::planner::candidate::{candidate, Sampling};
+use crate::planner::candidate::{candidate_counted, Sampling};
 use crate::planner::round::{lent_database, Amplifier, Database};
 use crate::planner::rules::{Environment, IterationRule, RoundView, Strategy};
 use crate::planner::tree::{Metric, TreeStore};
@@ -387,6 +387,15 @@ impl<'a, O: Reachability + ?Sized, T: TreeStore + ?Sized> Qrrt<'a, O, T> {
     }
 }
 
+/// Whether a run that redraws its L1 candidates ([`Sampling::L1SphereRedraw`]) has drawn its
+/// `budget.samples` draws: its next database does not start. Each candidate's redraws are
+/// bounded ([`crate::planner::candidate::REDRAW_BUDGET`]); this bounds a run whose tree stops
+/// growing (every database's draws redrawn many times over) as the sample budget bounds RRT.
+/// Uniform sampling draws one sample per entry and is bounded by `budget.databases`.
+pub(crate) fn redraws_spent(cfg: &QrrtConfig, stats: &PlanStats) -> bool {
+    matches!(cfg.sampling, Sampling::L1SphereRedraw { .. }) && stats.samples >= cfg.budget.samples
+}
+
 /// Algorithm 2 lines 3-7 and the phase mask, for q-RRT and Pq-RRT: fill the database with
 /// (point, nearest parent) entries and mark the reachable ones (one classical evaluation
 /// each, `oracle_evaluations`). Returns whether the entries were screened (see below) and
@@ -407,19 +416,22 @@ pub(crate) fn fill_database<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
     rng: &mut Rng,
 ) -> Result<(bool, usize), RunError> {
     let (width, height) = (oracle.grid().width(), oracle.grid().height());
-    let n = amp.len();
     let screen = matches!(cfg.sampling, Sampling::Uniform) && oracle.screens_targets();
+    // Every uniform draw is a sample: one per entry, and an L1 redraw's rejected draws too.
+    let mut draws = 0u64;
     for e in entries.iter_mut() {
         *e = if screen {
             let point = uniform_point(width, height, rng);
             let parent = if oracle.unreachable_target(point) { 0 } else { tree.nearest(point, cfg.metric) };
+            draws += 1;
             Entry { point, parent }
         } else {
-            let (point, parent) = candidate(tree, cfg.metric, cfg.sampling, width, height, rng)?;
+            let (point, parent, d) = candidate_counted(tree, cfg.metric, cfg.sampling, width, height, rng)?;
+            draws += u64::from(d);
             Entry { point, parent }
         };
     }
-    stats.samples += n as u64;
+    stats.samples += draws;
     let entries = &*entries;
     let marked = amp.mark_each(stats, entries.iter(), |e| {
         let (from, to) = edge(tree, e);
@@ -435,6 +447,9 @@ impl<O: Reachability + ?Sized, T: TreeStore + ?Sized> Incremental for Qrrt<'_, O
     fn step(&mut self, rng: &mut Rng) -> Result<Progress<PlanStats>, RunError> {
         if !self.run.begin() {
             return Ok(Progress::Done(self.output()));
+        }
+        if redraws_spent(&self.cfg, &self.run.stats) {
+            return Ok(self.end(Status::BudgetExhausted));
         }
         let Qrrt { oracle, tree, cfg, amp, entries, posterior, search, run, .. } = self;
         let stats = &mut run.stats;

@@ -72,18 +72,31 @@ pub fn candidate<T: TreeStore + ?Sized>(
     height: u32,
     rng: &mut Rng,
 ) -> Result<(Point, u16), RunError> {
+    candidate_counted(tree, metric, sampling, width, height, rng).map(|(t, parent, _)| (t, parent))
+}
+
+/// [`candidate`], and the uniform draws it made (1, or up to [`REDRAW_BUDGET`] for
+/// [`Sampling::L1SphereRedraw`]).
+pub fn candidate_counted<T: TreeStore + ?Sized>(
+    tree: &T,
+    metric: Metric,
+    sampling: Sampling,
+    width: u32,
+    height: u32,
+    rng: &mut Rng,
+) -> Result<(Point, u16, u32), RunError> {
     // Uniform sampling (RRT's and q-RRT's default) draws once, outside the redraw loop.
     if matches!(sampling, Sampling::Uniform) {
         let t = uniform_point(width, height, rng);
-        return Ok((t, tree.nearest(t, metric)));
+        return Ok((t, tree.nearest(t, metric), 1));
     }
     let (w, h) = (width as f32, height as f32);
     // One loop, one nearest-node search in the code: only the redraw goes round more than once.
-    for _ in 0..REDRAW_BUDGET {
+    for draws in 1..=REDRAW_BUDGET {
         let t = uniform_point(width, height, rng);
         let parent = tree.nearest(t, metric);
         if matches!(sampling, Sampling::Uniform) {
-            return Ok((t, parent));
+            return Ok((t, parent, draws));
         }
         let p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
         let moved = match sampling {
@@ -108,7 +121,8 @@ pub fn candidate<T: TreeStore + ?Sized>(
             Sampling::Uniform => t,
         };
         // The redraw's point lies between p and t, in the map: the clamp leaves it as it is.
-        return Ok((Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h)), parent));
+        let clamped = Point::new(clamp_half_open(moved.x, 0.0, w), clamp_half_open(moved.y, 0.0, h));
+        return Ok((clamped, parent, draws));
     }
     Err(RunError::SamplingBudgetExhausted)
 }
