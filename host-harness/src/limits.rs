@@ -32,7 +32,7 @@ pub const MAX_SHOTS: u64 = 1_000_000_000;
 pub const MAX_CASES: u64 = 100_000;
 /// Most amplitude updates the Grover iterates of one q-RRT plan with a rule that models the
 /// map may take, at the least (2^32: 4 to 12 s at the 1 to 3 ns per amplitude measured on
-/// 2 cores, issue 39: `--rule l1 --l1-distance 24` at r = 0.999999 gives k = 320,757 per
+/// 2 cores: `--rule l1 --l1-distance 24` at r = 0.999999 gives k = 320,757 per
 /// database of 2^12, and took 12.6 s for its first 4 databases).
 pub const MAX_PLAN_WORK: u64 = 1 << 32;
 /// Most oracle pairs per lattice of `qrrt validate` and `figure l1`.
@@ -143,7 +143,7 @@ pub fn waypoints_of(waypoints: usize, qubits: u32, size: usize) -> Result<(), Li
 }
 
 /// The fixed cost of one Grover iterate, in amplitude updates: at `--qubits 1`, 2^32
-/// iterates took about 10 minutes, 140 ns each, about 100 updates (issue 27).
+/// iterates took about 10 minutes, 140 ns each, about 100 updates.
 pub const GROVER_ITERATE_OVERHEAD: u64 = 128;
 
 /// Refuse a Grover run whose preparation would take more than [`MAX_GROVER_WORK`] updates,

@@ -78,7 +78,7 @@ pub enum QuantumError {
     /// A size that is not positive.
     #[error("--size must be positive, got {0}")]
     Size(f32),
-    /// An equation outside its domain (issue 27): the equation, its arguments, the reason.
+    /// An equation outside its domain: the equation, its arguments, the reason.
     #[error("{equation} at {arguments}: {source}")]
     Refusal {
         /// The equation's name.
@@ -212,7 +212,7 @@ fn num(x: f32) -> serde_json::Value {
     x.to_string().parse::<f64>().map(serde_json::Value::from).unwrap_or(serde_json::Value::Null)
 }
 
-/// A theory refusal that names the equation and the arguments it was asked at (issue 27),
+/// A theory refusal that names the equation and the arguments it was asked at,
 /// then the kernel's reason.
 fn refusal(equation: &str, arguments: &str, source: theory::TheoryError) -> QuantumError {
     QuantumError::Refusal { equation: equation.into(), arguments: arguments.into(), source }

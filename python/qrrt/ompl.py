@@ -1,4 +1,4 @@
-"""qrrt's quantum planners as OMPL planners (issue 37 part 4).
+"""qrrt's quantum planners as OMPL planners.
 
 ``QRRTConnect``, ``QRRTGoal`` and ``QRRT`` (and the classical ``RRTConnect`` and ``RRT`` of
 qrrt's kernel, for a like-for-like reading) are ``ompl.base.Planner`` subclasses. They plan on

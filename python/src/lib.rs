@@ -1,4 +1,4 @@
-//! qrrt for Python (issue 37): the extension module `qrrt._qrrt` behind the `qrrt` package.
+//! qrrt for Python: the extension module `qrrt._qrrt` behind the `qrrt` package.
 //!
 //! * [`map`]: `qrrt.Map`'s lattice (a `.map` or `.3dmap` file, a numpy array, a random lattice);
 //! * [`plan`]: `qrrt.plan` through the CLI's own parser and code paths (so a result equals

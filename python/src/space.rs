@@ -1,7 +1,7 @@
-//! `qrrt.plan_space`'s native half (issue 37 part 3): the kernel's space planners (RRT,
-//! RRT-Connect, q-RRT, goal-biased q-RRT, q-RRT-Connect; SPEC 8) on a box of R^d with
-//! optional SO(2) joints, whose motion checks are a Python callable. One call of the callable
-//! is one oracle call.
+//! `qrrt.plan_space`'s native half: every planner the registry runs over a space (SPEC 8),
+//! through the harness's one space dispatch (`planning::spaces::plan_on`), on a box of R^d
+//! with optional SO(2) joints, whose motion checks are a Python callable. One call of the
+//! callable is one oracle call.
 //!
 //! The GIL stays held while such a plan runs: every check is Python code. Ctrl-C ends the
 //! plan at its next round, or at once when the signal interrupts the callable itself; an

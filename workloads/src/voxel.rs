@@ -1,4 +1,4 @@
-//! The 3-D workload (feature `voxel`, issue 35): q-RRT over the kernel's voxel lattice (SPEC 7)
+//! The 3-D workload (feature `voxel`): q-RRT over the kernel's voxel lattice (SPEC 7)
 //! growing an 11-node tree on a random `12 x 12 x 12` lattice (`r = 0.3`, the exact
 //! generator), with a `2^6` database and the prior-free posterior. The firmware
 //! (`firmware/check`'s voxel variant, on the M4F) and the host (`qrrt digest --board m4f

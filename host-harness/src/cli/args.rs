@@ -7,7 +7,7 @@ use qrrt_kernel::Point;
 
 /// The goal radius of every subcommand that takes `--goal-radius` (`plan`, `scen`): a node
 /// within it of the goal tries the exact goal (one oracle call, SPEC 1). 4 cells, the value
-/// `bench/ompl` gives OMPL's planners and qrrt's alike (issue 34: one default, in
+/// `bench/ompl` gives OMPL's planners and qrrt's alike (one default, in
 /// docs/cli.md).
 pub const DEFAULT_GOAL_RADIUS: f32 = 4.0;
 
@@ -32,7 +32,7 @@ pub fn positive(s: &str) -> Result<f32, String> {
 }
 
 /// Most seconds `--time-limit` takes (about 31.7 years): a `Duration` holds it, where 1e30
-/// seconds panicked in `Duration::from_secs_f32` (issue 27's fuzzer found it).
+/// seconds panicked in `Duration::from_secs_f32` (the command-line fuzzer found it).
 pub const MAX_TIME_LIMIT: f32 = 1e9;
 
 /// A wall-clock limit in seconds: positive, finite, at most [`MAX_TIME_LIMIT`].
@@ -59,7 +59,7 @@ pub fn non_negative(s: &str) -> Result<f32, String> {
 pub fn seed(s: &str) -> Result<u64, String> {
     let t = s.trim();
     let digits = |d: &str| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit());
-    // `-0` is 0 (issue 27); any other negative integer is refused as negative.
+    // `-0` is 0; any other negative integer is refused as negative.
     if let Some(d) = t.strip_prefix('-').filter(|d| digits(d)) {
         if d.chars().all(|c| c == '0') {
             return Ok(0);

@@ -22,7 +22,7 @@ pub struct DigestArgs {
     /// variants run them after the board's own.
     #[arg(long, value_delimiter = ',')]
     goal: Vec<GoalArg>,
-    /// m4f: also the 3-D workload (q-RRT over a voxel lattice, issue 35), as the firmware's
+    /// m4f: also the 3-D workload (q-RRT over a voxel lattice), as the firmware's
     /// voxel variant runs it after the board's own (and the goal workloads).
     #[arg(long)]
     voxel: bool,

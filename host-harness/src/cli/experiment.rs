@@ -93,7 +93,7 @@ pub struct ExperimentArgs {
     /// probability when k is chosen, >= 0 (docs/adaptive.md).
     #[arg(long, value_parser = super::args::non_negative, allow_hyphen_values = true)]
     optimism: Option<f32>,
-    /// Parallel workers P (issue 38): q-RRT runs as Pq-RRT and RRT as parallel RRT with P
+    /// Parallel workers P: q-RRT runs as Pq-RRT and RRT as parallel RRT with P
     /// workers each; the table and summary.csv give the mean parallel depth. Not with --maps.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=64), conflicts_with = "maps")]
     workers: Option<u32>,

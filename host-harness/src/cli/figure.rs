@@ -63,7 +63,7 @@ enum FigureCommand {
         #[arg(long, default_value = "out/figures")]
         out: PathBuf,
     },
-    /// Pq-RRT's efficiency (issue 38): Pq-RRT and parallel RRT at P = 1, 2, 4, 8, 16
+    /// Pq-RRT's efficiency: Pq-RRT and parallel RRT at P = 1, 2, 4, 8, 16
     /// workers (P = 1: q-RRT and RRT) on random lattices: nodes per total oracle call and per
     /// unit of parallel depth (parallel.svg, parallel.md, parallel.json) and where the nodes
     /// land (parallel_heatmap.svg).
@@ -302,8 +302,8 @@ pub fn run(a: FigureArgs) -> Result<ExitCode, Failure> {
             emitln(&format!("wrote {}", path.display()))?;
         }
         FigureCommand::L1 { size, concentrations, distances, lattices, pairs, any_free, seed, out } => {
-            // No two cells of an L x L lattice are farther apart than 2 L in L1 (issue 27:
-            // huge distances overflowed the plot).
+            // No two cells of an L x L lattice are farther apart than 2 L in L1 (larger
+            // distances overflowed the plot).
             let farthest = 2.0 * size as f32;
             if let Some(d) = distances.iter().find(|&&d| d > farthest) {
                 return Err(format!(

@@ -132,7 +132,7 @@ where
     }
 }
 
-/// Warnings of this run, printed when it ends well (issue 39: a failure is one line).
+/// Warnings of this run, printed when it ends well (a failure is one line).
 static WARNINGS: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
 /// Keep a warning for the end of the run (`qrrt: warning: ...` on stderr, only if the run
@@ -207,12 +207,12 @@ pub(crate) fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> Result<String, Fai
 
 /// Write a file atomically (a temporary file in the same folder, then a rename), naming it in
 /// the error.
-/// Make an output folder and check that it takes files (before any work: issue 39).
+/// Make an output folder and check that it takes files (before any work).
 pub(crate) fn out_dir(dir: &std::path::Path) -> Result<(), Failure> {
     Ok(qrrt_harness::io::output::prepare_dir(dir)?)
 }
 
-/// Check that an output file can be written (before any work: issue 39).
+/// Check that an output file can be written (before any work).
 pub(crate) fn out_file(path: &std::path::Path) -> Result<(), Failure> {
     Ok(qrrt_harness::io::output::check_file(path)?)
 }

@@ -533,7 +533,7 @@ pub fn outcome(
         )
     );
     let report = planning::run(lattice, &req, &mut rng)?;
-    // Warnings are printed when the run ends well: a failure stays one line (issues 27, 39).
+    // Warnings are printed when the run ends well: a failure stays one line.
     if args.map.is_some() && models_the_map && matches!(args.algo, Algo::Qrrt | Algo::Pqrrt) {
         let r = concentration.unwrap_or(lattice.blocked_count() as f32 / lattice.cells() as f32);
         let l = ((lattice.width() as f64) * (lattice.height() as f64)).sqrt();

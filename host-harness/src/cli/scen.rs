@@ -111,7 +111,7 @@ mod voxel;
 
 pub fn run(mut a: ScenArgs) -> Result<ExitCode, Failure> {
     let stem = a.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scen".into());
-    // The outputs first, before any problem is read or planned (issue 39).
+    // The outputs first, before any problem is read or planned.
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/scen").join(&stem));
     super::out_dir(&out)?;
     if let Some(dir) = &a.ompl_log {

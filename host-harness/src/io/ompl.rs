@@ -99,7 +99,7 @@ fn common_properties(cfg: &ScenConfig, algo: Algo, first: Option<&ScenResult>) -
             v.push(format!("goal_bias = {b}"));
         }
         // An unlimited range has no number OMPL would show: the property is left out
-        // (issue 39; docs/ompl.md).
+        // (docs/ompl.md).
         if let Some(range) = r.range.filter(|x| x.is_finite()) {
             if algo.is_classical_tree() || algo.is_quantum_goal() {
                 v.push(format!("range = {range}"));
@@ -183,7 +183,7 @@ fn properties(r: &ScenResult) -> Vec<(&'static str, String)> {
         ("time REAL", format!("{}", (r.time_s - r.simplify_time_s).max(0.0))),
         ("valid segment fraction REAL", String::new()),
     ];
-    // The parallel planners' depth (issue 38): the calls on the longest worker's path.
+    // The parallel planners' depth: the calls on the longest worker's path.
     if let Some(depth) = r.parallel_depth {
         v.push(("parallel depth INTEGER", depth.to_string()));
     }

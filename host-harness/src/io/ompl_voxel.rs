@@ -1,4 +1,4 @@
-//! OMPL benchmark logs of 3-D scenario runs (`qrrt scen X.3dscen --ompl-log DIR`, issue 35):
+//! OMPL benchmark logs of 3-D scenario runs (`qrrt scen X.3dscen --ompl-log DIR`):
 //! one experiment per problem, as for the plane ([`crate::io::ompl`], whose header and planner
 //! block they share), with the problem's voxels `x, y, z` among the experiment's properties.
 

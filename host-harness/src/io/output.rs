@@ -180,7 +180,7 @@ fn write_stdout(bytes: &[u8]) -> Result<(), WriteError> {
     }
 }
 
-/// Check, before any work, that [`write_atomic`] can write `path` (issue 39): `-`, a FIFO or
+/// Check, before any work, that [`write_atomic`] can write `path`: `-`, a FIFO or
 /// another special file are taken as they are (a FIFO is not opened: that would wait for its
 /// reader); a folder is refused; a regular file, a link's target or a new file needs a folder
 /// that exists and takes a new file (a probe file is made there and removed).
@@ -209,7 +209,7 @@ pub fn check_file(path: &Path) -> Result<(), WriteError> {
 }
 
 /// Make the output folder `dir` with its parents, before any work, and check that it takes
-/// new files (issue 39): a path under a regular file, a read-only place or a file given as a
+/// new files: a path under a regular file, a read-only place or a file given as a
 /// folder is refused with its reason.
 pub fn prepare_dir(dir: &Path) -> Result<(), WriteError> {
     // The nearest part of the path that exists must be a folder (`file.csv/x` names a file).

@@ -1,4 +1,4 @@
-//! A 3-D run drawn as three projections (issue 35): the map seen from above (x-y), from the
+//! A 3-D run drawn as three projections: the map seen from above (x-y), from the
 //! front (x-z) and from the side (y-z). Each pixel of a projection is the share of blocked
 //! voxels along the hidden axis (white free, black solid), and the tree or the path is drawn
 //! over it in the same projection.

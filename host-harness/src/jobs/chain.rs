@@ -1,4 +1,4 @@
-//! `qrrt chain`: OMPL's kinematic-chain benchmark (SPEC 8, issue 36) with qrrt's planners over
+//! `qrrt chain`: OMPL's kinematic-chain benchmark (SPEC 8) with qrrt's planners over
 //! the kernel's space seam: `d` links in the horn, the benchmark's start and goal, one oracle
 //! call per motion check and per standalone state check. Each run's path is checked leg by
 //! leg with the plain `f64` reference ([`crate::reference::chain`]).

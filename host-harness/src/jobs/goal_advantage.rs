@@ -1,4 +1,4 @@
-//! When the goal-directed quantum planners pay (issue 21): per scenario set, each quantum
+//! When the goal-directed quantum planners pay: per scenario set, each quantum
 //! planner's oracle calls over those of the best classical planner with the same oracle
 //! (RRT-Connect, qrrt's own or OMPL's, whichever has the lower median), problem by problem,
 //! against the realised share of its amplified search, with the ideal curve of SPEC 6's

@@ -1,4 +1,4 @@
-//! Pq-RRT's efficiency figures (issue 38): on the paper's random lattices, Pq-RRT and
+//! Pq-RRT's efficiency figures: on the paper's random lattices, Pq-RRT and
 //! parallel RRT at `P = 1, 2, 4, 8, 16` workers grow the same `M`-node trees from the same
 //! starts. `P = 1` is q-RRT and RRT themselves (the kernel's parallel planners reduce to them
 //! bit for bit). Measured: nodes per total oracle call and nodes per unit of parallel depth,

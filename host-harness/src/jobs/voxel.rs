@@ -1,4 +1,4 @@
-//! Planning on `D`-dimensional lattices (SPEC 7, issue 35): the space planners (RRT,
+//! Planning on `D`-dimensional lattices (SPEC 7): the space planners (RRT,
 //! RRT-Connect, RRT*, goal-biased q-RRT, q-RRT-Connect, q-RRT* and q-FPS,
 //! [`qrrt_kernel::space::planners`])
 //! over the kernel's [`VoxelSpace`], one oracle call per motion check. Every path is checked leg by leg

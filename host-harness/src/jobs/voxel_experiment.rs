@@ -1,4 +1,4 @@
-//! The paper's experiment (section V-B) on `D`-dimensional random lattices (SPEC 7, issue 35):
+//! The paper's experiment (section V-B) on `D`-dimensional random lattices (SPEC 7):
 //! q-RRT against classical RRT growing an `M`-node tree from a random voxel of the largest
 //! component, both on the same lattice and start, over a sweep of concentrations `r`.
 //!

@@ -152,7 +152,7 @@ pub fn run_prepared(
     }
     let length = ((w as f64) * (h as f64)).sqrt() as f32;
     // Caller's Eq. pstar coefficients must give a probability here, or no k follows from them
-    // (issue 27: all zeros gave p* = 0 and an unbounded iteration count).
+    // (all zeros gave p* = 0 and an unbounded iteration count).
     if let Planner::Qrrt(QrrtRequest { rule: QrrtRule::Fitted(Some(c)), .. })
     | Planner::Pqrrt { qrrt: QrrtRequest { rule: QrrtRule::Fitted(Some(c)), .. }, .. } = &req.planner
     {
@@ -204,7 +204,7 @@ pub fn run_prepared(
         calls_per_node: None,
     };
     // A goal outside the start's 4-connected component: no planner can reach it, so every
-    // planner stops at once, before any oracle call (issue 27).
+    // planner stops at once, before any oracle call.
     let goal_point = match &req.planner {
         Planner::Qfps(q) => Some(q.goal.0),
         _ => req.tree().and_then(|t| t.goal.map(|(g, _)| g)),
@@ -215,7 +215,7 @@ pub fn run_prepared(
             return Ok(report);
         }
     }
-    // RRT and q-RRT with a one-node tree and a goal (issue 22: they failed with "the tree is
+    // RRT and q-RRT with a one-node tree and a goal (they failed with "the tree is
     // full"): the start is the whole result when it is the goal, else there is no room for it.
     if let (
         Some(goal),
@@ -280,7 +280,7 @@ pub fn run_prepared(
             }
             report.l1_distance = l1_distance;
             if let Planner::Qrrt(q) | Planner::Pqrrt { qrrt: q, .. } = &req.planner {
-                // Issue 39: a model rule's k can be huge (r near 1); refuse what cannot finish.
+                // A model rule's k can be huge (r near 1); refuse what cannot finish.
                 if let Strategy::Fixed(rule) =
                     q.rule.strategy(Environment { concentration, length }, q.adaptive)
                 {
@@ -309,7 +309,7 @@ pub fn run_prepared(
                 report.range = Some(steering.range).filter(|r| r.is_finite());
             }
             let env = Environment { concentration, length };
-            // The fast-path oracle: LtiOracle's answers, most walks skipped (issue 25).
+            // The fast-path oracle: LtiOracle's answers, most walks skipped.
             let closed = ClosedLoop::new(&req.system)?;
             let sums = BlockedSums::from_table(w, h, &prep.sums)?;
             let perfect = FastLtiOracle::with_sums(lattice, closed, sums)?;

@@ -97,7 +97,7 @@ pub(super) fn quantum_connect_trees(
     };
     let mut bufs = GoalBuffers::new(q.qubits);
     let planner = qconnect::Qconnect::new(oracle, &cfg, bufs.workspace()?, &mut ts, &mut tg)?;
-    // Pq-RRT-Connect: the workers share every database (issue 38).
+    // Pq-RRT-Connect: the workers share every database.
     let (stats, kinds, joint) = match workers {
         Some(w) => drive(planner.with_workers(w)?, rng, keep_going)?,
         None => drive(planner, rng, keep_going)?,

@@ -36,7 +36,7 @@ pub enum Algo {
     QrrtConnect,
     /// `qrrt-star`.
     QrrtStar,
-    /// Pq-RRT: `--workers` quantum workers measure each shared q-RRT database (issue 38).
+    /// `pqrrt`.
     Pqrrt,
     /// `parallel-rrt`.
     ParallelRrt,
@@ -57,7 +57,7 @@ impl Algo {
         super::registry::entry(self).workers
     }
 
-    /// Whether it is one of the goal-directed quantum planners (issue 21).
+    /// Whether it is one of the goal-directed quantum planners.
     pub fn is_quantum_goal(self) -> bool {
         matches!(self, Algo::QrrtGoal | Algo::QrrtConnect | Algo::QrrtStar | Algo::PqrrtConnect)
     }
@@ -294,10 +294,10 @@ pub struct QuantumGoalRequest {
     pub design: GoalBiasDesign,
     /// When q-RRT-Connect's bridge rounds run.
     pub interleave: Interleave,
-    /// q-RRT-Connect's direct classical connection attempts (issue 34; `--no-direct` turns
+    /// q-RRT-Connect's direct classical connection attempts (`--no-direct` turns
     /// them off).
     pub direct: bool,
-    /// q-RRT*'s amplified choose-parent and rewiring (issue 34 part 4; `--amplified-insert`).
+    /// q-RRT*'s amplified choose-parent and rewiring (`--amplified-insert`).
     pub amplified: bool,
 }
 

@@ -1,5 +1,5 @@
 //! Blocked-cell counts over any axis-aligned box of cells in `O(1)`: a summed-area table in
-//! caller-lent storage (issue 25's oracle fast path, [`crate::oracle::FastLtiOracle`]).
+//! caller-lent storage (the oracle's fast path, [`crate::oracle::FastLtiOracle`]).
 //!
 //! Entry `(x, y)` of the `(W + 1) x (H + 1)` table holds the number of blocked cells in
 //! columns `0..x` and rows `0..y`; a box's count is four reads. Sums are kept modulo `2^32`

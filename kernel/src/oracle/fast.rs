@@ -1,4 +1,4 @@
-//! The LTI oracle with fast paths (issue 25): [`LtiOracle`](super::LtiOracle)'s answers
+//! The LTI oracle with fast paths: [`LtiOracle`](super::LtiOracle)'s answers
 //! exactly, with most walks skipped.
 //!
 //! For the paper's diagonal closed loop each coordinate moves monotonically from `p` to `t`

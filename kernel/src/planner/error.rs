@@ -1,4 +1,4 @@
-//! The planners' errors, one per operation (issue 22, as smoltcp's sockets have them):
+//! The planners' errors, one per operation (as smoltcp's sockets have them):
 //! building a planner refuses its inputs with a [`ConfigError`] or its lent buffers with a
 //! [`WorkspaceError`] (together a [`BuildError`]), each checked once, in `new`, before any
 //! work and before the generator is touched; a running planner fails only with a

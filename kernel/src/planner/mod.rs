@@ -117,7 +117,7 @@ pub enum Status {
     /// reach it: a curve only enters free cells, and consecutive cells share an edge (a
     /// corner crossing enters both side cells, SPEC 2). Decided from the map's components
     /// before any oracle call, by a caller that holds them ([`crate::grid::components`]);
-    /// the planners here never set it themselves (issue 27).
+    /// the planners here never set it themselves.
     GoalUnreachable,
 }
 
@@ -197,7 +197,7 @@ pub enum Progress<R> {
     Done(R),
 }
 
-/// A planner that runs one bounded unit of work per call (issue 22), the way smoltcp's
+/// A planner that runs one bounded unit of work per call, the way smoltcp's
 /// `Interface::poll` takes a slice of the caller's time: built once over its oracle, config,
 /// tree and lent buffers (every input check happens there, before any work and before the
 /// generator is touched), then stepped until [`Progress::Done`]. One step is one iteration

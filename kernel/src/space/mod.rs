@@ -1,4 +1,4 @@
-//! Configuration spaces beyond lattices (SPEC 8, issue 36): the seam that makes planners
+//! Configuration spaces beyond lattices (SPEC 8): the seam that makes planners
 //! generic over the space they search, and two spaces behind it.
 //!
 //! The seam follows OMPL's split: a state space (sampling within bounds, a distance,

@@ -5,7 +5,7 @@
 //! `n_total` is the database size `2^n`, `m` the number of marked entries, `r` the
 //! concentration of blocked cells and `L` the characteristic length.
 //!
-//! [`workers`] holds the follow-up paper's quantities (Pq-RRT, issue 38): what `P` workers
+//! [`workers`] holds the follow-up paper's quantities (Pq-RRT): what `P` workers
 //! that measure one amplified database find.
 
 use crate::math;

@@ -1,6 +1,6 @@
 //! What `P` workers find when each measures the same amplified database once: the quantities
 //! of Pq-RRT (Lathrop, Boardman and Martinez, "Parallel Quantum Rapidly-Exploring Random
-//! Trees", IEEE Access 12, 2024; issue 38). A manager builds one database, every worker
+//! Trees", IEEE Access 12, 2024). A manager builds one database, every worker
 //! applies the same `k` iterates to its own copy of `W|0>` and measures it; the picks are
 //! independent draws from one distribution.
 //!

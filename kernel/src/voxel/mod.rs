@@ -1,4 +1,4 @@
-//! D-dimensional lattices (SPEC 7, paper section III: cubes and hypercubes), issue 35.
+//! D-dimensional lattices (SPEC 7, paper section III: cubes and hypercubes).
 //!
 //! A lattice is `L_1 x ... x L_D` cells, `D` fixed at compile time (a const generic, 1 to
 //! [`MAX_DIM`]). Cell `(i_1, ..., i_D)` covers the product of the `[i_k, i_k + 1)`;

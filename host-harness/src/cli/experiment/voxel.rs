@@ -1,5 +1,5 @@
 //! `qrrt experiment --dim 3` (and 4): the paper's experiment on D-dimensional random lattices
-//! (SPEC 7, issue 35), with one-line refusals of what only the plane has.
+//! (SPEC 7), with one-line refusals of what only the plane has.
 
 use super::super::plan::{MetricArg, RuleArg};
 use super::super::{emit, emitln, to_json, write_file, Failure};

@@ -1,5 +1,5 @@
 //! `qrrt plan` on a 3-D voxel map (`--map X.3dmap`, or `--random L --dim 3`): the space
-//! planners over the kernel's voxel lattice (SPEC 7, issue 35). Options that only the plane
+//! planners over the kernel's voxel lattice (SPEC 7). Options that only the plane
 //! has are refused in one line.
 
 use super::{Algo, Outcome, PlanArgs};

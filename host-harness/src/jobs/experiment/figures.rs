@@ -203,7 +203,7 @@ pub fn plot_l1(rows: &[(f32, f32, f64, f64)], path: &std::path::Path) -> Result<
         for (i, &r) in rs.iter().enumerate() {
             let c = palette[i % palette.len()];
             let pts: Vec<&(f32, f32, f64, f64)> = rows.iter().filter(|x| x.0 == r).collect();
-            // 400 steps over [0, dmax], whatever dmax is (issue 27: a step of 1/4 allocated
+            // 400 steps over [0, dmax], whatever dmax is (a step of 1/4 allocated
             // 4 dmax points, and overflowed for huge D).
             let model: Vec<(f64, f64)> = (0..=400u32)
                 .map(|k| f64::from(k) * dmax / 400.0)

@@ -80,7 +80,7 @@ pub struct ExperimentConfig {
     /// are not the defaults, so a default run's manifest is what it was.
     #[serde(default, skip_serializing_if = "is_default_adaptive", with = "crate::io::names::adaptive")]
     pub adaptive: qrrt_kernel::planner::adaptive::AdaptiveConfig,
-    /// Parallel workers (`--workers`, issue 38): q-RRT runs as Pq-RRT and RRT as parallel
+    /// Parallel workers (`--workers`): q-RRT runs as Pq-RRT and RRT as parallel
     /// RRT with this many; absent (the paper's serial planners) in a default run's manifest.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub workers: Option<usize>,

@@ -1,5 +1,5 @@
-//! The paper's experiment in `D` dimensions (section III's cubes and hypercubes, SPEC 7,
-//! issue 35): RRT's oracle calls over q-RRT's for an 11-node tree on random `24^3` and `12^4`
+//! The paper's experiment in `D` dimensions (section III's cubes and hypercubes, SPEC 7):
+//! RRT's oracle calls over q-RRT's for an 11-node tree on random `24^3` and `12^4`
 //! lattices, against `r`, beside what the measured reachable share `p` predicts, RRT's `1/p`
 //! calls a node over q-RRT's `(pi/4) sqrt(1/p) + 1`.
 //!
@@ -108,7 +108,7 @@ pub fn run(
             .join(", ")
     };
     Ok(Entry {
-        figure: "section III (d dimensions), issue 35".into(),
+        figure: "section III (d dimensions)".into(),
         title: "q-RRT against RRT on 3-D and 4-D lattices".into(),
         files: vec!["dimensions.svg".into()],
         settings: format!(

@@ -1,4 +1,4 @@
-//! Pq-RRT's worker odds (issue 38; Lathrop, Boardman and Martinez 2024): `P` workers each
+//! Pq-RRT's worker odds (Lathrop, Boardman and Martinez 2024): `P` workers each
 //! measure the same amplified database once. The kernel's formulas
 //! ([`qrrt_kernel::theory::workers`]: any, all, and the expected number of distinct
 //! solutions, with and without oracle errors) against a simulation: the kernel's register

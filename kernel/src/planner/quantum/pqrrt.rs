@@ -5,7 +5,7 @@
 //! distinct pick that passes its final check joins the tree (line 16). A measurement
 //! collapses one worker's register only, so a round can add up to `P` nodes.
 //!
-//! Accounting (issue 38): each iterate costs `P` calls (one per worker) and each final check
+//! Accounting: each iterate costs `P` calls (one per worker) and each final check
 //! 1; the round's parallel depth is `k + 1` (the workers' iterates run side by side, then
 //! their checks; `k` without final checks), plus the manager's quantum count when the rule
 //! counts, plus the goal attempts of the nodes it admits. The manager drops a repeated pick before the checks (the

@@ -1,4 +1,4 @@
-//! One amplified database shared by `P` workers (Pq-RRT and Pq-RRT-Connect; issue 38): the
+//! One amplified database shared by `P` workers (Pq-RRT and Pq-RRT-Connect): the
 //! workers' distinct picks, and the round of the goal-directed planners with SPEC 6's
 //! accounting multiplied out over the workers (each iterate `P (2j - 1)` calls, each distinct
 //! pick's check the queries it asked) and its parallel depth (`(2j - 1) k` plus the longest

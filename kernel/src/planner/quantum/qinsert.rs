@@ -1,4 +1,4 @@
-//! q-RRT*'s amplified insertion (issue 34 part 4): RRT*'s choose-parent and rewiring, each
+//! q-RRT*'s amplified insertion: RRT*'s choose-parent and rewiring, each
 //! searched by amplitude amplification over the node's `k` nearest neighbours instead of
 //! checked one by one.
 //!

@@ -10,7 +10,7 @@
 //! goal attempt within the goal radius. Those checks are classical, one call each, as in
 //! RRT*; with [`QstarConfig::amplified`] they are amplified instead: choose-parent by
 //! Durr-Hoyer minimum finding over the neighbours, rewiring by repeated amplified searches
-//! for the neighbours a valid edge improves (issue 34 part 4), each priced per SPEC 3.
+//! for the neighbours a valid edge improves, each priced per SPEC 3.
 //! Anytime, as RRT*: the run goes on after the goal joined, until its tree, its budget or
 //! `keep_going` ends it.
 
@@ -42,7 +42,7 @@ pub struct QstarConfig {
     pub search: Search,
     /// Where the goal bias acts.
     pub design: GoalBiasDesign,
-    /// Amplified choose-parent (Durr-Hoyer minimum finding) and rewiring (issue 34 part 4)
+    /// Amplified choose-parent (Durr-Hoyer minimum finding) and rewiring
     /// instead of RRT*'s one-by-one checks (`qinsert`, private: see the module doc of
     /// [`crate::planner::qstar`]).
     pub amplified: bool,

@@ -169,7 +169,7 @@ impl IterationRule {
     /// The iterate count a rule that models the map (every rule but [`IterationRule::Exact`]
     /// and [`IterationRule::Counting`], which read the database: `None`) gives database
     /// number `databases` (from 1) when the tree holds `tree_len` nodes, with L1 sampling at
-    /// `l1_distance`. A host can price a run from it before the run starts (issue 39).
+    /// `l1_distance`. A host can price a run from it before the run starts.
     pub fn model_iterations(
         &self,
         databases: u64,

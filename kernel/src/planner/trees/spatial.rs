@@ -24,7 +24,7 @@
 //! meet the box, scans only the part of each ring inside it, and ends at the last ring that
 //! meets it: the buckets left out are empty, so the answer is the same, and a query far from
 //! a compact tree (q-RRT's databases sample the whole map while the tree grows in one part
-//! of it) costs the rings across the tree, not the empty area between them (issue 25).
+//! of it) costs the rings across the tree, not the empty area between them.
 
 use crate::planner::tree::{Metric, TreeError};
 use crate::point::Point;
@@ -164,7 +164,7 @@ impl<'a> BucketIndex<'a> {
     /// each side. With the edge-gap stop, half a node per bucket ran q-RRT's scenarios 8-11 %
     /// faster than two (Berlin_1_256 and den520d, `qrrt scen --shard 1/32`: 8.99 and 2.39 s
     /// against 8.31 and 2.12 s; eight per bucket: 8.36 and 2.03 s). Nodes that crowd into one
-    /// cell get sub-cell buckets, so a query's cost stays near constant (issue 27).
+    /// cell get sub-cell buckets, so a query's cost stays near constant.
     pub fn rebuild_for(&mut self, nodes: &[Point]) -> Result<(), TreeError> {
         let (wu, hu) = (self.width * SUB, self.height * SUB);
         let mut span = Occupied::EMPTY;

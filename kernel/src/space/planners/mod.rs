@@ -1,4 +1,4 @@
-//! Planners over any [`Space`] (issue 36, SPEC 8): classical RRT, RRT-Connect and RRT* as OMPL
+//! Planners over any [`Space`] (SPEC 8): classical RRT, RRT-Connect and RRT* as OMPL
 //! runs them, and q-RRT (optionally goal-biased), q-RRT-Connect and q-RRT* with the amplified
 //! rounds of [`crate::planner::qround`].
 //!

@@ -1,4 +1,4 @@
-//! RRT* and q-RRT* over a [`Space`] (issue 35, SPEC 6 and 8), as the plane's
+//! RRT* and q-RRT* over a [`Space`] (SPEC 6 and 8), as the plane's
 //! ([`crate::planner::star`], [`crate::planner::qstar`]) run them: OMPL's `RRTstar` with its
 //! goal bias, range and `k`-nearest rewiring in the space's dimension `d`, edge costs from
 //! [`Space::motion_cost`] (a lattice's closed-loop curve length), and the insertion of

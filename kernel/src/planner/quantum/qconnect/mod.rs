@@ -13,7 +13,7 @@
 //!   2 (it stops at the first "no"; SPEC 6). A found
 //!   bridge joins `t` to both trees, and the plan is complete: start tree to `t`, goal tree
 //!   from `t` to the exact goal ([`crate::planner::connect::join_path`]).
-//! * **Direct connections** ([`QconnectConfig::direct`], issue 34): the classical connection
+//! * **Direct connections** ([`QconnectConfig::direct`]): the classical connection
 //!   attempts RRT-Connect makes, one call each: `reach(start, goal)` before the first round,
 //!   and after every grow round that adds a node, from it to the other tree's nearest node
 //!   (`reach(x, b)` for a new start-tree node `x`, `reach(a, y)` for a new goal-tree node
@@ -198,7 +198,7 @@ where
         })
     }
 
-    /// Pq-RRT-Connect (issue 38): `workers` workers (1 to
+    /// Pq-RRT-Connect: `workers` workers (1 to
     /// [`crate::theory::workers::MAX_WORKERS`]) share every grow and bridge database. Each
     /// iterate costs `P (2j - 1)` calls and each distinct pick's check the queries it asked
     /// (see [`crate::planner::pqrrt`]); every passing grow pick joins its tree and makes its
