@@ -1,4 +1,4 @@
-"""OMPL problems for qrrt.ompl beside OMPL's planners in ompl.tools.Benchmark (issue 37):
+"""OMPL problems for qrrt.ompl beside OMPL's planners in ompl.tools.Benchmark :
 
 * ``disc``: a 2-D RealVectorStateSpace [0, 1]^2 with disc obstacles (a narrow gap between
   the discs), start (0.05, 0.05), goal (0.95, 0.95);
@@ -88,7 +88,8 @@ def main():
     si = ss.getSpaceInformation()
     make = {"RRTConnect": lambda: og.RRTConnect(si), "RRT": lambda: og.RRT(si),
             "QRRTConnect": lambda: qo.QRRTConnect(si), "QRRTGoal": lambda: qo.QRRTGoal(si),
-            "QRRT": lambda: qo.QRRT(si), "qrrtRRTConnect": lambda: qo.KernelRRTConnect(si)}
+            "QRRT": lambda: qo.QRRT(si), "qrrtRRTConnect": lambda: qo.KernelRRTConnect(si),
+            "QFPS": lambda: qo.QFPS(si), "QRRTstar": lambda: qo.QRRTstar(si, max_oracle_calls=3000)}
     planners = [make[n]() for n in names]
     added = qo.benchmark(ss, planners, runs=runs, time_limit=time_limit, log=log, experiment=problem)
     print(json.dumps(added), flush=True)

@@ -1,7 +1,8 @@
 """qrrt's quantum planners as OMPL planners.
 
-``QRRTConnect``, ``QRRTGoal`` and ``QRRT`` (and the classical ``RRTConnect`` and ``RRT`` of
-qrrt's kernel, for a like-for-like reading) are ``ompl.base.Planner`` subclasses. They plan on
+``QRRTConnect``, ``QRRTGoal``, ``QRRT``, ``QRRTstar`` and ``QFPS`` (one per quantum planner of
+the registry, :data:`PLANNERS`; and qrrt's kernel ``RRT-Connect`` as ``KernelRRTConnect``, for
+a like-for-like reading) are ``ompl.base.Planner`` subclasses. They plan on
 a ``RealVectorStateSpace``, an ``SO2StateSpace`` or an ``SE2StateSpace`` through the
 ``SpaceInformation``'s state validity checker and motion validator, honour the planner
 termination condition at every check, and add an exact solution path to the
@@ -191,6 +192,32 @@ class QRRT(_QrrtPlanner):
     def __init__(self, si, name: Optional[str] = None, **kw):
         kw.setdefault("goal_bias", 0.0)
         super().__init__(si, name, **kw)
+
+
+class QRRTstar(_QrrtPlanner):
+    """q-RRT*: goal-biased q-RRT's amplified extension, then RRT*'s choose-parent and rewiring
+    (qrrt's ``qrrt-star``). It is anytime: it spends ``max_oracle_calls`` improving the path,
+    so give it a budget."""
+
+    ALGO, NAME = "qrrt-star", "QRRTstar"
+
+
+class QFPS(_QrrtPlanner):
+    """q-FPS (Algorithm 1): amplified search over perturbed start-to-goal paths (qrrt's
+    ``qfps``)."""
+
+    ALGO, NAME = "qfps", "QFPS"
+
+
+#: One OMPL planner class per quantum planner the registry runs over a space (``qrrt``, which
+#: grows a tree without a goal, plans toward OMPL's goal state as :class:`QRRT`).
+PLANNERS: Dict[str, type] = {
+    "qrrt": QRRT,
+    "qfps": QFPS,
+    "qrrt-goal": QRRTGoal,
+    "qrrt-connect": QRRTConnect,
+    "qrrt-star": QRRTstar,
+}
 
 
 class KernelRRTConnect(_QrrtPlanner):

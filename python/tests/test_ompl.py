@@ -53,6 +53,19 @@ def test_adapter_in_a_benchmark_beside_ompl(tmp_path):
     assert by == {("geometric_" + k): sorted(r["oracle calls"] for r in v) for k, v in added.items()}
 
 
+def test_one_planner_class_per_quantum_space_planner_of_the_registry(tmp_path):
+    code = """
+import qrrt, qrrt.ompl as qo
+assert set(qo.PLANNERS) == set(qrrt._qrrt.SPACE_QUANTUM_ALGOS), (set(qo.PLANNERS), qrrt._qrrt.SPACE_QUANTUM_ALGOS)
+print("ok")
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.strip() == "ok", p.stderr[-2000:]
+    # The two that joined with the registry plan in a Benchmark beside OMPL's.
+    log, added = run_benchmark(tmp_path, "disc", 2, 10, "QFPS,QRRTstar")
+    assert set(added) == {"QFPS", "QRRTstar"}
+
+
 def test_adapter_plans_a_second_solve_after_clear(tmp_path):
     code = f"""
 import os, sys
