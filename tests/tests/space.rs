@@ -159,7 +159,7 @@ fn generic_qconnect_on_a_lattice_is_the_lattice_qconnect_bit_for_bit() {
         let mut ga = SpaceTree::new(&mut s1, &mut p1, start).unwrap();
         let mut gb = SpaceTree::new(&mut s2, &mut p2, goal).unwrap();
         let c = SpaceConfig { nodes: 2000, ..cfg(Some(goal), range, u64::MAX) };
-        let rounds = QconnectRounds { interleave, direct };
+        let rounds = QconnectRounds { interleave, direct, greedy: false };
         let (got, gj, gk) = sp::qconnect::plan(
             &mut space,
             &c,
@@ -254,7 +254,10 @@ fn chain_plans_are_valid_edge_by_edge() {
         let mut b = SpaceTree::new(&mut s2, &mut p2, space.goal()).unwrap();
         // Seeds 3 and 4 without direct connections: at d = 5 the start sees the goal, and
         // the first direct attempt ends the plan.
-        let rounds = QconnectRounds { direct: seed < 3, ..QconnectRounds::default() };
+        let rounds = match seed {
+            1 | 2 => QconnectRounds::default(),
+            _ => QconnectRounds { direct: false, ..QconnectRounds::default() },
+        };
         let (stats, joint, q) = sp::qconnect::plan(
             &mut space,
             &c,
@@ -269,7 +272,7 @@ fn chain_plans_are_valid_edge_by_edge() {
         assert_eq!(stats.status, Status::Complete, "qrrt-connect seed {seed}");
         check_chain(d, &a, &b, joint.unwrap());
         let kinds = q.grow_start.calls + q.grow_goal.calls + q.bridge.calls;
-        assert_eq!(stats.oracle_calls, 2 + kinds + q.direct.attempts);
+        assert_eq!(stats.oracle_calls, 2 + kinds + q.direct.attempts + q.greedy_calls);
         assert_eq!(q.bridge.calls, 3 * q.bridge.iterates + q.bridge.check_queries);
         // A goal-tree entry asks two queries (the child's state, then the motion): 3 calls
         // an iterate, and the queries its check asked (SPEC 6).
@@ -279,6 +282,40 @@ fn chain_plans_are_valid_edge_by_edge() {
         assert!(stats.oracle_calls <= c.budget.oracle_calls);
     }
     assert!(goal_rounds > 0, "some goal-tree rounds ran");
+}
+
+/// q-RRT-Connect with RRT-Connect's greedy connection on a chain where the start does not see
+/// the goal: valid paths, and every call is a round's, a direct attempt's, a greedy step's or
+/// a setup check's.
+#[test]
+fn chain_qconnect_with_greedy_connections_is_valid_and_accounted() {
+    let d = 10;
+    let chain = KinematicChain::horn(d).unwrap();
+    let mut greedy = 0;
+    for seed in [1u64, 2, 3] {
+        let mut space = ChainSpace::new(chain.clone());
+        let c = SpaceConfig::ompl(&space, Some(space.goal()));
+        let c = SpaceConfig { budget: Budget { oracle_calls: 200_000, ..Budget::default() }, ..c };
+        let (mut amps, mut mask, mut entries) =
+            (vec![Amp::new(0.0, 0.0); 64], vec![0u32; words_for(64)], vec![SpaceEntry::default(); 64]);
+        let mut post = Box::new(Posteriors::EMPTY);
+        let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post).unwrap();
+        let (mut s1, mut p1, mut s2, mut p2) = chain_trees(&space, 20_000);
+        let mut a = SpaceTree::new(&mut s1, &mut p1, space.start()).unwrap();
+        let mut b = SpaceTree::new(&mut s2, &mut p2, space.goal()).unwrap();
+        let rounds = QconnectRounds { greedy: true, ..QconnectRounds::default() };
+        let mut rng = Rng::seed_from_u64(seed);
+        let (stats, joint, q) =
+            sp::qconnect::plan(&mut space, &c, rounds, &mut a, &mut b, ws, &mut rng, |_| true).unwrap();
+        assert_eq!(stats.status, Status::Complete, "seed {seed}");
+        check_chain(d, &a, &b, joint.unwrap());
+        let kinds = q.grow_start.calls + q.grow_goal.calls + q.bridge.calls;
+        assert_eq!(stats.oracle_calls, 2 + kinds + q.direct.attempts + q.greedy_calls);
+        // Only the start-to-goal attempt is a single one; the rest are greedy.
+        assert!(q.direct.attempts <= 1);
+        greedy += q.greedy_calls;
+    }
+    assert!(greedy > 0, "greedy connection steps ran");
 }
 
 /// q-RRT over the chain with a goal: every edge passes the reference, and a small budget is
@@ -348,16 +385,25 @@ fn the_chain_job_is_deterministic_and_its_paths_pass_the_reference() {
     for linear in [false, true] {
         let cfg = job::ChainConfig {
             links: 6,
-            algos: vec![Algo::Rrt, Algo::RrtConnect, Algo::QrrtGoal, Algo::QrrtConnect],
+            algos: vec![
+                Algo::Rrt,
+                Algo::RrtConnect,
+                Algo::RrtStar,
+                Algo::QrrtGoal,
+                Algo::QrrtConnect,
+                Algo::QrrtStar,
+                Algo::Qfps,
+            ],
             runs: 2,
             seed: 7,
-            max_oracle_calls: 50_000,
+            max_oracle_calls: 3_000,
             max_nodes: 4096,
             qubits: 5,
             time_limit: None,
             goal_bias: None,
             range: None,
             linear,
+            greedy: false,
         };
         let a = job::run_all(&cfg, &|| {}).unwrap();
         let b = job::run_all(&cfg, &|| {}).unwrap();

@@ -23,6 +23,10 @@ pub struct ChainArgs {
     /// Planners, comma-separated.
     #[arg(long, value_parser = registry::goal_parser(Surface::Space), value_delimiter = ',', default_value = "rrt-connect,qrrt-connect")]
     algo: Vec<Algo>,
+    /// qrrt-connect: RRT-Connect's greedy connection from the other tree toward each new node
+    /// (steps of at most the range, one call each) in place of its single direct attempt.
+    #[arg(long)]
+    greedy_connect: bool,
     /// Runs per planner.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=10_000))]
     runs: u64,
@@ -127,6 +131,7 @@ pub fn run(a: ChainArgs) -> Result<ExitCode, Failure> {
         goal_bias: a.goal_bias,
         range: a.range,
         linear: a.space == SpaceArg::Linear,
+        greedy: a.greedy_connect,
     };
     let kchain = KinematicChain::horn(links)?;
     let pool = super::args::pool(a.jobs)?;

@@ -266,6 +266,11 @@ pub struct PlanArgs {
     /// every new node to the other tree's nearest; one call each).
     #[arg(long)]
     no_direct: bool,
+    /// qrrt-connect on 3-D and 4-D maps: RRT-Connect's greedy connection from the other tree
+    /// toward each new node (steps of at most the range, one call each) in place of its
+    /// single direct attempt.
+    #[arg(long, conflicts_with = "no_direct")]
+    greedy_connect: bool,
     /// qrrt-star: amplified choose-parent (Durr-Hoyer minimum finding over the k nearest) and
     /// rewiring (repeated amplified searches) instead of RRT*'s one-by-one checks.
     #[arg(long)]
@@ -491,6 +496,9 @@ pub fn outcome(
         Some(GivenMap::Voxel(grid)) => return voxel::outcome(args, Some(grid), stop),
         None if three_d => return voxel::outcome(args, None, stop),
         _ => {}
+    }
+    if args.greedy_connect {
+        return Err("--greedy-connect: a space option (3-D and 4-D maps, the chain); the plane's q-RRT-Connect makes single direct attempts".into());
     }
     if let Some(path) = &args.svg {
         super::out_file(path)?;

@@ -94,6 +94,11 @@ pub struct ScenArgs {
     /// every new node to the other tree's nearest; one call each).
     #[arg(long)]
     no_direct: bool,
+    /// qrrt-connect on 3-D maps: RRT-Connect's greedy connection from the other tree toward
+    /// each new node (steps of at most the range, one call each) in place of its single
+    /// direct attempt.
+    #[arg(long, conflicts_with = "no_direct")]
+    greedy_connect: bool,
     /// qrrt-star: amplified choose-parent and rewiring (Durr-Hoyer minimum finding).
     #[arg(long)]
     amplified_insert: bool,
@@ -123,6 +128,9 @@ pub fn run(mut a: ScenArgs) -> Result<ExitCode, Failure> {
     };
     if voxel::is_3dscen(&a.file) {
         return voxel::run(a, &out, &map_dir);
+    }
+    if a.greedy_connect {
+        return Err("--greedy-connect: a space option (.3dscen files, the chain); the plane's q-RRT-Connect makes single direct attempts".into());
     }
     let algos_given = a.algo.take().unwrap_or_else(|| vec![Algo::Rrt, Algo::Qrrt]);
     // RRT*'s tree keeps child links in u16 with one value reserved: 65,535 nodes at most.

@@ -75,6 +75,8 @@ pub struct ChainConfig {
     /// The chain in `RealVectorStateSpace`'s terms ([`ChainSpace::linear`]) instead of the
     /// demo's `KinematicChainSpace`.
     pub linear: bool,
+    /// q-RRT-Connect's greedy connection ([`QconnectRounds::greedy`]).
+    pub greedy: bool,
 }
 
 impl ChainConfig {
@@ -167,7 +169,7 @@ pub fn run_one(cfg: &ChainConfig, algo: Algo, run: usize) -> Result<ChainResult,
     let plan = SpacePlan {
         algo,
         config: c,
-        rounds: QconnectRounds::default(),
+        rounds: QconnectRounds { greedy: cfg.greedy, ..QconnectRounds::default() },
         qfps: SpaceQfpsConfig { deviation: CHAIN_QFPS_DEVIATION, ..SpaceQfpsConfig::default() },
         qubits: cfg.qubits,
         max_nodes: cfg.max_nodes,

@@ -189,6 +189,7 @@ pub const PLANNERS: [Planner; 12] = [
             "--bridge-percent",
             "--bridge-every",
             "--no-direct",
+            "--greedy-connect",
             "--simplify",
             "--time-limit",
             "--max-databases",

@@ -9,7 +9,7 @@ impl PlanArgs {
     /// Refuse every option given that `self.algo` does not use.
     pub(super) fn refuse_foreign_options(&self) -> Result<(), Failure> {
         let algo = self.algo;
-        let given: [(&str, bool); 27] = [
+        let given: [(&str, bool); 28] = [
             ("--nodes", self.nodes.is_some()),
             ("--qubits", self.qubits.is_some()),
             ("--rule", self.rule.is_some()),
@@ -22,6 +22,7 @@ impl PlanArgs {
             ("--bridge-percent", self.bridge_percent.is_some()),
             ("--bridge-every", self.bridge_every.is_some()),
             ("--no-direct", self.no_direct),
+            ("--greedy-connect", self.greedy_connect),
             ("--amplified-insert", self.amplified_insert),
             ("--simplify", self.simplify),
             ("--time-limit", self.time_limit.is_some()),

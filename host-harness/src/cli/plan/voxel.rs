@@ -207,6 +207,7 @@ fn plan_on<const D: usize>(
         rounds: QconnectRounds {
             interleave: super::interleave(a.bridge_percent, a.bridge_every),
             direct: !a.no_direct,
+            greedy: a.greedy_connect,
         },
     };
     let t = table(grid)?;

@@ -93,6 +93,7 @@ pub(super) fn run(a: ScenArgs, out: &Path, map_dir: &Path) -> Result<ExitCode, F
     plan.rounds = QconnectRounds {
         interleave: crate::cli::plan::interleave(a.bridge_percent, a.bridge_every),
         direct: !a.no_direct,
+        greedy: a.greedy_connect,
     };
     let cfg = VoxelScenConfig { algos, runs: a.runs as usize, seed: a.seed, plan };
     let pool = super::super::args::pool(a.jobs)?;

@@ -21,12 +21,13 @@
 //! One [`Incremental::step`] is one round; [`plan`] drives the steps.
 
 use crate::planner::adaptive::Posterior;
-use crate::planner::connect::Connection;
+use crate::planner::connect::{Connection, Step};
 use crate::planner::qround::{round, KindStats, Outcome, Posteriors, Search};
 use crate::planner::{
     drive, resolve_nodes, ConfigError, Incremental, PlanError, PlanStats, Progress, Run, RunError, Status,
 };
 use crate::rng::Rng;
+use crate::space::planners::connect::connect_other;
 use crate::space::planners::qrrt::{grow_round, Opened, RoundEnd, SpaceWorkspace};
 use crate::space::planners::{check_ends, SpaceConfig};
 use crate::space::{Space, SpaceTree};
@@ -40,14 +41,19 @@ pub use crate::planner::qconnect::{DirectStats, Interleave};
 pub struct QconnectRounds {
     /// When bridge rounds run.
     pub interleave: Interleave,
-    /// Direct classical connection attempts (one call each).
+    /// Direct classical connection attempts (one call each): the start to the goal, then
+    /// each new node to the other tree's nearest node.
     pub direct: bool,
+    /// With `direct`, RRT-Connect's greedy connection in place of each new node's single
+    /// attempt: the other tree steps toward the new node, at most `range` and one call a
+    /// step, each step a node, until it reaches it or a step fails.
+    pub greedy: bool,
 }
 
 impl Default for QconnectRounds {
     /// [`Interleave::default`] and direct connections on, as on the lattice.
     fn default() -> Self {
-        QconnectRounds { interleave: Interleave::default(), direct: true }
+        QconnectRounds { interleave: Interleave::default(), direct: true, greedy: false }
     }
 }
 
@@ -63,6 +69,8 @@ pub struct SpaceQconnectStats {
     pub bridge: KindStats,
     /// Direct classical connection attempts.
     pub direct: DirectStats,
+    /// Calls of the greedy connections' steps ([`QconnectRounds::greedy`]).
+    pub greedy_calls: u64,
 }
 
 /// q-RRT-Connect over a space as an [`Incremental`] planner: one step is one round (a bridge
@@ -301,8 +309,19 @@ impl<Sp: Space + ?Sized> Incremental for SpaceQconnect<'_, '_, '_, Sp> {
         self.grows_since = self.grows_since.saturating_add(1);
         let forward = self.start_side;
         self.start_side = !forward;
-        let SpaceQconnect { space, start_tree, goal_tree, ws, posteriors, run, kinds, cfg, rounds, .. } =
-            self;
+        let SpaceQconnect {
+            space,
+            start_tree,
+            goal_tree,
+            ws,
+            posteriors,
+            run,
+            kinds,
+            cfg,
+            rounds,
+            nodes,
+            ..
+        } = self;
         let space = &mut **space;
         let (post, kind) = if forward {
             (&mut posteriors.grow_start, &mut kinds.grow_start)
@@ -348,6 +367,27 @@ impl<Sp: Space + ?Sized> Incremental for SpaceQconnect<'_, '_, '_, Sp> {
         };
         if !rounds.direct {
             return Ok(Progress::Running);
+        }
+        if rounds.greedy {
+            let before = run.stats.oracle_calls;
+            let (n, range, stats) = (*nodes, cfg.range, &mut run.stats);
+            let step = if forward {
+                let target = start_tree.node(added);
+                connect_other(space, goal_tree, false, added, &target, n, range, max, stats, rng)?
+            } else {
+                let target = goal_tree.node(added);
+                connect_other(space, start_tree, true, added, &target, n, range, max, stats, rng)?
+            };
+            kinds.greedy_calls += run.stats.oracle_calls - before;
+            return Ok(match step {
+                Step::Continue => Progress::Running,
+                Step::Joined(a, b) => {
+                    let (start_node, goal_node) = if forward { (a, b) } else { (b, a) };
+                    self.joined(Connection { start_node, goal_node })
+                }
+                Step::Full => self.end(Status::TreeFull),
+                Step::Budget => self.end(Status::BudgetExhausted),
+            });
         }
         // RRT-Connect's connection: the new node to the other tree's nearest node.
         let ends = if forward {
