@@ -225,7 +225,8 @@ pub struct PlanArgs {
     /// qrrt, qfps, qrrt-goal, qrrt-connect, qrrt-star: database (round) budget [default: 100000].
     #[arg(long)]
     max_databases: Option<u64>,
-    /// rrt: sample budget [default: 10000000].
+    /// rrt and the other classical planners: sample budget; qrrt and pqrrt with `--l1-near redraw`:
+    /// draws, redraws included, after which no database starts [default: 10000000].
     #[arg(long)]
     max_samples: Option<u64>,
     /// Oracle-call budget [default: 100000000].
