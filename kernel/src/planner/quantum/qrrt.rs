@@ -423,7 +423,6 @@ pub(crate) fn fill_database<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
         *e = if screen {
             let point = uniform_point(width, height, rng);
             let parent = if oracle.unreachable_target(point) { 0 } else { tree.nearest(point, cfg.metric) };
-            draws += 1;
             Entry { point, parent }
         } else {
             let (point, parent, d) = candidate_counted(tree, cfg.metric, cfg.sampling, width, height, rng)?;
@@ -431,7 +430,8 @@ pub(crate) fn fill_database<O: Reachability + ?Sized, T: TreeStore + ?Sized>(
             Entry { point, parent }
         };
     }
-    stats.samples += draws;
+    // A screened database draws uniformly: one draw an entry.
+    stats.samples += if screen { amp.len() as u64 } else { draws };
     let entries = &*entries;
     let marked = amp.mark_each(stats, entries.iter(), |e| {
         let (from, to) = edge(tree, e);

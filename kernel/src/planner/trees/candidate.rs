@@ -92,12 +92,9 @@ pub fn candidate_counted<T: TreeStore + ?Sized>(
     }
     let (w, h) = (width as f32, height as f32);
     // One loop, one nearest-node search in the code: only the redraw goes round more than once.
-    for draws in 1..=REDRAW_BUDGET {
+    for draws in 1..REDRAW_BUDGET + 1 {
         let t = uniform_point(width, height, rng);
         let parent = tree.nearest(t, metric);
-        if matches!(sampling, Sampling::Uniform) {
-            return Ok((t, parent, draws));
-        }
         let p = tree.nodes().get(usize::from(parent)).copied().unwrap_or(t);
         let moved = match sampling {
             Sampling::L1SphereRedraw { distance } | Sampling::L1Sphere { distance } => {
