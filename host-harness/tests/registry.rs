@@ -60,7 +60,8 @@ fn check_kinds(name: &str, json: &serde_json::Value, setup: u64) {
     let kinds: u64 = rounds.values().map(|k| k["oracle_calls"].as_u64().unwrap_or(0)).sum();
     let direct = json["direct_attempts"].as_u64().unwrap_or(0);
     let goal = json["goal_attempts"].as_u64().unwrap_or(0);
-    assert_eq!(json["oracle_calls"].as_u64(), Some(setup + kinds + direct + goal), "{name}: {json}");
+    let greedy = json["greedy_calls"].as_u64().unwrap_or(0);
+    assert_eq!(json["oracle_calls"].as_u64(), Some(setup + kinds + direct + goal + greedy), "{name}: {json}");
     if let Some(b) = rounds.get("bridge") {
         let (calls, it, q) =
             (b["oracle_calls"].as_u64(), b["iterates"].as_u64(), b["check_queries"].as_u64());

@@ -113,10 +113,13 @@ pub struct VoxelRun {
     /// q-RRT-Connect: its direct classical connection attempts (one call each).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub direct_attempts: Option<u64>,
+    /// q-RRT-Connect with `--greedy-connect`: the calls of its greedy connection steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub greedy_calls: Option<u64>,
     /// Mean share of marked entries over the databases (quantum planners).
     pub reachable_share: Option<f64>,
-    /// q-RRT-Connect: the calls of its direct classical connection attempts (the rest are its
-    /// amplified grow and bridge rounds).
+    /// q-RRT-Connect: the calls of its classical connections, direct attempts and greedy steps
+    /// (the rest are its amplified grow and bridge rounds and the two setup checks).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub connect_calls: Option<u64>,
     /// The sum of the path's curve lengths (SPEC 6; solved goal runs).
@@ -226,7 +229,8 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         (out.tree, out.parents, bad)
     };
     let nodes = out.nodes;
-    let connect_calls = out.kinds.map(|q| q.direct.attempts);
+    let connect_calls = out.kinds.map(|q| q.direct.attempts + q.greedy_calls);
+    let greedy_calls = out.kinds.filter(|_| cfg.rounds.greedy).map(|q| q.greedy_calls);
     let kinds = out.kinds.as_ref().map(crate::planning::kinds_of);
     let time_s = t.elapsed().as_secs_f64();
     let quantum =
@@ -254,7 +258,8 @@ pub fn plan_once<S: AsRef<[u32]>, const D: usize>(
         rounds: if quantum { stats.databases } else { stats.samples },
         databases: stats.databases,
         samples: stats.samples,
-        direct_attempts: connect_calls.filter(|_| cfg.rounds.direct),
+        direct_attempts: out.kinds.filter(|_| cfg.rounds.direct).map(|q| q.direct.attempts),
+        greedy_calls,
         kinds,
         reachable_share: (quantum && stats.databases > 0)
             .then(|| stats.marked_total as f64 / (stats.databases as f64 * n as f64)),
