@@ -197,7 +197,7 @@ impl From<KindStats> for RoundKind {
 }
 
 /// q-RRT-Connect's rounds by kind, as every report spells them: `grow_start`, `grow_goal`
-/// and `bridge`, on the lattice ([`QconnectStats`]) and over any space
+/// and `bridge`, on the lattice (`QconnectStats`) and over any space
 /// ([`SpaceQconnectStats`]).
 pub fn connect_kinds(
     grow_start: KindStats,
