@@ -1,5 +1,6 @@
 //! Map files on the host: read into lent host storage sized to the map, write, summarise.
 
+use super::bounded::{read_declared, BoundedError, HEADER_BYTES};
 use qrrt_kernel::grid::components::{label_components, max_components, Components};
 use qrrt_kernel::grid::map::{parse_header, parse_map, write_map, MapError};
 use qrrt_kernel::grid::{words_for, BitGrid, Grid, GridError};
@@ -54,6 +55,12 @@ pub enum MapFileError {
     /// A draw from a map without free cells.
     #[error("no free cell to draw from")]
     NoFreeCell,
+    /// The file goes on past what its header declares (its rows and trailing blank space).
+    #[error("the file is longer than its header declares: more than {limit} bytes")]
+    TooLong {
+        /// The most bytes the header allows.
+        limit: u64,
+    },
 }
 
 /// The host's lattice: the kernel's [`BitGrid`] over a `Vec` sized to the map (the kernel
@@ -76,9 +83,31 @@ pub fn lattice(width: u32, height: u32) -> Result<HostLattice, MapFileError> {
 }
 
 /// Read a `.map` file; the error is one line naming the file and the problem.
+/// The file is read no further than its header declares ([`declared_bytes`]): a header
+/// first, then at most its rows.
 pub fn load(path: &Path) -> Result<HostLattice, MapFileError> {
-    let bytes = std::fs::read(path).map_err(|source| MapFileError::Read { path: path.into(), source })?;
-    parse(&bytes).map_err(|e| MapFileError::InFile { path: path.into(), source: Box::new(e) })
+    let in_file = |e: MapFileError| MapFileError::InFile { path: path.into(), source: Box::new(e) };
+    let bytes = read_declared(path, declared_bytes).map_err(|e| match e {
+        BoundedError::Io(source) => MapFileError::Read { path: path.into(), source },
+        BoundedError::Header(e) => in_file(e),
+        BoundedError::TooLong { limit } => in_file(MapFileError::TooLong { limit }),
+    })?;
+    parse(&bytes).map_err(in_file)
+}
+
+/// The most bytes a `.map` file may hold by its header (parsed from the file's first
+/// [`HEADER_BYTES`]): that prefix, its `H` rows of `W` cells with `\r\n` endings, and as much
+/// again of trailing blank space. A header over the host's capacity is refused here, before
+/// its rows are read.
+pub fn declared_bytes(prefix: &[u8]) -> Result<u64, MapFileError> {
+    let header = parse_header(prefix)?;
+    let (width, height) = (header.width, header.height);
+    if width > HOST_MAX_SIDE || height > HOST_MAX_SIDE {
+        let too_large = MapFileError::TooLarge { width, height };
+        return Err(MapFileError::AtLine { line: header.map_line(), source: Box::new(too_large) });
+    }
+    let rows = u64::from(height) * (u64::from(width) + 2);
+    Ok(2 * HEADER_BYTES + rows)
 }
 
 /// Parse map bytes into a host lattice of exactly the map's size (up to [`HOST_MAX_CELLS`]).

@@ -1,5 +1,6 @@
 //! Files in and out: maps, pairs, plots, output files, run manifests, golden text.
 //!
+//! * [`bounded`]: reading a file no further than its header declares;
 //! * [`maps`]: loading and saving map files with clear, one-line errors;
 //! * [`pairs`]: the `qrrt reach` pairs files;
 //! * [`output`]: atomic output files;
@@ -12,6 +13,7 @@
 //! * [`fixtures`]: golden-output text formats shared by the CLI and the regression tests;
 //! * [`text`]: messages kept to one line.
 
+pub mod bounded;
 pub mod chain_svg;
 pub mod fixtures;
 pub mod maps;

@@ -12,9 +12,28 @@ pub fn one_line(text: &str) -> String {
         .collect()
 }
 
+/// A quoted excerpt of a user's text for a message: at most `max` characters of it (then
+/// `...`), Rust-quoted, so that a 64 KiB line of NUL bytes is not echoed whole.
+pub fn excerpt(text: &str, max: usize) -> String {
+    let cut: String = text.chars().take(max).collect();
+    if cut.len() < text.len() {
+        format!("{cut:?}...")
+    } else {
+        format!("{cut:?}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::one_line;
+    use super::{excerpt, one_line};
+
+    #[test]
+    fn an_excerpt_is_short_and_says_it_was_cut() {
+        assert_eq!(excerpt("voxel 1 2", 40), "\"voxel 1 2\"");
+        let long = "\0".repeat(65536);
+        let e = excerpt(&long, 8);
+        assert!(e.len() < 60 && e.ends_with("..."), "{e}");
+    }
 
     #[test]
     fn control_characters_are_escaped_and_the_rest_kept() {

@@ -12,6 +12,7 @@
 //! is not a number, the wrong number of fields, a map over [`HOST_MAX_VOXELS`]) is an error
 //! that names the line.
 
+use super::bounded::{read_declared, BoundedError, HEADER_BYTES};
 use qrrt_kernel::grid::GridError;
 use qrrt_kernel::voxel::components::Components;
 use qrrt_kernel::voxel::{words_for_dims, VoxelGrid};
@@ -70,13 +71,63 @@ fn at(path: &Path, line: usize, problem: impl Into<String>) -> VoxelFileError {
     VoxelFileError::At { path: path.into(), line, problem: problem.into() }
 }
 
+/// A `.3dmap` file's text, read no further than its header declares ([`declared_bytes`]).
 fn read_text(path: &Path) -> Result<String, VoxelFileError> {
-    let bytes = std::fs::read(path).map_err(|source| VoxelFileError::Read { path: path.into(), source })?;
+    let bytes = read_declared(path, |prefix| declared_bytes(prefix, path)).map_err(|e| match e {
+        BoundedError::Io(source) => VoxelFileError::Read { path: path.into(), source },
+        BoundedError::Header(e) => e,
+        BoundedError::TooLong { limit } => {
+            at(path, 0, format!("the file is longer than its header declares: more than {limit} bytes"))
+        }
+    })?;
     String::from_utf8(bytes).map_err(|e| {
         let line =
             1 + e.as_bytes().iter().take(e.utf8_error().valid_up_to()).filter(|&&b| b == b'\n').count();
         at(path, line, "not UTF-8 text")
     })
+}
+
+/// The longest line of a voxel, `x y z` of ten digits each with a `\r\n` ending, and some.
+const VOXEL_LINE_BYTES: u64 = 36;
+
+/// The most bytes a `.3dmap` file may hold by its header (the first non-blank line of the
+/// file's first [`HEADER_BYTES`]): that prefix, one voxel line per voxel of the box, and as
+/// much again of blank space. A header that is malformed or over [`HOST_MAX_VOXELS`] is
+/// refused here, before the voxels are read.
+fn declared_bytes(prefix: &[u8], path: &Path) -> Result<u64, VoxelFileError> {
+    let text = String::from_utf8_lossy(prefix);
+    let (_, _, dims) = header_of(&text, path, "no header `voxel X Y Z` in the file's first 64 KiB")?;
+    let cells = dims.iter().fold(1u64, |c, &l| c.saturating_mul(u64::from(l)));
+    Ok(2 * HEADER_BYTES + cells * VOXEL_LINE_BYTES)
+}
+
+/// The header of `.3dmap` text: its line, whether it lists the free voxels (`rev_voxel`), and
+/// the box, at most [`HOST_MAX_VOXELS`]; `missing` when the text has no non-blank line.
+fn header_of(text: &str, path: &Path, missing: &str) -> Result<(usize, bool, [u32; 3]), VoxelFileError> {
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
+    let Some((n, header)) = lines.find(|(_, l)| !l.is_empty()) else {
+        return Err(at(path, 1, missing));
+    };
+    let (kind, sizes) = header.split_once(char::is_whitespace).unwrap_or((header, ""));
+    let reversed = match kind {
+        "voxel" => false,
+        "rev_voxel" => true,
+        _ => {
+            let found = super::text::excerpt(header, 40);
+            return Err(at(path, n, format!("expected a header `voxel X Y Z`, found {found}")));
+        }
+    };
+    let dims = triple(sizes).map_err(|e| at(path, n, format!("header: {e}")))?;
+    let cells = dims.iter().fold(1u64, |c, &l| c.saturating_mul(u64::from(l)));
+    if cells > HOST_MAX_VOXELS as u64 {
+        let [x, y, z] = dims;
+        return Err(at(
+            path,
+            n,
+            format!("a {x} x {y} x {z} map: more than the host's {HOST_MAX_VOXELS} voxels"),
+        ));
+    }
+    Ok((n, reversed, dims))
 }
 
 /// Three whitespace-separated unsigned integers (a voxel), or what is wrong with the line.
@@ -99,17 +150,8 @@ pub fn load_3dmap(path: &Path) -> Result<HostVoxels<3>, VoxelFileError> {
 
 /// Parse `.3dmap` text (`path` names it in errors).
 pub fn parse_3dmap(text: &str, path: &Path) -> Result<HostVoxels<3>, VoxelFileError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
-    let Some((n, header)) = lines.find(|(_, l)| !l.is_empty()) else {
-        return Err(at(path, 1, "empty file: expected a header `voxel X Y Z`"));
-    };
-    let (kind, sizes) = header.split_once(char::is_whitespace).unwrap_or((header, ""));
-    let reversed = match kind {
-        "voxel" => false,
-        "rev_voxel" => true,
-        _ => return Err(at(path, n, format!("expected a header `voxel X Y Z`, found {header:?}"))),
-    };
-    let dims = triple(sizes).map_err(|e| at(path, n, format!("header: {e}")))?;
+    let (n, reversed, dims) = header_of(text, path, "empty file: expected a header `voxel X Y Z`")?;
+    let lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).skip(n);
     let mut grid = voxels(dims)
         .map_err(|e| at(path, n, format!("a {} x {} x {} map: {e}", dims[0], dims[1], dims[2])))?;
     if reversed {
