@@ -61,7 +61,7 @@ def callback_overhead(reps):
     for _ in range(reps):
         t = time.perf_counter()
         f = qrrt._qrrt.plan_space([0, 0], [1, 1], [False, False], yes, None, [0.5, 0.5], None, "qrrt", 3, 1500,
-                                  9, None, None, 10**12, None, False, True)
+                                  9, None, None, 10**12, None, "adaptive", free=True)
         native.append(time.perf_counter() - t)
         t = time.perf_counter()
         r = qrrt.plan_space([0, 0], [1, 1], yes, [0.5, 0.5], None, **kw)

@@ -12,8 +12,8 @@ Martinez, IEEE Access 2023), from Python.
 Every exception raised is a :class:`QrrtError`.
 """
 
-from ._errors import (CallbackError, InputError, InternalError, MapError, PlanError, QrrtError,
-                      QrrtTypeError)
+from ._errors import (CallbackError, InputError, InternalError, MapError, MapIOError, PlanError,
+                      QrrtError, QrrtIOError, QrrtTypeError)
 from ._map import Map
 from ._plan import PlanResult, cli, curve, experiment, plan, reach, scen, theory
 from ._space import SPACE_ALGOS, SpaceResult, plan_space
@@ -23,6 +23,7 @@ __version__ = _qrrt.VERSION
 
 __all__ = [
     "Map", "plan", "PlanResult", "curve", "plan_space", "SpaceResult", "SPACE_ALGOS", "reach", "theory",
-    "cli", "experiment", "scen", "QrrtError", "InputError", "MapError", "QrrtTypeError",
+    "cli", "experiment", "scen", "QrrtError", "InputError", "MapError", "MapIOError", "QrrtIOError",
+    "QrrtTypeError",
     "PlanError", "CallbackError", "InternalError", "__version__",
 ]

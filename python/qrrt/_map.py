@@ -8,7 +8,7 @@ from typing import Optional, Sequence, Union
 import numpy as np
 
 from . import _qrrt
-from ._errors import InputError, MapError, QrrtTypeError
+from ._errors import InputError, MapError, QrrtTypeError, checked_call, io_error
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -31,16 +31,23 @@ class Map:
         self._native = native
 
     @classmethod
+    @checked_call
     def load(cls, path: PathLike) -> "Map":
-        """Read a ``.map`` file, or a ``.3dmap`` file (by its extension)."""
+        """Read a ``.map`` file, or a ``.3dmap`` file (by its extension), no further than its
+        header declares (``/dev/zero`` is refused after 64 KiB). A file that cannot be opened
+        raises :class:`MapIOError` (also an ``OSError``), a malformed one
+        :class:`MapError`."""
         if not isinstance(path, (str, os.PathLike)):
             raise QrrtTypeError(f"Map.load takes a path, not {type(path).__name__}")
         return cls(_qrrt.NativeMap.load(os.fspath(path)))
 
     @classmethod
+    @checked_call
     def from_array(cls, a) -> "Map":
         """A map from a 2-D (``a[y, x]``) or 3-D (``a[z, y, x]``) boolean or integer array;
-        ``True`` or nonzero is blocked. Any memory layout is taken (it is copied)."""
+        ``True`` or nonzero is blocked. Any memory layout is taken (it is copied, once its
+        shape is known to fit: a broadcast view or a memmap too large for the host is refused
+        before any copy)."""
         if isinstance(a, Map):
             return a
         try:
@@ -55,11 +62,15 @@ class Map:
             raise MapError(f"a map array is 2-D (a[y, x]) or 3-D (a[z, y, x]), not {arr.ndim}-D")
         if arr.size == 0:
             raise MapError(f"an array of shape {arr.shape} has no cell")
-        cells = np.ascontiguousarray(arr != 0, dtype=np.uint8)
         dims = [int(s) for s in reversed(arr.shape)]
+        refused = _qrrt.NativeMap.dims_refused(dims)
+        if refused is not None:
+            raise MapError(refused)
+        cells = (arr != 0).view(np.uint8)
         return cls(_qrrt.NativeMap.from_cells(dims, cells.tobytes()))
 
     @classmethod
+    @checked_call
     def random(cls, width: int, height: int, r: float, seed: int = 1, generator: str = "exact") -> "Map":
         """A random ``width x height`` lattice of concentration ``r`` (SPEC 1's generators:
         ``"exact"``, ``"bernoulli"`` or ``"authors"``), drawn from ``seed`` as
@@ -118,19 +129,41 @@ class Map:
         """The map as a boolean array (``True`` = blocked), ``a[y, x]`` or ``a[z, y, x]``."""
         return np.frombuffer(self._native.cells(), dtype=np.uint8).reshape(self.shape).astype(bool)
 
+    @checked_call
     def is_free(self, point: Sequence[float]) -> bool:
         """Whether a point (``(x, y)`` or ``(x, y, z)``, in cells) lies in a free cell."""
         p = _point(point, self.dim, "point")
         return self._native.point_is_free(list(p))
 
+    @checked_call
     def save(self, path: PathLike) -> None:
-        """Write the map as a ``.map`` file (``.3dmap`` for a voxel map)."""
-        with open(os.fspath(path), "w", encoding="ascii") as f:
-            f.write(self._native.to_text())
+        """Write the map as a ``.map`` file (``.3dmap`` for a voxel map). A file that cannot
+        be written raises :class:`QrrtIOError` (also an ``OSError``)."""
+        if not isinstance(path, (str, os.PathLike)):
+            raise QrrtTypeError(f"Map.save takes a path, not {type(path).__name__}")
+        text = self._native.to_text()
+        try:
+            with open(os.fspath(path), "w", encoding="ascii") as f:
+                f.write(text)
+        except OSError as e:
+            raise io_error(e, f"cannot write map {os.fspath(path)!s}") from None
+
+    def __reduce__(self):
+        """Pickle as the sides, the cells (a bit each) and the name: a ``Map`` goes to
+        multiprocessing workers and back unchanged."""
+        bits = np.packbits(np.frombuffer(self._native.cells(), dtype=np.uint8)).tobytes()
+        return (_restore, (list(self._native.dims), bits, self.name))
 
     def __repr__(self) -> str:
         sides = " x ".join(str(d) for d in self.dims)
         return f"Map({sides}, blocked share {self.blocked_share:.3f}, {self.name})"
+
+
+def _restore(dims: list, bits: bytes, name: str) -> Map:
+    """A pickled :class:`Map` (``Map.__reduce__``)."""
+    count = int(np.prod(dims))
+    cells = np.unpackbits(np.frombuffer(bits, dtype=np.uint8), count=count)
+    return Map(_qrrt.NativeMap.from_cells([int(d) for d in dims], cells.tobytes(), str(name)))
 
 
 def _reals(name: str, v, n: Optional[int] = None) -> list:

@@ -14,7 +14,7 @@ from typing import Any, Dict, List, Optional, Sequence
 import numpy as np
 
 from . import _qrrt
-from ._errors import InputError, QrrtError, QrrtTypeError
+from ._errors import InputError, QrrtError, QrrtTypeError, checked_call, io_error
 from ._map import Map, _point, as_map
 
 # Options that plan() sets itself.
@@ -134,6 +134,7 @@ def _words(m: Map, start, goal, algo, seed, options: Dict[str, Any]) -> List[str
     return words
 
 
+@checked_call
 def plan(map, start=None, goal=None, *, algo: str = "qrrt-connect", seed: int = 1, **options) -> PlanResult:
     """Plan on ``map`` from ``start`` to ``goal`` with ``algo``, as ``qrrt plan --json`` does.
 
@@ -156,6 +157,7 @@ def plan(map, start=None, goal=None, *, algo: str = "qrrt-connect", seed: int = 
     return PlanResult(text, summary, complete)
 
 
+@checked_call
 def reach(map, p, t):
     """The LTI oracle's answer: whether ``t`` is reachable from ``p`` on ``map`` (SPEC 2; on a
     3-D map SPEC 7's closed loop), as ``qrrt reach`` answers. ``p`` and ``t`` are points, or
@@ -179,6 +181,7 @@ def reach(map, p, t):
     return np.asarray(_qrrt.reach_many(m._native, q), dtype=bool)
 
 
+@checked_call
 def theory(*, qubits: Optional[int] = None, marked: Optional[int] = None,
            concentration: Optional[float] = None, size: Optional[float] = None,
            nodes: Optional[int] = None, q: float = 0.0, v: float = 0.0,
@@ -215,6 +218,7 @@ def theory(*, qubits: Optional[int] = None, marked: Optional[int] = None,
                                            None if oracle_budget is None else float(oracle_budget)))
 
 
+@checked_call
 def cli(args: Sequence[str]) -> int:
     """Run the ``qrrt`` command line in this process (``qrrt.cli(["map", "stats", ...])``);
     its output goes to this process's standard output. Returns its exit status."""
@@ -228,6 +232,15 @@ def _run_cli(words: List[str]) -> None:
     proc = subprocess.run([sys.executable, "-m", "qrrt", *words])
     if proc.returncode not in (0, 3):
         raise QrrtError(f"qrrt {' '.join(words[:1])} exited with status {proc.returncode} (its message is above)")
+
+
+def _read_json(path: str) -> Any:
+    """A JSON file a job wrote (an I/O failure as :class:`QrrtIOError`)."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        raise io_error(e, f"cannot read {path}") from None
 
 
 def _options_words(options: Dict[str, Any]) -> List[str]:
@@ -244,6 +257,7 @@ def _options_words(options: Dict[str, Any]) -> List[str]:
     return out
 
 
+@checked_call
 def experiment(out: Optional[str] = None, **options) -> Dict[str, Any]:
     """The paper's experiment, ``qrrt experiment`` with the keywords as its options (lists for
     its comma-separated ones: ``concentrations=[0.5, 0.6]``). It writes ``out`` (a temporary
@@ -251,23 +265,22 @@ def experiment(out: Optional[str] = None, **options) -> Dict[str, Any]:
     results.json}``."""
     out = out or tempfile.mkdtemp(prefix="qrrt-experiment-")
     _run_cli(["experiment", f"--out={out}", *_options_words(options)])
-    with open(os.path.join(out, "run.json")) as f:
-        run = json.load(f)
-    with open(os.path.join(out, "results.json")) as f:
-        results = json.load(f)
+    run = _read_json(os.path.join(out, "run.json"))
+    results = _read_json(os.path.join(out, "results.json"))
     return {"dir": out, "run": run, "results": results}
 
 
+@checked_call
 def scen(scen_file, out: Optional[str] = None, **options) -> List[Dict[str, Any]]:
     """Every problem of a Moving AI scenario file with each planner, ``qrrt scen`` with the
     keywords as its options (``algo=["rrt-connect", "qrrt-connect"]``, ``runs=3``). It writes
     ``out`` (a temporary folder when ``None``) and returns ``results.json``'s rows."""
     out = out or tempfile.mkdtemp(prefix="qrrt-scen-")
     _run_cli(["scen", os.fspath(scen_file), f"--out={out}", *_options_words(options)])
-    with open(os.path.join(out, "results.json")) as f:
-        return json.load(f)
+    return _read_json(os.path.join(out, "results.json"))
 
 
+@checked_call
 def curve(p, t) -> np.ndarray:
     """The closed-loop curve from ``p`` to ``t`` on a plane map (SPEC 2, the paper's system):
     the points ``qrrt plan --svg`` draws a tree edge through, as a ``(K, 2)`` array. Tree edges

@@ -8,7 +8,7 @@ from typing import Any, Callable, Dict, Optional, Sequence
 import numpy as np
 
 from . import _qrrt
-from ._errors import InputError, QrrtTypeError
+from ._errors import InputError, QrrtTypeError, checked_call
 from ._map import _reals
 
 #: The planners ``plan_space`` runs: the registry's planners over any space.
@@ -16,27 +16,101 @@ SPACE_ALGOS = tuple(_qrrt.SPACE_ALGOS)
 
 
 class SpaceResult:
-    """One :func:`plan_space` run: ``status``, ``solved``, ``path`` (``(K, d)`` float64, empty
-    when unsolved; ``None`` without a goal), ``nodes`` and ``parents`` (the start tree),
-    ``goal_nodes`` and ``goal_parents`` (the goal tree of ``rrt-connect`` and
-    ``qrrt-connect``), ``rounds`` (``qrrt-connect``'s rounds by kind, as ``qrrt.plan``
-    reports them) and ``direct_attempts``, ``oracle_calls`` (motion checks + state checks + Grover iterates,
-    SPEC 8), ``motion_checks`` and ``state_checks`` (the callables' calls), ``path_length``,
-    ``seconds``, and the whole record as :attr:`record`."""
+    """One :func:`plan_space` run.
+
+    ``status`` is ``"complete"``, ``"tree_full"``, ``"budget_exhausted"`` (the call budget
+    ran out), ``"time_limit"`` (``time_limit`` passed) or ``"stopped"`` (``stop()`` said so);
+    the counts of a run that ended early are kept. ``path`` starts and ends at exactly the
+    ``start`` and ``goal`` given (``float64``), and the checks were asked of those states.
+    The whole record is :attr:`record`."""
+
+    #: The planner (``algo``).
+    algorithm: str
+    #: The run's seed.
+    seed: int
+    #: How the run ended (above).
+    status: str
+    #: Whether a path joins the start and the goal.
+    solved: bool
+    #: SPEC 8's count: motion checks + state checks + Grover iterates.
+    oracle_calls: int
+    #: Every evaluation the simulation made (a database's every entry): its cost, not a
+    #: quantum computer's.
+    oracle_evaluations: int
+    #: The calls of ``check_motion`` (a state check through it not among them).
+    motion_checks: int
+    #: The standalone state checks (``check_state``, or ``check_motion(s, s)``).
+    state_checks: int
+    #: Amplified databases searched.
+    databases: int
+    #: States sampled.
+    samples: int
+    #: Grover iterates applied.
+    grover_iterations: int
+    #: Final checks of a measured entry that failed.
+    failed_final_checks: int
+    #: The longest step.
+    range: float
+    #: The goal bias, for the planners that take one (else ``None``).
+    goal_bias: Optional[float]
+    #: The start tree, ``(N, d)`` float64.
+    nodes: np.ndarray
+    #: Each node's parent (the root its own), ``(N,)`` int64.
+    parents: np.ndarray
+    #: The goal tree of ``rrt-connect`` and ``qrrt-connect`` (else ``None``).
+    goal_nodes: Optional[np.ndarray]
+    #: The goal tree's parents (else ``None``).
+    goal_parents: Optional[np.ndarray]
+    #: ``qrrt-connect``'s rounds by kind, as ``qrrt.plan`` reports them (else ``None``).
+    rounds: Optional[Dict[str, Dict[str, int]]]
+    #: ``qrrt-connect``'s direct connection attempts (else ``None``).
+    direct_attempts: Optional[int]
+    #: The path, ``(K, d)`` float64; empty when unsolved, ``None`` without a goal.
+    path: Optional[np.ndarray]
+    #: The path's length (``None`` when unsolved).
+    path_length: Optional[float]
+    #: Wall time in seconds.
+    seconds: float
+    #: The record as the extension returned it.
+    record: Dict[str, Any]
 
     def __init__(self, record: Dict[str, Any], dim: int):
+        def states(key: str) -> Optional[np.ndarray]:
+            v = record.get(key)
+            return None if v is None else np.asarray(v, dtype=np.float64).reshape(-1, dim)
+
+        def ints(key: str) -> Optional[np.ndarray]:
+            v = record.get(key)
+            return None if v is None else np.asarray(v, dtype=np.int64)
+
         self.record = record
-        for k, v in record.items():
-            if k in ("nodes", "goal_nodes", "path"):
-                v = None if v is None else np.asarray(v, dtype=np.float64).reshape(-1, dim)
-            elif k in ("parents", "goal_parents"):
-                v = np.asarray(v, dtype=np.int64)
-            setattr(self, k, v)
+        self.algorithm = str(record["algorithm"])
+        self.seed = int(record["seed"])
+        self.status = str(record["status"])
+        self.solved = bool(record["solved"])
+        self.oracle_calls = int(record["oracle_calls"])
+        self.oracle_evaluations = int(record["oracle_evaluations"])
+        self.motion_checks = int(record["motion_checks"])
+        self.state_checks = int(record["state_checks"])
+        self.databases = int(record["databases"])
+        self.samples = int(record["samples"])
+        self.grover_iterations = int(record["grover_iterations"])
+        self.failed_final_checks = int(record["failed_final_checks"])
+        self.range = float(record["range"])
+        self.goal_bias = record.get("goal_bias")
+        self.nodes = np.asarray(record["nodes"], dtype=np.float64).reshape(-1, dim)
+        self.parents = np.asarray(record["parents"], dtype=np.int64)
+        self.goal_nodes = states("goal_nodes")
+        self.goal_parents = ints("goal_parents")
+        self.rounds = record.get("rounds")
+        self.direct_attempts = record.get("direct_attempts")
+        self.path = states("path")
+        self.path_length = record.get("path_length")
+        self.seconds = float(record["seconds"])
 
     def __repr__(self) -> str:
-        r = self.record
-        return (f"SpaceResult({r['algorithm']}: {r['status']}, {r['oracle_calls']} oracle calls, "
-                f"{r['motion_checks']} motion checks)")
+        return (f"SpaceResult({self.algorithm}: {self.status}, {self.oracle_calls} oracle calls, "
+                f"{self.motion_checks} motion checks)")
 
 
 def _number(name: str, v, *, integer: bool = False, positive: bool = False, allow_inf: bool = False):
@@ -52,13 +126,14 @@ def _number(name: str, v, *, integer: bool = False, positive: bool = False, allo
     return int(v) if integer else float(v)
 
 
+@checked_call
 def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Callable[..., bool],
                start: Sequence[float], goal: Optional[Sequence[float]] = None, *,
                algo: str = "qrrt-connect", seed: int = 1, so2: Optional[Sequence[bool]] = None,
                check_state: Optional[Callable[..., bool]] = None, nodes: Optional[int] = None,
                qubits: int = 9, range: Optional[float] = None, goal_bias: Optional[float] = None,
                max_oracle_calls: int = 100_000_000, time_limit: Optional[float] = None,
-               rule: str = "adaptive") -> SpaceResult:
+               rule: str = "adaptive", stop: Optional[Callable[[], bool]] = None) -> SpaceResult:
     """Plan in the box ``[lower, upper]`` of R^d from ``start`` to ``goal`` with the kernel's
     space planners (SPEC 8), every motion checked by the caller's ``check_motion(a, b) ->
     bool`` (``a`` and ``b`` are tuples of ``d`` floats). One call of a callable is one oracle
@@ -80,6 +155,10 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
       count, a bound that asks the checker of every entry without counting those calls;
       ``"counting"`` or ``"counting:BITS"``: quantum counting, 7 bits by default, its
       ``2^BITS - 1`` controlled iterates counted; ``"bbht"``: Boyer-Brassard-Hoyer-Tapp).
+    * ``time_limit`` and ``stop() -> bool`` (asked before every check, as OMPL asks its
+      termination condition) end the plan between any two checks, inside a database round
+      too: the run ends within the limit plus one check, with status ``"time_limit"`` or
+      ``"stopped"`` and its counts (``oracle_calls`` includes the round it ended in).
 
     An exception raised by a callable ends the plan and propagates; one that returns a
     non-bool raises :class:`qrrt.CallbackError`. Ctrl-C ends the plan at once.
@@ -98,6 +177,8 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
         raise QrrtTypeError("check_motion must be callable: check_motion(a, b) -> bool")
     if check_state is not None and not callable(check_state):
         raise QrrtTypeError("check_state must be callable: check_state(s) -> bool")
+    if stop is not None and not callable(stop):
+        raise QrrtTypeError("stop must be callable: stop() -> bool")
     s = _reals("start", start, d)
     g = None if goal is None else _reals("goal", goal, d)
     if not isinstance(algo, str):
@@ -129,5 +210,5 @@ def plan_space(lower: Sequence[float], upper: Sequence[float], check_motion: Cal
     limit_v = _number("time_limit", time_limit, positive=True)
     record = _qrrt.plan_space(lo, hi, [bool(f) for f in flags], check_motion, check_state, s, g,
                               algo, seed_v, nodes_v, qubits_v, range_v, bias_v, calls_v, limit_v,
-                              rule)
+                              rule, stop)
     return SpaceResult(record, d)

@@ -12,6 +12,9 @@ pub enum Kind {
     Input,
     /// A map file or array that cannot be read (`qrrt.MapError`, an `InputError`).
     Map,
+    /// A map file that cannot be opened or read (`qrrt.MapIOError`, a `MapError` and an
+    /// `OSError`).
+    MapIo,
     /// The planner failed while it ran (`qrrt.PlanError`).
     Plan,
     /// A user's callback answered something other than a boolean (`qrrt.CallbackError`).
@@ -25,6 +28,7 @@ impl Kind {
         match self {
             Kind::Input => "InputError",
             Kind::Map => "MapError",
+            Kind::MapIo => "MapIOError",
             Kind::Plan => "PlanError",
             Kind::Callback => "CallbackError",
             Kind::Internal => "InternalError",

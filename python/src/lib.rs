@@ -5,6 +5,7 @@
 //!   `qrrt plan --json`'s), `qrrt.reach`, `qrrt.theory` and the command line itself;
 //! * [`space`]: `qrrt.plan_space`, the kernel's space planners on a box of R^d whose motion
 //!   checks are a Python callable (the OMPL adapter, `qrrt.ompl`, runs on it);
+//! * [`boxspace`]: the box of R^d `plan_space` plans on, its checks the caller's callables;
 //! * [`workers`]: the pooled threads plans run on (the GIL free, Ctrl-C polled);
 //! * [`errors`]: the exception hierarchy and the guard that turns a panic into
 //!   `qrrt.InternalError`.
@@ -13,6 +14,7 @@
 
 use pyo3::prelude::*;
 
+pub mod boxspace;
 pub mod errors;
 pub mod map;
 pub mod plan;
@@ -48,7 +50,7 @@ fn _qrrt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(space::plan_space, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
-    m.add("MAX_DIM", space::MAX_DIM)?;
+    m.add("MAX_DIM", boxspace::MAX_DIM)?;
     // The registry's planners: the names `qrrt.plan` takes, and those `qrrt.plan_space` runs.
     use qrrt_harness::planning::registry::{self, Surface};
     let names = |s: Surface| registry::on(s).map(|p| p.name).collect::<Vec<_>>();

@@ -47,6 +47,35 @@ impl NativeMap {
     }
 }
 
+/// Whether a map of `dims` (the sides, x first) fits the host: 2 or 3 sides, each at least 1,
+/// a plane at most `HOST_MAX_SIDE` a side, a voxel map at most `HOST_MAX_VOXELS` voxels.
+fn check_dims(dims: &[u64]) -> Result<(), String> {
+    if dims.contains(&0) {
+        return Err(format!("an array of shape {dims:?} has no cell: every side must be at least 1"));
+    }
+    match *dims {
+        [w, h] if w > u64::from(maps::HOST_MAX_SIDE) || h > u64::from(maps::HOST_MAX_SIDE) => Err(format!(
+            "a {w} x {h} map is larger than the host build's {} cells a side",
+            maps::HOST_MAX_SIDE
+        )),
+        [_, _] => Ok(()),
+        [x, y, z] => {
+            let cells = x.saturating_mul(y).saturating_mul(z);
+            if cells > voxels::HOST_MAX_VOXELS as u64 {
+                Err(format!(
+                    "a {x} x {y} x {z} map has more than the host build's {} voxels",
+                    voxels::HOST_MAX_VOXELS
+                ))
+            } else {
+                Ok(())
+            }
+        }
+        _ => {
+            Err(format!("an array of {} dimensions: maps are 2-D (a[y, x]) or 3-D (a[z, y, x])", dims.len()))
+        }
+    }
+}
+
 fn generator(py: Python<'_>, name: &str) -> PyResult<Generator> {
     match name {
         "exact" => Ok(Generator::Exact),
@@ -62,43 +91,56 @@ fn generator(py: Python<'_>, name: &str) -> PyResult<Generator> {
 
 #[pymethods]
 impl NativeMap {
-    /// Read a `.map` file, or a `.3dmap` file (by its name), as `qrrt map stats` reads it.
+    /// Read a `.map` file, or a `.3dmap` file (by its name), as `qrrt map stats` reads it: no
+    /// further than its header declares. A file that cannot be opened or read raises
+    /// `qrrt.MapIOError` (a `MapError` and an `OSError`), a malformed one `qrrt.MapError`.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<NativeMap> {
         guarded(py, || {
             let name = path.display().to_string();
             let lattice = if is_3dmap(&path) {
-                Lattice::Voxel(voxels::load_3dmap(&path).map_err(|e| raise(py, Kind::Map, e.to_string()))?)
+                Lattice::Voxel(voxels::load_3dmap(&path).map_err(|e| {
+                    let kind = if matches!(e, voxels::VoxelFileError::Read { .. }) {
+                        Kind::MapIo
+                    } else {
+                        Kind::Map
+                    };
+                    raise(py, kind, e.to_string())
+                })?)
             } else {
-                Lattice::Plane(maps::load(&path).map_err(|e| raise(py, Kind::Map, e.to_string()))?)
+                Lattice::Plane(maps::load(&path).map_err(|e| {
+                    let kind =
+                        if matches!(e, maps::MapFileError::Read { .. }) { Kind::MapIo } else { Kind::Map };
+                    raise(py, kind, e.to_string())
+                })?)
             };
             Ok(NativeMap::new(lattice, name))
         })
     }
 
-    /// A map of `dims` (`[width, height]` or `[x, y, z]`) from one byte per cell in row-major
-    /// order (x fastest, numpy's C order of `a[y, x]` or `a[z, y, x]`), nonzero = blocked.
+    /// Whether a map of `dims` fits the host (`qrrt.Map.from_array` asks before it copies an
+    /// array): `None`, or why not.
     #[staticmethod]
-    fn from_cells(py: Python<'_>, dims: Vec<u32>, cells: &[u8]) -> PyResult<NativeMap> {
+    fn dims_refused(dims: Vec<u64>) -> Option<String> {
+        check_dims(&dims).err()
+    }
+
+    /// A map of `dims` (`[width, height]` or `[x, y, z]`) from one byte per cell in row-major
+    /// order (x fastest, numpy's C order of `a[y, x]` or `a[z, y, x]`), nonzero = blocked,
+    /// named `name` (default `<array>`).
+    #[staticmethod]
+    #[pyo3(signature = (dims, cells, name=None))]
+    fn from_cells(py: Python<'_>, dims: Vec<u32>, cells: &[u8], name: Option<String>) -> PyResult<NativeMap> {
         guarded(py, || {
             let bad = |m: String| raise(py, Kind::Map, m);
+            let wide: Vec<u64> = dims.iter().map(|&d| u64::from(d)).collect();
+            check_dims(&wide).map_err(bad)?;
             let count = dims.iter().try_fold(1usize, |n, &d| n.checked_mul(d as usize));
-            if dims.contains(&0) {
-                return Err(bad(format!(
-                    "an array of shape {dims:?} has no cell: every side must be at least 1"
-                )));
-            }
             if count != Some(cells.len()) {
                 return Err(bad(format!("{} cells do not fill dims {dims:?}", cells.len())));
             }
             let lattice = match dims.as_slice() {
                 &[w, h] => {
-                    if w > maps::HOST_MAX_SIDE || h > maps::HOST_MAX_SIDE {
-                        return Err(bad(format!(
-                            "a {w} x {h} map is larger than the host build's {} cells a side",
-                            maps::HOST_MAX_SIDE
-                        )));
-                    }
                     let mut l = maps::lattice(w, h).map_err(|e| bad(e.to_string()))?;
                     for (i, &c) in cells.iter().enumerate() {
                         if c != 0 {
@@ -123,7 +165,7 @@ impl NativeMap {
                     )))
                 }
             };
-            Ok(NativeMap::new(lattice, "<array>".to_string()))
+            Ok(NativeMap::new(lattice, name.unwrap_or_else(|| "<array>".to_string())))
         })
     }
 

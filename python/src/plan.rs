@@ -228,9 +228,28 @@ pub fn bench_library_plan(
 }
 
 /// The closed-loop curve from `p` to `t` on a plane map with the paper's system (SPEC 2), as
-/// `qrrt plan --svg` draws a tree edge: points of `x(s) = t + exp((A - BK) s)(p - t)`.
+/// `qrrt plan --svg` draws a tree edge: points of `x(s) = t + exp((A - BK) s)(p - t)`. An end
+/// that is not finite as an `f32` (the kernel's states), or a curve that overflows, is refused
+/// with `qrrt.InputError`.
 #[pyfunction]
-pub fn lti_curve(p: (f32, f32), t: (f32, f32)) -> Vec<(f64, f64)> {
-    let m = qrrt_harness::agreement::closed_loop_f64(&qrrt_kernel::oracle::LtiSystem::PAPER);
-    qrrt_harness::io::svg::curve([p.0, p.1], [t.0, t.1], qrrt_harness::io::svg::Edges::Lti(m))
+pub fn lti_curve(py: Python<'_>, p: (f64, f64), t: (f64, f64)) -> PyResult<Vec<(f64, f64)>> {
+    guarded(py, || {
+        let ends = [("p", p), ("t", t)];
+        for (name, (x, y)) in ends {
+            if !((x as f32).is_finite() && (y as f32).is_finite()) {
+                return Err(raise(
+                    py,
+                    Kind::Input,
+                    format!("{name} = ({x:?}, {y:?}) is not finite as the kernel's f32 coordinates"),
+                ));
+            }
+        }
+        let m = qrrt_harness::agreement::closed_loop_f64(&qrrt_kernel::oracle::LtiSystem::PAPER);
+        let (a, b) = ([p.0 as f32, p.1 as f32], [t.0 as f32, t.1 as f32]);
+        let points = qrrt_harness::io::svg::curve(a, b, qrrt_harness::io::svg::Edges::Lti(m));
+        if points.iter().any(|(x, y)| !(x.is_finite() && y.is_finite())) {
+            return Err(raise(py, Kind::Input, format!("the curve from {p:?} to {t:?} is not finite")));
+        }
+        Ok(points)
+    })
 }

@@ -7,13 +7,13 @@
 //! plan at its next round, or at once when the signal interrupts the callable itself; an
 //! exception raised in the callable ends the plan and propagates unchanged.
 
+use crate::boxspace::{wrap, BoxSpace, Checker, Ended, State, MAX_DIM};
 use crate::errors::{guarded, raise, Kind};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyDict;
 use qrrt_harness::planning::registry::{self, Surface};
 use qrrt_harness::planning::spaces::{plan_on, SpacePlan, SpacePlanError};
 use qrrt_harness::planning::Algo;
-use qrrt_kernel::oracle::OracleError;
 use qrrt_kernel::planner::qround::Search;
 use qrrt_kernel::planner::{Budget, ConfigError, PlanError, PlanStats};
 use qrrt_kernel::space::planners::qconnect::QconnectRounds;
@@ -21,232 +21,38 @@ use qrrt_kernel::space::planners::qfps::SpaceQfpsConfig;
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
 use qrrt_kernel::space::Space;
 use qrrt_kernel::Rng;
-use std::f32::consts::PI;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-/// Most dimensions of a box space.
-pub const MAX_DIM: usize = 32;
 /// Each tree's node cap when none is given (`qrrt scen`'s).
 pub const DEFAULT_TREE_CAP: usize = 16_384;
 /// Largest database of a box-space plan.
 pub const MAX_QUBITS: u32 = 16;
 
-/// One state of a box space: its first `d` coordinates are used.
-type State = [f32; MAX_DIM];
-
-/// Where the motion checks come from.
-enum Checker<'py> {
-    /// A Python callable `check_motion(a, b) -> bool` (and optionally `check_state(s)`).
-    Python { motion: Bound<'py, PyAny>, state: Option<Bound<'py, PyAny>> },
-    /// Every motion valid, answered in Rust: the baseline that `bench/python` subtracts to
-    /// measure the callable's overhead per call.
-    Free,
-}
-
-/// A box of R^d (SO(2) coordinates wrap in `[-pi, pi)`) whose checks are the caller's.
-struct BoxSpace<'py> {
-    py: Python<'py>,
-    dim: usize,
-    lower: State,
-    upper: State,
-    so2: [bool; MAX_DIM],
-    checker: Checker<'py>,
-    /// The first exception a callable raised (the plan ends and this propagates).
-    error: Option<PyErr>,
-    motion_checks: u64,
-    state_checks: u64,
-}
-
-/// The short signed difference `b - a` of two angles, in `[-pi, pi]`.
-fn angle_diff(a: f32, b: f32) -> f32 {
-    let mut d = b - a;
-    if d > PI {
-        d -= 2.0 * PI;
-    } else if d < -PI {
-        d += 2.0 * PI;
-    }
-    d
-}
-
-/// An angle brought into `[-pi, pi)`.
-fn wrap(a: f32) -> f32 {
-    let mut v = a;
-    if v >= PI {
-        v -= 2.0 * PI;
-    } else if v < -PI {
-        v += 2.0 * PI;
-    }
-    v
-}
-
-impl<'py> BoxSpace<'py> {
-    fn diff(&self, i: usize, a: &State, b: &State) -> f32 {
-        let (x, y) = (a.get(i).copied().unwrap_or(0.0), b.get(i).copied().unwrap_or(0.0));
-        if self.so2.get(i).copied().unwrap_or(false) {
-            angle_diff(x, y)
-        } else {
-            y - x
-        }
-    }
-
-    fn tuple(&self, s: &State) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(self.py, s.iter().take(self.dim).map(|&v| f64::from(v)))
-    }
-
-    /// Ask the callable; an exception or a non-boolean answer is kept and ends the plan.
-    fn ask(
-        &mut self,
-        f: &Bound<'py, PyAny>,
-        args: PyResult<Bound<'py, PyTuple>>,
-        what: &str,
-    ) -> Result<bool, OracleError> {
-        let answer = args.and_then(|a| f.call1(a));
-        let verdict = match answer {
-            Ok(v) => match v.extract::<bool>() {
-                Ok(b) => Ok(b),
-                Err(_) => {
-                    let ty = v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
-                    Err(raise(
-                        self.py,
-                        Kind::Callback,
-                        format!("{what} must return a bool, it returned a {ty}"),
-                    ))
-                }
-            },
-            Err(e) => Err(e),
-        };
-        verdict.map_err(|e| {
-            if self.error.is_none() {
-                self.error = Some(e);
-            }
-            // The kernel only sees that no answer came; the kept exception is what the
-            // caller gets.
-            OracleError::Undecided
-        })
+/// An angle brought into `[-pi, pi)` in `f64`.
+fn wrap_f64(a: f64) -> f64 {
+    let tau = 2.0 * std::f64::consts::PI;
+    let v = (a + std::f64::consts::PI).rem_euclid(tau) - std::f64::consts::PI;
+    if v >= std::f64::consts::PI {
+        v - tau
+    } else {
+        v
     }
 }
 
-impl<'py> Space for BoxSpace<'py> {
-    type State = State;
-
-    fn sample(&self, rng: &mut Rng) -> State {
-        let mut s = [0.0; MAX_DIM];
-        for (i, v) in s.iter_mut().enumerate().take(self.dim) {
-            let u = rng.unit_f32();
-            *v = if self.so2.get(i).copied().unwrap_or(false) {
-                -PI + 2.0 * PI * u
-            } else {
-                let (lo, hi) =
-                    (self.lower.get(i).copied().unwrap_or(0.0), self.upper.get(i).copied().unwrap_or(0.0));
-                lo + (hi - lo) * u
-            };
-        }
-        s
-    }
-
-    fn distance(&self, a: &State, b: &State) -> f32 {
-        self.nearness(a, b).sqrt()
-    }
-
-    /// The squared distance: monotone in the distance, so the same nearest node.
-    fn nearness(&self, a: &State, b: &State) -> f32 {
-        (0..self.dim).map(|i| self.diff(i, a, b)).map(|d| d * d).sum()
-    }
-
-    fn interpolate(&self, a: &State, b: &State, t: f32) -> State {
-        let mut s = *a;
-        for (i, v) in s.iter_mut().enumerate().take(self.dim) {
-            let x = a.get(i).copied().unwrap_or(0.0) + t * self.diff(i, a, b);
-            *v = if self.so2.get(i).copied().unwrap_or(false) { wrap(x) } else { x };
-        }
-        s
-    }
-
-    /// OMPL's `sampleUniformNear`: each coordinate moved by `(2 u - 1) deviation` and clamped
-    /// into the box, an SO(2) coordinate wrapped (q-FPS's waypoints).
-    fn sample_near(&self, near: &State, deviation: f32, rng: &mut Rng) -> Option<State> {
-        let mut s = *near;
-        for (i, v) in s.iter_mut().enumerate().take(self.dim) {
-            let x = *v + (rng.unit_f32() * 2.0 - 1.0) * deviation;
-            *v = if self.so2.get(i).copied().unwrap_or(false) {
-                (x + PI).rem_euclid(2.0 * PI) - PI
-            } else {
-                let (lo, hi) =
-                    (self.lower.get(i).copied().unwrap_or(0.0), self.upper.get(i).copied().unwrap_or(0.0));
-                x.clamp(lo, hi)
-            };
-        }
-        Some(s)
-    }
-
-    fn dimension(&self) -> usize {
-        self.dim
-    }
-
-    /// The box's diagonal, an SO(2) coordinate counting pi (its largest distance).
-    fn max_extent(&self) -> f32 {
-        (0..self.dim)
-            .map(|i| {
-                if self.so2.get(i).copied().unwrap_or(false) {
-                    PI
-                } else {
-                    self.upper.get(i).copied().unwrap_or(0.0) - self.lower.get(i).copied().unwrap_or(0.0)
-                }
-            })
-            .map(|e| e * e)
-            .sum::<f32>()
-            .sqrt()
-    }
-
-    fn same(&self, a: &State, b: &State) -> bool {
-        (0..self.dim).all(|i| self.diff(i, a, b).abs() < 2.0 * f32::EPSILON)
-    }
-
-    fn check_state(&mut self, s: &State, _rng: &mut Rng) -> Result<bool, OracleError> {
-        self.state_checks += 1;
-        match &self.checker {
-            Checker::Free => Ok(true),
-            Checker::Python { state: Some(f), .. } => {
-                let f = f.clone();
-                let args = self.tuple(s).and_then(|t| PyTuple::new(self.py, [t]));
-                self.ask(&f, args, "check_state")
-            }
-            Checker::Python { motion, state: None } => {
-                let f = motion.clone();
-                let args = self.tuple(s).and_then(|t| PyTuple::new(self.py, [t.clone(), t]));
-                self.ask(&f, args, "check_motion")
-            }
-        }
-    }
-
-    fn check_motion(&mut self, a: &State, b: &State, _rng: &mut Rng) -> Result<bool, OracleError> {
-        self.motion_checks += 1;
-        match &self.checker {
-            Checker::Free => Ok(true),
-            Checker::Python { motion, .. } => {
-                let f = motion.clone();
-                let args =
-                    self.tuple(a).and_then(|ta| self.tuple(b).and_then(|tb| PyTuple::new(self.py, [ta, tb])));
-                self.ask(&f, args, "check_motion")
-            }
-        }
-    }
-
-    /// Without a `check_state`, the caller's `check_motion(a, b)` decides both ends; with one
-    /// (OMPL's motion validators assume the first state valid), it need not.
-    fn motion_checks_start(&self) -> bool {
-        !matches!(self.checker, Checker::Python { state: Some(_), .. })
-    }
-}
-
+/// The state of a user's point: `f32` coordinates, each finite as an `f32` (a coordinate
+/// beyond `f32::MAX` such as `1e300`, finite as an `f64`, is refused).
 fn state_of(py: Python<'_>, name: &str, v: &[f64], dim: usize) -> PyResult<State> {
     if v.len() != dim {
         return Err(raise(py, Kind::Input, format!("{name} has {} coordinates, the space {dim}", v.len())));
     }
     let mut s = [0.0f32; MAX_DIM];
     for (slot, &x) in s.iter_mut().zip(v) {
-        if !x.is_finite() {
-            return Err(raise(py, Kind::Input, format!("{name} has a coordinate that is not finite: {x}")));
+        if !(x as f32).is_finite() {
+            return Err(raise(
+                py,
+                Kind::Input,
+                format!("{name} has a coordinate that is not finite as the kernel's f32: {x:?}"),
+            ));
         }
         *slot = x as f32;
     }
@@ -298,7 +104,7 @@ fn search_of(rule: &str) -> Result<Search, String> {
 /// Plan on the box `[lower, upper]` (SO(2) where `so2` is true) from `start` to `goal`, each
 /// motion checked by `check_motion`. Returns the result as a dict.
 #[pyfunction]
-#[pyo3(signature = (lower, upper, so2, check_motion, check_state, start, goal, algo, seed, nodes, qubits, range, goal_bias, max_oracle_calls, time_limit, rule, free=false))]
+#[pyo3(signature = (lower, upper, so2, check_motion, check_state, start, goal, algo, seed, nodes, qubits, range, goal_bias, max_oracle_calls, time_limit, rule, stop=None, free=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_space<'py>(
     py: Python<'py>,
@@ -318,6 +124,7 @@ pub fn plan_space<'py>(
     max_oracle_calls: u64,
     time_limit: Option<f64>,
     rule: String,
+    stop: Option<Bound<'py, PyAny>>,
     free: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded(py, || {
@@ -357,6 +164,9 @@ pub fn plan_space<'py>(
         if check_state.as_ref().is_some_and(|f| !f.is_callable()) {
             return Err(input("check_state must be callable: check_state(s) -> bool".into()));
         }
+        if stop.as_ref().is_some_and(|f| !f.is_callable()) {
+            return Err(input("stop must be callable: stop() -> bool".into()));
+        }
         let mut so2_flags = [false; MAX_DIM];
         for (f, &s) in so2_flags.iter_mut().zip(&so2) {
             *f = s;
@@ -373,9 +183,24 @@ pub fn plan_space<'py>(
             error: None,
             motion_checks: 0,
             state_checks: 0,
+            deadline: None,
+            stop,
+            ended: None,
+            exact: Vec::new(),
         };
-        let mut start_state = state_of(py, "start", &start, dim)?;
-        let mut goal_state = goal.as_deref().map(|g| state_of(py, "goal", g, dim)).transpose()?;
+        if !space.max_extent().is_finite() {
+            return Err(input(format!(
+                "the box from {lower:?} to {upper:?} has a diagonal that is not finite as an f32"
+            )));
+        }
+        // The user's start and goal, SO(2) coordinates wrapped (in f64, so that the planner's
+        // state is their rounding): the checks are asked of these, and the path ends at them.
+        let wrapped = |v: &[f64]| -> Vec<f64> {
+            v.iter().zip(&so2).map(|(&x, &w)| if w { wrap_f64(x) } else { x }).collect()
+        };
+        let (start_exact, goal_exact) = (wrapped(&start), goal.as_deref().map(wrapped));
+        let mut start_state = state_of(py, "start", &start_exact, dim)?;
+        let mut goal_state = goal_exact.as_deref().map(|g| state_of(py, "goal", g, dim)).transpose()?;
         for (i, &wrap_it) in so2.iter().enumerate() {
             if wrap_it {
                 if let Some(v) = start_state.get_mut(i) {
@@ -385,6 +210,10 @@ pub fn plan_space<'py>(
                     *v = wrap(*v);
                 }
             }
+        }
+        space.exact.push((start_state, start_exact));
+        if let (Some(g), Some(e)) = (goal_state, goal_exact) {
+            space.exact.push((g, e));
         }
         let outside = |s: &State| {
             (0..dim).any(|i| {
@@ -446,16 +275,30 @@ fn run<'py>(
     let mut rng = Rng::seed_from_u64(req.seed);
     let t0 = Instant::now();
     let limit = req.time_limit;
+    // The checks end at the deadline or at `stop()` (BoxSpace::over), the planner at its next
+    // step (here).
+    space.deadline = limit.and_then(|l| t0.checked_add(Duration::from_secs_f64(l)));
+    let stop = space.stop.clone();
     let mut interrupted: Option<PyErr> = None;
+    let mut ended: Option<Ended> = None;
     let keep_going = |_: &PlanStats| {
-        if interrupted.is_some() {
+        if interrupted.is_some() || ended.is_some() {
             return false;
         }
         if let Err(e) = py.check_signals() {
             interrupted = Some(e);
             return false;
         }
-        limit.is_none_or(|l| t0.elapsed().as_secs_f64() < l)
+        if limit.is_some_and(|l| t0.elapsed().as_secs_f64() >= l) {
+            ended = Some(Ended::TimeLimit);
+            return false;
+        }
+        match stop.as_ref().map(|f| f.call0().and_then(|v| v.is_truthy())) {
+            Some(Ok(true)) => ended = Some(Ended::Stopped),
+            Some(Err(e)) => interrupted = Some(e),
+            _ => {}
+        }
+        ended.is_none() && interrupted.is_none()
     };
     // q-FPS's waypoints move by up to OMPL's range share of a typical side.
     let deviation = sp::OMPL_RANGE_SHARE * space.max_extent() / (space.dim as f32).sqrt();
@@ -488,13 +331,18 @@ fn run<'py>(
     let (stats, path, kinds) = (out.stats, out.path, out.kinds);
     let (out_tree, out_parents, goal_tree) = (out.tree, out.parents, out.goal_tree);
     let dim = space.dim;
-    let coords = |s: &State| s.iter().take(dim).map(|&v| f64::from(v)).collect::<Vec<f64>>();
+    let coords = |s: &State| space.coords(s);
+    let _ = dim;
     let solved = goal.is_some() && !path.is_empty() && stats.status == qrrt_kernel::planner::Status::Complete;
     let length: f64 = path.windows(2).map(|w| f64::from(space.distance(&w[0], &w[1]))).sum();
     let out = PyDict::new(py);
     out.set_item("algorithm", algo_name)?;
     out.set_item("seed", req.seed)?;
-    out.set_item("status", stats.status.as_str())?;
+    // A plan the time limit or `stop()` ended reports so (a path it found stands: every edge
+    // of it was checked before the end).
+    let ended =
+        space.ended.or(ended).filter(|_| stats.status == qrrt_kernel::planner::Status::BudgetExhausted);
+    out.set_item("status", ended.map_or(stats.status.as_str(), Ended::status))?;
     out.set_item("solved", solved)?;
     out.set_item("oracle_calls", stats.oracle_calls)?;
     out.set_item("oracle_evaluations", stats.oracle_evaluations)?;
