@@ -9,13 +9,10 @@
     python ompl_problems.py PROBLEM RUNS TIME_LIMIT LOG [PLANNERS]
 
 Writes OMPL's benchmark log (with qrrt.ompl's "oracle calls" and "checker calls" run
-properties) to LOG and one JSON line of the added properties on stdout, then leaves with
-os._exit(0): OMPL 2.0.1's bindings crash the interpreter at its teardown ("free(): invalid
-size") after a Benchmark, and a finished log should not be reported as a failure.
+properties) to LOG and one JSON line of the added properties on stdout.
 """
 import json
 import math
-import os
 import pathlib
 import sys
 
@@ -93,8 +90,6 @@ def main():
     planners = [make[n]() for n in names]
     added = qo.benchmark(ss, planners, runs=runs, time_limit=time_limit, log=log, experiment=problem)
     print(json.dumps(added), flush=True)
-    sys.stderr.flush()
-    os._exit(0)
 
 
 if __name__ == "__main__":

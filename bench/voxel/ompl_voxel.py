@@ -15,12 +15,8 @@ curve from a reaches b (one oracle call, as in qrrt's planners; the goal tree of
 RRTConnect asks it from the new state toward its parent, as qrrt's does). OMPL's default
 range (0.2 x the box's diagonal) is qrrt's. OMPL runs until the time limit; qrrt's runs also
 stop at their oracle-call budget, so compare solved shares with that in mind.
-
-Leaves with os._exit(0) after its logs are written (OMPL 2.0.1's bindings crash at the
-interpreter's teardown after a Benchmark).
 """
 import json
-import os
 import pathlib
 import sys
 
@@ -93,8 +89,6 @@ def main():
                              log=str(log), experiment=f"{stem}-{index}")
         summary[index] = added
         print(json.dumps({"problem": index, "runs": added}), flush=True)
-    sys.stderr.flush()
-    os._exit(0)
 
 
 if __name__ == "__main__":

@@ -14,9 +14,10 @@ every planner's checks, and writes one log for ``ompl_benchmark_statistics``.
 
 Limits of OMPL 2.0.1's Python bindings that this module works around (each was seen here):
 
-* A state wrapper obtained from OMPL (``pdef.getStartState(0)``, ``goal.getState()``) frees
-  the C++ state when Python collects it, and the next run of a ``Benchmark`` then crashes in
-  OMPL; the planners keep every such wrapper for their lifetime.
+* A state wrapper from ``pdef.getStartState(0)`` frees OMPL's start state when Python
+  collects it, and OMPL frees it again with its problem definition: the interpreter crashed
+  at the next free. The planners take the start through their ``PlannerInputStates`` (as
+  OMPL's own planners do; it checks the start once) and hold no OMPL wrapper past a solve.
 * A ``CompoundState`` has no accessors in Python, so of the compound spaces only
   ``SE2StateSpace`` (``getX``, ``getY``, ``getYaw``) can be read and written; another compound
   space is refused with :class:`qrrt.InputError`.
@@ -36,12 +37,8 @@ from typing import Callable, Dict, List, Optional, Sequence
 from ompl import base as ob
 from ompl import geometric as og
 
-from ._errors import InputError, QrrtError
+from ._errors import InputError, QrrtError, checked_call
 from ._space import plan_space
-
-
-class _Terminated(Exception):
-    """The planner termination condition fired inside a check."""
 
 
 class _Layout:
@@ -95,6 +92,7 @@ class _QrrtPlanner(ob.Planner):
     ALGO = "qrrt-connect"
     NAME = "QRRTConnect"
 
+    @checked_call
     def __init__(self, si, name: Optional[str] = None, *, seed: int = 1, qubits: int = 9,
                  range: Optional[float] = None, goal_bias: Optional[float] = None,
                  max_oracle_calls: int = 100_000_000, nodes: Optional[int] = None):
@@ -103,39 +101,48 @@ class _QrrtPlanner(ob.Planner):
         self.seed, self.qubits, self.range, self.goal_bias = seed, qubits, range, goal_bias
         self.max_oracle_calls, self.nodes = max_oracle_calls, nodes
         self.runs = 0
+        #: The last solve's :class:`qrrt.SpaceResult` (its counts kept when OMPL's
+        #: termination condition ended it: ``status == "stopped"``), or ``None`` when no plan
+        #: ran.
         self.last = None
-        # Wrappers of OMPL-owned states, kept alive (see the module's notes).
-        self._keep: list = []
+        #: The start states the last solve's input states checked before the plan (OMPL's
+        #: planners check theirs the same way, through ``PlannerInputStates``).
+        self.input_checks = 0
 
     def solve(self, ptc):
         pdef = self.getProblemDefinition()
         si = self._si
-        self._keep.append(pdef)
         if pdef is None or pdef.getStartStateCount() < 1:
             return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
         goal = pdef.getGoal()
-        self._keep.append(goal)
         if not isinstance(goal, ob.GoalState):
             return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
         layout = _Layout(si.getStateSpace())
-        start_state, goal_state = pdef.getStartState(0), goal.getState()
-        self._keep += [start_state, goal_state]
+        # The start through the planner's input states: a wrapper from
+        # pdef.getStartState(0) frees OMPL's state when Python collects it (see the notes).
+        inputs = self.getPlannerInputStates()
+        inputs.restart()
+        start_state = inputs.nextStart()
+        self.input_checks = int(inputs.getSeenStartStatesCount())
+        self.last = None
+        if start_state is None:
+            return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+        goal_state = goal.getState()
         start, target = layout.read(start_state), layout.read(goal_state)
         space = si.getStateSpace()
         sa, sb = space.allocState(), space.allocState()
 
         def check_motion(a, b):
-            if ptc():
-                raise _Terminated()
             layout.write(sa, a)
             layout.write(sb, b)
             return bool(si.checkMotion(sa, sb))
 
         def check_state(s):
-            if ptc():
-                raise _Terminated()
             layout.write(sa, s)
             return bool(si.isValid(sa))
+
+        if ptc():
+            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
 
         seed = self.seed + self.runs
         self.runs += 1
@@ -144,10 +151,8 @@ class _QrrtPlanner(ob.Planner):
                                 None if self.ALGO == "qrrt" else target,
                                 algo=self.ALGO, seed=seed, so2=layout.so2, check_state=check_state,
                                 nodes=self.nodes, qubits=self.qubits, range=self.range,
-                                goal_bias=self.goal_bias, max_oracle_calls=self.max_oracle_calls)
-        except _Terminated:
-            self.last = None
-            return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
+                                goal_bias=self.goal_bias, max_oracle_calls=self.max_oracle_calls,
+                                stop=ptc)
         except InputError as e:
             self.last = None
             if "start" in str(e):
@@ -162,7 +167,6 @@ class _QrrtPlanner(ob.Planner):
         for v in result.path:
             layout.write(sa, [float(x) for x in v])
             path.append(sa)
-        self._keep.append(path)
         pdef.addSolutionPath(path)
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
 
@@ -189,6 +193,7 @@ class QRRT(_QrrtPlanner):
 
     ALGO, NAME = "qrrt-goal", "QRRT"
 
+    @checked_call
     def __init__(self, si, name: Optional[str] = None, **kw):
         kw.setdefault("goal_bias", 0.0)
         super().__init__(si, name, **kw)
@@ -245,6 +250,7 @@ class _Counting(ob.MotionValidator):
         return ok
 
 
+@checked_call
 def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: str,
               experiment: str = "qrrt", max_mem_mb: float = 4096.0) -> Dict[str, List[Dict[str, int]]]:
     """Run ``planners`` (OMPL's and qrrt's, all on ``setup``'s ``SpaceInformation``) in
@@ -254,7 +260,8 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
     * ``oracle calls``: SPEC 8's count, what the comparison reads. For OMPL's planners, their
       motion checks plus their standalone state checks (the states a motion check looks at
       inside are its resolution, not calls); for qrrt's, the planner's own count (a Grover
-      iterate is one call, its simulated mask evaluations none).
+      iterate is one call, its simulated mask evaluations none) plus the start check its
+      input states make before the plan, as OMPL's planners' input states do.
     * ``state checks``: the standalone state checks among the checker calls (OMPL's
       RRTConnect checks each new goal-tree state before its motion).
     * ``checker calls``: the same two counts as the planner really made them in this run (for
@@ -270,6 +277,15 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
     callable (it is wrapped to count). Returns the properties added, by planner name."""
     from ompl import tools as ot
 
+    planners = list(planners)
+    if len({id(p) for p in planners}) != len(planners):
+        raise InputError("benchmark: the same planner object is given twice; make one object per entry")
+    names = [p.getName() for p in planners]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise InputError(
+            f"benchmark: two planners are named {twice[0]!r}; the log tells planners apart by name, so "
+            f"give each its own (QRRTConnect(si, 'QRRTConnect-seed9', seed=9))")
     si = setup.getSpaceInformation()
     checker = getattr(setup, "_qrrt_checker", None)
     if checker is None:
@@ -306,15 +322,16 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
         calls = counting.calls + standalone - after
         own = next((p for p in planners if p.getName() == name and isinstance(p, _QrrtPlanner)), None)
         if own is not None and own.last is not None:
-            made = own.last.motion_checks + own.last.state_checks
+            # The plan's checks and the start check of the planner's input states.
+            made = own.last.motion_checks + own.last.state_checks + own.input_checks
             if made != calls:
                 raise QrrtError(
                     f"{name}: the planner made {made} checks, the counters less the Benchmark's "
                     f"{after} after the solve say {calls}: the subtraction does not hold")
-        oracle = calls if own is None else (own.last.oracle_calls if own.last is not None else calls)
+        oracle = calls if own is None else (own.last.oracle_calls + own.input_checks if own.last is not None else calls)
         states = standalone - (2 if has_path else 0)
         if own is not None and own.last is not None:
-            states = own.last.state_checks
+            states = own.last.state_checks + own.input_checks
         added.setdefault(name, []).append(
             {"oracle calls": int(oracle), "checker calls": int(calls), "state checks": int(states)})
 
@@ -383,6 +400,7 @@ class _CountingChecker:
         return bool(self.fn(s))
 
 
+@checked_call
 def simple_setup(space, is_valid: Callable, start: Sequence[float], goal: Sequence[float]):
     """An ``ompl.geometric.SimpleSetup`` on ``space`` with ``is_valid(state)`` as its (counted)
     state validity checker and the start and goal given as vectors of reals."""

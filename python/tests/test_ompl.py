@@ -82,7 +82,6 @@ for _ in range(3):
     ss.clear()
     ok.append(bool(ss.solve(5.0)) and ss.haveExactSolutionPath())
 print(ok, planner.last.oracle_calls, flush=True)
-os._exit(0)
 """
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-2000:]
@@ -123,7 +122,6 @@ try:
 except Exception as e:
     out.append(type(e).__name__)
 print(out, flush=True)
-os._exit(0)
 """
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-2000:]
@@ -145,11 +143,73 @@ ss.setPlanner(p)
 t0 = time.perf_counter()
 status = ss.solve(1.0)
 took = time.perf_counter() - t0
-print(str(status), ss.haveExactSolutionPath(), round(took, 2), flush=True)
-os._exit(0)
+print(str(status), ss.haveExactSolutionPath(), round(took, 2), p.last.status, p.last.oracle_calls > 0, flush=True)
 """
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr[-2000:]
-    status, exact, took = p.stdout.split()
+    status, exact, took, last, counted = p.stdout.split()
     assert status.lower().startswith("timeout") and exact == "False", p.stdout
+    # The run's counts are kept: the termination condition ended the plan, not an exception.
+    assert last == "stopped" and counted == "True", p.stdout
     assert float(took) < 1.5, f"solve(1.0) took {took} s"
+
+
+def test_twenty_solves_with_frees_do_not_crash():
+    """A SimpleSetup freed after each solve (del, a reused name, and a Benchmark), then a
+    normal interpreter exit: exit code 0, no crash."""
+    code = f"""
+import gc, sys
+sys.path.insert(0, {str(DRIVER.parent)!r})
+from ompl import geometric as og, util as ou
+import ompl_problems as op
+import qrrt.ompl as qo
+ou.setLogLevel(ou.LogLevel.LOG_NONE)
+solved = 0
+for i in range(20):
+    ss, _ = op.disc_problem()
+    kind = [qo.QRRTConnect, qo.KernelRRTConnect][i % 2]
+    p = kind(ss.getSpaceInformation(), seed=i + 1)
+    ss.setPlanner(p)
+    solved += bool(ss.solve(10.0)) and ss.haveExactSolutionPath()
+    if i % 3 != 2:
+        del ss, p
+        gc.collect()
+ss, _ = op.disc_problem()
+si = ss.getSpaceInformation()
+qo.benchmark(ss, [og.RRTConnect(si), qo.QRRTConnect(si)], runs=2, time_limit=5,
+             log={str(pathlib.Path('/tmp') / 'qrrt-frees.log')!r})
+del ss, si
+gc.collect()
+print(solved, flush=True)
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, (p.returncode, p.stderr[-2000:])
+    assert p.stdout.strip().splitlines()[-1] == "20", p.stdout
+
+
+def test_benchmark_refuses_duplicates_and_takes_one_class_under_two_names(tmp_path):
+    code = f"""
+import sys
+sys.path.insert(0, {str(DRIVER.parent)!r})
+from ompl import util as ou
+import ompl_problems as op
+import qrrt, qrrt.ompl as qo
+ou.setLogLevel(ou.LogLevel.LOG_NONE)
+ss, _ = op.disc_problem()
+si = ss.getSpaceInformation()
+q = qo.QRRTConnect(si)
+out = []
+for planners in ([q, q], [qo.QRRTConnect(si, seed=1), qo.QRRTConnect(si, seed=9)]):
+    try:
+        qo.benchmark(ss, planners, runs=1, time_limit=5, log={str(tmp_path / 'dup.log')!r})
+        out.append("ran")
+    except qrrt.InputError as e:
+        out.append("refused")
+added = qo.benchmark(ss, [qo.QRRTConnect(si, "QRRTConnect-1", seed=1), qo.QRRTConnect(si, "QRRTConnect-9", seed=9)],
+                     runs=2, time_limit=5, log={str(tmp_path / 'two.log')!r})
+out.append(sorted(added))
+print(out, flush=True)
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.strip().splitlines()[-1] == "['refused', 'refused', ['QRRTConnect-1', 'QRRTConnect-9']]", p.stdout
