@@ -15,7 +15,8 @@ fn every_bad_input_is_a_clean_refusal_or_a_bounded_run() {
     let mut cases = 0;
     for (n, line) in table.lines().enumerate() {
         let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
+        // The Python section (`PY | ...`) is run by python/tests/test_bad_inputs.py.
+        if line.is_empty() || line.starts_with('#') || line.starts_with("PY |") {
             continue;
         }
         let parts: Vec<&str> = line.splitn(3, " | ").collect();
