@@ -10,6 +10,7 @@ use qrrt_kernel::planner::qround::{Posteriors, Search};
 use qrrt_kernel::planner::{Budget, FILL_TREE};
 use qrrt_kernel::quantum::{words_for, Amp};
 use qrrt_kernel::space::chain::KinematicChain;
+use qrrt_kernel::space::planners::qconnect::QconnectRounds;
 use qrrt_kernel::space::planners::qrrt::{SpaceEntry, SpaceWorkspace};
 use qrrt_kernel::space::planners::{self as sp, SpaceConfig};
 use qrrt_kernel::space::{ChainPose, ChainSpace, Space, SpaceTree};
@@ -78,7 +79,13 @@ fuzz_target!(|input: Input| {
         }
         _ => {
             let ws = SpaceWorkspace::new(&mut amps, &mut mask, &mut entries, &mut post).unwrap();
-            sp::qconnect::plan(&mut space, &cfg, &mut a, &mut b, ws, &mut rng, |_| true)
+            // The lattice's rounds, without direct connections, or with greedy ones.
+            let rounds = match (input.planner / 4) % 3 {
+                0 => QconnectRounds::default(),
+                1 => QconnectRounds { direct: false, ..QconnectRounds::default() },
+                _ => QconnectRounds { greedy: true, ..QconnectRounds::default() },
+            };
+            sp::qconnect::plan(&mut space, &cfg, rounds, &mut a, &mut b, ws, &mut rng, |_| true)
                 .map(|s| s.0.oracle_calls)
         }
     };
