@@ -1,4 +1,4 @@
-//! The Python package (`python/`, issue 37): build its wheel into a virtual environment with
+//! The Python package (`python/`): build its wheel into a virtual environment with
 //! pip (maturin from PyPI) and run its pytest suite against this build's `qrrt`. Skipped
 //! (with a message) when the environment or its packages cannot be installed; a wheel that
 //! does not build, or a failing Python test, fails here.
@@ -20,8 +20,9 @@ fn python_package_builds_and_its_tests_pass() {
     let venv_with = |extra: &[&str]| {
         Command::new(root.join("tools/python-venv")).arg(&venv).args(base).args(extra).output()
     };
-    // OMPL's wheel for the adapter's tests; without it those tests skip.
-    let made = match venv_with(&["ompl==2.0.1"]) {
+    // OMPL's wheel for the adapter's tests and mypy for the book's examples; without them
+    // those tests skip.
+    let made = match venv_with(&["ompl==2.0.1", "mypy>=1.8"]) {
         Ok(o) if o.status.success() => Ok(o),
         _ => venv_with(&[]),
     };

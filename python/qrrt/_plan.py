@@ -9,7 +9,7 @@ import subprocess
 import sys
 import tempfile
 import warnings
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -158,7 +158,7 @@ def plan(map, start=None, goal=None, *, algo: str = "qrrt-connect", seed: int = 
 
 
 @checked_call
-def reach(map, p, t):
+def reach(map: Any, p: Any, t: Any) -> Union[bool, np.ndarray]:
     """The LTI oracle's answer: whether ``t`` is reachable from ``p`` on ``map`` (SPEC 2; on a
     3-D map SPEC 7's closed loop), as ``qrrt reach`` answers. ``p`` and ``t`` are points, or
     ``(N, 2)`` (``(N, 3)``) arrays of them for ``N`` answers as a boolean array."""
@@ -281,7 +281,7 @@ def scen(scen_file, out: Optional[str] = None, **options) -> List[Dict[str, Any]
 
 
 @checked_call
-def curve(p, t) -> np.ndarray:
+def curve(p: Sequence[float], t: Sequence[float]) -> np.ndarray:
     """The closed-loop curve from ``p`` to ``t`` on a plane map (SPEC 2, the paper's system):
     the points ``qrrt plan --svg`` draws a tree edge through, as a ``(K, 2)`` array. Tree edges
     are these curves, not straight lines."""

@@ -290,9 +290,9 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
     checker = getattr(setup, "_qrrt_checker", None)
     if checker is None:
         raise QrrtError("give benchmark() a SimpleSetup made by qrrt.ompl.simple_setup (its checker is counted)")
-    counting = _Counting(si, si.getMotionValidator(), checker)
+    inner = si.getMotionValidator()
+    counting = _Counting(si, inner, checker)
     si.setMotionValidator(counting)
-    setup._qrrt_keep = counting
     added: Dict[str, List[Dict[str, int]]] = {}
     errors: List[Exception] = []
     bench = ot.Benchmark(setup, experiment)
@@ -344,7 +344,12 @@ def benchmark(setup, planners: Sequence, *, runs: int, time_limit: float, log: s
     # The simplifier's checks are not planning; with it off, what the Benchmark checks after
     # a solve is known exactly and is subtracted (post() checks that on qrrt's planners).
     req.simplify = False
-    bench.benchmark(req)
+    try:
+        bench.benchmark(req)
+    finally:
+        # The counting validator holds the SpaceInformation that holds it: put the setup's
+        # own validator back, so that nothing keeps the setup alive past its last use.
+        si.setMotionValidator(inner)
     if errors:
         raise errors[0]
     bench.saveResultsToFile(log)
