@@ -159,9 +159,11 @@ def test_ctrl_c_stops_a_callback_plan():
     threading.Thread(target=later, daemon=True).start()
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
-        # A goal no motion reaches: the plan would run to its budget.
+        # A goal no motion reaches: the plan would run to its budget. The time limit only
+        # bounds a missed Ctrl-C (the test then fails after 20 s instead of hanging; seen once
+        # in CI, not reproduced in 11 runs since).
         qrrt.plan_space([0, 0], [1, 1], lambda a, b: (a[0] < 0.5) == (b[0] < 0.5), [0.1, 0.1], [0.9, 0.9],
-                        algo="qrrt-connect", max_oracle_calls=10**12, nodes=60000)
+                        algo="qrrt-connect", max_oracle_calls=10**12, nodes=60000, time_limit=20)
     assert time.perf_counter() - t0 < 5.0
 
 
