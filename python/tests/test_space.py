@@ -151,7 +151,17 @@ def test_invalid_start_is_an_input_error():
         qrrt.plan_space([0, 0], [1, 1], lambda a, b: free(b) and free(a), [0.5, 0.5], [0.9, 0.9])
 
 
-def test_ctrl_c_stops_a_callback_plan():
+@pytest.fixture
+def ctrl_c():
+    """Python's own SIGINT handler for the test: a process started in the background by a
+    shell without job control inherits SIGINT ignored, and Python then installs no handler,
+    so the Ctrl-C these tests send would be lost and the plan run on."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_ctrl_c_stops_a_callback_plan(ctrl_c):
     def later():
         time.sleep(0.3)
         os.kill(os.getpid(), signal.SIGINT)
@@ -160,14 +170,13 @@ def test_ctrl_c_stops_a_callback_plan():
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         # A goal no motion reaches: the plan would run to its budget. The time limit only
-        # bounds a missed Ctrl-C (the test then fails after 20 s instead of hanging; seen once
-        # in CI, not reproduced in 11 runs since).
+        # bounds a missed Ctrl-C: the test then fails after 20 s instead of hanging.
         qrrt.plan_space([0, 0], [1, 1], lambda a, b: (a[0] < 0.5) == (b[0] < 0.5), [0.1, 0.1], [0.9, 0.9],
                         algo="qrrt-connect", max_oracle_calls=10**12, nodes=60000, time_limit=20)
     assert time.perf_counter() - t0 < 5.0
 
 
-def test_ctrl_c_stops_a_map_plan_within_100_ms():
+def test_ctrl_c_stops_a_map_plan_within_100_ms(ctrl_c):
     m = qrrt.Map.random(512, 512, 0.25, seed=4)
     fired = {}
 
