@@ -330,9 +330,7 @@ fn run<'py>(
     })?;
     let (stats, path, kinds) = (out.stats, out.path, out.kinds);
     let (out_tree, out_parents, goal_tree) = (out.tree, out.parents, out.goal_tree);
-    let dim = space.dim;
     let coords = |s: &State| space.coords(s);
-    let _ = dim;
     let solved = goal.is_some() && !path.is_empty() && stats.status == qrrt_kernel::planner::Status::Complete;
     let length: f64 = path.windows(2).map(|w| f64::from(space.distance(&w[0], &w[1]))).sum();
     let out = PyDict::new(py);

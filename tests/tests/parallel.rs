@@ -1,4 +1,4 @@
-//! Pq-RRT and parallel RRT (issue 38): one worker is q-RRT and RRT bit for bit; every edge of
+//! Pq-RRT and parallel RRT (docs/parallel.md): one worker is q-RRT and RRT bit for bit; every edge of
 //! a parallel tree passes the exact oracle; calls and depth follow the accounting (each
 //! iterate P calls, each distinct pick's check 1, a round's depth k + 1); the call budget
 //! holds; the worker formulas agree with the f64 reference and with a simulation.
